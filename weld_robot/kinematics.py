@@ -22,18 +22,25 @@ class IKError(ValueError):
 def load_arm_plant(model_file: str | Path, plant: MultibodyPlant | None = None,
                    gravity: float | None = None) -> MultibodyPlant:
     """Parse ``model_file`` into ``plant`` (a new continuous plant if None), weld any free root
-    body to the world, set |g| if given, and finalise.
+    body to the world, give every unactuated 1-DOF joint an actuator (URDFs without
+    transmissions have none), set |g| if given, and finalise.
     """
     model_file = Path(model_file)
     if not model_file.is_file():
         raise ValueError(f"model file {model_file} does not exist")
     plant = MultibodyPlant(0.0) if plant is None else plant
     (instance,) = Parser(plant).AddModels(str(model_file))[:1]
-    children = {plant.get_joint(j).child_body().index() for j in plant.GetJointIndices(instance)}
+    children = {int(plant.get_joint(j).child_body().index()) for j in plant.GetJointIndices(instance)}
     for b in plant.GetBodyIndices(instance):
-        if b not in children:
+        if int(b) not in children:
             plant.WeldFrames(plant.world_frame(), plant.get_body(b).body_frame())
             break
+    actuated = {int(plant.get_joint_actuator(a).joint().index())
+                 for a in plant.GetJointActuatorIndices()}  # (by instance: empty before Finalize)
+    for j in plant.GetJointIndices(instance):
+        joint = plant.get_joint(j)
+        if joint.num_velocities() == 1 and int(j) not in actuated:
+            plant.AddJointActuator(f"{joint.name()}_actuator", joint)
     if gravity is not None:
         plant.mutable_gravity_field().set_gravity_vector([0.0, 0.0, -float(gravity)])
     plant.Finalize()

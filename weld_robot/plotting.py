@@ -72,3 +72,34 @@ def plot_arm_poses(named_points: list[tuple[str, dict[str, np.ndarray]]], path: 
     ax2.legend(loc="upper left", fontsize=8)
     fig.suptitle(title)
     return save(fig, path)
+
+
+def plot_torch_motion(t: np.ndarray, p: np.ndarray, euler: np.ndarray, path: str | Path,
+                      title: str = "") -> Path:
+    """Fig 12 style: torch position (m) and Euler angles alpha, beta, gamma (deg) against time."""
+    fig, axs = plt.subplots(2, 3, figsize=(12, 5.5), sharex=True)
+    for i, name in enumerate("xyz"):
+        axs[0, i].plot(t, p[:, i]); axs[0, i].set_ylabel(f"{name} (m)")
+    for i, name in enumerate(("alpha", "beta", "gamma")):
+        axs[1, i].plot(t, np.degrees(euler[:, i])); axs[1, i].set_ylabel(f"{name} (deg)")
+        axs[1, i].set_xlabel("t (s)")
+    for ax in axs.flat:
+        ax.grid(alpha=0.3)
+    fig.suptitle(title or "torch position and attitude (Fig 12 style)")
+    fig.tight_layout()
+    return save(fig, path)
+
+
+def plot_joint_curves(t: np.ndarray, curves: dict[str, np.ndarray], path: str | Path,
+                      title: str = "") -> Path:
+    """Fig 13-16 style: one panel per quantity, six joints each; ``curves`` maps a y label to (N, 6)."""
+    fig, axs = plt.subplots(len(curves), 1, figsize=(9, 2.6 * len(curves)), sharex=True, squeeze=False)
+    for ax, (label, y) in zip(axs[:, 0], curves.items()):
+        for j in range(y.shape[1]):
+            ax.plot(t, y[:, j], label=f"joint {j + 1}")
+        ax.set_ylabel(label); ax.grid(alpha=0.3)
+    axs[0, 0].legend(ncol=6, fontsize=8, loc="upper center", bbox_to_anchor=(0.5, 1.35))
+    axs[-1, 0].set_xlabel("t (s)")
+    fig.suptitle(title, y=1.02)
+    fig.tight_layout()
+    return save(fig, path)

@@ -1,0 +1,1 @@
+"""Drake systems of the candidate diagram: thin shells over the numpy core."""
