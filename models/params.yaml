@@ -29,12 +29,32 @@ drives:
   - {rotor_inertia: 1.5e-3, motor_damping: 0.34,  servo_stiffness: 80.0,  reducer_damping: 76.2, reducer_stiffness: 1.6e5,  gear_ratio: 80.0}
 
 # Crossed-roller bearings (Table 3).  The damping row is the paper's; its stiffness row repeats
-# Table 2 and is not physical (NOTES.md), so the stiffnesses are assumed catalogue-order values.
+# Table 2 and is not physical (NOTES.md), so the stiffnesses are catalogue-order values: the
+# translational one assumed, the tilt one fitted to Table 4 (bounds 1e5-1e7 N m/rad).
 bearing:
   stiffness_translation: 5.0e8   # N/m, radial and axial (assumed)
-  stiffness_tilt: 5.0e5          # N m/rad, about the two axes normal to the pin (assumed)
+  stiffness_tilt: 1e+07          # N m/rad, about the two axes normal to the pin (fitted, at its upper bound)
   damping_translation: 500.0     # N s/m (Table 3)
   damping_rotation: 700.0        # N m s/rad (Table 3)
+
+# Flexible model (paper Sec 3).  Sections and material are not in the paper (assumed: circular tubes of
+# cast aluminium); each element's density is set so that rho A L equals the link's Table 1 mass.
+# Values marked "fitted" are calibrated to Table 4 by experiments/modal_validation.py --calibrate.
+flex:
+  youngs_modulus: 7.0e10         # Pa
+  shear_modulus: 2.6e10          # Pa
+  rayleigh_alpha: 0.0            # 1/s, beam damping C = alpha M + beta K
+  rayleigh_beta: 2.0e-4          # s
+  sections:                      # circular tubes: outer diameter and wall, m
+    left_crank:         {outer_diameter: 0.0329196, wall: 0.010}   # outer_diameter fitted
+    pull_rod:           {outer_diameter: 0.05, wall: 0.006}
+    rotating_arm_rear:  {outer_diameter: 0.12, wall: 0.010}
+    rotating_arm_front: {outer_diameter: 0.12, wall: 0.010}
+    rear_arm:           {outer_diameter: 0.12, wall: 0.008}
+    auxiliary_rod:      {outer_diameter: 0.05, wall: 0.006}
+    right_crank:        {outer_diameter: 0.026356, wall: 0.010}    # outer_diameter fitted
+    forearm:            {outer_diameter: 0.10, wall: 0.008}
+    wrist:              {outer_diameter: 0.08, wall: 0.008}
 
 # Link geometry the paper does not give (NOTES.md item 7); all assumed, see models/README.md.
 geometry:

@@ -51,3 +51,25 @@ def test_track_arc_bad_input_is_one_clear_line(tmp_path):
                                 "(the chord must be at most 2R = 0.1 m)")
     r = run("track_arc.py", "--vmax", "-1", "--out", "o", cwd=tmp_path)
     assert r.returncode == 2 and "v_max = -1.0 must be a finite number > 0" in r.stderr
+
+
+def test_modal_validation_meets_the_target(tmp_path):
+    r = run("modal_validation.py", "--out", "m", cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    m = json.loads((tmp_path / "m" / "modal.json").read_text())
+    assert len(m["frequencies_hz"]) == 10
+    assert max(abs(e) for e in m["relative_error"]) < 0.05
+    assert all(abs(d) < 0.02 for d in m["hammer_vs_eigen_relative_difference"])
+    for f in ("mode_shapes.png", "frequencies_along_path.png", "hammer_frf.png"):
+        assert (tmp_path / "m" / f).stat().st_size > 10_000
+
+
+def test_modal_calibration_writes_back(tmp_path):
+    params = tmp_path / "params.yaml"
+    text = (ROOT / "models" / "params.yaml").read_text().replace("stiffness_tilt: 1e+07", "stiffness_tilt: 5e+05")
+    params.write_text(text)
+    r = run("modal_validation.py", "--calibrate", "--params", str(params), "--out", "m", cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    assert "stiffness_tilt: 5e+05" not in params.read_text()
+    m = json.loads((tmp_path / "m" / "modal.json").read_text())
+    assert max(abs(e) for e in m["relative_error"]) < 0.05

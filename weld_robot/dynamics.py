@@ -90,6 +90,16 @@ class RobotDynamics:
             "P_R": pins["right_crank"][0], "N": pins["right_crank"][1], "M_R": pins["auxiliary_rod"][1],
         }
 
+    def body_motions(self, q: np.ndarray, v: np.ndarray) -> dict:
+        """BodyMotion (rotation, origin, Jacobians, biases) of every body, open chain and passive,
+        at (q, v); frames as in models/weld_robot.sdf and :mod:`weld_robot.parallelogram`."""
+        self.arm.set_state(q, v)
+        out = {self.plant.get_body(BodyIndex(i)).name(): None for i in range(1, self.plant.num_bodies())}
+        for name in out:
+            out[name] = self.parallelogram.plant_motion(name)
+        out.update(self.parallelogram.motions())
+        return out
+
     def mass_matrix(self, q: np.ndarray) -> np.ndarray:
         """Full mass matrix (n, n) kg m^2: plant, passive links and rotors, at q."""
         self.arm.set_state(q)

@@ -58,6 +58,13 @@ def _skew(r: np.ndarray) -> np.ndarray:
     return np.array([[0, -r[2], r[1]], [r[2], 0, -r[0]], [-r[1], r[0], 0]])
 
 
+def point_kinematics(m: BodyMotion, r_B: np.ndarray, v: np.ndarray, vdot: np.ndarray
+                     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """World position, acceleration and the body's angular acceleration at point r_B (body frame)."""
+    p, J, b = _shift(m, r_B, v)
+    return p, J @ vdot + b, m.J_w @ vdot + m.b_w
+
+
 def _shift(m: BodyMotion, r_B: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Position, velocity Jacobian and bias acceleration of the point r_B (body frame) of m."""
     r = m.R @ r_B
@@ -112,6 +119,12 @@ class Parallelogram:
         ctx0 = plant.CreateDefaultContext()
         self._X0 = {b.name: plant.GetBodyByName(b.anchor_body).EvalPoseInWorld(ctx0)
                     for b in self.bodies if plant.HasBodyNamed(b.anchor_body)}
+
+    def plant_motion(self, body: str) -> BodyMotion:
+        """Kinematics of a body of the open chain (origin of its frame) at the context's state."""
+        X, J, bias = self._plant_point(body, np.zeros(3))
+        return BodyMotion(X.rotation().matrix(), X.translation(), J[:3], J[3:],
+                          bias.rotational(), bias.translational())
 
     def _plant_point(self, body: str, p_B: np.ndarray) -> tuple:
         frame = self.plant.GetBodyByName(body).body_frame()

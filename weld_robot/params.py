@@ -60,6 +60,34 @@ class Bearing:
 
 
 @dc.dataclass
+class Section:
+    outer_diameter: float = _NAN  # m
+    wall: float = _NAN            # m
+
+
+@dc.dataclass
+class Sections:
+    left_crank: Section = dc.field(default_factory=Section)
+    pull_rod: Section = dc.field(default_factory=Section)
+    rotating_arm_rear: Section = dc.field(default_factory=Section)
+    rotating_arm_front: Section = dc.field(default_factory=Section)
+    rear_arm: Section = dc.field(default_factory=Section)
+    auxiliary_rod: Section = dc.field(default_factory=Section)
+    right_crank: Section = dc.field(default_factory=Section)
+    forearm: Section = dc.field(default_factory=Section)
+    wrist: Section = dc.field(default_factory=Section)
+
+
+@dc.dataclass
+class Flex:
+    youngs_modulus: float = _NAN  # Pa
+    shear_modulus: float = _NAN   # Pa
+    rayleigh_alpha: float = _NAN  # 1/s
+    rayleigh_beta: float = _NAN   # s
+    sections: Sections = dc.field(default_factory=Sections)
+
+
+@dc.dataclass
 class Geometry:
     shoulder_height: float = _NAN   # m
     shoulder_forward: float = _NAN  # m
@@ -104,6 +132,7 @@ class RobotParams:
     links: Links = dc.field(default_factory=Links)
     drives: list[Drive] = dc.field(default_factory=list)
     bearing: Bearing = dc.field(default_factory=Bearing)
+    flex: Flex = dc.field(default_factory=Flex)
     geometry: Geometry = dc.field(default_factory=Geometry)
     limits: Limits = dc.field(default_factory=Limits)
     task: Task = dc.field(default_factory=Task)
@@ -123,7 +152,8 @@ class RobotParams:
 
 # Fields that may be zero or negative (offsets); every other number must be finite and > 0.
 _SIGNED = {"geometry.shoulder_forward", "task.centre", "task.q_start_deg", "task.q_end_deg"}
-_NON_NEGATIVE = {"geometry.side_offset", "geometry.torch_mass"}
+_NON_NEGATIVE = {"geometry.side_offset", "geometry.torch_mass", "flex.rayleigh_alpha",
+                 "flex.rayleigh_beta"}
 _LENGTHS = {"limits.position_deg": 6, "limits.torque": 6, "task.centre": 3,
             "task.q_start_deg": 6, "task.q_end_deg": 6, "task.lower": 3, "task.upper": 3}
 
@@ -176,6 +206,11 @@ def validate(params: RobotParams) -> RobotParams:
     lo, hi = np.array(params.task.lower), np.array(params.task.upper)
     if np.any(lo >= hi):
         raise ValueError(f"parameter task.lower {lo.tolist()} must be below task.upper {hi.tolist()}")
+    for name in (f.name for f in dc.fields(Sections)):
+        sec = getattr(params.flex.sections, name)
+        if 2 * sec.wall > sec.outer_diameter:
+            raise ValueError(f"parameter flex.sections.{name}.wall = {sec.wall} exceeds the outer "
+                             f"radius {sec.outer_diameter / 2}")
     for name in ("left_crank", "pull_rod", "rear_arm", "auxiliary_rod", "right_crank"):
         link = getattr(params.links, name)
         if link.com > link.length:

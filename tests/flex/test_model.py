@@ -1,0 +1,120 @@
+import copy
+
+import numpy as np
+import pytest
+from pydrake.systems.analysis import Simulator
+from pydrake.systems.framework import DiagramBuilder
+from pydrake.systems.primitives import LogVectorOutput, TrajectorySource
+from pydrake.trajectories import PiecewisePolynomial
+
+from weld_robot.flex.calibration import PAPER_EXPERIMENT_HZ, TEST_POSE_DEG
+from weld_robot.flex.modal import base_influence, effective_mass, natural_modes
+from weld_robot.flex.model import FlexModel
+from weld_robot.flex.response import elastic_response
+from weld_robot.params import validate
+from weld_robot.profiles import Quintic
+from weld_robot.systems.flexible_structure import FlexibleStructure
+
+from conftest import random_configuration
+
+
+@pytest.fixture(scope="module")
+def model(dyn):
+    return FlexModel(dyn)
+
+
+def test_assembled_matrices(model):
+    S = model.matrices(np.radians(TEST_POSE_DEG))
+    assert S.M.shape == (model.N, model.N) == (132, 132)
+    np.testing.assert_allclose(S.M, S.M.T, atol=1e-12)
+    np.testing.assert_allclose(S.K, S.K.T, rtol=0, atol=1e-6 * np.abs(S.K).max())
+    assert np.linalg.eigvalsh(S.M).min() > 0
+    assert np.linalg.eigvalsh(S.K).min() > 0              # grounded: no rigid-body modes left
+    c = np.linalg.eigvalsh(S.C)
+    assert c.min() > -1e-9 * c.max()                      # damping dissipates
+
+
+def test_calibrated_model_meets_table4_within_5_percent(model):
+    S = model.matrices(np.radians(TEST_POSE_DEG))
+    f, _ = natural_modes(S.M, S.K, 3)
+    np.testing.assert_allclose(f, PAPER_EXPERIMENT_HZ, rtol=0.05)
+
+
+def test_total_mass_equals_the_robot(model, params):
+    """Under a unit base translation the structure carries every link, the waist and the torch."""
+    S = model.matrices(np.radians(TEST_POSE_DEG))
+    _, total = effective_mass(S.M, np.zeros((model.N, 0)), base_influence(model.n_nodes, 6))
+    L = params.links
+    links = sum(getattr(L, n).mass for n in L.__dataclass_fields__)
+    expected = links + params.geometry.waist_mass + params.geometry.torch_mass
+    np.testing.assert_allclose(total, expected, rtol=1e-12)
+
+
+def test_gravity_load_is_the_weight(model, params):
+    S = model.matrices(np.radians(TEST_POSE_DEG))
+    fz = S.load[2:6 * model.n_nodes:6].sum()
+    _, total = effective_mass(S.M, np.zeros((model.N, 0)), base_influence(model.n_nodes, 6))
+    assert fz == pytest.approx(-total[2] * params.gravity, rel=1e-12)
+
+
+def test_rigid_accelerations_against_finite_differences(model, dyn, rng):
+    q = random_configuration(rng, dyn, 0.5)
+    v, a = rng.normal(size=6) * 0.2, rng.normal(size=6)
+    h = 1e-5
+    traj = lambda t: q + v * t + 0.5 * a * t * t
+    pos = [model.node_positions(traj(s)) for s in (-h, 0.0, h)]
+    acc = model.rigid_accelerations(q, v, a)
+    for n in model.nodes:
+        fd = (pos[2][n] - 2 * pos[1][n] + pos[0][n]) / h**2
+        i = model.node_index[n]
+        np.testing.assert_allclose(acc[i:i + 3], fd, atol=2e-4)
+
+
+def test_frequencies_vary_continuously_with_q(model, params):
+    q0, q1 = params.task.q_start, params.task.q_end
+    prev = None
+    for lam in np.linspace(0, 1, 11):
+        S = model.matrices(q0 + lam * (q1 - q0))
+        f, _ = natural_modes(S.M, S.K, 4)
+        if prev is not None:
+            assert np.all(np.abs(f - prev) / prev < 0.05)
+        prev = f
+
+
+def test_bad_section_data_is_refused(params):
+    p = copy.deepcopy(params)
+    p.flex.sections.rear_arm.wall = 0.2
+    with pytest.raises(ValueError, match="flex.sections.rear_arm.wall = 0.2 exceeds the outer radius"):
+        validate(p)
+    p = copy.deepcopy(params)
+    p.flex.youngs_modulus = -1.0
+    with pytest.raises(ValueError, match="flex.youngs_modulus = -1.0 must be > 0"):
+        validate(p)
+
+
+def test_leaf_system_matches_the_plain_function(model, params):
+    """The same numbers come out of FlexibleStructure and of elastic_response on one trajectory."""
+    law = Quintic(0.0, 1.0, 0.4)
+    q0, q1 = params.task.q_start, params.task.q_end
+    dt, steps = 1e-3, 500
+    t = dt * np.arange(steps)
+    s, sd, sdd, _ = law.evaluate(t)
+    dq = q1 - q0
+    q, v, a = q0 + np.outer(s, dq), np.outer(sd, dq), np.outer(sdd, dq)
+    ref = elastic_response(model, q, v, a, dt=dt, reassemble_every=5)
+    b = DiagramBuilder()
+    # exact polynomial inputs: states and accelerations as trajectories of time
+    state = b.AddSystem(TrajectorySource(PiecewisePolynomial.FirstOrderHold(t, np.c_[q, v].T)))
+    acc = b.AddSystem(TrajectorySource(PiecewisePolynomial.FirstOrderHold(t, a.T)))
+    flex = b.AddSystem(FlexibleStructure(model, dt=dt, reassemble_every=5))
+    b.Connect(state.get_output_port(), flex.GetInputPort("state"))
+    b.Connect(acc.get_output_port(), flex.GetInputPort("acceleration"))
+    log = LogVectorOutput(flex.get_output_port(), b, dt)
+    sim = Simulator(b.Build())
+    sim.AdvanceTo(t[-1])
+    data = log.FindLog(sim.get_context()).data().T
+    assert data.shape[0] == steps
+    # a logger sampling at t_k runs before the update at t_k: it sees the state of t_(k-1)
+    # equal to rounding: the inputs pass through a first-order-hold trajectory (1e-9 of the signal)
+    np.testing.assert_allclose(data[1:], ref["torch"][:-1], rtol=1e-9, atol=1e-12)
+    assert np.abs(ref["torch"][:, :3] - ref["torch"][0, :3]).max() > 1e-7   # it did move
