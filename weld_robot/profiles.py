@@ -260,3 +260,78 @@ class Trapezoid(PiecewiseProfile):
 
 
 LAWS = ("double_s", "quintic", "trapezoid")
+
+
+class Shaped(PiecewiseProfile):
+    """A law convolved with an input shaper: q(t) = sum_k A_k base(t - t_k), sum A_k = 1.
+
+    Each shifted copy is piecewise cubic (or quintic), so the sum is one too; it is rebuilt on the
+    union of the shifted breakpoints from its exact Taylor coefficients there.  Peak velocity,
+    acceleration and jerk never exceed the base law's (a convex combination).
+    """
+
+    def __init__(self, base: PiecewiseProfile, amplitudes, delays) -> None:
+        A, d = np.asarray(amplitudes, float), np.asarray(delays, float)
+        if not np.isclose(A.sum(), 1.0) or np.any(A < 0) or np.any(d < 0):
+            raise ValueError(f"shaper amplitudes {A.tolist()} must be >= 0 and sum to 1, delays >= 0")
+        self.base, self.amplitudes, self.delays = base, A, d
+        self.q0, self.q1, self.v0, self.v1 = base.q0, base.q1, 0.0, 0.0
+        breaks = np.unique(np.concatenate([base.breaks + dk for dk in d]))
+        order = base.coeffs.shape[1]
+        coeffs = []
+        for a, b in zip(breaks[:-1], breaks[1:]):
+            t0 = a + 1e-12 * max(1.0, b - a)   # inside the segment (right limit of the derivatives)
+            c = np.zeros(order)
+            for Ak, dk in zip(A, d):
+                c += Ak * base.taylor(a - dk, t0 - dk)
+            coeffs.append(c)
+        self.breaks, self.coeffs = breaks, np.array(coeffs)
+
+
+def _taylor(self: PiecewiseProfile, t: float, probe: float) -> np.ndarray:
+    """Ascending Taylor coefficients at t of the segment containing ``probe`` (before 0: the
+    constant start, after the end: the constant end)."""
+    n = self.coeffs.shape[1]
+    if probe <= self.breaks[0]:
+        return np.r_[self.q0, np.zeros(n - 1)]
+    if probe >= self.breaks[-1]:
+        return np.r_[self.q1, np.zeros(n - 1)]
+    k = int(np.clip(np.searchsorted(self.breaks, probe, side="right") - 1, 0, len(self.coeffs) - 1))
+    c = self.coeffs[k]
+    tau = t - self.breaks[k]
+    out = np.zeros(n)
+    for p in range(n):     # shift the polynomial sum_p c_p x^p to x = tau + y
+        for m in range(p, n):
+            out[p] += c[m] * math.comb(m, p) * tau ** (m - p)
+    return out
+
+
+PiecewiseProfile.taylor = _taylor
+
+
+def zv_shaper(frequency_hz: float, damping: float, derivative: bool = False):
+    """ZV (two impulses) or, with ``derivative``, ZVD (three) shaper for one mode:
+    amplitudes and delays (s).  Singer & Seering 1990."""
+    if not (frequency_hz > 0 and 0 <= damping < 1):
+        raise ValueError(f"shaper needs frequency > 0 Hz and 0 <= damping < 1, got {frequency_hz}, {damping}")
+    K = math.exp(-damping * math.pi / math.sqrt(1 - damping**2))
+    half = 0.5 / (frequency_hz * math.sqrt(1 - damping**2))
+    if derivative:
+        A = np.array([1, 2 * K, K * K]) / (1 + K) ** 2
+        return A, np.array([0.0, half, 2 * half])
+    return np.array([1, K]) / (1 + K), np.array([0.0, half])
+
+
+def make_law(name: str, length: float, v_max: float | None = None, a_max: float | None = None,
+             j_max: float | None = None, duration: float | None = None) -> PiecewiseProfile:
+    """A law over [0, length] by name: double_s (v, a, j), trapezoid (v, a) or quintic (duration,
+    or by default the duration of the double-S with the same limits)."""
+    if name not in LAWS:
+        raise ValueError(f"law {name!r} does not exist; choose one of {', '.join(LAWS)}")
+    if name == "double_s":
+        return DoubleS(0.0, length, v_max, a_max, j_max)
+    if name == "trapezoid":
+        return Trapezoid(0.0, length, v_max, a_max)
+    if duration is None:
+        duration = DoubleS(0.0, length, v_max, a_max, j_max).duration
+    return Quintic(0.0, length, duration)

@@ -36,8 +36,10 @@ class TrackingDiagram:
 
 def build_tracking_diagram(*, model_file: str | Path, frame: str, law: PiecewiseProfile,
                            path: ArcPath, q_start: np.ndarray, config: SimulationConfig,
-                           gravity: float | None = None) -> TrackingDiagram:
-    """Wire source -> path -> controller -> plant (tracked by inverse dynamics) -> loggers."""
+                           gravity: float | None = None, finish: bool = True):
+    """Wire source -> path -> controller -> plant (tracked by inverse dynamics) -> loggers.
+
+    With ``finish=False`` returns (builder, named subsystems) before loggers are added."""
     builder = DiagramBuilder()
     plant, _ = AddMultibodyPlantSceneGraph(builder, time_step=config.plant_time_step)
     load_arm_plant(model_file, plant=plant, gravity=gravity)
@@ -60,6 +62,9 @@ def build_tracking_diagram(*, model_file: str | Path, frame: str, law: Piecewise
     builder.Connect(sync.GetOutputPort("acceleration_command"), idc.get_input_port_desired_acceleration())
     builder.Connect(plant.get_state_output_port(), idc.get_input_port_estimated_state())
     builder.Connect(idc.get_output_port_control(), plant.get_actuation_input_port())
+    if not finish:
+        return builder, {"plant": plant, "profile_source": source, "pose_path": pose_path,
+                         "synchronous_controller": sync, "inverse_dynamics_controller": idc}
     period = config.controller.period
     loggers = {
         "s": LogVectorOutput(source.get_output_port(), builder, period),
@@ -92,4 +97,90 @@ def simulate(td: TrackingDiagram, t_end: float | None = None) -> dict[str, np.nd
         log = lg.FindLog(ctx)
         out[name] = log.data().T.copy()
         out["t"] = log.sample_times().copy()
+    return out
+
+
+@dc.dataclass
+class CandidateDiagram:
+    diagram: Diagram
+    law: PiecewiseProfile
+    loggers: dict
+    reference: bool
+    plant: object = None
+    q_start: np.ndarray | None = None
+
+
+def build_candidate_diagram(*, law: PiecewiseProfile, dyn, path: ArcPath, config: SimulationConfig,
+                            tables=None, reference: bool = False, flex_model=None,
+                            flex_dt: float = 1e-3) -> CandidateDiagram:
+    """Wire one candidate: profile source -> (path -> synchronous controller -> plant under
+    inverse dynamics -> drive torques -> flexible structure) -> loggers.
+
+    ``reference=True`` simulates every stage (the reference).  Otherwise the path, controller and
+    plant collapse to ``PathProjectedRobot`` over ``tables`` (the CLIK started on the path follows
+    q(s) to < 1e-9 m) and the structure is ``ReducedFlexibleStructure``: the fast diagram the
+    optimisation evaluates.  Output names are the same in both.
+    """
+    from weld_robot.systems.drive_torques import DriveTorques
+    from weld_robot.systems.flexible_structure import FlexibleStructure
+    from weld_robot.systems.path_projected import PathProjectedRobot, ReducedFlexibleStructure
+    if reference:
+        from weld_robot.robot_model import DEFAULT_SDF, TORCH_FRAME
+        td = build_tracking_diagram(model_file=DEFAULT_SDF, frame=TORCH_FRAME, law=law, path=path,
+                                    q_start=dyn.params.task.q_start, config=config,
+                                    gravity=dyn.params.gravity, finish=False)
+        builder, sub = td
+        drives = builder.AddNamedSystem("drive_torques", DriveTorques(dyn))
+        builder.Connect(sub["plant"].get_state_output_port(), drives.GetInputPort("state"))
+        builder.Connect(sub["synchronous_controller"].GetOutputPort("acceleration_command"),
+                        drives.GetInputPort("acceleration"))
+        flex = builder.AddNamedSystem("flexible_structure", FlexibleStructure(flex_model, dt=flex_dt))
+        builder.Connect(sub["plant"].get_state_output_port(), flex.GetInputPort("state"))
+        builder.Connect(sub["synchronous_controller"].GetOutputPort("acceleration_command"),
+                        flex.GetInputPort("acceleration"))
+        ports = {"s": sub["profile_source"].get_output_port(),
+                 "state": sub["plant"].get_state_output_port(),
+                 "acceleration": sub["synchronous_controller"].GetOutputPort("acceleration_command")}
+        period = flex_dt
+        plant = sub["plant"]
+    else:
+        builder = DiagramBuilder()
+        source = builder.AddSystem(make_profile_source(law, hold=config.hold))
+        robot = builder.AddNamedSystem("path_projected_robot", PathProjectedRobot(tables))
+        flex = builder.AddNamedSystem("flexible_structure", ReducedFlexibleStructure(tables))
+        builder.Connect(source.get_output_port(), robot.GetInputPort("s"))
+        builder.Connect(source.get_output_port(), flex.GetInputPort("s"))
+        drives = robot
+        ports = {"s": source.get_output_port(), "state": robot.GetOutputPort("state"),
+                 "acceleration": robot.GetOutputPort("acceleration")}
+        period = tables.flex.step
+        plant = None
+    ports["motor_torque"] = drives.GetOutputPort("motor_torque")
+    ports["motor_power"] = drives.GetOutputPort("motor_power")
+    ports["torch"] = flex.GetOutputPort("torch_elastic_displacement")
+    loggers = {}
+    for name, port in ports.items():
+        loggers[name] = LogVectorOutput(port, builder, period)
+        loggers[name].set_name(f"log_{name}")
+    diagram = builder.Build()
+    diagram.set_name("candidate_reference" if reference else "candidate")
+    return CandidateDiagram(diagram, law, loggers, reference, plant,
+                            dyn.params.task.q_start if reference else None)
+
+
+def simulate_candidate(cd: CandidateDiagram, t_end: float) -> dict[str, np.ndarray]:
+    """Run a candidate diagram to t_end; logs as arrays (samples, size) and ``t``.
+
+    A logger sampling at t_k runs before the discrete updates at t_k, so the torch signal is
+    shifted back by one sample to line up with its time stamps."""
+    sim = Simulator(cd.diagram)
+    ctx = sim.get_mutable_context()
+    if cd.plant is not None:
+        cd.plant.SetPositions(cd.plant.GetMyMutableContextFromRoot(ctx), cd.q_start)
+    sim.Initialize()
+    sim.AdvanceTo(t_end)
+    out = {name: lg.FindLog(ctx).data().T.copy() for name, lg in cd.loggers.items()}
+    out["t"] = cd.loggers["s"].FindLog(ctx).sample_times().copy()
+    torch = out["torch"]
+    out["torch"] = np.vstack([torch[1:], torch[-1:]])
     return out

@@ -1,0 +1,83 @@
+"""Path-projected robot and structure: the candidate diagram's fast systems over PathTables."""
+from __future__ import annotations
+
+import numpy as np
+from pydrake.systems.framework import BasicVector, LeafSystem
+
+from weld_robot.path_tables import PathTables
+
+
+class PathProjectedRobot(LeafSystem):
+    """The rigid robot moving along the tabulated path: joint motion and drive quantities from
+    (s, sdot, sddot) through :meth:`PathTables.rigid` (exact path-projected dynamics, Eq 15).
+
+    Input ports:
+        s: [s, sdot, sddot] (3,) m, m/s, m/s^2.
+    Output ports:
+        state: [q; qdot] (12,) rad, rad/s.   acceleration: qddot (6,) rad/s^2.
+        motor_torque: motor-side torques (6,) N m.   motor_power: tau_m * omega_m (6,) W.
+    """
+
+    def __init__(self, tables: PathTables) -> None:
+        super().__init__()
+        self.tables = tables
+        self._s = self.DeclareVectorInputPort("s", 3)
+        for name, size, key in (("state", 12, None), ("acceleration", 6, "a"),
+                                ("motor_torque", 6, "tau_motor"), ("motor_power", 6, "power")):
+            self.DeclareVectorOutputPort(name, size, self._calc(key))
+        self._memo = (None, None)
+
+    def _eval(self, context) -> dict:
+        s = self._s.Eval(context)
+        key = s.tobytes()
+        if self._memo[0] != key:
+            self._memo = (key, self.tables.rigid_at(*s))
+        return self._memo[1]
+
+    def _calc(self, key):
+        def calc(context, output: BasicVector) -> None:
+            r = self._eval(context)
+            output.SetFromVector(np.r_[r["q"], r["v"]] if key is None else r[key])
+        return calc
+
+
+class ReducedFlexibleStructure(LeafSystem):
+    """The KED structure on the tabulated Ritz basis, stepped by its exact first-order-hold
+    discretisation every ``tables.flex.step`` s (from t = step; at initialisation the structure
+    rests in static equilibrium at the path's start).
+
+    Input ports:
+        s: [s, sdot, sddot] (3,).
+    Output ports:
+        torch_elastic_displacement: [dx, dy, dz (m); rx, ry, rz (rad)] (6,).
+    Discrete state: [z (2r); previous path state (3); torch (6)].
+    """
+
+    def __init__(self, tables: PathTables) -> None:
+        super().__init__()
+        self.tables = tables
+        self._n = 2 * tables.flex.f_g.shape[1]
+        self._s = self.DeclareVectorInputPort("s", 3)
+        self._x = self.DeclareDiscreteState(self._n + 9)
+        self.DeclareInitializationDiscreteUpdateEvent(self.Initialize)
+        h = tables.flex.step
+        self.DeclarePeriodicDiscreteUpdateEvent(h, h, self.Update)
+        self.DeclareVectorOutputPort("torch_elastic_displacement", 6, self.CalcTorch,
+                                     prerequisites_of_calc={self.xd_ticket()})
+
+    def Initialize(self, context, discrete_state) -> None:
+        s = self._s.Eval(context)
+        z = self.tables.initial_flex_state()
+        discrete_state.get_mutable_vector(self._x).SetFromVector(
+            np.concatenate([z, s, self.tables.torch(z, s[0])]))
+
+    def Update(self, context, discrete_state) -> None:
+        x = context.get_discrete_state(self._x).get_value()
+        n = self._n
+        s1 = self._s.Eval(context)
+        z = self.tables.flex_step(x[:n], *x[n:n + 3], *s1)
+        discrete_state.get_mutable_vector(self._x).SetFromVector(
+            np.concatenate([z, s1, self.tables.torch(z, s1[0])]))
+
+    def CalcTorch(self, context, output: BasicVector) -> None:
+        output.SetFromVector(context.get_discrete_state(self._x).get_value()[-6:])
