@@ -14,14 +14,6 @@ def run(script: str, *args: str, cwd: Path) -> subprocess.CompletedProcess:
                           cwd=cwd, capture_output=True, text=True, timeout=600)
 
 
-def test_reproduce_paper_writes_model_summary(tmp_path):
-    r = run("reproduce_paper.py", "--out", str(tmp_path / "paper"), cwd=tmp_path)
-    assert r.returncode == 0, r.stderr
-    summary = json.loads((tmp_path / "paper" / "model.json").read_text())
-    assert summary["arc_length_m"] == pytest.approx(0.2076, abs=1e-4)
-    assert (tmp_path / "paper" / "arm_poses.png").stat().st_size > 10_000
-
-
 def test_track_arc_default_robot(tmp_path):
     r = run("track_arc.py", "--vmax", "0.2", "--amax", "0.5", "--jmax", "2", "--out", "out", cwd=tmp_path)
     assert r.returncode == 0, r.stderr
@@ -73,3 +65,79 @@ def test_modal_calibration_writes_back(tmp_path):
     assert "stiffness_tilt: 5e+05" not in params.read_text()
     m = json.loads((tmp_path / "m" / "modal.json").read_text())
     assert max(abs(e) for e in m["relative_error"]) < 0.05
+
+
+def test_simulate_candidate(tmp_path):
+    r = run("simulate_candidate.py", "--vmax", "0.044", "--amax", "0.037", "--jmax", "0.045", "--out", "c", cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    c = json.loads((tmp_path / "c" / "candidate.json").read_text())
+    for key in ("Ob1_s", "Ob2_J", "Ob3_mm", "rms_components", "constraints", "residual_rms_mm",
+                "residual_peak_mm", "peak_motor_torque_Nm", "feasible"):
+        assert key in c
+    assert set(c["constraints"]) == {"position", "speed", "acceleration", "torque"}
+    assert c["Ob1_s"] == pytest.approx(6.729, abs=1e-3)     # Table 6's A limits on our arc
+    for f in ("joints.png", "torch_vibration.png"):
+        assert (tmp_path / "c" / f).stat().st_size > 10_000
+    q = run("simulate_candidate.py", "--law", "quintic", "--duration", "9", "--out", "q", cwd=tmp_path)
+    assert q.returncode == 0, q.stderr
+    assert json.loads((tmp_path / "q" / "candidate.json").read_text())["Ob1_s"] == 9.0
+
+
+@pytest.mark.parametrize("args, message", [
+    (["--vmax", "fast"], "simulate_candidate: argument --vmax: 'fast' is not a number"),
+    (["--amax", "0"], "simulate_candidate: argument --amax: 0 must be a finite number > 0"),
+    (["--law", "cubic"], "simulate_candidate: argument --law: 'cubic' does not exist; choose one of double_s, quintic, trapezoid"),
+])
+def test_simulate_candidate_bad_input(tmp_path, args, message):
+    r = run("simulate_candidate.py", *args, "--out", "c", cwd=tmp_path)
+    assert r.returncode == 2
+    assert r.stderr.strip() == message
+    assert "Traceback" not in r.stderr
+
+
+def test_optimize_trajectory_small(tmp_path):
+    r = run("optimize_trajectory.py", "--pop", "6", "--gen", "2", "--seed", "3", "--workers", "1",
+            "--out", "o", cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    o = tmp_path / "o"
+    header = (o / "pareto.csv").read_text().splitlines()[0]
+    assert header.startswith("v_max_m_s,a_max_m_s2,j_max_m_s3,Ob1_s,Ob2_J,Ob3_mm,g_position")
+    schemes = json.loads((o / "schemes.json").read_text())
+    assert set(schemes) == {"A", "B", "C"}
+    assert schemes["A"]["Ob1_s"] <= schemes["B"]["Ob1_s"] and schemes["A"]["Ob1_s"] <= schemes["C"]["Ob1_s"]
+    assert schemes["B"]["Ob3_mm"] <= schemes["A"]["Ob3_mm"]
+    assert len((o / "history.csv").read_text().splitlines()) == 3
+    assert (o / "fig11_pareto.png").stat().st_size > 10_000
+    assert "gen   2/2" in r.stdout
+
+
+def test_compare_quintic(tmp_path):
+    r = run("compare_quintic.py", "--out", "q", cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    c = json.loads((tmp_path / "q" / "compare.json").read_text())
+    assert set(c["laws"]) == {"dual_s_B", "quintic", "dual_s_B_zv", "dual_s_B_zvd", "time_optimal_upper_bounds"}
+    assert c["laws"]["quintic"]["duration_s"] == pytest.approx(c["laws"]["dual_s_B"]["duration_s"])
+    assert "43 %" in c["verdict"]
+    assert (tmp_path / "q" / "fig18_compare.png").stat().st_size > 10_000
+
+
+def test_render_diagrams(tmp_path):
+    r = run("render_diagrams.py", "--out", "d", cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    dot = (tmp_path / "d" / "candidate_reference.dot").read_text()
+    for name in ("profile_source", "pose_path", "synchronous_controller", "plant",
+                 "drive_torques", "flexible_structure"):
+        assert name in dot
+    assert "path_projected_robot" in (tmp_path / "d" / "candidate.dot").read_text()
+
+
+def test_reproduce_paper_shrunken(tmp_path):
+    r = run("reproduce_paper.py", "--pop", "6", "--gen", "2", "--workers", "1", "--out", "p", cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    s = (tmp_path / "p" / "summary.md").read_text()
+    for needle in ("Table 4", "Table 6", "43 %", "fig11_pareto.png", "fig18_compare.png"):
+        assert needle in s
+    for fig in ("arm_poses.png", "modal/mode_shapes.png", "optimize/fig11_pareto.png",
+                "scheme_B/joints.png", "scheme_B/torch_vibration.png", "track_B/torch_pose.png",
+                "compare/fig18_compare.png"):
+        assert (tmp_path / "p" / fig).stat().st_size > 10_000, fig

@@ -20,11 +20,12 @@ from weld_robot.systems.diagram import build_candidate_diagram, simulate_candida
 @dc.dataclass(frozen=True)
 class EvaluatorSettings:
     """Fidelity of the fast candidate diagram (picklable; workers build their own evaluator)."""
-    flex_step: float = 0.01      # s, step of the reduced structure and of the loggers
+    flex_step: float = 0.005     # s, step of the reduced structure and of the loggers
     grid: int = 401              # rigid path-table points
     flex_grid: int = 41          # structure path-table points
     modes: int = 10              # modes per configuration in the Ritz basis
     reference_flex_dt: float = 1e-3  # s, Newmark step of the reference diagram
+    log_every: int = 2           # the fast diagram logs rigid signals every log_every steps
 
 
 class CandidateEvaluator:
@@ -64,12 +65,14 @@ class CandidateEvaluator:
         return build_candidate_diagram(law=law, dyn=self.dyn, path=self.path, config=self.config,
                                        tables=self.tables, reference=reference,
                                        flex_model=self.flex_model() if reference else None,
-                                       flex_dt=self.settings.reference_flex_dt)
+                                       flex_dt=self.settings.reference_flex_dt,
+                                       log_every=self.settings.log_every)
 
     def simulate(self, law: PiecewiseProfile, reference: bool = False) -> dict[str, np.ndarray]:
         """Logs of the candidate diagram over the motion and the residual window."""
         cd = self.diagram(law, reference)
-        step = self.settings.reference_flex_dt if reference else self.settings.flex_step
+        step = (self.settings.reference_flex_dt if reference
+                else self.settings.flex_step * self.settings.log_every)
         t_end = step * math.ceil((law.duration + self.config.hold) / step - 1e-9)
         logs = simulate_candidate(cd, t_end)
         x = logs.pop("state")

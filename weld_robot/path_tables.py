@@ -35,10 +35,11 @@ class FlexTables:
     Gam0: np.ndarray     # (k, 2r, r)
     Gam1: np.ndarray     # (k, 2r, r)
     f_g: np.ndarray      # (k, r) gravity load
-    f_1: np.ndarray      # (k, r) load per unit sddot
-    f_2: np.ndarray      # (k, r) load per unit sdot^2
+    f_1: np.ndarray      # (k, r) load on y per unit sddot
+    f_2: np.ndarray      # (k, r) load on y per unit sdot^2
     torch: np.ndarray    # (k, 6, r)
-    x_static0: np.ndarray  # (r,) static equilibrium at s = 0
+    f_3: np.ndarray      # (k, r) load on y per unit sdot
+    x_static: np.ndarray   # (k, r) static gravity response x_s(s)
     static_reduced: np.ndarray  # (k, 6) torch static deflection under gravity, reduced model
     static_full: np.ndarray     # (k, 6) the same, full model
     step: float          # s, the discretisation step h
@@ -79,11 +80,21 @@ class PathTables:
                                       self.tau_g, self.motor_rate], axis=1)
         self.flex = None if flex_step is None else self._flex_tables(flex_grid, flex_step, modes)
         self._grid = self.s.tolist()
+        self._rigid8 = self._rigid.reshape(len(self.s), 8, 6)
         if self.flex is not None:
             ft = self.flex
             self._fgrid = ft.s.tolist()
             self._trans = np.concatenate([ft.Phi, ft.Gam0, ft.Gam1], axis=2)   # (k, 2r, 4r)
-            self._loads = np.stack([ft.f_g, ft.f_1, ft.f_2], axis=1)           # (k, 3, r)
+            self._loads = np.stack([ft.f_1, ft.f_2, ft.f_3], axis=1)           # (k, 3, r)
+            self._torch_static = np.einsum("kij,kj->ki", ft.torch, ft.x_static)
+
+    def rigid_signals(self, s: float, sd: float, sdd: float) -> np.ndarray:
+        """[q; qdot; qddot; tau_motor; power] (30,) for one path state (the fast path)."""
+        i, w = _locate(self._grid, s)
+        q, q1, q2, ta, tb, td, tg, mr = (1 - w) * self._rigid8[i] + w * self._rigid8[i + 1]
+        sd2 = sd * sd
+        tau = ta * sdd + tb * sd2 + td * sd + tg
+        return np.concatenate([q, q1 * sd, q1 * sdd + q2 * sd2, tau, tau * (mr * sd)])
 
     def rigid_at(self, s: float, sd: float, sdd: float) -> dict[str, np.ndarray]:
         """:meth:`rigid` for one path state (scalars), without the array overhead."""
@@ -137,11 +148,11 @@ class PathTables:
         _, P = eigh(Kr, V.T @ Mmid @ V)                            # diagonalise at mid-path
         V = V @ P
         r = V.shape[1]
-        Phi, G0, G1, fg, f1, f2, tor = [], [], [], [], [], [], []
-        st_red, st_full = [], []
+        Phi, G0, G1, fg, f1, f2, tor, Ms, Cs = [], [], [], [], [], [], [], [], []
+        st_red, st_full, xs = [], [], []
         for S, N1, N2 in mats:
             Mr, Cr, Kr = V.T @ S.M @ V, V.T @ S.C @ V, V.T @ S.K @ V
-            st_red.append(S.torch_map @ V @ np.linalg.solve(Kr, V.T @ S.M @ g_field))
+            xs.append(np.linalg.solve(Kr, V.T @ S.M @ g_field))
             st_full.append(S.torch_map @ np.linalg.solve(S.K, S.M @ g_field))
             Minv = np.linalg.inv(Mr)
             A = np.block([[np.zeros((r, r)), np.eye(r)], [-Minv @ Kr, -Minv @ Cr]])
@@ -155,31 +166,57 @@ class PathTables:
             Phi.append(E[:n, :n]); G1.append(E[:n, n + r:]); G0.append(E[:n, n:n + r] - E[:n, n + r:])
             fg.append(V.T @ S.M @ g_field); f1.append(-V.T @ S.M @ N1); f2.append(-V.T @ S.M @ N2)
             tor.append(S.torch_map @ V)
-        S0 = mats[0][0]
-        x0 = np.linalg.solve(V.T @ S0.K @ V, fg[0])
+            Ms.append(Mr); Cs.append(Cr)
+            st_red.append(tor[-1] @ xs[-1])
+        # x = x_s(s) + y: x_s the static gravity response (smooth in s, handled exactly); y obeys
+        # M y'' + C y' + K y = f_1 sddot + f_2 sdot^2 - M (x_s' sddot + x_s'' sdot^2) - C x_s' sdot
+        xs = np.array(xs)
+        dxs = np.gradient(xs, s_f, axis=0)
+        ddxs = np.gradient(dxs, s_f, axis=0)
+        f1 = np.array(f1) - np.einsum("kij,kj->ki", np.array(Ms), dxs)
+        f2 = np.array(f2) - np.einsum("kij,kj->ki", np.array(Ms), ddxs)
+        f3 = -np.einsum("kij,kj->ki", np.array(Cs), dxs)
         f, phi = natural_modes(mats[k // 2][0].M, mats[k // 2][0].K, 1)
         zeta = float(phi[:, 0] @ mats[k // 2][0].C @ phi[:, 0] / (4 * np.pi * f[0]))
         self.basis_size = r
-        return FlexTables(s_f, *map(np.array, (Phi, G0, G1, fg, f1, f2, tor)), x0,
+        return FlexTables(s_f, *map(np.array, (Phi, G0, G1, fg, f1, f2, tor)), f3, xs,
                           np.array(st_red), np.array(st_full), h, float(f[0]), zeta)
 
-    def flex_step(self, z: np.ndarray, s0, sd0, sdd0, s1, sd1, sdd1) -> np.ndarray:
-        """Advance the reduced state z = [x; xdot] (2r,) over one step h from path state 0 to 1."""
+    def flex_step(self, z: np.ndarray, f0: np.ndarray, s0: float, s1: float, f1: np.ndarray) -> np.ndarray:
+        """Advance the motion-induced reduced state z = [y; ydot] (2r,) over one step h from path
+        position s0 (load f0) to s1 (load f1), first-order hold of the load."""
         i, w = _locate(self._fgrid, 0.5 * (s0 + s1))
-        B = (1 - w) * self._trans[i] + w * self._trans[i + 1]
-        return B @ np.concatenate([z, self.flex_load(s0, sd0, sdd0), self.flex_load(s1, sd1, sdd1)])
+        zf = np.concatenate([z, f0, f1])
+        return (1 - w) * (self._trans[i] @ zf) + w * (self._trans[i + 1] @ zf)
+
+    def flex_update(self, z: np.ndarray, f0: np.ndarray, s1: float, sd1: float, sdd1: float
+                    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """One step of the structure to path state 1: (z1, load f1, total torch displacement at 1).
+        The transition is interpolated at s1 (s moves < 0.2 mm in a step at these speeds)."""
+        i, w = _locate(self._fgrid, s1)
+        L = (1 - w) * self._loads[i] + w * self._loads[i + 1]
+        f1 = L[0] * sdd1 + L[1] * (sd1 * sd1) + L[2] * sd1
+        zf = np.concatenate([z, f0, f1])
+        z1 = (1 - w) * (self._trans[i] @ zf) + w * (self._trans[i + 1] @ zf)
+        r = len(f1)
+        torch = (1 - w) * (self._torch_static[i] + self.flex.torch[i] @ z1[:r]) + \
+            w * (self._torch_static[i + 1] + self.flex.torch[i + 1] @ z1[:r])
+        return z1, f1, torch
 
     def flex_load(self, s, sd, sdd) -> np.ndarray:
-        """Reduced load (r,) for one path state: f_g + f_1 sddot + f_2 sdot^2."""
+        """Load (r,) on y for one path state: f_1 sddot + f_2 sdot^2 + f_3 sdot."""
         i, w = _locate(self._fgrid, s)
         L = (1 - w) * self._loads[i] + w * self._loads[i + 1]
-        return L[0] + L[1] * sdd + L[2] * (sd * sd)
+        return L[0] * sdd + L[1] * (sd * sd) + L[2] * sd
 
     def torch(self, z: np.ndarray, s) -> np.ndarray:
-        """Torch elastic displacement (6,) [m; rad] of the reduced state z at path position s."""
+        """Total torch elastic displacement (6,) [m; rad]: static gravity part at s plus the
+        motion-induced part of the state z."""
         r = self.flex.f_g.shape[1]
         i, w = _locate(self._fgrid, s)
-        return ((1 - w) * self.flex.torch[i] + w * self.flex.torch[i + 1]) @ z[:r]
+        T = (1 - w) * self.flex.torch[i] + w * self.flex.torch[i + 1]
+        xs = (1 - w) * self.flex.x_static[i] + w * self.flex.x_static[i + 1]
+        return T @ (xs + z[:r])
 
     def static_torch(self, s: np.ndarray, reduced: bool = True) -> np.ndarray:
         """Torch static deflection under gravity (m, 6) at path positions s (m,)."""
@@ -187,7 +224,8 @@ class PathTables:
         return _lerp(self.flex.s, table, np.atleast_1d(np.asarray(s, float)))
 
     def initial_flex_state(self) -> np.ndarray:
-        return np.concatenate([self.flex.x_static0, np.zeros_like(self.flex.x_static0)])
+        """At rest in static equilibrium: no motion-induced deflection."""
+        return np.zeros(2 * self.flex.f_g.shape[1])
 
 
 def _lerp(grid: np.ndarray, table: np.ndarray, x: np.ndarray) -> np.ndarray:

@@ -5,7 +5,9 @@ first ten stay below ~45 Hz along the weld path).  Average-acceleration Newmark 
 error and a period error of (w h)^2 / 12: h = 1 ms keeps it below 0.3 % up to 50 Hz, i.e. >= 20
 steps per period of every mode below 50 Hz.  Higher modes respond quasi-statically to the slow
 welding motion.  The instantaneous structure (assumption 2) is re-assembled every
-``reassemble_every`` steps (the pose changes by < 1e-3 rad in 10 ms at these speeds).
+``reassemble_every`` steps, by default every step: each re-assembly switches the stiffness under
+the gravity sag, and doing it only every 10 ms kicked the structure enough to raise Ob3 by ~5 %
+for scheme B (measured against re-assembly every step).
 """
 from __future__ import annotations
 
@@ -15,7 +17,7 @@ from weld_robot.flex.model import FlexModel
 from weld_robot.flex.newmark import NewmarkStepper
 
 DEFAULT_DT = 1e-3        # s
-DEFAULT_REASSEMBLE = 10  # steps
+DEFAULT_REASSEMBLE = 1   # steps
 
 
 class ElasticIntegrator:

@@ -112,7 +112,7 @@ class CandidateDiagram:
 
 def build_candidate_diagram(*, law: PiecewiseProfile, dyn, path: ArcPath, config: SimulationConfig,
                             tables=None, reference: bool = False, flex_model=None,
-                            flex_dt: float = 1e-3) -> CandidateDiagram:
+                            flex_dt: float = 1e-3, log_every: int = 2) -> CandidateDiagram:
     """Wire one candidate: profile source -> (path -> synchronous controller -> plant under
     inverse dynamics -> drive torques -> flexible structure) -> loggers.
 
@@ -150,17 +150,19 @@ def build_candidate_diagram(*, law: PiecewiseProfile, dyn, path: ArcPath, config
         flex = builder.AddNamedSystem("flexible_structure", ReducedFlexibleStructure(tables))
         builder.Connect(source.get_output_port(), robot.GetInputPort("s"))
         builder.Connect(source.get_output_port(), flex.GetInputPort("s"))
-        drives = robot
-        ports = {"s": source.get_output_port(), "state": robot.GetOutputPort("state"),
-                 "acceleration": robot.GetOutputPort("acceleration")}
+        ports = {"s": source.get_output_port(), "signals": robot.GetOutputPort("signals")}
         period = tables.flex.step
         plant = None
-    ports["motor_torque"] = drives.GetOutputPort("motor_torque")
-    ports["motor_power"] = drives.GetOutputPort("motor_power")
+    if reference:
+        ports["motor_torque"] = drives.GetOutputPort("motor_torque")
+        ports["motor_power"] = drives.GetOutputPort("motor_power")
     ports["torch"] = flex.GetOutputPort("torch_elastic_displacement")
     loggers = {}
     for name, port in ports.items():
-        loggers[name] = LogVectorOutput(port, builder, period)
+        # the fast diagram logs its rigid signals every other step: they are smooth, and the
+        # vibration is logged every step (then aligned and subsampled, see simulate_candidate)
+        every = 1 if (reference or name == "torch") else log_every
+        loggers[name] = LogVectorOutput(port, builder, period * every)
         loggers[name].set_name(f"log_{name}")
     diagram = builder.Build()
     diagram.set_name("candidate_reference" if reference else "candidate")
@@ -181,6 +183,12 @@ def simulate_candidate(cd: CandidateDiagram, t_end: float) -> dict[str, np.ndarr
     sim.AdvanceTo(t_end)
     out = {name: lg.FindLog(ctx).data().T.copy() for name, lg in cd.loggers.items()}
     out["t"] = cd.loggers["s"].FindLog(ctx).sample_times().copy()
+    if "signals" in out:
+        sig = out.pop("signals")
+        out["state"], out["acceleration"] = sig[:, :12], sig[:, 12:18]
+        out["motor_torque"], out["motor_power"] = sig[:, 18:24], sig[:, 24:30]
     torch = out["torch"]
-    out["torch"] = np.vstack([torch[1:], torch[-1:]])
+    torch = np.vstack([torch[1:], torch[-1:]])        # sample k now holds the state of t_k
+    every = round(len(torch) / len(out["t"])) if len(torch) > len(out["t"]) else 1
+    out["torch"] = torch[::every][:len(out["t"])]
     return out

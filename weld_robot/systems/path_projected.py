@@ -16,6 +16,7 @@ class PathProjectedRobot(LeafSystem):
     Output ports:
         state: [q; qdot] (12,) rad, rad/s.   acceleration: qddot (6,) rad/s^2.
         motor_torque: motor-side torques (6,) N m.   motor_power: tau_m * omega_m (6,) W.
+        signals: [q; qdot; qddot; motor_torque; motor_power] (30,), for one logger.
     """
 
     def __init__(self, tables: PathTables) -> None:
@@ -23,7 +24,8 @@ class PathProjectedRobot(LeafSystem):
         self.tables = tables
         self._s = self.DeclareVectorInputPort("s", 3)
         for name, size, key in (("state", 12, None), ("acceleration", 6, "a"),
-                                ("motor_torque", 6, "tau_motor"), ("motor_power", 6, "power")):
+                                ("motor_torque", 6, "tau_motor"), ("motor_power", 6, "power"),
+                                ("signals", 30, "signals")):
             self.DeclareVectorOutputPort(name, size, self._calc(key))
         self._memo = (None, None)
 
@@ -35,6 +37,10 @@ class PathProjectedRobot(LeafSystem):
         return self._memo[1]
 
     def _calc(self, key):
+        if key == "signals":      # the one port the fast diagram logs: no dict, no memo
+            return lambda context, output: output.SetFromVector(
+                self.tables.rigid_signals(*self._s.Eval(context)))
+
         def calc(context, output: BasicVector) -> None:
             r = self._eval(context)
             output.SetFromVector(np.r_[r["q"], r["v"]] if key is None else r[key])
@@ -50,15 +56,16 @@ class ReducedFlexibleStructure(LeafSystem):
         s: [s, sdot, sddot] (3,).
     Output ports:
         torch_elastic_displacement: [dx, dy, dz (m); rx, ry, rz (rad)] (6,).
-    Discrete state: [z (2r); previous path state (3); torch (6)].
+    Discrete state: [z (2r); load at the last update (r); s at the last update; torch (6)].
     """
 
     def __init__(self, tables: PathTables) -> None:
         super().__init__()
         self.tables = tables
-        self._n = 2 * tables.flex.f_g.shape[1]
+        self._r = r = tables.flex.f_g.shape[1]
+        self._n = 2 * r
         self._s = self.DeclareVectorInputPort("s", 3)
-        self._x = self.DeclareDiscreteState(self._n + 9)
+        self._x = self.DeclareDiscreteState(3 * r + 7)
         self.DeclareInitializationDiscreteUpdateEvent(self.Initialize)
         h = tables.flex.step
         self.DeclarePeriodicDiscreteUpdateEvent(h, h, self.Update)
@@ -69,15 +76,14 @@ class ReducedFlexibleStructure(LeafSystem):
         s = self._s.Eval(context)
         z = self.tables.initial_flex_state()
         discrete_state.get_mutable_vector(self._x).SetFromVector(
-            np.concatenate([z, s, self.tables.torch(z, s[0])]))
+            np.concatenate([z, self.tables.flex_load(*s), s[:1], self.tables.torch(z, s[0])]))
 
     def Update(self, context, discrete_state) -> None:
         x = context.get_discrete_state(self._x).get_value()
-        n = self._n
+        n, r = self._n, self._r
         s1 = self._s.Eval(context)
-        z = self.tables.flex_step(x[:n], *x[n:n + 3], *s1)
-        discrete_state.get_mutable_vector(self._x).SetFromVector(
-            np.concatenate([z, s1, self.tables.torch(z, s1[0])]))
+        z, f1, torch = self.tables.flex_update(x[:n], x[n:n + r], *s1)
+        discrete_state.get_mutable_vector(self._x).SetFromVector(np.concatenate([z, f1, s1[:1], torch]))
 
     def CalcTorch(self, context, output: BasicVector) -> None:
         output.SetFromVector(context.get_discrete_state(self._x).get_value()[-6:])

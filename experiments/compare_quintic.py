@@ -1,0 +1,37 @@
+"""Dual-S scheme B against a quintic of the same duration (paper Sec 5.2, Fig 18), plus the dual-S
+shaped by ZV/ZVD input shapers tuned to the first mode and the time-optimal dual-S at the upper
+bounds.  Scheme B comes from --schemes (an optimisation's schemes.json) or Table 6.
+Writes OUT/compare.json and fig18_compare.png.
+"""
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+from weld_robot.candidate import CandidateEvaluator
+from weld_robot.study import PAPER_TABLE6, OneLineParser, compare
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = OneLineParser(prog="compare_quintic", description=__doc__)
+    ap.add_argument("--schemes", type=Path, default=None, help="schemes.json of an optimisation")
+    ap.add_argument("--out", type=Path, default=Path("results/compare"))
+    args = ap.parse_args(argv)
+    if args.schemes is not None:
+        if not args.schemes.is_file():
+            ap.error(f"argument --schemes: {args.schemes} does not exist")
+        b = json.loads(args.schemes.read_text())["B"]
+    else:
+        p = PAPER_TABLE6["B"]
+        b = {"v_max_m_s": p["v_max"], "a_max_m_s2": p["a_max"], "j_max_m_s3": p["j_max"]}
+    ev = CandidateEvaluator()
+    out = compare(ev, b, ev.params.task.upper, args.out)
+    for name, row in out["laws"].items():
+        print(f"{name:28s} T {row['duration_s']:7.3f} s  energy {row['energy_J']:7.3f} J  "
+              f"Ob3 {row['Ob3_mm']:.4g} mm  residual {row['residual_rms_mm']:.3g} mm")
+    print(out["verdict"])
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

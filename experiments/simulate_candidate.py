@@ -1,0 +1,44 @@
+"""Simulate one candidate timing of the weld arc (paper Sec 4.3-4.4, Fig 13-17).
+
+Writes OUT/candidate.json (Ob1-Ob3 with the six vibration components, Eq 58's constraints,
+residual vibration, peak motor torques) and joints.png, torch_vibration.png.  --reference runs the
+full diagram (CLIK, plant, full 132-DOF structure) instead of the fast path-projected one.
+"""
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+from weld_robot.candidate import CandidateEvaluator
+from weld_robot.profiles import LAWS
+from weld_robot.study import OneLineParser, evaluate_and_report, positive_float
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = OneLineParser(prog="simulate_candidate", description=__doc__)
+    ap.add_argument("--vmax", type=positive_float, default=0.035, help="m/s")
+    ap.add_argument("--amax", type=positive_float, default=0.036, help="m/s^2")
+    ap.add_argument("--jmax", type=positive_float, default=0.016, help="m/s^3")
+    ap.add_argument("--law", default="double_s", help=f"one of {', '.join(LAWS)}")
+    ap.add_argument("--duration", type=positive_float, default=None,
+                    help="s, for the quintic (default: the double-S duration with these limits)")
+    ap.add_argument("--reference", action="store_true", help="simulate the full reference diagram")
+    ap.add_argument("--out", type=Path, default=Path("results/candidate"))
+    args = ap.parse_args(argv)
+    if args.law not in LAWS:
+        ap.error(f"argument --law: {args.law!r} does not exist; choose one of {', '.join(LAWS)}")
+    try:
+        ev = CandidateEvaluator()
+        law = ev.law(args.law, args.vmax, args.amax, args.jmax, args.duration)
+        r = evaluate_and_report(ev, law, args.out, args.law, reference=args.reference,
+                                extra={"limits": {"v_max": args.vmax, "a_max": args.amax, "j_max": args.jmax}})
+    except (ValueError, RuntimeError) as err:
+        print(f"simulate_candidate: {err}", file=sys.stderr)
+        return 2
+    print(f"{args.law}: T = {r['Ob1_s']:.3f} s, energy {r['Ob2_J']:.2f} J, Ob3 {r['Ob3_mm']:.3g} mm, "
+          f"residual {r['residual_rms_mm']:.3g} mm, feasible {r['feasible']}; wrote {args.out / 'candidate.json'}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
