@@ -16,7 +16,7 @@ $(STAMP): pyproject.toml
 setup: $(STAMP)
 
 reproduce: $(STAMP)
-	$(VENV)/bin/python experiments/reproduce_paper.py --out $(OUT)
+	$(VENV)/bin/python experiments/reproduce_paper.py --out $(OUT) $(ARGS)
 
 test: $(STAMP)
 	$(VENV)/bin/python -m pytest -m "not slow"

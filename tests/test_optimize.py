@@ -30,7 +30,9 @@ def test_tiny_nsga2_end_to_end_and_deterministic(tmp_path):
     assert np.all((a["F"][:, 0] > 5) & (a["F"][:, 0] < 12)) and np.all(a["F"][:, 1] > 0)
     # two workers give the same front as one
     c = run_nsga2(tiny(workers=2), tmp_path / "c", log=lambda s: None)
-    np.testing.assert_array_equal(a["F"], c["F"])
+    np.testing.assert_array_equal(a["X"], c["X"])
+    # the pool's workers run single-threaded BLAS: equal to rounding
+    np.testing.assert_allclose(a["F"], c["F"], rtol=1e-9)
 
 
 def test_resume_after_a_kill(tmp_path):
@@ -113,7 +115,8 @@ def test_halving_the_step_changes_every_objective_by_less_than_1_percent():
     laws = [("double_s", (0.035, 0.036, 0.016)), ("double_s", (0.0445, 0.0376, 0.0454)),
             ("double_s", (0.0281, 0.0157, 0.0136))]
     coarse = CandidateEvaluator()                                  # the default step
-    fine = CandidateEvaluator(settings=EvaluatorSettings(flex_step=coarse.settings.flex_step / 2))
+    st = coarse.settings
+    fine = CandidateEvaluator(settings=EvaluatorSettings(flex_step=st.flex_step / 2, log_every=2 * st.log_every))
     for name, x in laws:
         a, _ = coarse.evaluate(coarse.law(name, *x))
         b, _ = fine.evaluate(fine.law(name, *x))

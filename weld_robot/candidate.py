@@ -20,12 +20,12 @@ from weld_robot.systems.diagram import build_candidate_diagram, simulate_candida
 @dc.dataclass(frozen=True)
 class EvaluatorSettings:
     """Fidelity of the fast candidate diagram (picklable; workers build their own evaluator)."""
-    flex_step: float = 0.005     # s, step of the reduced structure and of the loggers
+    flex_step: float = 0.005     # s, step of the reduced structure (halving it moves Ob3 < 0.2 %)
     grid: int = 401              # rigid path-table points
     flex_grid: int = 41          # structure path-table points
     modes: int = 10              # modes per configuration in the Ritz basis
     reference_flex_dt: float = 1e-3  # s, Newmark step of the reference diagram
-    log_every: int = 2           # the fast diagram logs rigid signals every log_every steps
+    log_every: int = 2           # the fast diagram logs every log_every steps (10 ms)
 
 
 class CandidateEvaluator:
@@ -88,5 +88,8 @@ class CandidateEvaluator:
         for k, v in logs.items():
             if not np.all(np.isfinite(v)):
                 raise RuntimeError(f"simulation produced non-finite {k}")
-        static = self.tables.static_torch(logs["s"][:, 0], reduced=not reference)
+        if reference:
+            static = self.tables.static_torch(logs["s"][:, 0], reduced=False)
+        else:
+            static = self.tables.static_torch(np.interp(logs["t_eps"], logs["t"], logs["s"][:, 0]))
         return score(logs, law.duration, self.params, static), logs

@@ -37,9 +37,12 @@ def score(logs: dict[str, np.ndarray], duration: float, params: RobotParams,
     """Objectives, constraints and vibration metrics from a candidate's logs.
 
     Args:
-        logs: ``t`` (m,), ``q``, ``v``, ``a``, ``tau_motor``, ``power`` (m, 6), ``torch`` (m, 6).
+        logs: ``t`` (m,), ``q``, ``v``, ``a``, ``tau_motor``, ``power`` (m, 6), and either
+            ``torch`` (m, 6) the total elastic displacement, or ``eps`` (p, 6) its motion-induced
+            part at times ``t_eps`` (p,).
         duration: motion time T (s); samples after it form the residual window.
-        static_torch: (m, 6) torch static gravity deflection at each sample's pose.
+        static_torch: torch static gravity deflection at each sample's pose ((m, 6) on ``t``,
+            or (p, 6) on ``t_eps``).
     """
     t = logs["t"]
     during = t <= duration + 1e-9
@@ -47,9 +50,16 @@ def score(logs: dict[str, np.ndarray], duration: float, params: RobotParams,
     td = t[during]
     lim = params.limits
     unit = np.r_[1e3, 1e3, 1e3, 1.0, 1.0, 1.0]                       # mm, rad
-    eps = (logs["torch"] - static_torch) * unit
-    rms = _rms(eps[during], td, duration)
-    rms_total = _rms(logs["torch"][during] * unit, td, duration)
+    if "eps" in logs:
+        te = logs["t_eps"]
+        eps, total = logs["eps"] * unit, (logs["eps"] + static_torch) * unit
+    else:
+        te = t
+        eps, total = (logs["torch"] - static_torch) * unit, logs["torch"] * unit
+    e_during = (te >= 0) & (te <= duration + 1e-9)
+    e_after = te > duration + 1e-9
+    rms = _rms(eps[e_during], te[e_during], duration)
+    rms_total = _rms(total[e_during], te[e_during], duration)
     energy = _trapz(np.abs(logs["power"][during]), td)
     g = {
         "position": float(np.max(np.abs(logs["q"][during]) / np.radians(lim.position_deg)) - 1),
@@ -70,8 +80,8 @@ def score(logs: dict[str, np.ndarray], duration: float, params: RobotParams,
         "feasible": bool(all(v <= 0 for v in g.values())),
         "peak_motor_torque_Nm": np.max(np.abs(logs["tau_motor"][during]), axis=0),
     }
-    if after.any():
-        dev = np.linalg.norm(eps[after, :3], axis=1)
+    if e_after.any():
+        dev = np.linalg.norm(eps[e_after, :3], axis=1)
         out["residual_rms_mm"] = float(np.sqrt(np.mean(dev**2)))
         out["residual_peak_mm"] = float(dev.max())
     return out

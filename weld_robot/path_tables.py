@@ -7,9 +7,11 @@ derivatives), any candidate's rigid motion is q(s), qdot = q' sdot, qddot = q' s
 * motor torques (path-projected Eq 15): tau_m(s) = a(s) sddot + b(s) sdot^2 + d(s) sdot + g(s),
   with a = T M q', b = T (M q'' + c(q, q')), d = T D q', g = T g(q), T = G^-T / i;
 * the flexible structure, reduced on a fixed Ritz basis V (the first modes and the static load
-  responses at the path's start, middle and end, M-orthonormalised): M_r(s), C_r(s), K_r(s), the
-  load f(s) = f_g(s) + f_1(s) sddot + f_2(s) sdot^2 and the torch map, all V^T (.) V of the full
-  model; and the exact first-order-hold discretisation of the reduced model for a step h.
+  responses at the path's start, middle and end, M-orthonormalised): M_r(s), C_r(s), K_r(s) and
+  the torch map, V^T (.) V of the full model.  The reduced coordinates are split x = x_s(s) + y,
+  x_s the static gravity response (tabulated, exact), y the motion-induced part driven by
+  f_1(s) sddot + f_2(s) sdot^2 + f_3(s) sdot (inertial loads, and the x_s terms they imply), and
+  stepped by the exact first-order-hold discretisation of the reduced model for a step h.
 
 Tables are linear in s between grid points (``grid`` for the rigid part, ``flex_grid`` for the
 structure); tests hold the result to the full diagram.
@@ -190,18 +192,18 @@ class PathTables:
         return (1 - w) * (self._trans[i] @ zf) + w * (self._trans[i + 1] @ zf)
 
     def flex_update(self, z: np.ndarray, f0: np.ndarray, s1: float, sd1: float, sdd1: float
-                    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """One step of the structure to path state 1: (z1, load f1, total torch displacement at 1).
-        The transition is interpolated at s1 (s moves < 0.2 mm in a step at these speeds)."""
+                    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """One step of the structure to path state 1: (z1, load f1, total torch displacement,
+        its motion-induced part).  The transition is interpolated at s1 (s moves < 0.1 mm in a
+        step at these speeds)."""
         i, w = _locate(self._fgrid, s1)
         L = (1 - w) * self._loads[i] + w * self._loads[i + 1]
         f1 = L[0] * sdd1 + L[1] * (sd1 * sd1) + L[2] * sd1
         zf = np.concatenate([z, f0, f1])
         z1 = (1 - w) * (self._trans[i] @ zf) + w * (self._trans[i + 1] @ zf)
         r = len(f1)
-        torch = (1 - w) * (self._torch_static[i] + self.flex.torch[i] @ z1[:r]) + \
-            w * (self._torch_static[i + 1] + self.flex.torch[i + 1] @ z1[:r])
-        return z1, f1, torch
+        vib = (1 - w) * (self.flex.torch[i] @ z1[:r]) + w * (self.flex.torch[i + 1] @ z1[:r])
+        return z1, f1, vib + (1 - w) * self._torch_static[i] + w * self._torch_static[i + 1], vib
 
     def flex_load(self, s, sd, sdd) -> np.ndarray:
         """Load (r,) on y for one path state: f_1 sddot + f_2 sdot^2 + f_3 sdot."""

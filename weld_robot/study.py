@@ -45,7 +45,7 @@ def positive_float(text: str) -> float:
 
 # -- one candidate -----------------------------------------------------------------------------
 def plot_candidate(logs: dict, duration: float, path: Path, title: str) -> None:
-    t = logs["t"]
+    t, te = logs["t"], logs["t_eps"]
     plot_joint_curves(t, {"angle (deg)": np.degrees(logs["q"]), "speed (rad/s)": logs["v"],
                           "acceleration (rad/s$^2$)": logs["a"], "motor torque (N m)": logs["tau_motor"]},
                       path / "joints.png", title=f"{title}: joints (Fig 13-16 style)")
@@ -53,7 +53,7 @@ def plot_candidate(logs: dict, duration: float, path: Path, title: str) -> None:
     eps = logs["eps"]
     for i, name in enumerate(COMPONENTS):
         ax = axs[i // 3, i % 3]
-        ax.plot(t, eps[:, i] * (1e3 if i < 3 else 1.0))
+        ax.plot(te, eps[:, i] * (1e3 if i < 3 else 1.0))
         ax.axvline(duration, color="0.5", ls=":", lw=0.8)
         ax.set_ylabel(name.replace("_", " (") + ")"); ax.grid(alpha=0.3)
     for ax in axs[1]:
@@ -67,8 +67,9 @@ def evaluate_and_report(ev: CandidateEvaluator, law, out_dir: str | Path | None,
                         reference: bool = False, extra: dict | None = None) -> dict:
     """Simulate ``law``; write candidate.json and figures under ``out_dir`` (when given)."""
     metrics, logs = ev.evaluate(law, reference=reference)
-    static = ev.tables.static_torch(logs["s"][:, 0], reduced=not reference)
-    logs["eps"] = logs["torch"] - static
+    if "eps" not in logs:                       # the reference logs the total displacement
+        logs["eps"] = logs["torch"] - ev.tables.static_torch(logs["s"][:, 0], reduced=False)
+        logs["t_eps"] = logs["t"]
     result = {"law": type(law).__name__, "duration_s": law.duration, "arc_length_m": ev.length,
               "fidelity": "reference" if reference else "fast"} | (extra or {}) | metrics
     if out_dir is not None:
@@ -197,8 +198,7 @@ def compare(ev: CandidateEvaluator, scheme_b: dict, upper: list[float], out_dir:
     axs[1].bar(names, [rows[n]["Ob3_mm"] * 1e3 for n in names]); axs[1].set_ylabel("Ob3 (um)")
     for n in ("dual_s_B", "quintic"):
         lg = rows[n]["_logs"]
-        eps = (lg["torch"] - ev.tables.static_torch(lg["s"][:, 0]))[:, :3] * 1e3
-        axs[2].plot(lg["t"], np.linalg.norm(eps, axis=1) * 1e3, label=n)
+        axs[2].plot(lg["t_eps"], np.linalg.norm(lg["eps"][:, :3], axis=1) * 1e6, label=n)
     axs[2].set_xlabel("t (s)"); axs[2].set_ylabel("|torch elastic displacement| (um)"); axs[2].legend()
     for a in axs[:2]:
         a.tick_params(axis="x", rotation=30)

@@ -108,6 +108,7 @@ class CandidateDiagram:
     reference: bool
     plant: object = None
     q_start: np.ndarray | None = None
+    step: float = 0.0        # s, the flexible structure's step
 
 
 def build_candidate_diagram(*, law: PiecewiseProfile, dyn, path: ArcPath, config: SimulationConfig,
@@ -156,18 +157,21 @@ def build_candidate_diagram(*, law: PiecewiseProfile, dyn, path: ArcPath, config
     if reference:
         ports["motor_torque"] = drives.GetOutputPort("motor_torque")
         ports["motor_power"] = drives.GetOutputPort("motor_power")
-    ports["torch"] = flex.GetOutputPort("torch_elastic_displacement")
+    if reference:
+        ports["torch"] = flex.GetOutputPort("torch_elastic_displacement")
+    else:
+        ports["torch_vibration"] = flex.GetOutputPort("torch_vibration")
     loggers = {}
     for name, port in ports.items():
-        # the fast diagram logs its rigid signals every other step: they are smooth, and the
-        # vibration is logged every step (then aligned and subsampled, see simulate_candidate)
-        every = 1 if (reference or name == "torch") else log_every
+        # the fast diagram logs every log_every steps (see simulate_candidate for the alignment)
+        every = 1 if reference else log_every
         loggers[name] = LogVectorOutput(port, builder, period * every)
         loggers[name].set_name(f"log_{name}")
     diagram = builder.Build()
     diagram.set_name("candidate_reference" if reference else "candidate")
     return CandidateDiagram(diagram, law, loggers, reference, plant,
-                            dyn.params.task.q_start if reference else None)
+                            dyn.params.task.q_start if reference else None,
+                            flex_dt if reference else tables.flex.step)
 
 
 def simulate_candidate(cd: CandidateDiagram, t_end: float) -> dict[str, np.ndarray]:
@@ -187,8 +191,10 @@ def simulate_candidate(cd: CandidateDiagram, t_end: float) -> dict[str, np.ndarr
         sig = out.pop("signals")
         out["state"], out["acceleration"] = sig[:, :12], sig[:, 12:18]
         out["motor_torque"], out["motor_power"] = sig[:, 18:24], sig[:, 24:30]
-    torch = out["torch"]
-    torch = np.vstack([torch[1:], torch[-1:]])        # sample k now holds the state of t_k
-    every = round(len(torch) / len(out["t"])) if len(torch) > len(out["t"]) else 1
-    out["torch"] = torch[::every][:len(out["t"])]
+    if "torch" in out:          # logged every step: sample k + 1 holds the state of t_k
+        torch = out["torch"]
+        out["torch"] = np.vstack([torch[1:], torch[-1:]])
+    else:                       # logged every few steps: each sample is one step old
+        out["t_eps"] = out["t"] - cd.step
+        out["eps"] = out.pop("torch_vibration")
     return out

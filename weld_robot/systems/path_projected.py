@@ -56,7 +56,9 @@ class ReducedFlexibleStructure(LeafSystem):
         s: [s, sdot, sddot] (3,).
     Output ports:
         torch_elastic_displacement: [dx, dy, dz (m); rx, ry, rz (rad)] (6,).
-    Discrete state: [z (2r); load at the last update (r); s at the last update; torch (6)].
+        torch_vibration: its motion-induced part, minus the static gravity deflection (6,).
+    Discrete state: [z (2r); load at the last update (r); s at the last update; torch (6);
+    vibration (6)].
     """
 
     def __init__(self, tables: PathTables) -> None:
@@ -65,25 +67,31 @@ class ReducedFlexibleStructure(LeafSystem):
         self._r = r = tables.flex.f_g.shape[1]
         self._n = 2 * r
         self._s = self.DeclareVectorInputPort("s", 3)
-        self._x = self.DeclareDiscreteState(3 * r + 7)
+        self._x = self.DeclareDiscreteState(3 * r + 13)
         self.DeclareInitializationDiscreteUpdateEvent(self.Initialize)
         h = tables.flex.step
         self.DeclarePeriodicDiscreteUpdateEvent(h, h, self.Update)
         self.DeclareVectorOutputPort("torch_elastic_displacement", 6, self.CalcTorch,
                                      prerequisites_of_calc={self.xd_ticket()})
+        self.DeclareVectorOutputPort("torch_vibration", 6, self.CalcVibration,
+                                     prerequisites_of_calc={self.xd_ticket()})
 
     def Initialize(self, context, discrete_state) -> None:
         s = self._s.Eval(context)
         z = self.tables.initial_flex_state()
-        discrete_state.get_mutable_vector(self._x).SetFromVector(
-            np.concatenate([z, self.tables.flex_load(*s), s[:1], self.tables.torch(z, s[0])]))
+        torch = self.tables.torch(z, s[0])
+        discrete_state.get_mutable_vector(self._x).SetFromVector(np.concatenate(
+            [z, self.tables.flex_load(*s), s[:1], torch, torch - self.tables.static_torch(s[0])[0]]))
 
     def Update(self, context, discrete_state) -> None:
         x = context.get_discrete_state(self._x).get_value()
         n, r = self._n, self._r
         s1 = self._s.Eval(context)
-        z, f1, torch = self.tables.flex_update(x[:n], x[n:n + r], *s1)
-        discrete_state.get_mutable_vector(self._x).SetFromVector(np.concatenate([z, f1, s1[:1], torch]))
+        z, f1, torch, vib = self.tables.flex_update(x[:n], x[n:n + r], *s1)
+        discrete_state.get_mutable_vector(self._x).SetFromVector(np.concatenate([z, f1, s1[:1], torch, vib]))
 
     def CalcTorch(self, context, output: BasicVector) -> None:
+        output.SetFromVector(context.get_discrete_state(self._x).get_value()[-12:-6])
+
+    def CalcVibration(self, context, output: BasicVector) -> None:
         output.SetFromVector(context.get_discrete_state(self._x).get_value()[-6:])
