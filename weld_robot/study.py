@@ -179,18 +179,21 @@ def compare(ev: CandidateEvaluator, scheme_b: dict, upper: list[float], out_dir:
         row["change_vs_dual_s_B"] = {k: row[k] / base[k] - 1 for k in ("energy_J", "Ob3_mm", "residual_rms_mm")}
     q, d = rows["quintic"], rows["dual_s_B"]
     reduction = 1 - d["Ob3_mm"] / q["Ob3_mm"]
+    tt = np.linspace(0.0, b.duration, 4001)
+    rms_acc = {n: float(np.sqrt(np.mean(laws[n].evaluate(tt)[2] ** 2))) for n in ("dual_s_B", "quintic")}
     verdict = (f"In this model the dual-S B's Ob3 differs by {-reduction:+.1%} from the quintic's at the "
-               f"same duration (the paper reports -43 %). " + (
-                   "The claim does not appear: the structure's first mode "
-                   f"({f1:.2f} Hz) is far above the motion's spectrum, so the torch deflects almost "
-                   "quasi-statically with the path acceleration, and the quintic's peak acceleration "
-                   f"({5.77 * ev.length / b.duration**2:.4f} m/s^2) is below the dual-S's "
-                   f"({b.a_lim_a:.4f} m/s^2)." if reduction < 0.43 else "The claim is reproduced."))
+               f"same duration (the paper reports -43 %), so the claim "
+               + ("is reproduced." if reduction >= 0.43 else
+                  f"does not appear. The structure's first mode ({f1:.2f} Hz) lies far above the "
+                  "motion's spectrum (below 1 Hz), so the torch deflects almost quasi-statically with "
+                  "the path acceleration, and Ob3 follows the acceleration history: its RMS is "
+                  f"{rms_acc['dual_s_B']:.4f} m/s^2 for the dual-S and {rms_acc['quintic']:.4f} m/s^2 "
+                  f"for the quintic (peaks {b.a_lim_a:.4f} and {5.77 * ev.length / b.duration**2:.4f} m/s^2)."))
     out = {"first_mode_hz": f1, "first_mode_damping": zeta, "scheme_B": x,
            "laws": {k: {kk: vv for kk, vv in v.items() if not kk.startswith("_")} for k, v in rows.items()},
            "energy_change_dual_s_vs_quintic": d["energy_J"] / q["energy_J"] - 1,
            "Ob3_change_dual_s_vs_quintic": d["Ob3_mm"] / q["Ob3_mm"] - 1,
-           "paper": PAPER_QUINTIC, "verdict": verdict}
+           "rms_path_acceleration_m_s2": rms_acc, "paper": PAPER_QUINTIC, "verdict": verdict}
     write_json(out, out_dir / "compare.json")
     fig, axs = plt.subplots(1, 3, figsize=(14, 4))
     names = list(rows)
