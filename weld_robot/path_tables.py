@@ -181,6 +181,7 @@ class PathTables:
         f, phi = natural_modes(mats[k // 2][0].M, mats[k // 2][0].K, 1)
         zeta = float(phi[:, 0] @ mats[k // 2][0].C @ phi[:, 0] / (4 * np.pi * f[0]))
         self.basis_size = r
+        self.basis = V                                             # (N, r) Ritz vectors
         return FlexTables(s_f, *map(np.array, (Phi, G0, G1, fg, f1, f2, tor)), f3, xs,
                           np.array(st_red), np.array(st_full), h, float(f[0]), zeta)
 

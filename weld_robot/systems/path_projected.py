@@ -57,6 +57,7 @@ class ReducedFlexibleStructure(LeafSystem):
     Output ports:
         torch_elastic_displacement: [dx, dy, dz (m); rx, ry, rz (rad)] (6,).
         torch_vibration: its motion-induced part, minus the static gravity deflection (6,).
+        elastic_coordinates: the motion-induced Ritz coordinates y (r,); U = basis @ y.
     Discrete state: [z (2r); load at the last update (r); s at the last update; torch (6);
     vibration (6)].
     """
@@ -75,6 +76,8 @@ class ReducedFlexibleStructure(LeafSystem):
                                      prerequisites_of_calc={self.xd_ticket()})
         self.DeclareVectorOutputPort("torch_vibration", 6, self.CalcVibration,
                                      prerequisites_of_calc={self.xd_ticket()})
+        self.DeclareVectorOutputPort("elastic_coordinates", r, self.CalcCoordinates,
+                                     prerequisites_of_calc={self.xd_ticket()})
 
     def Initialize(self, context, discrete_state) -> None:
         s = self._s.Eval(context)
@@ -92,6 +95,9 @@ class ReducedFlexibleStructure(LeafSystem):
 
     def CalcTorch(self, context, output: BasicVector) -> None:
         output.SetFromVector(context.get_discrete_state(self._x).get_value()[-12:-6])
+
+    def CalcCoordinates(self, context, output: BasicVector) -> None:
+        output.SetFromVector(context.get_discrete_state(self._x).get_value()[:self._r])
 
     def CalcVibration(self, context, output: BasicVector) -> None:
         output.SetFromVector(context.get_discrete_state(self._x).get_value()[-6:])

@@ -1,0 +1,148 @@
+"""Meshcat replay of a candidate: the arm, its parallelogram links and beams deformed by the
+motion-induced elastic displacement magnified K times, the planned arc and the torch trace;
+saved as Meshcat's standalone HTML (plays offline)."""
+from __future__ import annotations
+
+import math
+import re
+from pathlib import Path
+
+import numpy as np
+from pydrake.geometry import Cylinder, MeshcatVisualizer, MeshcatVisualizerParams, Rgba, SceneGraph, Sphere
+from pydrake.math import RigidTransform, RotationMatrix
+from pydrake.multibody.parsing import Parser
+from pydrake.multibody.plant import MultibodyPlant
+from pydrake.systems.analysis import Simulator
+from pydrake.systems.framework import DiagramBuilder, LeafSystem
+from pydrake.systems.rendering import MultibodyPositionToGeometryPose
+
+from weld_robot.candidate import CandidateEvaluator
+from weld_robot.flex.model import FlexModel
+from weld_robot.robot_model import DEFAULT_SDF
+from weld_robot.systems.pose_path import make_profile_source
+from weld_robot.systems.path_projected import PathProjectedRobot, ReducedFlexibleStructure
+
+
+def _segment_pose(a: np.ndarray, b: np.ndarray) -> RigidTransform:
+    """Pose of a z-axis cylinder from a to b."""
+    d = b - a
+    z = d / np.linalg.norm(d)
+    x = np.cross([0.0, 1.0, 0.0], z) if abs(z[1]) < 0.9 else np.cross([1.0, 0.0, 0.0], z)
+    x /= np.linalg.norm(x)
+    R = RotationMatrix(np.column_stack([x, np.cross(z, x), z]))
+    return RigidTransform(R, 0.5 * (a + b))
+
+
+class WeldOverlay(LeafSystem):
+    """Draws the deformed beams (parallelogram links included) and the magnified torch tip into
+    Meshcat's recording, every 1/fps s.
+
+    Input ports:
+        state: [q; qdot] (12,).   elastic_coordinates: y (r,).   torch_vibration: (6,).
+    """
+
+    def __init__(self, meshcat, model: FlexModel, basis: np.ndarray, magnify: float, fps: float) -> None:
+        super().__init__()
+        self.meshcat, self.model, self.basis, self.K = meshcat, model, basis, magnify
+        self._x = self.DeclareVectorInputPort("state", 12)
+        self._y = self.DeclareVectorInputPort("elastic_coordinates", basis.shape[1])
+        self._e = self.DeclareVectorInputPort("torch_vibration", 6)
+        self.DeclarePeriodicPublishEvent(1.0 / fps, 0.0, self.Draw)
+        self.trace: list[np.ndarray] = []
+        for i, (link, a, b) in enumerate(model.elements):
+            passive = link in ("left_crank", "pull_rod", "right_crank", "auxiliary_rod")
+            colour = Rgba(0.2, 0.5, 0.9, 1) if passive else Rgba(0.95, 0.55, 0.1, 1)
+            length = float(np.linalg.norm(model.node_positions(np.zeros(6))[b] - model.node_positions(np.zeros(6))[a]))
+            meshcat.SetObject(f"/weld/beams/{i}_{link}", Cylinder(0.018 if passive else 0.03, length), colour)
+        meshcat.SetObject("/weld/tip", Sphere(0.012), Rgba(0.9, 0.1, 0.1, 1))
+
+    def Draw(self, context) -> None:
+        t = context.get_time()
+        q = self._x.Eval(context)[:6]
+        U = self.basis @ self._y.Eval(context)
+        pos = self.model.node_positions(q)
+        idx = self.model.node_index
+        for i, (link, a, b) in enumerate(self.model.elements):
+            pa = pos[a] + self.K * U[idx[a]:idx[a] + 3]
+            pb = pos[b] + self.K * U[idx[b]:idx[b] + 3]
+            self.meshcat.SetTransform(f"/weld/beams/{i}_{link}", _segment_pose(pa, pb), t)
+        tip = self.model.dyn.arm.position(q) + self.K * self._e.Eval(context)[:3]
+        self.trace.append(tip)
+        self.meshcat.SetTransform("/weld/tip", RigidTransform(tip), t)
+
+
+def default_magnification(ev: CandidateEvaluator, law) -> float:
+    """A round factor that makes the largest motion-induced torch displacement about 3 cm."""
+    metrics, logs = ev.evaluate(law)
+    peak = float(np.abs(logs["eps"][:, :3]).max())
+    k = 0.03 / max(peak, 1e-12)
+    return float(10 ** math.floor(math.log10(k)) * (5 if k / 10 ** math.floor(math.log10(k)) >= 5 else 1))
+
+
+def record_weld(ev: CandidateEvaluator, law, magnify: float, out_html: str | Path, meshcat=None,
+                fps: float = 30.0, title: str = "") -> dict:
+    """Simulate the fast candidate diagram with MeshcatVisualizer attached; write the recording
+    as standalone HTML.  Returns the path and the magnified torch trace."""
+    from pydrake.geometry import StartMeshcat
+    meshcat = StartMeshcat() if meshcat is None else meshcat
+    tables = ev.tables
+    builder = DiagramBuilder()
+    source = builder.AddSystem(make_profile_source(law, hold=ev.config.hold))
+    robot = builder.AddNamedSystem("path_projected_robot", PathProjectedRobot(tables))
+    flex = builder.AddNamedSystem("flexible_structure", ReducedFlexibleStructure(tables))
+    builder.Connect(source.get_output_port(), robot.GetInputPort("s"))
+    builder.Connect(source.get_output_port(), flex.GetInputPort("s"))
+    scene_graph = builder.AddSystem(SceneGraph())
+    vis_plant = MultibodyPlant(0.0)
+    vis_plant.RegisterAsSourceForSceneGraph(scene_graph)
+    Parser(vis_plant).AddModels(str(DEFAULT_SDF))
+    vis_plant.Finalize()
+    to_pose = builder.AddSystem(MultibodyPositionToGeometryPose(vis_plant, input_multibody_state=True))
+    builder.Connect(robot.GetOutputPort("state"), to_pose.get_input_port())
+    builder.Connect(to_pose.get_output_port(), scene_graph.get_source_pose_port(vis_plant.get_source_id()))
+    meshcat.Delete()
+    vis = MeshcatVisualizer.AddToBuilder(builder, scene_graph, meshcat,
+                                         MeshcatVisualizerParams(publish_period=1.0 / fps))
+    overlay = builder.AddNamedSystem("weld_overlay", WeldOverlay(meshcat, FlexModel(ev.dyn), tables.basis, magnify, fps))
+    builder.Connect(robot.GetOutputPort("state"), overlay.GetInputPort("state"))
+    builder.Connect(flex.GetOutputPort("elastic_coordinates"), overlay.GetInputPort("elastic_coordinates"))
+    builder.Connect(flex.GetOutputPort("torch_vibration"), overlay.GetInputPort("torch_vibration"))
+    diagram = builder.Build()
+    arc = ev.path.position(np.linspace(0.0, ev.length, 80))
+    meshcat.SetLine("/weld/arc", arc.T, 2.0, Rgba(0, 0, 0, 1))
+    meshcat.SetProperty("/drake/visualizer", "modulated_opacity", 0.35)
+    meshcat.SetCameraPose(np.array([1.9, -1.6, 1.3]), np.array([0.45, 0.05, 0.55]))
+    sim = Simulator(diagram)
+    vis.StartRecording(False)
+    meshcat.StartRecording(fps, False)
+    sim.AdvanceTo(law.duration + ev.config.hold)
+    vis.StopRecording()
+    vis.PublishRecording()
+    trace = np.array(overlay.trace)
+    meshcat.SetLine("/weld/trace", trace.T, 2.0, Rgba(0.9, 0.1, 0.1, 1))
+    html = meshcat.StaticHtml()
+    label = f"weld replay: {title} (elastic displacement magnified {magnify:g}x)"
+    html = re.sub(r"<title>.*?</title>", f"<title>{label}</title>", html, count=1, flags=re.S)
+    if "<title>" not in html:
+        html = html.replace("<head>", f"<head><title>{label}</title>", 1)
+    out_html = Path(out_html)
+    out_html.parent.mkdir(parents=True, exist_ok=True)
+    tmp = out_html.with_name(out_html.name + ".tmp")
+    tmp.write_text(html)
+    tmp.replace(out_html)
+    return {"html": out_html, "trace": trace, "magnify": magnify, "title": label, "url": meshcat.web_url()}
+
+
+def plot_side_by_side(ev: CandidateEvaluator, laws: dict, path: str | Path) -> Path:
+    """|motion-induced torch displacement| over time for several laws, on the same axes."""
+    from weld_robot.plotting import plt, save
+    fig, axs = plt.subplots(1, len(laws), figsize=(6 * len(laws), 3.8), sharey=True, squeeze=False)
+    for ax, (name, law) in zip(axs[0], laws.items()):
+        _, logs = ev.evaluate(law)
+        ax.plot(logs["t_eps"], np.linalg.norm(logs["eps"][:, :3], axis=1) * 1e6)
+        ax.axvline(law.duration, color="0.5", ls=":")
+        ax.set_title(f"{name} (T = {law.duration:.2f} s)"); ax.set_xlabel("t (s)"); ax.grid(alpha=0.3)
+    axs[0, 0].set_ylabel("|torch elastic displacement| (um)")
+    fig.suptitle("motion-induced torch displacement, same axes (dotted: stop)")
+    fig.tight_layout()
+    return save(fig, path)
