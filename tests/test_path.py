@@ -1,6 +1,6 @@
 import numpy as np
 import pytest
-from pydrake.math import RigidTransform, RollPitchYaw, RotationMatrix
+from pydrake.math import RigidTransform, RollPitchYaw
 
 from weld_robot.kinematics import rotation_log
 from weld_robot.path import ArcPath

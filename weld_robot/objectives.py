@@ -46,7 +46,6 @@ def score(logs: dict[str, np.ndarray], duration: float, params: RobotParams,
     """
     t = logs["t"]
     during = t <= duration + 1e-9
-    after = ~during
     td = t[during]
     lim = params.limits
     unit = np.r_[1e3, 1e3, 1e3, 1.0, 1.0, 1.0]                       # mm, rad

@@ -80,13 +80,13 @@ def passive_bodies(p: RobotParams) -> list[PassiveBody]:
     lc, pr, rc, ar = L.left_crank, L.pull_rod, L.right_crank, L.auxiliary_rod
     return [
         PassiveBody("left_crank", "rotating_arm", "waist", S + d * y, lc.length * z,
-                    link_inertia(lc, z, y)),
+                    link_inertia(lc, z)),
         PassiveBody("pull_rod", "rear_arm", "left_crank", lc.length * z, pr.length * x,
-                    link_inertia(pr, x, y)),
+                    link_inertia(pr, x)),
         PassiveBody("right_crank", "rear_arm", "waist", S - ar.length * x - d * y, rc.length * x,
-                    link_inertia(rc, x, y)),
+                    link_inertia(rc, x)),
         PassiveBody("auxiliary_rod", "waist", "right_crank", rc.length * x, ar.length * x,
-                    link_inertia(ar, x, y)),
+                    link_inertia(ar, x)),
     ]
 
 

@@ -185,13 +185,6 @@ class PathTables:
         return FlexTables(s_f, *map(np.array, (Phi, G0, G1, fg, f1, f2, tor)), f3, xs,
                           np.array(st_red), np.array(st_full), h, float(f[0]), zeta)
 
-    def flex_step(self, z: np.ndarray, f0: np.ndarray, s0: float, s1: float, f1: np.ndarray) -> np.ndarray:
-        """Advance the motion-induced reduced state z = [y; ydot] (2r,) over one step h from path
-        position s0 (load f0) to s1 (load f1), first-order hold of the load."""
-        i, w = _locate(self._fgrid, 0.5 * (s0 + s1))
-        zf = np.concatenate([z, f0, f1])
-        return (1 - w) * (self._trans[i] @ zf) + w * (self._trans[i + 1] @ zf)
-
     def flex_update(self, z: np.ndarray, f0: np.ndarray, s1: float, sd1: float, sdd1: float
                     ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """One step of the structure to path state 1: (z1, load f1, total torch displacement,
@@ -244,8 +237,3 @@ def _locate(grid: list[float], x: float) -> tuple[int, float]:
     x = min(max(float(x), grid[0]), grid[-1])
     i = min(max(bisect.bisect_right(grid, x) - 1, 0), len(grid) - 2)
     return i, (x - grid[i]) / (grid[i + 1] - grid[i])
-
-
-def _lerp_matrix(grid: np.ndarray, table: np.ndarray, x: float) -> np.ndarray:
-    i, w = _locate(list(grid), x)
-    return (1 - w) * table[i] + w * table[i + 1]

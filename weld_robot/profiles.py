@@ -135,7 +135,6 @@ class DoubleS(PiecewiseProfile):
         w0, w1 = sigma * v0, sigma * v1
         if h == 0.0 and w0 == 0.0 and w1 == 0.0:
             Tj1 = Ta = Tv = Tj2 = Td = 0.0
-            a_lim = 0.0
         else:
             self._check_feasible(h, w0, w1)
             Tj1, Ta, Tv, Tj2, Td = self._phases(h, w0, w1)
@@ -171,7 +170,7 @@ class DoubleS(PiecewiseProfile):
         return Tj, Tj + dv / a
 
     def _phases(self, h: float, w0: float, w1: float):
-        vm, j = self.v_max, self.j_max
+        vm = self.v_max
         Tj1, Ta = self._accel_phase(vm - w0, self.a_max)
         Tj2, Td = self._accel_phase(vm - w1, self.a_max)
         Tv = h / vm - Ta / 2 * (1 + w0 / vm) - Td / 2 * (1 + w1 / vm)

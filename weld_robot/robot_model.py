@@ -59,19 +59,18 @@ def _shift(b: RigidInertia, point: np.ndarray) -> np.ndarray:
     return b.inertia + b.mass * (d @ d * np.eye(3) - np.outer(d, d))
 
 
-def link_inertia(link: Link, direction: np.ndarray, pin_axis: np.ndarray,
-                 start: np.ndarray | None = None, axial: bool = False) -> RigidInertia:
+def link_inertia(link: Link, direction: np.ndarray, start: np.ndarray | None = None,
+                 axial: bool = False) -> RigidInertia:
     """Inertia of a straight link from ``start`` (m) along unit ``direction``.
 
-    Table 1's moment is about the centre of mass and ``pin_axis`` (the axis of the joint that swings
-    the link), or about the link's own axis when ``axial``; the other moments follow from the
-    equivalent solid cylinder.
+    Table 1's moment is about the centre of mass and the axis of the joint that swings the link
+    (a transverse axis; the cylinder's two transverse moments are equal), or about the link's own
+    axis when ``axial``; the other moments follow from the equivalent solid cylinder.
     """
     start = np.zeros(3) if start is None else np.asarray(start, float)
     d = np.asarray(direction, float)
     i_ax, i_tr = equivalent_cylinder(link.mass, link.length, link.inertia, axial=axial)
     inertia = i_tr * np.eye(3) + (i_ax - i_tr) * np.outer(d, d)
-    del pin_axis  # a cylinder's two transverse moments are equal; kept for the call's readability
     return RigidInertia(link.mass, start + link.com * d, inertia)
 
 
@@ -96,17 +95,17 @@ def body_inertias(p: RobotParams) -> dict[str, RigidInertia]:
     r2 = g.waist_radius**2
     waist = RigidInertia(g.waist_mass, np.array([0, 0, h / 2]),
                          np.diag([g.waist_mass * (3 * r2 + h**2) / 12] * 2 + [g.waist_mass * r2 / 2]))
-    rot = (link_inertia(L.rotating_arm_front, -z, y)
-           + link_inertia(L.rotating_arm_rear, z, y))
+    rot = (link_inertia(L.rotating_arm_front, -z)
+           + link_inertia(L.rotating_arm_rear, z))
     torch_r = 0.03  # m, radius of gyration of the lumped torch (a small sphere); its inertia is minor
     torch = RigidInertia(g.torch_mass, -0.5 * g.torch_length * z,
                          np.eye(3) * 0.4 * g.torch_mass * torch_r**2)
     return {
         "waist": waist,
-        "rear_arm": link_inertia(L.rear_arm, x, y),
+        "rear_arm": link_inertia(L.rear_arm, x),
         "rotating_arm": rot,
-        "forearm": link_inertia(L.forearm, -z, z, axial=True),
-        "wrist": link_inertia(L.wrist, -z, y),
+        "forearm": link_inertia(L.forearm, -z, axial=True),
+        "wrist": link_inertia(L.wrist, -z),
         "flange": torch,
     }
 

@@ -3,7 +3,6 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import numpy as np
 
 from weld_robot.flex.calibration import PAPER_EXPERIMENT_HZ, PAPER_MODEL_HZ
 from weld_robot.profiles import DoubleS

@@ -25,7 +25,6 @@ def test_element_properties():
         r = np.zeros(12); r[d] = r[6 + d] = 1.0
         assert r @ M @ r == pytest.approx(p["rho"] * p["area"] * p["length"], rel=1e-12)
     # rigid rotations are stress-free
-    lam = element_frame([0, 0, 0], [p["length"], 0, 0], [0, 1, 0])
     for axis in np.eye(3):
         u = np.zeros(12)
         u[3:6] = u[9:12] = axis

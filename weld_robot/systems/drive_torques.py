@@ -1,8 +1,7 @@
 """Motor torques and power of the six drives as a Drake system (over RobotDynamics)."""
 from __future__ import annotations
 
-import numpy as np
-from pydrake.systems.framework import BasicVector, LeafSystem
+from pydrake.systems.framework import LeafSystem
 
 from weld_robot.dynamics import RobotDynamics
 
