@@ -9,6 +9,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
+from pydrake.common.eigen_geometry import AngleAxis
 from pydrake.math import RigidTransform, RollPitchYaw, RotationMatrix
 from pydrake.multibody.parsing import Parser
 from pydrake.multibody.plant import MultibodyPlant
@@ -157,7 +158,6 @@ def rotation_error(R_target: RotationMatrix | np.ndarray, R: RotationMatrix | np
 
 def rotation_log(R: np.ndarray) -> np.ndarray:
     """Rotation vector k*phi of a rotation matrix (3, 3); robust near 0 and pi."""
-    from pydrake.common.eigen_geometry import AngleAxis
     aa = AngleAxis(np.asarray(R))
     return aa.axis() * aa.angle()
 

@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import numpy as np
 from pydrake.common.eigen_geometry import AngleAxis
-from pydrake.math import RigidTransform
+from pydrake.math import RigidTransform, RotationMatrix
 
 
 def _skew(k: np.ndarray) -> np.ndarray:
@@ -82,7 +82,7 @@ class ArcPath:
         return self._R0 @ rel
 
     def pose(self, s: float) -> RigidTransform:
-        from pydrake.math import RotationMatrix
+        """X_WE at arc length s (m)."""
         return RigidTransform(RotationMatrix(self.rotation(float(s))), self.position(float(s)))
 
     def evaluate(self, s, sd, sdd) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:

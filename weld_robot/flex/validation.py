@@ -14,7 +14,7 @@ from weld_robot.flex.model import FlexModel
 from weld_robot.flex.newmark import integrate
 from weld_robot.params import RobotParams
 from weld_robot.plotting import plt, save
-from weld_robot.report import task_arc
+from weld_robot.report import task_arc, write_json
 
 
 def hammer_test(model: FlexModel, q: np.ndarray, duration: float = 20.0, dt: float = 1e-3,
@@ -123,7 +123,6 @@ def modal_validation(dyn: RobotDynamics, params: RobotParams, out_dir: str | Pat
                       "bearing_stiffness_translation_n_m": params.bearing.stiffness_translation,
                       "bearing_stiffness_tilt_nm_rad": params.bearing.stiffness_tilt},
     }
-    from weld_robot.report import write_json
     write_json(result, out_dir / "modal.json")
     plot_mode_shapes(model, q, phi, f, out_dir / "mode_shapes.png")
     fig, ax = plt.subplots(figsize=(8, 4))

@@ -2,6 +2,8 @@
 from __future__ import annotations
 
 import numpy as np
+from pydrake.common.value import AbstractValue
+from pydrake.math import RigidTransform
 from pydrake.systems.framework import BasicVector, LeafSystem
 
 from weld_robot.clik import clik_rates, damped_pinv
@@ -34,7 +36,7 @@ class SynchronousController(LeafSystem):
         super().__init__()
         self.arm, self.config = arm, config
         n = arm.n
-        self._X = self.DeclareAbstractInputPort("X_WE_desired", _pose_value())
+        self._X = self.DeclareAbstractInputPort("X_WE_desired", AbstractValue.Make(RigidTransform()))
         self._V = self.DeclareVectorInputPort("V_WE_desired", 6)
         self._A = self.DeclareVectorInputPort("A_WE_desired", 6)
         self._q = self.DeclareDiscreteState(np.asarray(q_initial, float))
@@ -79,8 +81,3 @@ class SynchronousController(LeafSystem):
     def CalcTorchError(self, context, output: BasicVector) -> None:
         output.SetFromVector(self._rates(context)[3])
 
-
-def _pose_value():
-    from pydrake.common.value import AbstractValue
-    from pydrake.math import RigidTransform
-    return AbstractValue.Make(RigidTransform())
