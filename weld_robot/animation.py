@@ -111,7 +111,10 @@ def record_weld(ev: CandidateEvaluator, law, magnify: float, out_html: str | Pat
     arc = ev.path.position(np.linspace(0.0, ev.length, 80))
     meshcat.SetLine("/weld/arc", arc.T, 2.0, Rgba(0, 0, 0, 1))
     meshcat.SetProperty("/drake/visualizer", "modulated_opacity", 0.35)
-    meshcat.SetCameraPose(np.array([1.9, -1.6, 1.3]), np.array([0.45, 0.05, 0.55]))
+    # the scene-tree camera property survives in the static HTML (SetCameraPose does not);
+    # Meshcat's camera frame is y-up; moving /Cameras/default moves the point it orbits
+    meshcat.SetTransform("/Cameras/default", RigidTransform([0.45, 0.05, 0.45]))
+    meshcat.SetProperty("/Cameras/default/rotated/<object>", "position", [0.9, 0.6, 1.1])
     sim = Simulator(diagram)
     vis.StartRecording(False)
     meshcat.StartRecording(fps, False)
