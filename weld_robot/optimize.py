@@ -158,7 +158,6 @@ def run_nsga2(run: RunSettings, out_dir: str | Path,
         algorithm.setup(problem, termination=get_termination("n_gen", run.gen), seed=run.seed,
                         verbose=False)
         history = []
-    # objective scale for the hypervolume: Ob1 over the bounds' durations, Ob2/Ob3 as first seen
     t_start = time.time()
     gens_done_here = 0
     try:
@@ -170,10 +169,12 @@ def run_nsga2(run: RunSettings, out_dir: str | Path,
             feas = np.all(G <= 0, axis=1)
             opt = algorithm.opt
             Fo = opt.get("F")[np.all(opt.get("G") <= 0, axis=1)]
-            if "ideal" not in (history[0] if history else {}):
-                ideal, nadir = F[feas].min(axis=0) if feas.any() else F.min(0), F[feas].max(axis=0) if feas.any() else F.max(0)
-            else:
+            # hypervolume in objectives scaled by the first generation's (feasible) range
+            if history:
                 ideal, nadir = np.array(history[0]["ideal"]), np.array(history[0]["nadir"])
+            else:
+                first = F[feas] if feas.any() else F
+                ideal, nadir = first.min(axis=0), first.max(axis=0)
             hv = hypervolume(Fo, ideal, nadir)
             elapsed = time.time() - t_start
             done = algorithm.n_gen - 1          # pymoo counts the next generation

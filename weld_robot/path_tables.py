@@ -90,35 +90,18 @@ class PathTables:
             self._loads = np.stack([ft.f_1, ft.f_2, ft.f_3], axis=1)           # (k, 3, r)
             self._torch_static = np.einsum("kij,kj->ki", ft.torch, ft.x_static)
 
+    # -- rigid part -------------------------------------------------------------------------------
     def rigid_signals(self, s: float, sd: float, sdd: float) -> np.ndarray:
         """[q; qdot; qddot; tau_motor; power] (30,) for one path state (the fast path)."""
         i, w = _locate(self._grid, s)
-        q, q1, q2, ta, tb, td, tg, mr = (1 - w) * self._rigid8[i] + w * self._rigid8[i + 1]
-        sd2 = sd * sd
-        tau = ta * sdd + tb * sd2 + td * sd + tg
-        return np.concatenate([q, q1 * sd, q1 * sdd + q2 * sd2, tau, tau * (mr * sd)])
+        return np.concatenate(_drive(*((1 - w) * self._rigid8[i] + w * self._rigid8[i + 1]), sd, sdd))
 
-    def rigid_at(self, s: float, sd: float, sdd: float) -> dict[str, np.ndarray]:
-        """:meth:`rigid` for one path state (scalars), without the array overhead."""
-        i, w = _locate(self._grid, s)
-        row = (1 - w) * self._rigid[i] + w * self._rigid[i + 1]
-        q, q1, q2, ta, tb, td, tg, mr = row.reshape(8, 6)
-        tau = ta * sdd + tb * (sd * sd) + td * sd + tg
-        omega = mr * sd
-        return {"q": q, "v": q1 * sd, "a": q1 * sdd + q2 * (sd * sd), "tau_motor": tau,
-                "motor_speed": omega, "power": tau * omega}
-
-    # -- rigid part -------------------------------------------------------------------------------
     def rigid(self, s, sd, sdd) -> dict[str, np.ndarray]:
-        """Joint motion and drive quantities for path states (arrays (m,) or scalars)."""
+        """Joint motion and drive quantities for path states (arrays (m,) or scalars), each (m, 6)."""
         s, sd, sdd = (np.atleast_1d(np.asarray(x, float)) for x in (s, sd, sdd))
-        rows = _lerp(self.s, self._rigid, s)
-        q, q1, q2, ta, tb, td, tg, mr = np.split(rows, 8, axis=1)
-        sd_, sdd_ = sd[:, None], sdd[:, None]
-        tau = ta * sdd_ + tb * sd_**2 + td * sd_ + tg
-        omega = mr * sd_
-        return {"q": q, "v": q1 * sd_, "a": q1 * sdd_ + q2 * sd_**2, "tau_motor": tau,
-                "motor_speed": omega, "power": tau * omega}
+        rows = _lerp(self.s, self._rigid, s).reshape(-1, 8, 6).transpose(1, 0, 2)
+        values = _drive(*rows, sd[:, None], sdd[:, None])
+        return dict(zip(("q", "v", "a", "tau_motor", "power"), values))
 
     # -- flexible part ----------------------------------------------------------------------------
     def _flex_tables(self, k: int, h: float, modes: int) -> FlexTables:
@@ -222,6 +205,13 @@ class PathTables:
     def initial_flex_state(self) -> np.ndarray:
         """At rest in static equilibrium: no motion-induced deflection."""
         return np.zeros(2 * self.flex.f_g.shape[1])
+
+
+def _drive(q, q1, q2, ta, tb, td, tg, mr, sd, sdd) -> tuple:
+    """(q, qdot, qddot, tau_motor, power) from the rigid tables' rows and the path rates."""
+    sd2 = sd * sd
+    tau = ta * sdd + tb * sd2 + td * sd + tg
+    return q, q1 * sd, q1 * sdd + q2 * sd2, tau, tau * (mr * sd)
 
 
 def _lerp(grid: np.ndarray, table: np.ndarray, x: np.ndarray) -> np.ndarray:

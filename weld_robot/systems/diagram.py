@@ -120,7 +120,8 @@ def build_candidate_diagram(*, law: PiecewiseProfile, dyn, path: ArcPath, config
     ``reference=True`` simulates every stage (the reference).  Otherwise the path, controller and
     plant collapse to ``PathProjectedRobot`` over ``tables`` (the CLIK started on the path follows
     q(s) to < 1e-9 m) and the structure is ``ReducedFlexibleStructure``: the fast diagram the
-    optimisation evaluates.  Output names are the same in both.
+    optimisation evaluates.  The two log different ports; :func:`simulate_candidate` returns the
+    same names for both.
     """
     from weld_robot.systems.drive_torques import DriveTorques
     from weld_robot.systems.flexible_structure import FlexibleStructure
@@ -157,7 +158,6 @@ def build_candidate_diagram(*, law: PiecewiseProfile, dyn, path: ArcPath, config
     if reference:
         ports["motor_torque"] = drives.GetOutputPort("motor_torque")
         ports["motor_power"] = drives.GetOutputPort("motor_power")
-    if reference:
         ports["torch"] = flex.GetOutputPort("torch_elastic_displacement")
     else:
         ports["torch_vibration"] = flex.GetOutputPort("torch_vibration")
@@ -175,10 +175,13 @@ def build_candidate_diagram(*, law: PiecewiseProfile, dyn, path: ArcPath, config
 
 
 def simulate_candidate(cd: CandidateDiagram, t_end: float) -> dict[str, np.ndarray]:
-    """Run a candidate diagram to t_end; logs as arrays (samples, size) and ``t``.
+    """Run a candidate diagram to t_end; logs as arrays (samples, size) and ``t``: ``s``,
+    ``state``, ``acceleration``, ``motor_torque``, ``motor_power``, and the reference's total
+    ``torch`` displacement or the fast diagram's motion-induced ``eps`` at times ``t_eps``.
 
-    A logger sampling at t_k runs before the discrete updates at t_k, so the torch signal is
-    shifted back by one sample to line up with its time stamps."""
+    A logger sampling at t_k runs before the structure's update at t_k and so sees its state one
+    step old: the reference's every-step torch log is shifted back one sample; the fast
+    diagram's sparser log is re-timed instead."""
     sim = Simulator(cd.diagram)
     ctx = sim.get_mutable_context()
     if cd.plant is not None:

@@ -9,7 +9,7 @@ from weld_robot.path_tables import PathTables
 
 class PathProjectedRobot(LeafSystem):
     """The rigid robot moving along the tabulated path: joint motion and drive quantities from
-    (s, sdot, sddot) through :meth:`PathTables.rigid` (exact path-projected dynamics, Eq 15).
+    (s, sdot, sddot) through :meth:`PathTables.rigid_signals` (exact path-projected dynamics, Eq 15).
 
     Input ports:
         s: [s, sdot, sddot] (3,) m, m/s, m/s^2.
@@ -23,27 +23,22 @@ class PathProjectedRobot(LeafSystem):
         super().__init__()
         self.tables = tables
         self._s = self.DeclareVectorInputPort("s", 3)
-        for name, size, key in (("state", 12, None), ("acceleration", 6, "a"),
-                                ("motor_torque", 6, "tau_motor"), ("motor_power", 6, "power"),
-                                ("signals", 30, "signals")):
-            self.DeclareVectorOutputPort(name, size, self._calc(key))
+        for name, part in (("state", slice(0, 12)), ("acceleration", slice(12, 18)),
+                           ("motor_torque", slice(18, 24)), ("motor_power", slice(24, 30)),
+                           ("signals", slice(0, 30))):
+            self.DeclareVectorOutputPort(name, part.stop - part.start, self._calc(part))
         self._memo = (None, None)
 
-    def _eval(self, context) -> dict:
+    def _eval(self, context) -> np.ndarray:
         s = self._s.Eval(context)
         key = s.tobytes()
         if self._memo[0] != key:
-            self._memo = (key, self.tables.rigid_at(*s))
+            self._memo = (key, self.tables.rigid_signals(*s))
         return self._memo[1]
 
-    def _calc(self, key):
-        if key == "signals":      # the one port the fast diagram logs: no dict, no memo
-            return lambda context, output: output.SetFromVector(
-                self.tables.rigid_signals(*self._s.Eval(context)))
-
+    def _calc(self, part: slice):
         def calc(context, output: BasicVector) -> None:
-            r = self._eval(context)
-            output.SetFromVector(np.r_[r["q"], r["v"]] if key is None else r[key])
+            output.SetFromVector(self._eval(context)[part])
         return calc
 
 
@@ -58,8 +53,7 @@ class ReducedFlexibleStructure(LeafSystem):
         torch_elastic_displacement: [dx, dy, dz (m); rx, ry, rz (rad)] (6,).
         torch_vibration: its motion-induced part, minus the static gravity deflection (6,).
         elastic_coordinates: the motion-induced Ritz coordinates y (r,); U = basis @ y.
-    Discrete state: [z (2r); load at the last update (r); s at the last update; torch (6);
-    vibration (6)].
+    Discrete state: [z (2r); load at the last update (r); torch (6); vibration (6)].
     """
 
     def __init__(self, tables: PathTables) -> None:
@@ -68,7 +62,7 @@ class ReducedFlexibleStructure(LeafSystem):
         self._r = r = tables.flex.f_g.shape[1]
         self._n = 2 * r
         self._s = self.DeclareVectorInputPort("s", 3)
-        self._x = self.DeclareDiscreteState(3 * r + 13)
+        self._x = self.DeclareDiscreteState(3 * r + 12)
         self.DeclareInitializationDiscreteUpdateEvent(self.Initialize)
         h = tables.flex.step
         self.DeclarePeriodicDiscreteUpdateEvent(h, h, self.Update)
@@ -84,14 +78,14 @@ class ReducedFlexibleStructure(LeafSystem):
         z = self.tables.initial_flex_state()
         torch = self.tables.torch(z, s[0])
         discrete_state.get_mutable_vector(self._x).SetFromVector(np.concatenate(
-            [z, self.tables.flex_load(*s), s[:1], torch, torch - self.tables.static_torch(s[0])[0]]))
+            [z, self.tables.flex_load(*s), torch, torch - self.tables.static_torch(s[0])[0]]))
 
     def Update(self, context, discrete_state) -> None:
         x = context.get_discrete_state(self._x).get_value()
         n, r = self._n, self._r
         s1 = self._s.Eval(context)
         z, f1, torch, vib = self.tables.flex_update(x[:n], x[n:n + r], *s1)
-        discrete_state.get_mutable_vector(self._x).SetFromVector(np.concatenate([z, f1, s1[:1], torch, vib]))
+        discrete_state.get_mutable_vector(self._x).SetFromVector(np.concatenate([z, f1, torch, vib]))
 
     def CalcTorch(self, context, output: BasicVector) -> None:
         output.SetFromVector(context.get_discrete_state(self._x).get_value()[-12:-6])
