@@ -9,14 +9,14 @@ results/paper/optimize/schemes.json when it exists) or else Table 6.
 from __future__ import annotations
 
 import json
-import sys
 import time
 from pathlib import Path
 
-from weld_robot.animation import default_magnification, plot_side_by_side, record_weld
-from weld_robot.candidate import CandidateEvaluator
-from weld_robot.profiles import LAWS, Quintic
-from weld_robot.study import PAPER_TABLE6, OneLineParser, positive_float
+from weld_robot import paper
+from weld_robot.evaluation.evaluator import CandidateEvaluator
+from weld_robot.studies.animation import default_magnification, plot_side_by_side, record_weld
+from weld_robot.studies.cli import OneLineParser, fail, positive_float
+from weld_robot.trajectory.profiles import LAWS, Quintic
 
 DEFAULT_SCHEMES = Path("results/paper/optimize/schemes.json")
 
@@ -45,7 +45,7 @@ def main(argv: list[str] | None = None) -> int:
             limits = (s["v_max_m_s"], s["a_max_m_s2"], s["j_max_m_s3"])
             source = str(args.schemes)
         else:
-            p = PAPER_TABLE6[name]
+            p = paper.TABLE6[name]
             limits, source = (p["v_max"], p["a_max"], p["j_max"]), "Table 6"
         name = f"scheme {name} ({source})"
     elif None in limits:
@@ -58,8 +58,7 @@ def main(argv: list[str] | None = None) -> int:
         plot_side_by_side(ev, {name: law, "quintic, same duration": Quintic(0.0, ev.length, law.duration)},
                           args.out / "scheme_vs_quintic.png")
     except (ValueError, RuntimeError) as err:
-        print(f"animate: {err}", file=sys.stderr)
-        return 2
+        return fail("animate", err)
     if args.live:
         print(f"live Meshcat: {r['url']} (open it now; closing in 10 s)")
         time.sleep(10)

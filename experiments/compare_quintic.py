@@ -8,8 +8,10 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from weld_robot.candidate import CandidateEvaluator
-from weld_robot.study import PAPER_TABLE6, OneLineParser, compare
+from weld_robot import paper
+from weld_robot.evaluation.evaluator import CandidateEvaluator
+from weld_robot.studies.cli import OneLineParser
+from weld_robot.studies.compare import compare
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -22,7 +24,7 @@ def main(argv: list[str] | None = None) -> int:
             ap.error(f"argument --schemes: {args.schemes} does not exist")
         b = json.loads(args.schemes.read_text())["B"]
     else:
-        p = PAPER_TABLE6["B"]
+        p = paper.TABLE6["B"]
         b = {"v_max_m_s": p["v_max"], "a_max_m_s2": p["a_max"], "j_max_m_s3": p["j_max"]}
     ev = CandidateEvaluator()
     out = compare(ev, b, ev.params.task.upper, args.out)

@@ -7,37 +7,39 @@ frequencies_along_path.png and hammer_frf.png.
 """
 from __future__ import annotations
 
-import argparse
 from pathlib import Path
 
 import numpy as np
 
-from weld_robot.dynamics import RobotDynamics
-from weld_robot.flex.calibration import calibrate, write_back
-from weld_robot.flex.validation import modal_validation
-from weld_robot.params import DEFAULT_PARAMS, load_params
+from weld_robot.flex.calibration import FIT_PARAMETERS, calibrate, get_value
+from weld_robot.robot.dynamics import weld_robot_dynamics
+from weld_robot.robot.params import DEFAULT_PARAMS, load_params
+from weld_robot.studies.cli import OneLineParser, fail
+from weld_robot.studies.modal_report import modal_validation
+from weld_robot.studies.params_file import write_values
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap = OneLineParser(prog="modal_validation", description=__doc__)
     ap.add_argument("--out", type=Path, default=Path("results/modal"))
     ap.add_argument("--params", type=Path, default=DEFAULT_PARAMS, help="parameters file")
     ap.add_argument("--calibrate", action="store_true", help="fit to Table 4 and write back")
     args = ap.parse_args(argv)
-    params = load_params(args.params)
-    dyn = RobotDynamics(params)
-    fitted = None
-    if args.calibrate:
-        fit = calibrate(dyn, params)
-        write_back(args.params, fit["fitted"])
+    try:
         params = load_params(args.params)
-        dyn = RobotDynamics(params)
-        fitted = fit["fitted"] | {"at_bounds": fit["at_bounds"]}
-        print(f"fitted {fit['fitted']} -> {np.round(fit['frequencies_hz'], 3)} Hz; wrote {args.params}")
-    else:
-        from weld_robot.flex.calibration import FIT_PARAMETERS, _get
-        fitted = {fp.path: _get(params, fp.path) for fp in FIT_PARAMETERS}
-    r = modal_validation(dyn, params, args.out, fitted)
+        dyn = weld_robot_dynamics(params)
+        if args.calibrate:
+            fit = calibrate(dyn, params)
+            write_values(args.params, fit["fitted"])
+            params = load_params(args.params)
+            dyn = weld_robot_dynamics(params)
+            fitted = fit["fitted"] | {"at_bounds": fit["at_bounds"]}
+            print(f"fitted {fit['fitted']} -> {np.round(fit['frequencies_hz'], 3)} Hz; wrote {args.params}")
+        else:
+            fitted = {fp.path: get_value(params, fp.path) for fp in FIT_PARAMETERS}
+        r = modal_validation(dyn, params, args.out, fitted)
+    except (ValueError, RuntimeError) as err:
+        return fail("modal_validation", err)
     print("f (Hz):", np.round(r["frequencies_hz"][:5], 3), "vs experiment", r["paper_experiment_hz"])
     print("relative error:", np.round(r["relative_error"], 4),
           "effective mass first 3:", round(r["effective_mass_fraction_first3"], 4))

@@ -1,35 +1,41 @@
 """NSGA-II over (v_max, a_max, j_max) of the dual-S timing (paper Sec 4.5, 5.1-5.2, Fig 11, Table 6).
 
-Paper settings by default: population 50, 50 generations, SBX and PM with eta = 20.  Evaluations run
-in a local process pool (--workers) or on a Dask cluster (--scheduler tcp://host:port).  A
-checkpoint is written after every generation: run again with the same --out to resume.
-Writes OUT/pareto.csv, schemes.json, history.csv, evaluations.csv, fig11_pareto.png.
+Paper settings by default: population 50, 50 generations, SBX and PM with eta = 20.  The population
+is simulated in batches, in a local process pool (--workers) or on a Dask cluster (--scheduler
+tcp://host:port).  A checkpoint is written after every generation: run again with the same --out to
+resume.  Writes OUT/pareto.csv, schemes.json, history.csv, evaluations.csv, frame.json,
+fig11_pareto.png, hypervolume.png.
 """
 from __future__ import annotations
 
 from pathlib import Path
 
-from weld_robot.candidate import CandidateEvaluator
-from weld_robot.optimize import RunSettings, run_nsga2
-from weld_robot.study import OneLineParser, optimization_outputs
+from weld_robot.evaluation.evaluator import CandidateEvaluator
+from weld_robot.optimisation.problem import ProblemSpec
+from weld_robot.optimisation.run import RunSettings
+from weld_robot.studies.cli import OneLineParser, fail, positive_int
+from weld_robot.studies.optimisation_report import optimisation_outputs, optimise
 
 
 def main(argv: list[str] | None = None) -> int:
     ap = OneLineParser(prog="optimize_trajectory", description=__doc__)
-    ap.add_argument("--pop", type=int, default=50)
-    ap.add_argument("--gen", type=int, default=50)
+    ap.add_argument("--pop", type=positive_int, default=50)
+    ap.add_argument("--gen", type=positive_int, default=50)
     ap.add_argument("--seed", type=int, default=1)
-    ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--workers", type=positive_int, default=2)
+    ap.add_argument("--batch", type=positive_int, default=None,
+                    help="candidates per batch (default: the population split over the workers)")
     ap.add_argument("--scheduler", default=None, help="Dask scheduler address")
     ap.add_argument("--out", type=Path, default=Path("results/optimize"))
     args = ap.parse_args(argv)
-    for name in ("pop", "gen", "workers"):
-        if getattr(args, name) < 1:
-            ap.error(f"argument --{name}: {getattr(args, name)} must be >= 1")
-    run = RunSettings(pop=args.pop, gen=args.gen, seed=args.seed, workers=args.workers,
-                      scheduler=args.scheduler)
-    res = run_nsga2(run, args.out)
-    schemes = optimization_outputs(res, CandidateEvaluator(), args.out)
+    try:
+        spec = ProblemSpec()
+        run = RunSettings(pop=args.pop, gen=args.gen, seed=args.seed, workers=args.workers,
+                          scheduler=args.scheduler, batch=args.batch, spec=spec)
+        res = optimise(run, args.out)
+        schemes = optimisation_outputs(res, CandidateEvaluator(), args.out, spec.law, spec.vibration)
+    except (ValueError, RuntimeError) as err:
+        return fail("optimize_trajectory", err)
     for name, s in schemes.items():
         print(f"scheme {name}: v {s['v_max_m_s']:.4f} a {s['a_max_m_s2']:.4f} j {s['j_max_m_s3']:.4f} -> "
               f"T {s['Ob1_s']:.3f} s, {s['Ob2_J']:.2f} J, Ob3 {s['Ob3_mm']:.3g} mm")

@@ -6,9 +6,9 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from weld_robot.candidate import CandidateEvaluator
-from weld_robot.diagrams import render_candidate_diagrams
-from weld_robot.study import OneLineParser
+from weld_robot.evaluation.evaluator import CandidateEvaluator
+from weld_robot.studies.cli import OneLineParser
+from weld_robot.studies.diagrams import render_candidate_diagrams
 
 
 def main(argv: list[str] | None = None) -> int:

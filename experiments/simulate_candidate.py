@@ -6,12 +6,12 @@ full diagram (CLIK, plant, full 132-DOF structure) instead of the fast path-proj
 """
 from __future__ import annotations
 
-import sys
 from pathlib import Path
 
-from weld_robot.candidate import CandidateEvaluator
-from weld_robot.profiles import LAWS
-from weld_robot.study import OneLineParser, evaluate_and_report, positive_float
+from weld_robot.evaluation.evaluator import CandidateEvaluator
+from weld_robot.studies.candidate_report import evaluate_and_report
+from weld_robot.studies.cli import OneLineParser, fail, positive_float
+from weld_robot.trajectory.profiles import LAWS
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -30,11 +30,10 @@ def main(argv: list[str] | None = None) -> int:
     try:
         ev = CandidateEvaluator()
         law = ev.law(args.law, args.vmax, args.amax, args.jmax, args.duration)
-        r = evaluate_and_report(ev, law, args.out, args.law, reference=args.reference,
-                                extra={"limits": {"v_max": args.vmax, "a_max": args.amax, "j_max": args.jmax}})
+        r, _ = evaluate_and_report(ev, law, args.out, args.law, reference=args.reference,
+                                   extra={"limits": {"v_max": args.vmax, "a_max": args.amax, "j_max": args.jmax}})
     except (ValueError, RuntimeError) as err:
-        print(f"simulate_candidate: {err}", file=sys.stderr)
-        return 2
+        return fail("simulate_candidate", err)
     print(f"{args.law}: T = {r['Ob1_s']:.3f} s, energy {r['Ob2_J']:.2f} J, Ob3 {r['Ob3_mm']:.3g} mm, "
           f"residual {r['residual_rms_mm']:.3g} mm, feasible {r['feasible']}; wrote {args.out / 'candidate.json'}")
     return 0

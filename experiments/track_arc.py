@@ -6,21 +6,20 @@ joints.png.
 """
 from __future__ import annotations
 
-import argparse
-import sys
 from pathlib import Path
 
 import numpy as np
 
-from weld_robot.config import load_simulation_config
-from weld_robot.params import load_params
-from weld_robot.robot_model import DEFAULT_SDF, TORCH_FRAME
-from weld_robot.tracking import track_arc
+from weld_robot.robot.params import load_params
+from weld_robot.robot.sdf import DEFAULT_SDF, TORCH_FRAME
+from weld_robot.studies.cli import OneLineParser, fail
+from weld_robot.studies.tracking import track_arc
+from weld_robot.systems.config import load_simulation_config
 
 
 def main(argv: list[str] | None = None) -> int:
     p = load_params()
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap = OneLineParser(prog="track_arc", description=__doc__)
     ap.add_argument("--model", type=Path, default=DEFAULT_SDF, help="SDF/URDF of a serial arm")
     ap.add_argument("--frame", default=TORCH_FRAME, help="end-effector frame name")
     ap.add_argument("--q-start", type=float, nargs="+", default=list(p.task.q_start), help="rad")
@@ -40,8 +39,7 @@ def main(argv: list[str] | None = None) -> int:
                       v_max=args.vmax, a_max=args.amax, j_max=args.jmax,
                       config=load_simulation_config(), gravity=args.gravity, out_dir=args.out)
     except ValueError as err:
-        print(f"track_arc: {err}", file=sys.stderr)
-        return 2
+        return fail("track_arc", err)
     print(f"T = {s['duration_s']:.3f} s over L = {s['arc_length_m']:.4f} m; max torch error "
           f"{s['max_position_error_m']:.3g} m, {s['max_orientation_error_rad']:.3g} rad; "
           f"wrote {args.out / 'tracking.json'}")

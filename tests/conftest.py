@@ -1,9 +1,16 @@
 """Shared, seeded fixtures (tests/ mirrors weld_robot/)."""
+import sys
+from pathlib import Path
+
 import numpy as np
 import pytest
 
-from weld_robot.dynamics import RobotDynamics
-from weld_robot.params import load_params
+sys.path.insert(0, str(Path(__file__).resolve().parent))   # `from conftest import ...` in subfolders
+
+from weld_robot.robot.dynamics import RobotDynamics, weld_robot_dynamics  # noqa: E402
+from weld_robot.robot.params import load_params  # noqa: E402
+
+ROOT = Path(__file__).resolve().parent.parent
 
 
 @pytest.fixture(scope="session")
@@ -13,7 +20,14 @@ def params():
 
 @pytest.fixture(scope="session")
 def dyn(params):
-    return RobotDynamics(params)
+    return weld_robot_dynamics(params)
+
+
+@pytest.fixture(scope="session")
+def evaluator():
+    """The default evaluator (path tables of the paper's task); built once per session."""
+    from weld_robot.evaluation.evaluator import CandidateEvaluator
+    return CandidateEvaluator()
 
 
 @pytest.fixture

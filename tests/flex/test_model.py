@@ -2,18 +2,11 @@ import copy
 
 import numpy as np
 import pytest
-from pydrake.systems.analysis import Simulator
-from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import LogVectorOutput, TrajectorySource
-from pydrake.trajectories import PiecewisePolynomial
 
-from weld_robot.flex.calibration import PAPER_EXPERIMENT_HZ, TEST_POSE_DEG
 from weld_robot.flex.modal import base_influence, effective_mass, natural_modes
 from weld_robot.flex.model import FlexModel
-from weld_robot.flex.response import elastic_response
-from weld_robot.params import validate
-from weld_robot.profiles import Quintic
-from weld_robot.systems.flexible_structure import FlexibleStructure
+from weld_robot.paper import TABLE4_EXPERIMENT_HZ, TEST_POSE_DEG
+from weld_robot.robot.params import validate
 
 from conftest import random_configuration
 
@@ -37,7 +30,7 @@ def test_assembled_matrices(model):
 def test_calibrated_model_meets_table4_within_5_percent(model):
     S = model.matrices(np.radians(TEST_POSE_DEG))
     f, _ = natural_modes(S.M, S.K, 3)
-    np.testing.assert_allclose(f, PAPER_EXPERIMENT_HZ, rtol=0.05)
+    np.testing.assert_allclose(f, TABLE4_EXPERIMENT_HZ, rtol=0.05)
 
 
 def test_total_mass_equals_the_robot(model, params):
@@ -90,31 +83,3 @@ def test_bad_section_data_is_refused(params):
     p.flex.youngs_modulus = -1.0
     with pytest.raises(ValueError, match="flex.youngs_modulus = -1.0 must be > 0"):
         validate(p)
-
-
-def test_leaf_system_matches_the_plain_function(model, params):
-    """The same numbers come out of FlexibleStructure and of elastic_response on one trajectory."""
-    law = Quintic(0.0, 1.0, 0.4)
-    q0, q1 = params.task.q_start, params.task.q_end
-    dt, steps = 1e-3, 500
-    t = dt * np.arange(steps)
-    s, sd, sdd, _ = law.evaluate(t)
-    dq = q1 - q0
-    q, v, a = q0 + np.outer(s, dq), np.outer(sd, dq), np.outer(sdd, dq)
-    ref = elastic_response(model, q, v, a, dt=dt, reassemble_every=5)
-    b = DiagramBuilder()
-    # exact polynomial inputs: states and accelerations as trajectories of time
-    state = b.AddSystem(TrajectorySource(PiecewisePolynomial.FirstOrderHold(t, np.c_[q, v].T)))
-    acc = b.AddSystem(TrajectorySource(PiecewisePolynomial.FirstOrderHold(t, a.T)))
-    flex = b.AddSystem(FlexibleStructure(model, dt=dt, reassemble_every=5))
-    b.Connect(state.get_output_port(), flex.GetInputPort("state"))
-    b.Connect(acc.get_output_port(), flex.GetInputPort("acceleration"))
-    log = LogVectorOutput(flex.get_output_port(), b, dt)
-    sim = Simulator(b.Build())
-    sim.AdvanceTo(t[-1])
-    data = log.FindLog(sim.get_context()).data().T
-    assert data.shape[0] == steps
-    # a logger sampling at t_k runs before the update at t_k: it sees the state of t_(k-1)
-    # equal to rounding: the inputs pass through a first-order-hold trajectory (1e-9 of the signal)
-    np.testing.assert_allclose(data[1:], ref["torch"][:-1], rtol=1e-9, atol=1e-12)
-    assert np.abs(ref["torch"][:, :3] - ref["torch"][0, :3]).max() > 1e-7   # it did move

@@ -5,30 +5,34 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import LogVectorOutput
 
-from weld_robot.config import ControllerConfig
-from weld_robot.profiles import DoubleS
-from weld_robot.report import task_arc
-from weld_robot.systems.pose_path import PosePath, make_profile_source
+from weld_robot.systems.config import ControllerConfig
+from weld_robot.systems.path_timing import add_path_timing
+from weld_robot.systems.pose_path import PosePath
 from weld_robot.systems.synchronous_controller import SynchronousController
+from weld_robot.trajectory.profiles import DoubleS
+from weld_robot.trajectory.task import task_arc
 
 
-def run_controller(dyn, law, path, q0, config, t_end):
+def run_controller(dyn, law, path, q0, config, t_end, log_period=None):
     b = DiagramBuilder()
-    src = b.AddSystem(make_profile_source(law, hold=1.0))
+    timing = add_path_timing(b, [law], t_end)
     pp = b.AddSystem(PosePath(path))
     ctl = b.AddSystem(SynchronousController(dyn.arm, config, q0))
-    b.Connect(src.get_output_port(), pp.GetInputPort("s"))
+    for name, port in timing.items():
+        b.Connect(port, pp.GetInputPort(name))
     for name in ("X_WE_desired", "V_WE_desired", "A_WE_desired"):
         b.Connect(pp.GetOutputPort(name), ctl.GetInputPort(name))
-    log = LogVectorOutput(ctl.GetOutputPort("torch_error"), b, config.period)
-    cmd = LogVectorOutput(ctl.GetOutputPort("state_command"), b, config.period)
-    acc = LogVectorOutput(ctl.GetOutputPort("acceleration_command"), b, config.period)
+    period = log_period or config.period
+    log = LogVectorOutput(ctl.GetOutputPort("torch_error"), b, period)
+    cmd = LogVectorOutput(ctl.GetOutputPort("position_command"), b, period)
+    vel = LogVectorOutput(ctl.GetOutputPort("velocity_command"), b, period)
+    acc = LogVectorOutput(ctl.GetOutputPort("acceleration_command"), b, period)
     d = b.Build()
     sim = Simulator(d)
     sim.AdvanceTo(t_end)
     ctx = sim.get_context()
     return (log.FindLog(ctx).sample_times(), log.FindLog(ctx).data().T,
-            cmd.FindLog(ctx).data().T, acc.FindLog(ctx).data().T)
+            cmd.FindLog(ctx).data().T, vel.FindLog(ctx).data().T, acc.FindLog(ctx).data().T)
 
 
 @pytest.fixture(scope="module")
@@ -38,22 +42,22 @@ def arc(dyn):
 
 def test_on_the_path_the_torch_error_stays_below_a_micrometre(dyn, params, arc):
     law = DoubleS(0, arc.length, 0.044, 0.037, 0.045)   # scheme A, the fastest
-    t, e, cmd, _ = run_controller(dyn, law, arc, params.task.q_start, ControllerConfig(), law.duration + 0.5)
+    t, e, cmd, _, _ = run_controller(dyn, law, arc, params.task.q_start, ControllerConfig(), law.duration + 0.5)
     assert np.linalg.norm(e[:, 3:], axis=1).max() < 1e-6
     assert np.linalg.norm(e[:, :3], axis=1).max() < 1e-6
-    np.testing.assert_allclose(cmd[-1, :6], params.task.q_end, atol=1e-6)   # ends at P_f
+    np.testing.assert_allclose(cmd[-1], params.task.q_end, atol=1e-6)   # ends at P_f
 
 
 def test_error_decays_at_the_rate_kp_sets(dyn, params, arc):
     """Started 5 mm and 2 deg off the path: |e(t)| = |e(0)| exp(-kp t)."""
-    X0 = dyn.arm.pose(params.task.q_start)
+    X0 = dyn.arm.pose(dyn.arm.context(params.task.q_start))
     off = RigidTransform(RotationMatrix.MakeZRotation(np.radians(2.0)) @ X0.rotation(),
                          X0.translation() + np.array([0.003, 0.004, 0.0]))
     q_off = dyn.arm.ik(off, params.task.q_start)
     law = DoubleS(0, arc.length, 0.044, 0.037, 0.045)
     for kp in (5.0, 20.0):
         cfg = ControllerConfig(kp=kp, kv=kp, period=0.001)
-        t, e, _, _ = run_controller(dyn, law, arc, q_off, cfg, 0.6)
+        t, e, _, _, _ = run_controller(dyn, law, arc, q_off, cfg, 0.6)
         pos, rot = np.linalg.norm(e[:, 3:], axis=1), np.linalg.norm(e[:, :3], axis=1)
         assert pos[0] == pytest.approx(0.005, rel=1e-6) and rot[0] == pytest.approx(np.radians(2), rel=1e-3)
         k = (t > 0.05) & (pos > 1e-8)
@@ -63,10 +67,20 @@ def test_error_decays_at_the_rate_kp_sets(dyn, params, arc):
         assert rate_r == pytest.approx(kp, rel=0.02)
 
 
-def test_commanded_acceleration_is_the_derivative_of_the_velocity(dyn, params, arc):
+def test_commands_are_consistent_derivatives(dyn, params, arc):
+    """Between updates the commands are one polynomial: the commanded velocity is the derivative of
+    the commanded position and the acceleration that of the velocity (checked by centred
+    differences that do not straddle an update).  At an update the velocity takes the CLIK's
+    small correction: the position stays continuous."""
     law = DoubleS(0, arc.length, 0.044, 0.037, 0.045)
-    cfg = ControllerConfig(period=0.001)
-    t, _, cmd, acc = run_controller(dyn, law, arc, params.task.q_start, cfg, 3.0)
-    qd = cmd[:, 6:]
-    fd = np.gradient(qd, t, axis=0)
-    np.testing.assert_allclose(acc[5:-5], fd[5:-5], atol=2e-5)
+    cfg = ControllerConfig(period=0.002)
+    t, _, q, qd, acc = run_controller(dyn, law, arc, params.task.q_start, cfg, 3.0, log_period=0.0005)
+    phase = np.round(t / 0.0005).astype(int) % 4              # 0: an update instant
+    dq, dqd = np.gradient(q, t, axis=0), np.gradient(qd, t, axis=0)
+    # (phases 1 and 3 difference across an update instant's sample: q must be continuous there)
+    inside = (phase != 0) & (np.arange(len(t)) > 0) & (np.arange(len(t)) < len(t) - 1)
+    np.testing.assert_allclose(dq[inside], qd[inside], atol=1e-12 + 1e-9 * np.abs(qd).max())
+    middle = phase == 2                                        # both neighbours in the same period
+    np.testing.assert_allclose(dqd[middle], acc[middle], atol=1e-9 * np.abs(acc).max())
+    jumps = np.abs(qd[phase == 0][1:] - (qd[phase == 3] + 0.0005 * acc[phase == 3])[:len(qd[phase == 0]) - 1])
+    assert jumps.max() < 1e-3 * np.abs(qd).max()

@@ -26,3 +26,31 @@ def effective_mass(M: np.ndarray, phi: np.ndarray, influence: np.ndarray) -> tup
     """Modal effective masses (modes, directions) kg, and the total mass per direction (kg)."""
     gamma = phi.T @ M @ influence                     # participation (mass-normalised modes)
     return gamma**2, np.einsum("nd,nm,md->d", influence, M, influence)
+
+
+def hammer_test(M: np.ndarray, C: np.ndarray, K: np.ndarray, torch_map: np.ndarray,
+                duration: float = 20.0, dt: float = 1e-3, pulse: float = 2e-3, force: float = 100.0,
+                band: tuple[float, float] = (2.0, 40.0)) -> dict:
+    """A virtual hammer test at the torch: a ``pulse`` s half-sine of ``force`` N along x, y and z
+    in turn (no rigid motion); the drive-point FRFs H = X(f)/F(f) from the Newmark time
+    responses, summed in magnitude over the three taps; peaks by parabolic interpolation of
+    log |H|.  Returns ``freq_hz``, ``frf_m_per_n`` (within ``band``) and ``peaks_hz``."""
+    from weld_robot.flex.newmark import integrate
+    t = np.arange(0, duration, dt)
+    f_t = np.where(t < pulse, force * np.sin(np.pi * t / pulse), 0.0)
+    n_fft = 8 * len(t)
+    freq = np.fft.rfftfreq(n_fft, dt)
+    F = np.fft.rfft(f_t, n_fft)
+    H_sum = np.zeros(len(freq))
+    for d in range(3):
+        u, _, _ = integrate(M, C, K, np.outer(f_t, torch_map[d]), dt)
+        H_sum += np.abs(np.fft.rfft(u @ torch_map[d], n_fft) / F)
+    k = np.flatnonzero((freq >= band[0]) & (freq <= band[1]))
+    mag = np.log(H_sum[k])
+    peaks = []
+    for i in range(1, len(k) - 1):
+        if mag[i] > mag[i - 1] and mag[i] >= mag[i + 1]:
+            a, b, c = mag[i - 1], mag[i], mag[i + 1]
+            shift = 0.5 * (a - c) / (a - 2 * b + c)
+            peaks.append(float(freq[k[i]] + shift * (freq[1] - freq[0])))
+    return {"freq_hz": freq[k], "frf_m_per_n": H_sum[k], "peaks_hz": peaks}

@@ -26,11 +26,11 @@ import dataclasses as dc
 
 import numpy as np
 
-from weld_robot.dynamics import RobotDynamics
 from weld_robot.flex.beam import element_frame, element_matrices, transformation, tube_section
-from weld_robot.parallelogram import point_kinematics
-from weld_robot.params import RobotParams
-from weld_robot.robot_model import body_inertias
+from weld_robot.robot.dynamics import RobotDynamics
+from weld_robot.robot.parallelogram import point_kinematics
+from weld_robot.robot.params import RobotParams
+from weld_robot.robot.sdf import body_inertias
 
 
 def _skew(r: np.ndarray) -> np.ndarray:
@@ -96,6 +96,12 @@ def _layout(p: RobotParams):
     return nodes, elements, joints
 
 
+def elastic_load(M: np.ndarray, gravity_field: np.ndarray, rigid_acc: np.ndarray) -> np.ndarray:
+    """The load on the elastic coordinates of Eq 40, F - M U''_r = M (g - U''_r) (N,), for a
+    gravity field and rigid accelerations (N,) in the coordinates of M (N, N)."""
+    return M @ (gravity_field - rigid_acc)
+
+
 def rigid_body_mass(mass: float, com: np.ndarray, inertia: np.ndarray) -> np.ndarray:
     """6x6 mass matrix of a rigid body on a node, DOFs [u; theta] of the node (world frame),
     centre of mass at world offset ``com``, inertia about it ``inertia`` (world frame)."""
@@ -153,18 +159,15 @@ class FlexModel:
         self.G = dyn.G
 
     # -- geometry at q ---------------------------------------------------------------------------
-    def _motions(self, q: np.ndarray, v: np.ndarray | None = None):
-        return self.dyn.body_motions(q, np.zeros(6) if v is None else v)
-
     def node_positions(self, q: np.ndarray) -> dict[str, np.ndarray]:
         """World positions (m) of the nodes at q."""
-        m = self._motions(q)
+        m = self.dyn.body_motions(self.dyn.context(q))
         return {n: m[b].p + m[b].R @ np.asarray(r, float) for n, (b, r) in self.nodes.items()}
 
     def rigid_accelerations(self, q: np.ndarray, v: np.ndarray, vdot: np.ndarray) -> np.ndarray:
         """U''_r (N,): each node's rigid translational and angular acceleration (world), and each
         rotor's rigid acceleration i (G qddot)."""
-        m = self._motions(q, v)
+        m = self.dyn.body_motions(self.dyn.context(q, v))
         acc = np.zeros(self.N)
         for n, (b, r) in self.nodes.items():
             _, a, alpha = point_kinematics(m[b], np.asarray(r, float), v, vdot)
@@ -185,7 +188,8 @@ class FlexModel:
         """Assemble M, C, K at q and the load F - M U''_r for the rigid motion (q, v, vdot)
         (only gravity when v and vdot are None)."""
         p, N = self.p, self.N
-        mo = self._motions(q)
+        ctx = self.dyn.context(q)
+        mo = self.dyn.body_motions(ctx)
         pos = {n: mo[b].p + mo[b].R @ np.asarray(r, float) for n, (b, r) in self.nodes.items()}
         M, K, C = np.zeros((N, N)), np.zeros((N, N)), np.zeros((N, N))
         fx = p.flex
@@ -207,10 +211,10 @@ class FlexModel:
         for j in self.joints:
             self._add_joint(j, mo, pos, M, C, K)
         acc = np.zeros(N) if v is None else self.rigid_accelerations(q, v, vdot)
-        load = M @ (self.gravity_field() - acc)
+        load = elastic_load(M, self.gravity_field(), acc)
         tip = np.zeros((6, N))
         iT = self.node_index["T"]
-        r_tip = self.dyn.arm.frame.CalcPoseInWorld(self.dyn.context).translation() - pos["T"]
+        r_tip = self.dyn.arm.pose(ctx).translation() - pos["T"]
         tip[:, iT:iT + 6] = _offset(r_tip)
         return StructureMatrices(M, C, K, load, tip)
 

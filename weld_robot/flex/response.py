@@ -4,70 +4,65 @@ The step: the structure's modes that matter are the first few (7-30 Hz at the pa
 first ten stay below ~45 Hz along the weld path).  Average-acceleration Newmark has no amplitude
 error and a period error of (w h)^2 / 12: h = 1 ms keeps it below 0.3 % up to 50 Hz, i.e. >= 20
 steps per period of every mode below 50 Hz.  Higher modes respond quasi-statically to the slow
-welding motion.  The instantaneous structure (assumption 2) is re-assembled every
-``reassemble_every`` steps, by default every step: each re-assembly switches the stiffness under
-the gravity sag, and doing it only every 10 ms kicked the structure enough to raise Ob3 by ~5 %
-for scheme B (measured against re-assembly every step).
+welding motion.  The instantaneous structure (assumption 2) is re-assembled at every step.
+
+Everything here is a plain function of its arguments: :func:`elastic_start` and
+:func:`elastic_step` are what the reference diagram's FlexibleStructure calls.
 """
 from __future__ import annotations
 
-import numpy as np
+import dataclasses as dc
 
-from weld_robot.flex.model import FlexModel
-from weld_robot.flex.newmark import NewmarkStepper
+import numpy as np
+from scipy.linalg import lu_factor, lu_solve
+
+from weld_robot.flex.model import FlexModel, StructureMatrices
+from weld_robot.flex.newmark import Newmark
 
 DEFAULT_DT = 1e-3        # s
-DEFAULT_REASSEMBLE = 1   # steps
 
 
-class ElasticIntegrator:
-    """Newmark integration of the KED model driven by a rigid motion (q, v, vdot) sample by sample.
+@dc.dataclass(frozen=True)
+class ElasticSample:
+    """The structure at one instant: state and what the torch sees."""
+    u: np.ndarray              # (N,) elastic coordinates
+    v: np.ndarray              # (N,) their rates
+    a: np.ndarray              # (N,) their accelerations
+    torch_total: np.ndarray    # (6,) torch elastic [translation m; rotation rad]
+    torch_vibration: np.ndarray     # (6,) its motion-induced part: total - static gravity deflection
+    torch_quasi_static: np.ndarray  # (6,) the static response to the motion's inertial load
 
-    ``start`` puts the structure at rest in static equilibrium under the first sample's load, so
-    that gravity does not ring the structure at t = 0; each ``step`` advances by ``dt`` to the next
-    sample (its load), re-assembling the matrices every ``reassemble_every`` steps.
-    """
 
-    def __init__(self, model: FlexModel, dt: float = DEFAULT_DT,
-                 reassemble_every: int = DEFAULT_REASSEMBLE) -> None:
-        if reassemble_every < 1:
-            raise ValueError(f"reassemble_every = {reassemble_every} must be >= 1")
-        self.model, self.dt, self.reassemble_every = model, dt, int(reassemble_every)
-        self.stepper = NewmarkStepper(dt)
-        self.k = 0
-        self._S = None
+def _torch_parts(S: StructureMatrices, gravity_load: np.ndarray, u: np.ndarray):
+    """(total, motion-induced, quasi-static motion-induced) torch displacement of state u."""
+    lu = lu_factor(S.K)
+    u_g = lu_solve(lu, gravity_load)
+    u_qs = lu_solve(lu, S.load) - u_g
+    T = S.torch_map
+    return T @ u, T @ (u - u_g), T @ u_qs
 
-    def _assemble(self, q, v, a) -> None:
-        self._S = self.model.matrices(q, v, a)
-        self.stepper.set_matrices(self._S.M, self._S.C, self._S.K)
 
-    def _load(self, q, v, a) -> np.ndarray:
-        S = self._S
-        return S.M @ (self.model.gravity_field() - self.model.rigid_accelerations(q, v, a))
+def elastic_start(model: FlexModel, q, v, a) -> ElasticSample:
+    """At rest in static equilibrium under the load of the rigid motion (q, v, a)."""
+    S = model.matrices(q, v, a)
+    u = np.linalg.solve(S.K, S.load)
+    zero = np.zeros_like(u)
+    return ElasticSample(u, zero, zero, *_torch_parts(S, S.M @ model.gravity_field(), u))
 
-    def start(self, q, v, a) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        self.k = 0
-        self._assemble(q, v, a)
-        u = np.linalg.solve(self._S.K, self._S.load)
-        zero = np.zeros_like(u)
-        return u, zero, zero
 
-    def step(self, state, q, v, a):
-        """Advance (u, u', u'') one step to the sample (q, v, a); returns the new state."""
-        self.k += 1
-        if self.k % self.reassemble_every == 0:
-            self._assemble(q, v, a)
-        return self.stepper.step(*state, self._load(q, v, a))
-
-    def torch(self, u: np.ndarray) -> np.ndarray:
-        """Torch-tip elastic displacement [translation m; rotation rad] (6,) of the state u, with
-        the torch map of the last assembly."""
-        return self._S.torch_map @ u
+def elastic_step(model: FlexModel, newmark: Newmark | None, x: ElasticSample, q, v, a) -> ElasticSample:
+    """One Newmark step from ``x`` to the rigid motion (q, v, a) at the end of the step, with
+    the structure assembled there (``newmark`` None: no step, the state ``x`` seen at (q, v, a))."""
+    S = model.matrices(q, v, a)
+    if newmark is None:
+        u1, v1, a1 = x.u, x.v, x.a
+    else:
+        u1, v1, a1 = newmark.step(S.M, S.C, S.K, x.u, x.v, x.a, S.load)
+    return ElasticSample(u1, v1, a1, *_torch_parts(S, S.M @ model.gravity_field(), u1))
 
 
 def elastic_response(model: FlexModel, q: np.ndarray, v: np.ndarray, vdot: np.ndarray,
-                     dt: float = DEFAULT_DT, reassemble_every: int = DEFAULT_REASSEMBLE
-                     ) -> dict[str, np.ndarray]:
+                     dt: float = DEFAULT_DT) -> dict[str, np.ndarray]:
     """Torch elastic displacement along a rigid trajectory sampled every ``dt`` s.
 
     Args:
@@ -75,12 +70,12 @@ def elastic_response(model: FlexModel, q: np.ndarray, v: np.ndarray, vdot: np.nd
     Returns:
         ``t`` (steps,), ``torch`` (steps, 6) [m, m, m, rad, rad, rad], ``u`` (steps, N) elastic state.
     """
-    integ = ElasticIntegrator(model, dt, reassemble_every)
-    state = integ.start(q[0], v[0], vdot[0])
+    nm = Newmark(dt)
+    x = elastic_start(model, q[0], v[0], vdot[0])
     torch = np.empty((len(q), 6))
     U = np.empty((len(q), model.N))
-    torch[0], U[0] = integ.torch(state[0]), state[0]
+    torch[0], U[0] = x.torch_total, x.u
     for k in range(1, len(q)):
-        state = integ.step(state, q[k], v[k], vdot[k])
-        torch[k], U[k] = integ.torch(state[0]), state[0]
+        x = elastic_step(model, nm, x, q[k], v[k], vdot[k])
+        torch[k], U[k] = x.torch_total, x.u
     return {"t": dt * np.arange(len(q)), "torch": torch, "u": U}

@@ -1,32 +1,37 @@
-"""Motor torques and power of the six drives as a Drake system (over RobotDynamics)."""
+"""Motor torques and power of the drives as a Drake system (over RobotDynamics)."""
 from __future__ import annotations
 
-from pydrake.systems.framework import LeafSystem
+import numpy as np
+from pydrake.common.value import AbstractValue
+from pydrake.systems.framework import LeafSystem, ValueProducer
 
-from weld_robot.dynamics import RobotDynamics
+from weld_robot.robot.dynamics import RobotDynamics
 
 
 class DriveTorques(LeafSystem):
-    """What the motors deliver for the rigid motion: links, parallelogram links, rotors, damping.
+    """What the motors deliver for the rigid motion: links, passive links, rotors, damping.
 
-    Input ports:
-        state: [q; qdot] (12,).   acceleration: qddot (6,).
-    Output ports:
-        motor_torque (6,) N m (motor side).   motor_power (6,) W.
+    Input ports: q (n,) rad, v (n,) rad/s, a (n,) rad/s^2.
+    Output ports: motor_torque (n,) N m (motor side), motor_power (n,) W.
+
+    The torques are a declared cache entry of the inputs; a plant context for the inverse
+    dynamics lives inside that entry's value.
     """
 
     def __init__(self, dyn: RobotDynamics) -> None:
         super().__init__()
         self.dyn = dyn
-        self._x = self.DeclareVectorInputPort("state", 12)
-        self._a = self.DeclareVectorInputPort("acceleration", 6)
-        self.DeclareVectorOutputPort("motor_torque", 6, lambda c, o: o.SetFromVector(self._eval(c).motor))
-        self.DeclareVectorOutputPort("motor_power", 6, lambda c, o: o.SetFromVector(self._eval(c).power))
-        self._memo = (None, None)
+        n = dyn.n
+        self._q, self._v, self._a = (self.DeclareVectorInputPort(name, n) for name in ("q", "v", "a"))
+        self._torques = self.DeclareCacheEntry(
+            "drive_torques", ValueProducer(allocate=AbstractValue.Make(None).Clone, calc=self.CalcTorques),
+            {self.input_port_ticket(p.get_index()) for p in (self._q, self._v, self._a)})
+        ticket = {self._torques.ticket()}
+        self.DeclareVectorOutputPort("motor_torque", n, lambda c, o: o.SetFromVector(self._torques.Eval(c).motor),
+                                     prerequisites_of_calc=ticket)
+        self.DeclareVectorOutputPort("motor_power", n, lambda c, o: o.SetFromVector(self._torques.Eval(c).power),
+                                     prerequisites_of_calc=ticket)
 
-    def _eval(self, context):
-        x, a = self._x.Eval(context), self._a.Eval(context)
-        key = x.tobytes() + a.tobytes()
-        if self._memo[0] != key:
-            self._memo = (key, self.dyn.drive_torques(x[:6], x[6:], a))
-        return self._memo[1]
+    def CalcTorques(self, context, value) -> None:
+        value.set_value(self.dyn.drive_torques(self._q.Eval(context), self._v.Eval(context),
+                                               self._a.Eval(context)))

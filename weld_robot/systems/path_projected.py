@@ -1,97 +1,128 @@
-"""Path-projected robot and structure: the candidate diagram's fast systems over PathTables."""
+"""Path-projected robot and structure: the fast candidate diagram's systems over the path
+tables, for a batch of N candidates stepped in lockstep (N = 1: one candidate)."""
 from __future__ import annotations
 
 import numpy as np
-from pydrake.systems.framework import BasicVector, LeafSystem
+from pydrake.common.value import AbstractValue
+from pydrake.systems.framework import BasicVector, LeafSystem, ValueProducer
 
-from weld_robot.path_tables import PathTables
+from weld_robot.evaluation.path_tables import FlexTables, RigidTables
+
+
+def _is_current(context, t_last_index, step: float) -> bool:
+    """Whether the discrete state was updated at the context's time.  Drake computes a periodic
+    update's times (offset + k h) and a logger's (k h) separately, so the same grid instant can
+    differ in the last bit and come in either order: times within half a step are the same instant."""
+    return abs(context.get_time() - context.get_discrete_state(t_last_index).get_value()[0]) < 0.5 * step
+
+
+def _path_inputs(system: LeafSystem, count: int):
+    return [system.DeclareVectorInputPort(name, count) for name in ("s", "sdot", "sddot")]
 
 
 class PathProjectedRobot(LeafSystem):
-    """The rigid robot moving along the tabulated path: joint motion and drive quantities from
-    (s, sdot, sddot) through :meth:`PathTables.rigid_signals` (exact path-projected dynamics, Eq 15).
+    """The rigid robot moving along the tabulated path: joint motion and drive quantities of each
+    candidate from its (s, sdot, sddot) through :meth:`RigidTables.motion` (exact path-projected
+    dynamics, Eq 15).
 
-    Input ports:
-        s: [s, sdot, sddot] (3,) m, m/s, m/s^2.
-    Output ports:
-        state: [q; qdot] (12,) rad, rad/s.   acceleration: qddot (6,) rad/s^2.
-        motor_torque: motor-side torques (6,) N m.   motor_power: tau_m * omega_m (6,) W.
-        signals: [q; qdot; qddot; motor_torque; motor_power] (30,), for one logger.
+    Input ports (N,) each: s (m), sdot (m/s), sddot (m/s^2).
+    Output ports (N n,) each, candidate by candidate: q (rad), v (rad/s), a (rad/s^2),
+    motor_torque (N m, motor side), motor_power (W).
+
+    The motion is one declared cache entry computed from the inputs; the outputs read it.
     """
 
-    def __init__(self, tables: PathTables) -> None:
+    QUANTITIES = ("q", "v", "a", "motor_torque", "motor_power")
+
+    def __init__(self, tables: RigidTables, count: int = 1) -> None:
         super().__init__()
-        self.tables = tables
-        self._s = self.DeclareVectorInputPort("s", 3)
-        for name, part in (("state", slice(0, 12)), ("acceleration", slice(12, 18)),
-                           ("motor_torque", slice(18, 24)), ("motor_power", slice(24, 30)),
-                           ("signals", slice(0, 30))):
-            self.DeclareVectorOutputPort(name, part.stop - part.start, self._calc(part))
-        self._memo = (None, None)
+        self.tables, self.count = tables, count
+        self._inputs = _path_inputs(self, count)
+        n = tables.q.shape[1]
+        self._motion = self.DeclareCacheEntry(
+            "rigid_motion", ValueProducer(allocate=AbstractValue.Make(None).Clone, calc=self.CalcMotion),
+            {self.input_port_ticket(p.get_index()) for p in self._inputs})
+        for name in self.QUANTITIES:
+            self.DeclareVectorOutputPort(name, count * n, self._output(name),
+                                         prerequisites_of_calc={self._motion.ticket()})
 
-    def _eval(self, context) -> np.ndarray:
-        s = self._s.Eval(context)
-        key = s.tobytes()
-        if self._memo[0] != key:
-            self._memo = (key, self.tables.rigid_signals(*s))
-        return self._memo[1]
+    def CalcMotion(self, context, value) -> None:
+        value.set_value(self.tables.motion(*(p.Eval(context) for p in self._inputs)))
 
-    def _calc(self, part: slice):
+    def _output(self, name: str):
         def calc(context, output: BasicVector) -> None:
-            output.SetFromVector(self._eval(context)[part])
+            output.SetFromVector(getattr(self._motion.Eval(context), name).ravel())
         return calc
 
 
 class ReducedFlexibleStructure(LeafSystem):
-    """The KED structure on the tabulated Ritz basis, stepped by its exact first-order-hold
-    discretisation every ``tables.flex.step`` s (from t = step; at initialisation the structure
-    rests in static equilibrium at the path's start).
+    """The KED structure on the tabulated Ritz basis for N candidates, stepped together by its
+    exact first-order-hold discretisation every ``tables.step`` s (from t = step; at
+    initialisation every candidate rests in static equilibrium at its path state).
 
-    Input ports:
-        s: [s, sdot, sddot] (3,).
-    Output ports:
-        torch_elastic_displacement: [dx, dy, dz (m); rx, ry, rz (rad)] (6,).
-        torch_vibration: its motion-induced part, minus the static gravity deflection (6,).
-        elastic_coordinates: the motion-induced Ritz coordinates y (r,); U = basis @ y.
-    Discrete state: [z (2r); load at the last update (r); torch (6); vibration (6)].
+    Input ports (N,) each: s, sdot, sddot.
+    Output ports, candidate by candidate:
+        torch_total (6N,): torch elastic [dx, dy, dz (m); rx, ry, rz (rad)].
+        torch_vibration (6N,): its motion-induced part (total minus the static gravity deflection).
+        torch_quasi_static (6N,): the static response of the torch to the motion's load (the
+            part of torch_vibration that follows the load without ringing).
+        elastic_coordinates (rN,): the motion-induced Ritz coordinates y; U = basis @ y.
+    Discrete state: z = [y; y'] (2rN,), the load on y at the last update (rN,), and the time of
+    that update (1,).
+
+    The outputs are the structure at the current time on the update grid: after the update at
+    t_k they are the state it committed; at t_k before it (where loggers sample, Drake
+    publishing before updating) they are the step the update will commit, computed once in a
+    declared cache entry that the update then reads.
     """
 
-    def __init__(self, tables: PathTables) -> None:
+    def __init__(self, tables: FlexTables, count: int = 1) -> None:
         super().__init__()
-        self.tables = tables
-        self._r = r = tables.flex.f_g.shape[1]
-        self._n = 2 * r
-        self._s = self.DeclareVectorInputPort("s", 3)
-        self._x = self.DeclareDiscreteState(3 * r + 12)
+        self.tables, self.count = tables, count
+        r = tables.r
+        self._inputs = _path_inputs(self, count)
+        self._z = self.DeclareDiscreteState(2 * r * count)
+        self._f = self.DeclareDiscreteState(r * count)
+        self._t = self.DeclareDiscreteState(1)
         self.DeclareInitializationDiscreteUpdateEvent(self.Initialize)
-        h = tables.flex.step
-        self.DeclarePeriodicDiscreteUpdateEvent(h, h, self.Update)
-        self.DeclareVectorOutputPort("torch_elastic_displacement", 6, self.CalcTorch,
-                                     prerequisites_of_calc={self.xd_ticket()})
-        self.DeclareVectorOutputPort("torch_vibration", 6, self.CalcVibration,
-                                     prerequisites_of_calc={self.xd_ticket()})
-        self.DeclareVectorOutputPort("elastic_coordinates", r, self.CalcCoordinates,
-                                     prerequisites_of_calc={self.xd_ticket()})
+        self.DeclarePeriodicDiscreteUpdateEvent(tables.step, tables.step, self.Update)
+        self._now = self.DeclareCacheEntry(
+            "structure_now", ValueProducer(allocate=AbstractValue.Make(None).Clone, calc=self.CalcNow),
+            {self.xd_ticket(), self.time_ticket()} | {self.input_port_ticket(p.get_index()) for p in self._inputs})
+        ticket = {self._now.ticket()}
+        self.DeclareVectorOutputPort("torch_total", 6 * count, self._output(2), prerequisites_of_calc=ticket)
+        self.DeclareVectorOutputPort("torch_vibration", 6 * count, self._output(3), prerequisites_of_calc=ticket)
+        self.DeclareVectorOutputPort("torch_quasi_static", 6 * count, self._output(4), prerequisites_of_calc=ticket)
+        self.DeclareVectorOutputPort("elastic_coordinates", r * count,
+                                     lambda c, o: o.SetFromVector(self._now.Eval(c)[0][:, :r].ravel()),
+                                     prerequisites_of_calc=ticket)
+
+    def _path(self, context):
+        return [p.Eval(context) for p in self._inputs]
 
     def Initialize(self, context, discrete_state) -> None:
-        s = self._s.Eval(context)
-        z = self.tables.initial_flex_state()
-        torch = self.tables.torch(z, s[0])
-        discrete_state.get_mutable_vector(self._x).SetFromVector(np.concatenate(
-            [z, self.tables.flex_load(*s), torch, torch - self.tables.static_torch(s[0])[0]]))
+        z, f = self.tables.initial_state(self.count)
+        discrete_state.get_mutable_vector(self._z).SetFromVector(z.ravel())
+        discrete_state.get_mutable_vector(self._f).SetFromVector(self.tables.load(*self._path(context)).ravel())
+        discrete_state.get_mutable_vector(self._t).SetFromVector([context.get_time()])
+
+    def CalcNow(self, context, value) -> None:
+        """(z, f, torch_total, torch_vibration, torch_quasi_static) at the current time."""
+        n, r = self.count, self.tables.r
+        z = context.get_discrete_state(self._z).get_value().reshape(n, 2 * r)
+        f = context.get_discrete_state(self._f).get_value().reshape(n, r)
+        path = self._path(context)
+        if not _is_current(context, self._t, self.tables.step):
+            z, f = self.tables.advance(z, f, *path)
+        value.set_value((z, f) + self.tables.torch_parts(z, *path))
 
     def Update(self, context, discrete_state) -> None:
-        x = context.get_discrete_state(self._x).get_value()
-        n, r = self._n, self._r
-        s1 = self._s.Eval(context)
-        z, f1, torch, vib = self.tables.flex_update(x[:n], x[n:n + r], *s1)
-        discrete_state.get_mutable_vector(self._x).SetFromVector(np.concatenate([z, f1, torch, vib]))
+        z, f = self._now.Eval(context)[:2]
+        discrete_state.get_mutable_vector(self._z).SetFromVector(z.ravel())
+        discrete_state.get_mutable_vector(self._f).SetFromVector(f.ravel())
+        discrete_state.get_mutable_vector(self._t).SetFromVector([context.get_time()])
 
-    def CalcTorch(self, context, output: BasicVector) -> None:
-        output.SetFromVector(context.get_discrete_state(self._x).get_value()[-12:-6])
-
-    def CalcCoordinates(self, context, output: BasicVector) -> None:
-        output.SetFromVector(context.get_discrete_state(self._x).get_value()[:self._r])
-
-    def CalcVibration(self, context, output: BasicVector) -> None:
-        output.SetFromVector(context.get_discrete_state(self._x).get_value()[-6:])
+    def _output(self, k: int):
+        def calc(context, output: BasicVector) -> None:
+            output.SetFromVector(self._now.Eval(context)[k].ravel())
+        return calc

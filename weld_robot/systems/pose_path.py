@@ -1,59 +1,49 @@
-"""Profile source and arc pose-path systems."""
+"""The desired torch motion along a pose path, as a Drake system."""
 from __future__ import annotations
 
-import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform, RotationMatrix
-from pydrake.systems.framework import BasicVector, LeafSystem
-from pydrake.systems.primitives import TrajectorySource
-
-from weld_robot.path import ArcPath
-from weld_robot.profiles import PiecewiseProfile
-
-
-def make_profile_source(law: PiecewiseProfile, hold: float = 0.0) -> TrajectorySource:
-    """Drake's TrajectorySource of the law: output ``[s, sdot, sddot]`` (3,), held ``hold`` s."""
-    src = TrajectorySource(law.to_trajectory(hold=hold), output_derivative_order=2,
-                           zero_derivatives_beyond_limits=True)
-    src.set_name("profile_source")
-    return src
+from pydrake.systems.framework import BasicVector, LeafSystem, ValueProducer
 
 
 class PosePath(LeafSystem):
-    """The desired torch motion along an :class:`ArcPath`.
+    """The desired torch motion along a path (an :class:`~weld_robot.trajectory.path.ArcPath`
+    or any object with its ``evaluate(s, sdot, sddot)``).
 
-    Input ports:
-        s: ``[s, sdot, sddot]`` (3,): arc length (m) and its rates.
+    Input ports (1,) each: s (m), sdot (m/s), sddot (m/s^2).
     Output ports:
         X_WE_desired: RigidTransform of the torch in the world.
         V_WE_desired: twist [w; v] (6,) rad/s, m/s, world frame.
         A_WE_desired: spatial acceleration [alpha; a] (6,).
-        p_WE_desired: torch position (3,) m (for logging).
+        p_WE_desired: torch position (3,) m.
     """
 
-    def __init__(self, path: ArcPath) -> None:
+    def __init__(self, path) -> None:
         super().__init__()
         self.path = path
-        self._s = self.DeclareVectorInputPort("s", 3)
+        self._s = [self.DeclareVectorInputPort(name, 1) for name in ("s", "sdot", "sddot")]
+        self._desired = self.DeclareCacheEntry(
+            "desired", ValueProducer(allocate=AbstractValue.Make(None).Clone, calc=self.CalcDesired),
+            {self.input_port_ticket(p.get_index()) for p in self._s})
+        ticket = {self._desired.ticket()}
         self.DeclareAbstractOutputPort("X_WE_desired", lambda: AbstractValue.Make(RigidTransform()),
-                                       self.CalcPose)
-        self.DeclareVectorOutputPort("V_WE_desired", 6, self.CalcTwist)
-        self.DeclareVectorOutputPort("A_WE_desired", 6, self.CalcAcceleration)
-        self.DeclareVectorOutputPort("p_WE_desired", 3, self.CalcPosition)
+                                       self.CalcPose, prerequisites_of_calc=ticket)
+        self.DeclareVectorOutputPort("V_WE_desired", 6, self.CalcTwist, prerequisites_of_calc=ticket)
+        self.DeclareVectorOutputPort("A_WE_desired", 6, self.CalcAcceleration, prerequisites_of_calc=ticket)
+        self.DeclareVectorOutputPort("p_WE_desired", 3, self.CalcPosition, prerequisites_of_calc=ticket)
 
-    def _eval(self, context):
-        s, sd, sdd = self._s.Eval(context)
-        return self.path.evaluate(s, sd, sdd)
+    def CalcDesired(self, context, value) -> None:
+        value.set_value(self.path.evaluate(*(p.Eval(context)[0] for p in self._s)))
 
     def CalcPose(self, context, output) -> None:
-        p, R, _, _ = self._eval(context)
+        p, R, _, _ = self._desired.Eval(context)
         output.set_value(RigidTransform(RotationMatrix(R), p))
 
     def CalcTwist(self, context, output: BasicVector) -> None:
-        output.SetFromVector(self._eval(context)[2])
+        output.SetFromVector(self._desired.Eval(context)[2])
 
     def CalcAcceleration(self, context, output: BasicVector) -> None:
-        output.SetFromVector(self._eval(context)[3])
+        output.SetFromVector(self._desired.Eval(context)[3])
 
     def CalcPosition(self, context, output: BasicVector) -> None:
-        output.SetFromVector(np.asarray(self.path.position(self._s.Eval(context)[0])))
+        output.SetFromVector(self._desired.Eval(context)[0])

@@ -1,0 +1,35 @@
+"""The fast diagram against the reference diagram, and against a halved step."""
+import numpy as np
+import pytest
+
+from weld_robot.evaluation.evaluator import CandidateEvaluator, EvaluatorSettings
+
+CORNERS = [(0.035, 0.036, 0.016), (0.0445, 0.0376, 0.0454), (0.0281, 0.0157, 0.0136)]
+
+
+def test_halving_the_step_changes_every_objective_by_less_than_1_percent(evaluator):
+    coarse = evaluator                                                   # the default step
+    st = coarse.settings
+    fine = CandidateEvaluator(settings=EvaluatorSettings(flex_step=st.flex_step / 2, log_every=2 * st.log_every))
+    a = coarse.evaluate_batch([coarse.law("double_s", *x) for x in CORNERS])
+    b = fine.evaluate_batch([fine.law("double_s", *x) for x in CORNERS])
+    for (ma, _), (mb, _) in zip(a, b):
+        for key in ("Ob1_s", "Ob2_J", "Ob3_mm"):
+            assert ma[key] == pytest.approx(mb[key], rel=0.01), key
+
+
+@pytest.mark.slow
+def test_fast_diagram_matches_the_reference_diagram(evaluator):
+    """The optimiser's diagram against the full one (CLIK, plant, 132-DOF structure, Newmark 1 ms
+    re-assembled every step), at schemes B and A.  Tolerances are about twice what README.md
+    reports as measured (energy 2e-5, Ob3 0.2 %, residual 7 %, peak motor torque 1e-4)."""
+    ev = evaluator
+    for x in CORNERS[:2]:
+        law = ev.law("double_s", *x)
+        (fast, _), = ev.evaluate_batch([law])
+        ref, _ = ev.evaluate(law, reference=True)
+        assert fast["Ob1_s"] == ref["Ob1_s"]
+        assert fast["Ob2_J"] == pytest.approx(ref["Ob2_J"], rel=1e-4)
+        assert fast["Ob3_mm"] == pytest.approx(ref["Ob3_mm"], rel=0.005)
+        assert fast["residual_rms_mm"] == pytest.approx(ref["residual_rms_mm"], rel=0.15)
+        np.testing.assert_allclose(fast["peak_motor_torque_Nm"], ref["peak_motor_torque_Nm"], rtol=1e-3)

@@ -1,0 +1,115 @@
+"""The path tables: the rigid half against inverse dynamics, the flexible half against the full
+132-DOF model along the path."""
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+from scipy.linalg import eigh
+
+from weld_robot.evaluation.path_tables import lerp, rigid_tables
+from weld_robot.flex.modal import natural_modes
+from weld_robot.trajectory.profiles import DoubleS
+from weld_robot.trajectory.task import task_arc
+
+
+@pytest.fixture(scope="module")
+def rigid(dyn):
+    return rigid_tables(dyn, task_arc(dyn), dyn.params.task.q_start)
+
+
+@pytest.fixture(scope="module")
+def tables(evaluator):
+    return evaluator.tables
+
+
+def test_q_of_s_follows_the_arc(dyn, rigid):
+    path = task_arc(dyn)
+    for s in np.linspace(0, path.length, 7):
+        q = rigid.motion(s, 0.0, 0.0).q[0]
+        np.testing.assert_allclose(dyn.arm.pose(dyn.context(q)).translation(), path.position(s), atol=1e-6)
+
+
+def test_path_projected_torques_equal_inverse_dynamics(dyn, rigid):
+    """tau_m = a s'' + b s'^2 + d s' + g against RobotDynamics at the same (q, qdot, qddot), and
+    the joint motion against the arc's twist and acceleration (J qdot = V, J qddot + Jdot qdot = A)."""
+    path = task_arc(dyn)
+    law = DoubleS(0, path.length, 0.044, 0.037, 0.045)
+    t = np.array([0.7, 2.0, 4.5, 6.3])
+    s, sd, sdd, _ = law.evaluate(t)
+    r = rigid.motion(s, sd, sdd)
+    ref = dyn.drive_torques(r.q, r.v, r.a)
+    np.testing.assert_allclose(r.motor_torque, ref.motor, atol=1e-6 * np.abs(ref.motor).max())
+    np.testing.assert_allclose(r.motor_power, ref.power, atol=1e-6 * np.abs(ref.power).max() + 1e-12)
+    _, _, V, A = path.evaluate(s, sd, sdd)
+    for k in range(len(t)):
+        ctx = dyn.context(r.q[k], r.v[k])
+        J = dyn.arm.jacobian(ctx)
+        np.testing.assert_allclose(J @ r.v[k], V[k], atol=1e-6 * np.abs(V[k]).max())
+        np.testing.assert_allclose(J @ r.a[k] + dyn.arm.bias(ctx), A[k], atol=1e-5 * np.abs(A[k]).max())
+
+
+def test_reduced_static_deflection_equals_the_full_models_along_the_path(tables):
+    """Gravity deflection of the torch on the Ritz basis against the full model, at every grid
+    point and halfway between (where the table interpolates): <= 1e-3 of its size."""
+    ft = tables.flex
+    s = np.r_[ft.s, 0.5 * (ft.s[1:] + ft.s[:-1])]
+    full, red = ft.static_torch(s, reduced=False), ft.static_torch(s)
+    scale = np.abs(full[:, :3]).max()
+    assert np.abs(red[:, :3] - full[:, :3]).max() <= 1e-3 * scale
+    assert scale > 1e-5        # a real sag (tens of micrometres)
+
+
+def test_reduced_frequencies_equal_the_full_models(evaluator, tables):
+    """At the path's start, middle and end the Ritz model's first five frequencies match the full
+    model's to 0.1 % (the basis holds those modes at those points)."""
+    ft, model = tables.flex, evaluator.flex_model
+    V = ft.basis
+    for k in (0, len(ft.s) // 2, len(ft.s) - 1):
+        q = lerp(tables.rigid.s, tables.rigid.q, ft.s[k])[0]
+        S = model.matrices(q)
+        f_full = natural_modes(S.M, S.K, 5)[0]
+        w2 = eigh(V.T @ S.K @ V, V.T @ S.M @ V, eigvals_only=True)[:5]
+        np.testing.assert_allclose(np.sqrt(w2) / (2 * np.pi), f_full, rtol=1e-3)
+        np.testing.assert_allclose(ft.frequencies_hz[k, :5], f_full, rtol=1e-6)   # eigensolver rounding of an ill-conditioned pencil
+
+
+def reduced_model(evaluator, tables, k):
+    """M_r, C_r, K_r of the full model at grid point k, projected on the tables' basis."""
+    q = lerp(tables.rigid.s, tables.rigid.q, tables.flex.s[k])[0]
+    S = evaluator.flex_model.matrices(q)
+    V = tables.flex.basis
+    return V.T @ S.M @ V, V.T @ S.C @ V, V.T @ S.K @ V
+
+
+def test_the_step_is_the_exact_solution_for_a_ramp_load(evaluator, tables):
+    """The first-order-hold step of a grid point against an ODE solver on the continuous reduced
+    model, for a load linear over the step, from a non-zero state."""
+    ft, k = tables.flex, 7
+    r, h = ft.r, ft.step
+    Mr, Cr, Kr = reduced_model(evaluator, tables, k)
+    Minv = np.linalg.inv(Mr)
+    rng = np.random.default_rng(3)
+    z0, f0, f1 = rng.normal(size=2 * r) * 1e-6, rng.normal(size=r), rng.normal(size=r)
+
+    def rhs(t, z):
+        f = f0 + (f1 - f0) * t / h
+        return np.r_[z[r:], Minv @ (f - Cr @ z[r:] - Kr @ z[:r])]
+
+    sol = solve_ivp(rhs, (0, h), z0, method="DOP853", rtol=1e-12, atol=1e-18)
+    step = ft.trans[k] @ np.r_[z0, f0, f1]
+    np.testing.assert_allclose(step, sol.y[:, -1], rtol=1e-8, atol=1e-8 * np.abs(sol.y[:, -1]).max())
+
+
+def test_quasi_static_table_is_where_a_held_load_settles(tables):
+    """Under a load held constant the stepped structure settles to the quasi-static torch
+    displacement the table predicts (Q [sddot, sdot^2, sdot] = T K_r^-1 f)."""
+    ft, k = tables.flex, 11
+    r = ft.r
+    sdd, sd = 0.3, 0.7
+    f = ft.loads[k, 0] * sdd + ft.loads[k, 1] * sd**2 + ft.loads[k, 2] * sd
+    Phi, G = ft.trans[k][:, :2 * r], ft.trans[k][:, 2 * r:3 * r] + ft.trans[k][:, 3 * r:]
+    z = np.zeros(2 * r)
+    for _ in range(20000):                     # 100 s: the slowest mode has decayed to < 1e-7
+        z = Phi @ z + G @ f
+    settled = ft.torch[k] @ z[:r]
+    predicted = ft.quasi_static[k] @ np.array([sdd, sd**2, sd])
+    np.testing.assert_allclose(predicted, settled, rtol=1e-6, atol=1e-7 * np.abs(settled).max())

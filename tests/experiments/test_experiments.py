@@ -1,0 +1,171 @@
+"""Smoke tests: every experiment script runs in a temporary folder with shrunken settings."""
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def run(script: str, *args: str, cwd: Path) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, str(ROOT / "experiments" / script), *args],
+                          cwd=cwd, capture_output=True, text=True, timeout=600)
+
+
+def test_track_arc_default_robot(tmp_path):
+    r = run("track_arc.py", "--vmax", "0.2", "--amax", "0.5", "--jmax", "2", "--out", "out", cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    s = json.loads((tmp_path / "out" / "tracking.json").read_text())
+    assert s["arc_length_m"] == pytest.approx(0.2076, abs=1e-4)
+    assert s["max_position_error_m"] < 1e-4
+    for f in ("torch_pose.png", "joints.png"):
+        assert (tmp_path / "out" / f).stat().st_size > 10_000
+
+
+def test_track_arc_any_six_joint_arm(tmp_path):
+    urdf = ROOT / "tests" / "data" / "six_r_arm.urdf"
+    r = run("track_arc.py", "--model", str(urdf), "--frame", "tool0",
+            "--q-start", "0", "-0.8", "1.2", "-0.4", "0.3", "0.2",
+            "--q-end", "0.4", "-0.7", "1.0", "-0.3", "0.5", "0.1",
+            "--radius", "0.5", "--centre", "0.3", "0.3", "0.6",
+            "--vmax", "0.2", "--amax", "0.5", "--jmax", "2", "--gravity", "9.81", "--out", "o", cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    s = json.loads((tmp_path / "o" / "tracking.json").read_text())
+    assert s["max_position_error_m"] < 1e-4 and s["end_joint_error_rad"] < 1e-6
+
+
+def test_track_arc_bad_input_is_one_clear_line(tmp_path):
+    r = run("track_arc.py", "--radius", "0.05", "--out", "o", cwd=tmp_path)
+    assert r.returncode == 2
+    assert r.stderr.strip() == ("track_arc: no arc of radius 0.05 m joins points 0.2066 m apart "
+                                "(the chord must be at most 2R = 0.1 m)")
+    r = run("track_arc.py", "--vmax", "-1", "--out", "o", cwd=tmp_path)
+    assert r.returncode == 2 and "v_max = -1.0 must be a finite number > 0" in r.stderr
+
+
+def test_modal_validation_meets_the_target(tmp_path):
+    r = run("modal_validation.py", "--out", "m", cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    m = json.loads((tmp_path / "m" / "modal.json").read_text())
+    assert len(m["frequencies_hz"]) == 10
+    assert max(abs(e) for e in m["relative_error"]) < 0.05
+    assert all(abs(d) < 0.02 for d in m["hammer_vs_eigen_relative_difference"])
+    for f in ("mode_shapes.png", "frequencies_along_path.png", "hammer_frf.png"):
+        assert (tmp_path / "m" / f).stat().st_size > 10_000
+
+
+def test_modal_calibration_writes_back(tmp_path):
+    params = tmp_path / "params.yaml"
+    text = (ROOT / "models" / "params.yaml").read_text().replace("stiffness_tilt: 1e+07", "stiffness_tilt: 5e+05")
+    params.write_text(text)
+    r = run("modal_validation.py", "--calibrate", "--params", str(params), "--out", "m", cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    assert "stiffness_tilt: 5e+05" not in params.read_text()
+    m = json.loads((tmp_path / "m" / "modal.json").read_text())
+    assert max(abs(e) for e in m["relative_error"]) < 0.05
+
+
+def test_simulate_candidate(tmp_path):
+    r = run("simulate_candidate.py", "--vmax", "0.044", "--amax", "0.037", "--jmax", "0.045", "--out", "c", cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    c = json.loads((tmp_path / "c" / "candidate.json").read_text())
+    for key in ("Ob1_s", "Ob2_J", "Ob3_mm", "rms_components", "constraints", "residual_rms_mm",
+                "residual_peak_mm", "peak_motor_torque_Nm", "feasible"):
+        assert key in c
+    assert set(c["constraints"]) == {"position", "speed", "acceleration", "torque"}
+    assert c["Ob1_s"] == pytest.approx(6.729, abs=1e-3)     # Table 6's A limits on our arc
+    for f in ("joints.png", "torch_vibration.png"):
+        assert (tmp_path / "c" / f).stat().st_size > 10_000
+
+
+def test_quintic_vibration_scales_as_the_inverse_square_of_its_duration(tmp_path):
+    """--duration reaches the law: in this quasi-static regime Eq 57 follows the path
+    acceleration, which for a quintic scales as 1/T^2 (9 s against 11 s: (11/9)^2 = 1.49)."""
+    ob3 = {}
+    for T in ("9", "11"):
+        q = run("simulate_candidate.py", "--law", "quintic", "--duration", T, "--out", T, cwd=tmp_path)
+        assert q.returncode == 0, q.stderr
+        ob3[T] = json.loads((tmp_path / T / "candidate.json").read_text())["Ob3_mm"]
+    assert ob3["9"] / ob3["11"] == pytest.approx((11 / 9) ** 2, rel=0.05)
+
+
+@pytest.mark.parametrize("args, message", [
+    (["--vmax", "fast"], "simulate_candidate: argument --vmax: 'fast' is not a number"),
+    (["--amax", "0"], "simulate_candidate: argument --amax: 0 must be a finite number > 0"),
+    (["--law", "cubic"], "simulate_candidate: argument --law: 'cubic' does not exist; choose one of double_s, quintic, trapezoid"),
+])
+def test_simulate_candidate_bad_input(tmp_path, args, message):
+    r = run("simulate_candidate.py", *args, "--out", "c", cwd=tmp_path)
+    assert r.returncode == 2
+    assert r.stderr.strip() == message
+    assert "Traceback" not in r.stderr
+
+
+def test_optimize_trajectory_small(tmp_path):
+    r = run("optimize_trajectory.py", "--pop", "6", "--gen", "2", "--seed", "3", "--workers", "1",
+            "--out", "o", cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    o = tmp_path / "o"
+    header = (o / "pareto.csv").read_text().splitlines()[0]
+    assert header.startswith("v_max_m_s,a_max_m_s2,j_max_m_s3,Ob1_s,Ob2_J,Ob3_mm,g_position")
+    schemes = json.loads((o / "schemes.json").read_text())
+    assert set(schemes) == {"A", "B", "C"}
+    assert schemes["A"]["Ob1_s"] <= schemes["B"]["Ob1_s"] and schemes["A"]["Ob1_s"] <= schemes["C"]["Ob1_s"]
+    assert schemes["B"]["Ob3_mm"] <= schemes["A"]["Ob3_mm"]
+    assert len((o / "history.csv").read_text().splitlines()) == 3
+    assert (o / "fig11_pareto.png").stat().st_size > 10_000
+    assert "gen   2/2" in r.stdout
+
+
+def test_compare_quintic(tmp_path):
+    r = run("compare_quintic.py", "--out", "q", cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    c = json.loads((tmp_path / "q" / "compare.json").read_text())
+    assert set(c["laws"]) == {"dual_s_B", "quintic", "dual_s_B_zv", "dual_s_B_zvd", "time_optimal_upper_bounds"}
+    d, q = c["laws"]["dual_s_B"], c["laws"]["quintic"]
+    assert q["duration_s"] == pytest.approx(d["duration_s"])
+    change = d["Ob3_mm"] / q["Ob3_mm"] - 1
+    assert c["Ob3_change_dual_s_vs_quintic"] == pytest.approx(change)
+    # the verdict states the measured change and says whether the -43 % appears
+    assert f"{change:+.1%}" in c["verdict"]
+    assert c["claim_reproduced"] == (change <= -0.43)
+    assert ("is reproduced" in c["verdict"]) == c["claim_reproduced"]
+    # quasi-static: the ratio of Eq 57 follows the ratio of the RMS path accelerations (5 %)
+    acc = c["rms_path_acceleration_m_s2"]
+    assert d["Ob3_mm"] / q["Ob3_mm"] == pytest.approx(acc["dual_s_B"] / acc["quintic"], rel=0.05)
+    assert (tmp_path / "q" / "fig18_compare.png").stat().st_size > 10_000
+
+
+def test_render_diagrams(tmp_path):
+    r = run("render_diagrams.py", "--out", "d", cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    dot = (tmp_path / "d" / "candidate_reference.dot").read_text()
+    for name in ("path_timing_0", "pose_path", "synchronous_controller", "plant", "plant_state",
+                 "drive_torques", "flexible_structure", "log_torch_vibration"):
+        assert name in dot
+    fast = (tmp_path / "d" / "candidate.dot").read_text()
+    for name in ("path_projected_robot", "flexible_structure", "log_motor_power", "log_torch_vibration"):
+        assert name in fast
+
+
+def test_reproduce_paper_shrunken(tmp_path):
+    r = run("reproduce_paper.py", "--pop", "6", "--gen", "2", "--workers", "1", "--out", "p", cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    out = tmp_path / "p"
+    s = (out / "summary.md").read_text()
+    modal = json.loads((out / "modal" / "modal.json").read_text())
+    schemes = json.loads((out / "optimize" / "schemes.json").read_text())
+    compare = json.loads((out / "compare" / "compare.json").read_text())
+    run_info = json.loads((out / "run.json").read_text())
+    # the summary carries this run's numbers, not a template
+    assert " | ".join(f"{x:.3f}" for x in modal["frequencies_hz"][:3]) in s
+    for name, scheme in schemes.items():
+        assert f"| **{name} ours** | {scheme['v_max_m_s']:.4f} |" in s and f"{scheme['Ob1_s']:.3f}" in s
+    assert compare["verdict"] in s
+    assert f"{run_info['evaluations']} evaluations" in s and run_info["evaluations"] == 12
+    for fig in ("arm_poses.png", "modal/mode_shapes.png", "optimize/fig11_pareto.png",
+                "scheme_B/joints.png", "scheme_B/torch_vibration.png", "track_B/torch_pose.png",
+                "compare/fig18_compare.png"):
+        assert (out / fig).stat().st_size > 10_000, fig

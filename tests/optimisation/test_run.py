@@ -1,0 +1,154 @@
+import csv
+import dataclasses as dc
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+
+from weld_robot.optimisation import problem as problem_module
+from weld_robot.optimisation.problem import ProblemSpec, WeldTrajectoryProblem
+from weld_robot.optimisation.run import BatchRunner, RunSettings, objective_frame, run_nsga2
+from weld_robot.robot.params import DEFAULT_PARAMS
+from weld_robot.studies.optimisation_report import optimise
+
+
+def tiny(**kw) -> RunSettings:
+    return RunSettings(**({"pop": 8, "gen": 3, "seed": 7, "workers": 1} | kw))
+
+
+def quiet(s):
+    pass
+
+
+def test_tiny_nsga2_end_to_end_and_deterministic(tmp_path):
+    a = run_nsga2(tiny(), tmp_path / "a", log=quiet)
+    b = run_nsga2(tiny(), tmp_path / "b", log=quiet)
+    assert a["n_eval"] == b["n_eval"] == 24
+    np.testing.assert_array_equal(a["F"], b["F"])
+    np.testing.assert_array_equal(a["X"], b["X"])
+    # objectives are physical: durations within the bounds' dual-S durations, positive energy
+    assert np.all((a["F"][:, 0] > 5) & (a["F"][:, 0] < 12)) and np.all(a["F"][:, 1] > 0)
+    assert len(a["history"]) == 3 and len(a["evaluations"]) == 24
+
+
+@pytest.mark.parametrize("workers, batch", [(2, None), (1, 3), (2, 5)])
+def test_same_front_whatever_the_workers_or_the_batch_size(tmp_path, workers, batch):
+    ref = run_nsga2(tiny(), tmp_path / "ref", log=quiet)
+    other = run_nsga2(tiny(workers=workers, batch=batch), tmp_path / "other", log=quiet)
+    np.testing.assert_array_equal(ref["X"], other["X"])
+    # the pool's workers run single-threaded BLAS, and batches round differently: equal to rounding
+    np.testing.assert_allclose(ref["F"], other["F"], rtol=1e-9)
+
+
+def test_the_hypervolume_frame_comes_from_the_bounds_corners(tmp_path):
+    """The frame is the objectives' range over the 8 corners (fastest and slowest dual-S among
+    them), the same for every run of the problem; the front's hypervolume never falls."""
+    spec = ProblemSpec()
+    with BatchRunner(spec, workers=1) as runner:
+        frame = objective_frame(runner, spec)
+        lo, hi = spec.bounds()
+        slowest, fastest = runner(np.array([lo, hi]))
+    assert frame.ideal[0] == pytest.approx(fastest["F"][0]) and frame.nadir[0] == pytest.approx(slowest["F"][0])
+    r = run_nsga2(tiny(gen=4), tmp_path, log=quiet)
+    assert r["frame"] == frame
+    hv = [h["hypervolume"] for h in r["history"]]
+    assert np.all(np.diff(hv) >= -1e-12) and 0 < hv[-1] < 1.1**3
+
+
+def test_resume_after_a_kill(tmp_path):
+    out = tmp_path / "run"
+    script = ("import sys\nfrom weld_robot.optimisation.run import RunSettings\n"
+              "from weld_robot.studies.optimisation_report import optimise\n"
+              "if __name__ == '__main__':\n"
+              "    optimise(RunSettings(pop=8, gen=4, seed=3, workers=1), sys.argv[1])\n")
+    (tmp_path / "go.py").write_text(script)
+    p = subprocess.Popen([sys.executable, str(tmp_path / "go.py"), str(out)], cwd=tmp_path,
+                         stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    deadline = time.time() + 300
+    while time.time() < deadline:
+        h = out / "history.csv"
+        if h.exists() and len(h.read_text().splitlines()) >= 3:   # two generations done
+            break
+        time.sleep(0.02)
+    p.kill(); p.wait()
+    done_before = len((out / "history.csv").read_text().splitlines()) - 1
+    assert 2 <= done_before < 4, "the run was not interrupted mid-way"
+    lines = []
+    resumed = optimise(RunSettings(pop=8, gen=4, seed=3, workers=1), out, log=lines.append)
+    assert lines[0].startswith(f"resuming after generation {done_before}")
+    fresh = optimise(RunSettings(pop=8, gen=4, seed=3, workers=1), tmp_path / "fresh", log=quiet)
+    np.testing.assert_array_equal(resumed["F"], fresh["F"])
+    assert resumed["n_eval"] == fresh["n_eval"]
+    assert (out / "evaluations.csv").read_text() == (tmp_path / "fresh" / "evaluations.csv").read_text()
+
+
+def test_resume_refuses_other_settings(tmp_path):
+    run_nsga2(RunSettings(pop=6, gen=1, seed=1, workers=1), tmp_path, log=quiet)
+    with pytest.raises(ValueError, match="is a run with pop=6, seed=1, gen=1"):
+        run_nsga2(RunSettings(pop=8, gen=1, seed=1, workers=1), tmp_path, log=quiet)
+
+
+def test_dask_runner_against_a_local_cluster(tmp_path):
+    distributed = pytest.importorskip("distributed")
+    with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=True,
+                                  dashboard_address=None) as cluster:
+        r = run_nsga2(tiny(gen=2, scheduler=cluster.scheduler_address), tmp_path, log=quiet)
+    local = run_nsga2(tiny(gen=2), tmp_path / "local", log=quiet)
+    np.testing.assert_array_equal(r["X"], local["X"])
+    # a Dask worker's BLAS may thread differently: equal to rounding
+    np.testing.assert_allclose(r["F"], local["F"], rtol=1e-9)
+
+
+def test_infeasible_candidates_keep_their_constraint_values(tmp_path):
+    text = DEFAULT_PARAMS.read_text().replace("torque: [25.0, 12.0, 7.1, 16.0, 3.0, 5.0]",
+                                              "torque: [25.0, 1.0, 7.1, 16.0, 3.0, 5.0]")
+    params = tmp_path / "tight.yaml"
+    params.write_text(text)
+    problem = WeldTrajectoryProblem(ProblemSpec(params_path=str(params)))
+    out = problem.evaluate(np.array([[0.035, 0.036, 0.016]]), return_as_dictionary=True)
+    g = out["G"][0]
+    assert g[3] > 0                       # motor 2 needs ~2 N m > 1 N m
+    assert np.all(g[:3] < 0)
+    assert g[3] == pytest.approx(1.97 / 1.0 - 1, abs=0.05)
+
+
+def test_a_failing_candidate_is_marked_and_its_batch_goes_on(tmp_path, monkeypatch):
+    """Candidates whose simulation turns non-finite are scored failed with the reason; the others
+    of the same batch keep their scores."""
+    real = problem_module.worker_evaluator
+
+    class Broken:
+        def __init__(self, ev):
+            self.ev = ev
+
+        def law(self, *a):
+            return self.ev.law(*a)
+
+        def score(self, rec):
+            return self.ev.score(rec)
+
+        def simulate(self, laws):
+            recs = self.ev.simulate(laws)
+            return [dc.replace(r, torch_vibration=r.torch_vibration * np.nan) if law.v_max > 0.036 else r
+                    for law, r in zip(laws, recs)]
+
+    monkeypatch.setattr(problem_module, "worker_evaluator", lambda spec: Broken(real(spec)))
+    X = np.array([[0.030, 0.02, 0.02], [0.040, 0.02, 0.02], [0.032, 0.03, 0.03]])
+    res = problem_module.evaluate_rows(ProblemSpec(), X)
+    assert [r["status"] for r in res] == ["ok", "failed: simulation produced non-finite torch_vibration", "ok"]
+    alone = problem_module.evaluate_rows(ProblemSpec(), X[[0]])[0]
+    np.testing.assert_allclose(res[0]["F"], alone["F"], rtol=1e-9)
+    r = optimise(tiny(gen=2), tmp_path, log=quiet)
+    rows = list(csv.DictReader(open(tmp_path / "evaluations.csv")))
+    failed = [row for row in rows if row["status"] != "ok"]
+    assert failed and all(float(row["v_max"]) > 0.036 for row in failed)
+    assert all(float(x[0]) <= 0.036 for x, g in zip(r["X"], r["G"]) if np.all(g <= 0))
+
+
+def test_bad_law_or_vibration_name_is_refused():
+    with pytest.raises(ValueError, match="law 'cubic' does not exist; choose one of double_s"):
+        ProblemSpec(law="cubic")
+    with pytest.raises(ValueError, match="vibration objective 'rms' does not exist"):
+        ProblemSpec(vibration="rms")

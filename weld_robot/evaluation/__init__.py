@@ -1,0 +1,1 @@
+"""Candidates: path tables, the candidate record, objectives, and the evaluator that simulates them."""

@@ -1,0 +1,86 @@
+"""Objectives and constraints of a candidate (paper Sec 4.3-4.4, Eq 55-58), plain numpy.
+
+* Ob1 = T, the motion's duration (Eq 55).
+* Ob2 = sum_i int_0^T |tau_i omega_i| dt over the drives (Eq 56), with tau the motor-side
+  torque (drive inertia and motor damping included) and omega the motor speed, J.
+* Ob3 (Eq 57) = sum_j sqrt(1/T int_0^T (eps_j - mean eps_j)^2 dt) over the torch's six elastic
+  components; unit convention as the paper's Table 6: translations in mm, rotations in rad (their
+  RMS is ~100x smaller, so Ob3 is in effect the translational sum in mm).  All six are kept.
+  eps is the motion-induced part of the elastic displacement: the total minus the static gravity
+  deflection at the current pose.  (The total's RMS is dominated by how the gravity sag changes
+  along the path, the same for every timing; it is reported as ``Ob3_total_mm``.)
+* Eq 58 as normalised g <= 0: g_pos = max_i max_t |q_i| / q_max,i - 1, likewise speed,
+  acceleration and motor torque (per joint limits).
+* Residual vibration (beyond the paper): over the hold after the stop, the RMS and peak of the
+  norm of eps's translation (mm), i.e. its deviation from the final static deflection.
+
+Integrals are trapezoidal over the record's samples.
+"""
+from __future__ import annotations
+
+import dataclasses as dc
+
+import numpy as np
+
+from weld_robot.evaluation.record import CandidateRecord
+
+CONSTRAINTS = ("position", "speed", "acceleration", "torque")
+COMPONENTS = ("dx_mm", "dy_mm", "dz_mm", "rx_rad", "ry_rad", "rz_rad")
+UNIT = np.r_[1e3, 1e3, 1e3, 1.0, 1.0, 1.0]          # torch components to mm, rad
+
+
+@dc.dataclass(frozen=True)
+class JointLimits:
+    """Eq 58's limits, per joint (n,): rad, rad/s, rad/s^2, N m (motor side)."""
+    position: np.ndarray
+    velocity: np.ndarray
+    acceleration: np.ndarray
+    torque: np.ndarray
+
+
+def trapezoid(y: np.ndarray, t: np.ndarray) -> np.ndarray:
+    """int y dt over samples t (m,) of y (m, ...), trapezoidal."""
+    return np.sum(0.5 * (y[1:] + y[:-1]) * np.diff(t).reshape((-1,) + (1,) * (y.ndim - 1)), axis=0)
+
+
+def eq57_rms(eps: np.ndarray, t: np.ndarray, duration: float) -> np.ndarray:
+    """sqrt(1/T int_0^T (eps - mean eps)^2 dt) per component, eps (m, k) on t (m,) in [0, T]."""
+    return np.sqrt(trapezoid((eps - trapezoid(eps, t) / duration) ** 2, t) / duration)
+
+
+def score(record: CandidateRecord, limits: JointLimits) -> dict:
+    """Objectives, constraints and vibration metrics of a candidate's record."""
+    T = record.duration
+    t = record.t
+    during = t <= T + 1e-9
+    after = ~during
+    td = t[during]
+    eps = record.torch_vibration * UNIT
+    total = record.torch_total * UNIT
+    rms = eq57_rms(eps[during], td, T)
+    rms_total = eq57_rms(total[during], td, T)
+    energy = trapezoid(np.abs(record.motor_power[during]), td)
+    g = {
+        "position": float(np.max(np.abs(record.q[during]) / limits.position) - 1),
+        "speed": float(np.max(np.abs(record.v[during]) / limits.velocity) - 1),
+        "acceleration": float(np.max(np.abs(record.a[during]) / limits.acceleration) - 1),
+        "torque": float(np.max(np.abs(record.motor_torque[during]) / limits.torque) - 1),
+    }
+    out = {
+        "Ob1_s": float(T),
+        "Ob2_J": float(energy.sum()),
+        "Ob3_mm": float(rms.sum()),
+        "Ob3_total_mm": float(rms_total.sum()),
+        "energy_per_drive_J": energy,
+        "rms_components": dict(zip(COMPONENTS, rms)),
+        "rms_translation_mm": float(rms[:3].sum()),
+        "rms_rotation_rad": float(rms[3:].sum()),
+        "constraints": g,
+        "feasible": bool(all(v <= 0 for v in g.values())),
+        "peak_motor_torque_Nm": np.max(np.abs(record.motor_torque[during]), axis=0),
+    }
+    if after.any():
+        dev = np.linalg.norm(eps[after, :3], axis=1)
+        out["residual_rms_mm"] = float(np.sqrt(np.mean(dev**2)))
+        out["residual_peak_mm"] = float(dev.max())
+    return out

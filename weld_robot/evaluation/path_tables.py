@@ -1,0 +1,245 @@
+"""Everything that depends on the configuration alone, tabulated once along the weld path.
+
+Every candidate follows the same geometric path; only its timing s(t) differs (DESIGN.md's lever).
+With q(s) from IK along the path, q' = dq/ds and q'' = d2q/ds2 (exact, from J, Jdot and the path's
+derivatives), any candidate's rigid motion is q(s), qdot = q' sdot, qddot = q' sddot + q'' sdot^2, and:
+
+* motor torques (path-projected Eq 15): tau_m(s) = a(s) sddot + b(s) sdot^2 + d(s) sdot + g(s),
+  with a = T M q', b = T (M q'' + c(q, q')), d = T D q', g = T g(q), T = G^-T / i
+  (:class:`RigidTables`);
+* the flexible structure on a fixed Ritz basis V (:mod:`weld_robot.flex.reduction`):
+  M_r(s), C_r(s), K_r(s) and the torch map.  The reduced coordinates are split x = x_s(s) + y,
+  x_s the static gravity response (tabulated, exact), y the motion-induced part driven by
+  f_1(s) sddot + f_2(s) sdot^2 + f_3(s) sdot (inertial loads, and the x_s terms they imply), and
+  stepped by the exact first-order-hold discretisation for a step h (:class:`FlexTables`).
+
+Tables are linear in s between grid points (``grid`` for the rigid part, ``flex_grid`` for the
+structure).  Every per-step function takes arrays over a batch of N candidates.
+"""
+from __future__ import annotations
+
+import dataclasses as dc
+
+import numpy as np
+
+from weld_robot.flex.modal import natural_modes
+from weld_robot.flex.model import FlexModel
+from weld_robot.flex.reduction import foh_discretisation, ritz_basis
+from weld_robot.robot.dynamics import RobotDynamics, motor_power, motor_speed, motor_torque
+
+
+def locate(grid: np.ndarray, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Segment indices (N,) and weights (N,) of points x (N,) in a sorted grid, clamped to its ends."""
+    x = np.clip(np.asarray(x, float), grid[0], grid[-1])
+    i = np.clip(np.searchsorted(grid, x, side="right") - 1, 0, len(grid) - 2)
+    return i, (x - grid[i]) / (grid[i + 1] - grid[i])
+
+
+def lerp(grid: np.ndarray, table: np.ndarray, x: np.ndarray) -> np.ndarray:
+    """Linear interpolation of table (k, ...) at x (N,) along its first axis: (N, ...)."""
+    i, w = locate(grid, np.atleast_1d(x))
+    w = w.reshape(w.shape + (1,) * (table.ndim - 1))
+    return (1 - w) * table[i] + w * table[i + 1]
+
+
+@dc.dataclass(frozen=True)
+class RigidMotion:
+    """The rigid robot at path states: arrays (N, n) rad, rad/s, rad/s^2, N m (motor side), W."""
+    q: np.ndarray
+    v: np.ndarray
+    a: np.ndarray
+    motor_torque: np.ndarray
+    motor_power: np.ndarray
+
+
+@dc.dataclass(frozen=True)
+class RigidTables:
+    """q(s), q'(s), q''(s) and the path-projected motor-torque coefficients along the path."""
+    s: np.ndarray            # (k,) m
+    q: np.ndarray            # (k, n) rad
+    q1: np.ndarray           # (k, n) rad/m
+    q2: np.ndarray           # (k, n) rad/m^2
+    tau_a: np.ndarray        # (k, n) N m per m/s^2 (motor side)
+    tau_b: np.ndarray        # (k, n) N m per (m/s)^2
+    tau_d: np.ndarray        # (k, n) N m per m/s
+    tau_g: np.ndarray        # (k, n) N m
+    motor_rate: np.ndarray   # (k, n) motor rad/s per m/s
+
+    def motion(self, s, sd, sdd) -> RigidMotion:
+        """The rigid motion at path states s, sd, sdd (N,) m, m/s, m/s^2 (or scalars)."""
+        s, sd, sdd = (np.atleast_1d(np.asarray(x, float)) for x in (s, sd, sdd))
+        i, w = locate(self.s, s)
+        w = w[:, None]
+        row = lambda t: (1 - w) * t[i] + w * t[i + 1]
+        sd_, sdd_ = sd[:, None], sdd[:, None]
+        sd2 = sd_ * sd_
+        q1 = row(self.q1)
+        tau = row(self.tau_a) * sdd_ + row(self.tau_b) * sd2 + row(self.tau_d) * sd_ + row(self.tau_g)
+        return RigidMotion(row(self.q), q1 * sd_, q1 * sdd_ + row(self.q2) * sd2, tau,
+                           motor_power(tau, row(self.motor_rate) * sd_))
+
+
+def rigid_tables(dyn: RobotDynamics, path, q_start: np.ndarray, grid: int = 401) -> RigidTables:
+    """IK along ``path`` from ``q_start`` (each point seeded by the last) and the
+    path-projected dynamics at ``grid`` points.
+
+    Raises:
+        IKError: a point of the path is unreachable or needs a joint beyond its limits.
+    """
+    arm = dyn.arm
+    ctx = dyn.plant.CreateDefaultContext()
+    s_grid = np.linspace(0.0, path.length, grid)
+    q, q1, q2 = [], [], []
+    qk = np.asarray(q_start, float)
+    for s in s_grid:
+        qk = arm.ik(path.pose(s), qk, context=ctx)
+        _, _, V1, A1 = path.evaluate(s, 1.0, 0.0)
+        arm.set_state(ctx, qk)
+        J = arm.jacobian(ctx)
+        dq = np.linalg.solve(J, V1)
+        arm.set_state(ctx, qk, dq)
+        ddq = np.linalg.solve(J, A1 - arm.bias(ctx))
+        q.append(qk.copy()); q1.append(dq); q2.append(ddq)
+    q, q1, q2 = np.array(q), np.array(q1), np.array(q2)
+    n = dyn.n
+    z = np.zeros(n)
+    to_motor = lambda tau: motor_torque(tau, dyn.G_inv_T, dyn.ratio)
+    a, b, d, g = [], [], [], []
+    for qk, dq, ddq in zip(q, q1, q2):
+        dyn.set_state(ctx, qk)
+        tau0 = dyn.joint_torques(ctx, z, gravity=False, damping=False)   # zero at rest
+        a.append(to_motor(dyn.joint_torques(ctx, dq, gravity=False, damping=False) - tau0))
+        d.append(to_motor(dyn.damping @ dq))
+        g.append(to_motor(dyn.joint_torques(ctx, z, gravity=True, damping=False)))
+        dyn.set_state(ctx, qk, dq)
+        b.append(to_motor(dyn.joint_torques(ctx, ddq, gravity=False, damping=False)))
+    return RigidTables(s_grid, q, q1, q2, *map(np.array, (a, b, d, g)),
+                       motor_speed(q1, dyn.G, dyn.ratio))
+
+
+@dc.dataclass(frozen=True)
+class FlexTables:
+    """The reduced structure along the path, for a batch of candidates stepped every ``step`` s.
+
+    A candidate's structure state is z = [y; y'] (2r,), y the motion-induced Ritz coordinates,
+    plus the load on y at its last update (r,).
+    """
+    s: np.ndarray               # (k,) m
+    trans: np.ndarray           # (k, 2r, 4r): [Phi | Gam0 | Gam1] of the FOH step
+    loads: np.ndarray           # (k, 3, r): load on y per unit sddot, sdot^2, sdot
+    torch: np.ndarray           # (k, 6, r): torch elastic displacement per unit y
+    torch_static: np.ndarray    # (k, 6): static gravity deflection of the torch, reduced model
+    static_full: np.ndarray     # (k, 6): the same, full model
+    quasi_static: np.ndarray    # (k, 6, 3): torch quasi-static displacement per sddot, sdot^2, sdot
+    frequencies_hz: np.ndarray  # (k, m): the full model's first natural frequencies along the path
+    basis: np.ndarray           # (N, r): the Ritz vectors, U = basis @ y
+    step: float                 # s, h
+    first_mode_hz: float        # at mid-path
+    first_mode_damping: float   # damping ratio of that mode
+
+    @property
+    def r(self) -> int:
+        return self.loads.shape[2]
+
+    def initial_state(self, count: int) -> tuple[np.ndarray, np.ndarray]:
+        """At rest in static equilibrium (no motion-induced deflection): z (count, 2r), f (count, r)."""
+        return np.zeros((count, 2 * self.r)), np.zeros((count, self.r))
+
+    def load(self, s, sd, sdd) -> np.ndarray:
+        """Load on y (N, r) at path states (N,): f_1 sddot + f_2 sdot^2 + f_3 sdot."""
+        i, w = locate(self.s, s)
+        w = w[:, None, None]
+        L = (1 - w) * self.loads[i] + w * self.loads[i + 1]
+        return L[:, 0] * sdd[:, None] + L[:, 1] * (sd * sd)[:, None] + L[:, 2] * sd[:, None]
+
+    def advance(self, z: np.ndarray, f0: np.ndarray, s1, sd1, sdd1) -> tuple[np.ndarray, np.ndarray]:
+        """One step of every candidate to its path state 1 (N,): (z1 (N, 2r), f1 (N, r)).  The
+        transition is interpolated at s1 (s moves < 0.1 mm in a step at welding speeds)."""
+        f1 = self.load(s1, sd1, sdd1)
+        zf = np.concatenate([z, f0, f1], axis=1)
+        i, w = locate(self.s, s1)
+        lo = np.matmul(self.trans[i], zf[:, :, None])[:, :, 0]
+        hi = np.matmul(self.trans[i + 1], zf[:, :, None])[:, :, 0]
+        return (1 - w)[:, None] * lo + w[:, None] * hi, f1
+
+    def torch_parts(self, z: np.ndarray, s, sd, sdd) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(total, motion-induced, quasi-static motion-induced) torch elastic displacement
+        (N, 6) [m; rad] of states z (N, 2r) at path states (N,)."""
+        i, w = locate(self.s, s)
+        y = z[:, :self.r, None]
+        vib = ((1 - w)[:, None] * np.matmul(self.torch[i], y)[:, :, 0]
+               + w[:, None] * np.matmul(self.torch[i + 1], y)[:, :, 0])
+        static = (1 - w)[:, None] * self.torch_static[i] + w[:, None] * self.torch_static[i + 1]
+        Q = (1 - w)[:, None, None] * self.quasi_static[i] + w[:, None, None] * self.quasi_static[i + 1]
+        qs = Q[:, :, 0] * sdd[:, None] + Q[:, :, 1] * (sd * sd)[:, None] + Q[:, :, 2] * sd[:, None]
+        return vib + static, vib, qs
+
+    def static_torch(self, s: np.ndarray, reduced: bool = True) -> np.ndarray:
+        """Torch static deflection under gravity (m, 6) at path positions s (m,)."""
+        return lerp(self.s, self.torch_static if reduced else self.static_full, s)
+
+
+def flex_tables(model: FlexModel, rigid: RigidTables, grid: int = 41, step: float = 0.01,
+                modes: int = 10, frequencies: int = 6) -> FlexTables:
+    """The reduced structure at ``grid`` points along the path (see the module docstring)."""
+    s_f = np.linspace(0.0, rigid.s[-1], grid)
+    q_f, q1_f, q2_f = (lerp(rigid.s, t, s_f) for t in (rigid.q, rigid.q1, rigid.q2))
+    g_field = model.gravity_field()
+    zero = np.zeros(q_f.shape[1])
+    mats = []
+    for qk, dq, ddq in zip(q_f, q1_f, q2_f):
+        S = model.matrices(qk)
+        N1 = model.rigid_accelerations(qk, zero, dq)
+        N2 = model.rigid_accelerations(qk, dq, ddq)
+        mats.append((S, N1, N2))
+    mid = grid // 2
+    V = ritz_basis([(S.M, S.K, np.column_stack([S.M @ g_field, S.M @ N1, S.M @ N2]))
+                    for S, N1, N2 in (mats[0], mats[mid], mats[-1])], reference=1, modes=modes)
+    trans, f1, f2, torch, Ms, Cs, xs, st_red, st_full, freqs, Kinv = ([] for _ in range(11))
+    for S, N1, N2 in mats:
+        Mr, Cr, Kr = V.T @ S.M @ V, V.T @ S.C @ V, V.T @ S.K @ V
+        xs.append(np.linalg.solve(Kr, V.T @ S.M @ g_field))
+        st_full.append(S.torch_map @ np.linalg.solve(S.K, S.M @ g_field))
+        trans.append(np.concatenate(foh_discretisation(Mr, Cr, Kr, step), axis=1))
+        f1.append(-V.T @ S.M @ N1); f2.append(-V.T @ S.M @ N2)
+        torch.append(S.torch_map @ V)
+        Ms.append(Mr); Cs.append(Cr); Kinv.append(np.linalg.inv(Kr))
+        st_red.append(torch[-1] @ xs[-1])
+        freqs.append(natural_modes(S.M, S.K, frequencies)[0])
+    # x = x_s(s) + y: x_s the static gravity response (smooth in s, handled exactly); y obeys
+    # M y'' + C y' + K y = f_1 sddot + f_2 sdot^2 - M (x_s' sddot + x_s'' sdot^2) - C x_s' sdot
+    xs, Ms, Cs = np.array(xs), np.array(Ms), np.array(Cs)
+    dxs = np.gradient(xs, s_f, axis=0)
+    ddxs = np.gradient(dxs, s_f, axis=0)
+    f1 = np.array(f1) - np.einsum("kij,kj->ki", Ms, dxs)
+    f2 = np.array(f2) - np.einsum("kij,kj->ki", Ms, ddxs)
+    f3 = -np.einsum("kij,kj->ki", Cs, dxs)
+    loads = np.stack([f1, f2, f3], axis=1)                               # (k, 3, r)
+    torch = np.array(torch)
+    quasi = np.einsum("kir,krs,kjs->kij", torch, np.array(Kinv), loads)   # (k, 6, 3)
+    S_mid = mats[mid][0]
+    f, phi = natural_modes(S_mid.M, S_mid.K, 1)
+    zeta = float(phi[:, 0] @ S_mid.C @ phi[:, 0] / (4 * np.pi * f[0]))
+    return FlexTables(s_f, np.array(trans), loads, torch, np.array(st_red), np.array(st_full),
+                      quasi, np.array(freqs), V, step, float(f[0]), zeta)
+
+
+@dc.dataclass(frozen=True)
+class PathTables:
+    """The rigid tables, and the structure's when it was tabulated, along ``path``."""
+    path: object
+    rigid: RigidTables
+    flex: FlexTables | None
+
+    @property
+    def length(self) -> float:
+        return float(self.rigid.s[-1])
+
+
+def path_tables(dyn: RobotDynamics, path, q_start: np.ndarray, model: FlexModel | None = None,
+                grid: int = 401, flex_grid: int = 41, flex_step: float = 0.01,
+                modes: int = 10) -> PathTables:
+    """Tabulate ``path`` for the robot ``dyn`` and, when ``model`` is given, its structure."""
+    rigid = rigid_tables(dyn, path, q_start, grid)
+    flex = None if model is None else flex_tables(model, rigid, flex_grid, flex_step, modes)
+    return PathTables(path, rigid, flex)

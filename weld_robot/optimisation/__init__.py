@@ -1,0 +1,1 @@
+"""NSGA-II: the problem (evaluates only) and the run (algorithm, seed, runner, checkpoints)."""

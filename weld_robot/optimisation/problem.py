@@ -1,0 +1,122 @@
+"""The NSGA-II problem (paper Sec 4.5, 5.1), in the style of pymoo's core/problem.py: it only
+evaluates.  Algorithm, termination, seed and runner are chosen outside it (:mod:`.run`).
+
+Each row x of the population is one timing of the weld path (its law family decides what x is:
+``(v_max, a_max, j_max)`` of a dual-S family, or the duration of a quintic); F = (Ob1 s, Ob2 J,
+vibration mm) with the vibration objective chosen by the spec (Eq 57 by default), G = Eq 58's four
+normalised constraints (<= 0).  The population is simulated in batches (one Drake diagram steps a
+batch in lockstep); a candidate that fails is scored F = FAILED_F, G = +1 with its reason as
+``status``, without failing its batch.
+"""
+from __future__ import annotations
+
+import dataclasses as dc
+from typing import Callable
+
+import numpy as np
+from pymoo.core.problem import Problem
+
+from weld_robot.evaluation.objectives import CONSTRAINTS
+from weld_robot.evaluation.evaluator import CandidateEvaluator, EvaluatorSettings
+from weld_robot.robot.params import DEFAULT_PARAMS, load_params
+
+FAILED_F = 1e6           # objective value given to a failed candidate
+VIBRATION = {"eq57": "Ob3_mm"}
+LAW_FAMILIES = ("double_s",)
+
+
+@dc.dataclass(frozen=True)
+class ProblemSpec:
+    """Everything a worker needs to build its evaluator and score rows x (picklable)."""
+    params_path: str = str(DEFAULT_PARAMS)
+    settings: EvaluatorSettings = dc.field(default_factory=EvaluatorSettings)
+    law: str = "double_s"
+    vibration: str = "eq57"
+    lower: tuple | None = None      # bounds of x; None: the task's
+    upper: tuple | None = None
+
+    def __post_init__(self) -> None:
+        if self.law not in LAW_FAMILIES:
+            raise ValueError(f"law {self.law!r} does not exist; choose one of {', '.join(LAW_FAMILIES)}")
+        if self.vibration not in VIBRATION:
+            raise ValueError(f"vibration objective {self.vibration!r} does not exist; "
+                             f"choose one of {', '.join(VIBRATION)}")
+
+    def bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        task = load_params(self.params_path).task
+        lo = np.array(task.lower if self.lower is None else self.lower, float)
+        hi = np.array(task.upper if self.upper is None else self.upper, float)
+        if lo.shape != (3,) or hi.shape != (3,) or np.any(lo <= 0) or np.any(lo >= hi):
+            raise ValueError(f"bounds lower {lo.tolist()} and upper {hi.tolist()} must be three "
+                             "positive values each, lower < upper")
+        return lo, hi
+
+
+_EVALUATORS: dict = {}   # per process: spec -> CandidateEvaluator
+
+
+def worker_evaluator(spec: ProblemSpec) -> CandidateEvaluator:
+    """The evaluator of this process for ``spec``, built once (no Drake object crosses a process
+    boundary: each worker builds its own path tables)."""
+    key = (spec.params_path, spec.settings)
+    if key not in _EVALUATORS:
+        _EVALUATORS[key] = CandidateEvaluator(load_params(spec.params_path), settings=spec.settings)
+    return _EVALUATORS[key]
+
+
+def evaluate_rows(spec: ProblemSpec, X: np.ndarray) -> list[dict]:
+    """Score the rows of X (m, n_var) in one batch: per row ``F`` (3,), ``G`` (4,), ``status``."""
+    ev = worker_evaluator(spec)
+    out: list[dict | None] = [None] * len(X)
+    laws, rows = [], []
+    for k, x in enumerate(np.atleast_2d(X)):
+        try:
+            laws.append(ev.law(spec.law, *map(float, x)))
+            rows.append(k)
+        except ValueError as err:
+            out[k] = _failed(err)
+    if laws:
+        try:
+            records = ev.simulate(laws)
+        except Exception:                   # a failure of the batch's simulation: one at a time
+            records = [None] * len(laws)
+        for k, law, rec in zip(rows, laws, records):
+            try:
+                rec = ev.simulate([law])[0] if rec is None else rec
+                rec.check_finite()
+                out[k] = _scored(spec, ev.score(rec))
+            except (ValueError, RuntimeError, np.linalg.LinAlgError) as err:
+                out[k] = _failed(err)
+    return out
+
+
+def _scored(spec: ProblemSpec, m: dict) -> dict:
+    return {"F": np.array([m["Ob1_s"], m["Ob2_J"], m[VIBRATION[spec.vibration]]]),
+            "G": np.array([m["constraints"][c] for c in CONSTRAINTS]), "status": "ok"}
+
+
+def _failed(err: Exception) -> dict:
+    return {"F": np.full(3, FAILED_F), "G": np.ones(len(CONSTRAINTS)), "status": f"failed: {err}"}
+
+
+class WeldTrajectoryProblem(Problem):
+    """Rows x within the spec's bounds, scored by ``evaluate`` (rows (m, n_var) -> one dict per
+    row with ``F``, ``G``, ``status``); see the module docstring."""
+
+    def __init__(self, spec: ProblemSpec, evaluate: Callable[[np.ndarray], list[dict]] | None = None,
+                 **kwargs) -> None:
+        self.spec = spec
+        self.evaluate_rows = (lambda X: evaluate_rows(spec, X)) if evaluate is None else evaluate
+        xl, xu = spec.bounds()
+        super().__init__(n_var=len(xl), n_obj=3, n_ieq_constr=len(CONSTRAINTS), xl=xl, xu=xu, **kwargs)
+
+    def _evaluate(self, X, out, *args, **kwargs) -> None:
+        results = self.evaluate_rows(np.asarray(X, float))
+        out["F"] = np.array([r["F"] for r in results])
+        out["G"] = np.array([r["G"] for r in results])
+        out["status"] = np.array([r["status"] for r in results], dtype=object)
+
+    def __getstate__(self):
+        state = self.__dict__.copy()
+        state["evaluate_rows"] = None          # a runner's closure is not part of the checkpoint
+        return state

@@ -1,0 +1,233 @@
+"""The NSGA-II run (paper Sec 4.5, 5.1): algorithm, seed, runner, hypervolume frame, checkpoints.
+
+* Algorithm: NSGA-II with SBX and polynomial mutation, distribution index 20 (as the paper).
+* Runner (:class:`BatchRunner`): the population is split into batches that are simulated in a
+  local process pool (default 2 workers, each building its evaluator once), on a Dask cluster
+  (``scheduler``), or in this process (``workers=1``).  A candidate's result does not depend on
+  the batch it ran in, so the front does not depend on the worker count or the batch size.
+* Hypervolume: in a fixed frame derived once from the problem (:func:`objective_frame`, from the
+  bounds' corners), never from a generation; comparable between runs of the same problem.
+* Checkpoint: after every generation ``checkpoint.pkl`` (atomic) holds the algorithm, the history
+  and every evaluation; started again on the same folder the run resumes.  What a generation
+  means for result files is the caller's ``on_generation``.
+"""
+from __future__ import annotations
+
+import dataclasses as dc
+import itertools
+import math
+import os
+import pickle
+import time
+from functools import partial
+from pathlib import Path
+from typing import Callable
+
+import numpy as np
+from pymoo.algorithms.moo.nsga2 import NSGA2
+from pymoo.indicators.hv import HV
+from pymoo.operators.crossover.sbx import SBX
+from pymoo.operators.mutation.pm import PM
+from pymoo.termination import get_termination
+
+from weld_robot.atomic import write_atomic
+from weld_robot.optimisation.problem import ProblemSpec, WeldTrajectoryProblem, evaluate_rows, worker_evaluator
+
+HV_REFERENCE = 1.1        # reference point, in objectives scaled to [0, 1] by the frame
+
+
+@dc.dataclass
+class RunSettings:
+    pop: int = 50
+    gen: int = 50
+    seed: int = 1
+    workers: int = 2
+    scheduler: str | None = None
+    batch: int | None = None         # candidates per batch; None: the population split over the workers
+    spec: ProblemSpec = dc.field(default_factory=ProblemSpec)
+
+
+def make_algorithm(pop: int) -> NSGA2:
+    """NSGA-II with the paper's operators: SBX and polynomial mutation, distribution index 20."""
+    return NSGA2(pop_size=pop, crossover=SBX(eta=20, prob=0.9), mutation=PM(eta=20),
+                 eliminate_duplicates=True)
+
+
+_THREAD_VARS = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")
+
+
+def _warm(spec: ProblemSpec) -> None:
+    worker_evaluator(spec)
+
+
+class BatchRunner:
+    """Scores rows x in batches: a process pool, a Dask cluster, or this process.
+
+    Use as a context manager, or call :meth:`close`.
+    """
+
+    def __init__(self, spec: ProblemSpec, workers: int = 2, scheduler: str | None = None,
+                 batch: int | None = None) -> None:
+        if workers < 1:
+            raise ValueError(f"workers = {workers} must be >= 1")
+        if batch is not None and batch < 1:
+            raise ValueError(f"batch = {batch} must be >= 1")
+        self.spec, self.batch = spec, batch
+        self._pool = self._client = None
+        if scheduler:
+            from dask.distributed import Client
+            self._client = Client(scheduler)
+            self.workers = max(1, len(self._client.scheduler_info()["workers"]))
+        else:
+            self.workers = workers
+            if workers > 1:
+                import multiprocessing as mp
+                # one BLAS thread per worker: the workers' small matrix products would otherwise
+                # oversubscribe the cores (the variables are read when a spawned worker imports numpy)
+                saved = {k: os.environ.get(k) for k in _THREAD_VARS}
+                os.environ.update({k: "1" for k in _THREAD_VARS})
+                try:
+                    self._pool = mp.get_context("spawn").Pool(workers, initializer=_warm, initargs=(spec,))
+                finally:
+                    for k, v in saved.items():
+                        if v is None:
+                            os.environ.pop(k, None)
+                        else:
+                            os.environ[k] = v
+
+    def batches(self, X: np.ndarray) -> list[np.ndarray]:
+        size = self.batch or max(1, math.ceil(len(X) / self.workers))
+        return [X[i:i + size] for i in range(0, len(X), size)]
+
+    def __call__(self, X: np.ndarray) -> list[dict]:
+        """One result dict (F, G, status) per row of X, in order."""
+        parts = self.batches(np.atleast_2d(np.asarray(X, float)))
+        fn = partial(evaluate_rows, self.spec)
+        if self._client is not None:
+            done = self._client.gather(self._client.map(fn, parts, pure=False))
+        elif self._pool is not None:
+            done = self._pool.map(fn, parts, chunksize=1)
+        else:
+            done = [fn(p) for p in parts]
+        return list(itertools.chain.from_iterable(done))
+
+    def close(self) -> None:
+        if self._pool is not None:
+            self._pool.close()
+            self._pool.join()
+            self._pool = None
+        if self._client is not None:
+            self._client.close()
+            self._client = None
+
+    def __enter__(self) -> "BatchRunner":
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+
+@dc.dataclass(frozen=True)
+class ObjectiveFrame:
+    """A fixed normalisation of the objectives: (F - ideal) / (nadir - ideal), reference 1.1."""
+    ideal: tuple
+    nadir: tuple
+
+    def hypervolume(self, F: np.ndarray) -> float:
+        """Hypervolume of the points F (m, k) in this frame (0 for none)."""
+        F = np.atleast_2d(np.asarray(F, float))
+        if F.size == 0:
+            return 0.0
+        lo, hi = np.array(self.ideal), np.array(self.nadir)
+        Fn = (F - lo) / np.where(hi > lo, hi - lo, 1.0)
+        return float(HV(ref_point=np.full(F.shape[1], HV_REFERENCE))(Fn))
+
+
+def corners(lower: np.ndarray, upper: np.ndarray) -> np.ndarray:
+    """The 2^n corners (2^n, n) of the box [lower, upper]."""
+    return np.array(list(itertools.product(*zip(lower, upper))), float)
+
+
+def objective_frame(runner: Callable[[np.ndarray], list[dict]], spec: ProblemSpec) -> ObjectiveFrame:
+    """The frame from the problem alone: each objective's range over the corners of the bounds
+    (for the dual-S families the durations of the fastest and slowest corner; likewise energy
+    and vibration), scored once."""
+    lo, hi = spec.bounds()
+    res = [r for r in runner(corners(lo, hi)) if r["status"] == "ok"]
+    if not res:
+        raise RuntimeError("no corner of the bounds could be simulated: no frame for the hypervolume")
+    F = np.array([r["F"] for r in res])
+    return ObjectiveFrame(tuple(F.min(axis=0)), tuple(F.max(axis=0)))
+
+
+def feasible_front(F: np.ndarray, G: np.ndarray) -> np.ndarray:
+    """The feasible points of (F, G) (rows)."""
+    return F[np.all(G <= 0, axis=1)]
+
+
+def run_nsga2(run: RunSettings, out_dir: str | Path, log: Callable[[str], None] = print,
+              on_generation: Callable[[dict], None] | None = None) -> dict:
+    """Run (or resume) the optimisation in ``out_dir`` (``checkpoint.pkl``).
+
+    ``on_generation(state)`` is called after each generation's checkpoint, with ``history``
+    (one row per generation), ``evaluations`` (every individual of every generation), ``frame``
+    and ``pop``.  Returns the final front's arrays, the history, the evaluations and the frame.
+    """
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    ckpt = out_dir / "checkpoint.pkl"
+    key = {"pop": run.pop, "seed": run.seed, "gen": run.gen, "spec": run.spec}
+    with BatchRunner(run.spec, run.workers, run.scheduler, run.batch) as runner:
+        problem = WeldTrajectoryProblem(run.spec, runner)
+        if ckpt.exists():
+            state = pickle.loads(ckpt.read_bytes())
+            if state["key"] != key:
+                k = state["key"]
+                raise ValueError(f"{ckpt} is a run with pop={k['pop']}, seed={k['seed']}, gen={k['gen']} "
+                                 f"(law {k['spec'].law}, vibration {k['spec'].vibration}); use another "
+                                 "--out or the same settings")
+            algorithm, history, evaluations, frame = (state[k] for k in ("algorithm", "history",
+                                                                         "evaluations", "frame"))
+            algorithm.problem = problem
+            algorithm.evaluator.n_eval = state["n_eval"]
+            log(f"resuming after generation {algorithm.n_gen - 1} ({state['n_eval']} evaluations) in {out_dir}")
+        else:
+            frame = objective_frame(runner, run.spec)
+            algorithm = make_algorithm(run.pop)
+            algorithm.setup(problem, termination=get_termination("n_gen", run.gen), seed=run.seed,
+                            verbose=False)
+            history, evaluations = [], []
+            log(f"hypervolume frame (from the bounds' corners): ideal {np.round(frame.ideal, 6).tolist()}, "
+                f"nadir {np.round(frame.nadir, 6).tolist()}, reference {HV_REFERENCE}")
+        t_start = time.time()
+        gens_done_here = 0
+        while algorithm.has_next():
+            algorithm.next()
+            gens_done_here += 1
+            pop = algorithm.pop
+            F, G = pop.get("F"), pop.get("G")
+            feas = np.all(G <= 0, axis=1)
+            opt = algorithm.opt
+            front = feasible_front(opt.get("F"), opt.get("G"))
+            hv = frame.hypervolume(front)
+            elapsed = time.time() - t_start
+            done = algorithm.n_gen - 1          # pymoo counts the next generation
+            left = (run.gen - done) * elapsed / gens_done_here
+            history.append({"generation": done, "evaluations": algorithm.evaluator.n_eval,
+                            "feasible": int(feas.sum()), "front_size": len(front),
+                            "hypervolume": hv, "elapsed_s": elapsed})
+            evaluations += [{"generation": done, "X": ind.X, "F": ind.F, "G": ind.G,
+                             "status": ind.get("status") or "ok"} for ind in pop]
+            blob = pickle.dumps({"algorithm": algorithm, "history": history, "evaluations": evaluations,
+                                 "frame": frame, "key": key, "n_eval": algorithm.evaluator.n_eval})
+            write_atomic(ckpt, blob)
+            if on_generation is not None:
+                on_generation({"history": history, "evaluations": evaluations, "frame": frame, "pop": pop})
+            log(f"gen {done:3d}/{run.gen}: {algorithm.evaluator.n_eval} evaluations, "
+                f"{int(feas.sum())}/{len(pop)} feasible, front {len(front)}, hypervolume {hv:.4f}, "
+                f"~{left:.0f} s left")
+    opt = algorithm.opt
+    return {"X": opt.get("X"), "F": opt.get("F"), "G": opt.get("G"),
+            "status": [s if s is not None else "ok" for s in opt.get("status")],
+            "history": history, "evaluations": evaluations, "frame": frame,
+            "n_eval": algorithm.evaluator.n_eval}

@@ -1,0 +1,38 @@
+"""Result files: JSON and CSV, written through the one atomic writer."""
+from __future__ import annotations
+
+import csv
+import io
+import json
+from pathlib import Path
+
+import numpy as np
+
+from weld_robot.atomic import write_atomic
+
+
+def plain(obj):
+    """numpy arrays and scalars (nested in dicts, lists, tuples) as plain Python values."""
+    if isinstance(obj, dict):
+        return {k: plain(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [plain(v) for v in obj]
+    if isinstance(obj, np.ndarray):
+        return plain(obj.tolist())
+    if isinstance(obj, np.generic):
+        return obj.item()
+    return obj
+
+
+def write_json(data: dict, path: str | Path) -> Path:
+    """``data`` as indented JSON, atomically."""
+    return write_atomic(path, json.dumps(plain(data), indent=2))
+
+
+def write_csv(path: str | Path, header: list[str], rows) -> Path:
+    """A CSV file with ``header`` and ``rows`` (iterables of values), atomically."""
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(header)
+    w.writerows(plain(list(r)) for r in rows)
+    return write_atomic(path, buf.getvalue())

@@ -1,0 +1,125 @@
+"""The optimisation's files (Fig 11, Table 6): history.csv and evaluations.csv every generation,
+then pareto.csv, schemes.json, frame.json, fig11_pareto.png and hypervolume.png."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from weld_robot import paper
+from weld_robot.evaluation.evaluator import CandidateEvaluator
+from weld_robot.evaluation.objectives import CONSTRAINTS
+from weld_robot.optimisation.run import HV_REFERENCE, RunSettings, run_nsga2
+from weld_robot.studies.candidate_report import candidate_summary
+from weld_robot.studies.files import write_csv, write_json
+from weld_robot.studies.plotting import plt, save
+
+HISTORY_COLUMNS = ["generation", "evaluations", "feasible", "front_size", "hypervolume", "elapsed_s"]
+
+
+def objective_names(vibration: str = "eq57") -> list[str]:
+    return ["Ob1_s", "Ob2_J", {"eq57": "Ob3_mm"}.get(vibration, f"{vibration}_mm")]
+
+
+def write_generation(out_dir: Path, state: dict, variables: list[str], objectives: list[str]) -> None:
+    """history.csv (with the fixed hypervolume frame in its last columns) and evaluations.csv."""
+    frame = state["frame"]
+    write_csv(out_dir / "history.csv", HISTORY_COLUMNS + ["hv_ideal", "hv_nadir", "hv_reference"],
+              ([h[c] for c in HISTORY_COLUMNS] + [" ".join(f"{x:.6g}" for x in frame.ideal),
+                                                  " ".join(f"{x:.6g}" for x in frame.nadir), HV_REFERENCE]
+               for h in state["history"]))
+    write_csv(out_dir / "evaluations.csv",
+              ["generation", *variables, *objectives, *[f"g_{c}" for c in CONSTRAINTS], "status"],
+              ([e["generation"], *e["X"], *e["F"], *e["G"], e["status"]] for e in state["evaluations"]))
+
+
+def optimise(run: RunSettings, out_dir: str | Path, log=print) -> dict:
+    """Run (or resume) NSGA-II writing history.csv and evaluations.csv after every generation."""
+    out_dir = Path(out_dir)
+    variables = variable_names(run.spec.law)
+    objectives = objective_names(run.spec.vibration)
+    res = run_nsga2(run, out_dir, log=log,
+                    on_generation=lambda st: write_generation(out_dir, st, variables, objectives))
+    write_json({"ideal": res["frame"].ideal, "nadir": res["frame"].nadir, "reference": HV_REFERENCE,
+                "objectives": objectives, "definition": "objectives scaled to [0, 1] by their range "
+                "over the bounds' corners; hypervolume of the feasible front up to the reference point"},
+               out_dir / "frame.json")
+    return res
+
+
+def variable_names(law: str) -> list[str]:
+    return ["duration_s"] if law == "quintic" else ["v_max", "a_max", "j_max"]
+
+
+def write_pareto(res: dict, path: Path, variables: list[str], objectives: list[str]) -> None:
+    names = ([v + u for v, u in zip(variables, ("_m_s", "_m_s2", "_m_s3"))] if len(variables) == 3
+             else variables)
+    write_csv(path, [*names, *objectives, *[f"g_{c}" for c in CONSTRAINTS], "feasible", "status"],
+              ([*x, *f, *g, bool(np.all(g <= 0)), s]
+               for x, f, g, s in zip(res["X"], res["F"], res["G"], res["status"])))
+
+
+def pick_schemes(res: dict) -> dict[str, int]:
+    """Sec 5.2: A least time, B least vibration, C least energy, among the feasible front."""
+    feas = np.flatnonzero(np.all(res["G"] <= 0, axis=1))
+    if feas.size == 0:
+        raise RuntimeError("no feasible candidate on the front")
+    F = res["F"][feas]
+    return {"A": int(feas[np.argmin(F[:, 0])]), "B": int(feas[np.argmin(F[:, 2])]),
+            "C": int(feas[np.argmin(F[:, 1])])}
+
+
+def plot_front(res: dict, schemes: dict[str, int], path: Path, objectives: list[str],
+               overlay: np.ndarray | None = None, overlay_label: str = "") -> None:
+    """Fig 11: the feasible front in 3D and its three 2D projections (stars: schemes); with
+    ``overlay`` another front (e.g. the exhaustive grid's) drawn behind it."""
+    F = res["F"][np.all(res["G"] <= 0, axis=1)]
+    labels = ["Ob1 (s)", "Ob2 (J)", objectives[2].replace("_mm", " (mm)")]
+    fig = plt.figure(figsize=(13, 4.2))
+    ax = fig.add_subplot(1, 4, 1, projection="3d")
+    if overlay is not None:
+        ax.scatter(overlay[:, 0], overlay[:, 1], overlay[:, 2], s=4, color="0.7")
+    ax.scatter(F[:, 0], F[:, 1], F[:, 2], s=12)
+    ax.set_xlabel(labels[0]); ax.set_ylabel(labels[1]); ax.set_zlabel(labels[2])
+    for k, (i, j) in enumerate(((0, 1), (0, 2), (1, 2))):
+        a = fig.add_subplot(1, 4, k + 2)
+        if overlay is not None:
+            a.scatter(overlay[:, i], overlay[:, j], s=4, color="0.7", label=overlay_label)
+        a.scatter(F[:, i], F[:, j], s=12, label="NSGA-II front")
+        for name, idx in schemes.items():
+            a.scatter(res["F"][idx, i], res["F"][idx, j], s=60, marker="*")
+            a.annotate(name, (res["F"][idx, i], res["F"][idx, j]))
+        a.set_xlabel(labels[i]); a.set_ylabel(labels[j]); a.grid(alpha=0.3)
+        if overlay is not None and k == 0:
+            a.legend(fontsize=7)
+    fig.suptitle("Pareto front (Fig 11 style): 3D and 2D projections; stars: schemes A, B, C")
+    fig.tight_layout()
+    save(fig, path)
+
+
+def plot_history(history: list[dict], path: Path) -> None:
+    fig, ax = plt.subplots(figsize=(6, 3.5))
+    ax.plot([h["generation"] for h in history], [h["hypervolume"] for h in history], marker=".")
+    ax.set_xlabel("generation"); ax.set_ylabel("hypervolume (fixed frame)"); ax.grid(alpha=0.3)
+    save(fig, path)
+
+
+def optimisation_outputs(res: dict, ev: CandidateEvaluator, out_dir: Path, law: str = "double_s",
+                         vibration: str = "eq57", overlay: np.ndarray | None = None) -> dict:
+    """pareto.csv, schemes.json (every metric of A, B, C beside Table 6), fig11_pareto.png and
+    hypervolume.png."""
+    out_dir = Path(out_dir)
+    variables, objectives = variable_names(law), objective_names(vibration)
+    write_pareto(res, out_dir / "pareto.csv", variables, objectives)
+    idx = pick_schemes(res)
+    schemes = {}
+    for name, i in idx.items():
+        x = res["X"][i]
+        the_law = ev.law(law, *x)
+        m, _ = ev.evaluate(the_law)
+        limits = {"v_max_m_s": x[0], "a_max_m_s2": x[1], "j_max_m_s3": x[2]} if len(x) == 3 else {"duration_s": x[0]}
+        schemes[name] = limits | candidate_summary(ev, the_law, m) | {"paper": paper.TABLE6[name]}
+    write_json(schemes, out_dir / "schemes.json")
+    plot_front(res, idx, out_dir / "fig11_pareto.png", objectives, overlay, "exhaustive grid front")
+    plot_history(res["history"], out_dir / "hypervolume.png")
+    return schemes

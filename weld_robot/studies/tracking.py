@@ -1,0 +1,73 @@
+"""Track the weld arc with the synchronous controller on the simulated plant (paper Sec 2.2, 4):
+tracking.json, torch_pose.png and joints.png."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+from pydrake.math import RollPitchYaw
+
+from weld_robot.robot.kinematics import Arm, rotation_error
+from weld_robot.studies.files import write_json
+from weld_robot.studies.plotting import plot_joint_curves, plot_torch_motion
+from weld_robot.systems.config import SimulationConfig
+from weld_robot.systems.diagrams import build_tracking_diagram, simulate
+from weld_robot.trajectory.path import ArcPath
+from weld_robot.trajectory.profiles import DoubleS
+
+
+def track_arc(*, model_file: str | Path, frame: str, q_start: np.ndarray, q_end: np.ndarray,
+              radius: float, centre: np.ndarray, v_max: float, a_max: float, j_max: float,
+              config: SimulationConfig, gravity: float | None = None,
+              out_dir: str | Path | None = None) -> dict:
+    """Simulate the arc from FK(q_start) to FK(q_end) timed by a dual-S of (v_max m/s,
+    a_max m/s^2, j_max m/s^3); returns the tracking summary and writes it (tracking.json and
+    figures) under ``out_dir`` when given.
+
+    Raises:
+        ValueError: bad limits, no arc of that radius, or joint vectors of the wrong length.
+    """
+    arm = Arm(model_file, frame, gravity=gravity)
+    for name, q in (("q_start", q_start), ("q_end", q_end)):
+        if np.shape(q) != (arm.n,):
+            raise ValueError(f"{name} has {np.size(q)} values; the arm in {model_file} has {arm.n} joints")
+    path = ArcPath(arm.pose(arm.context(q_start)), arm.pose(arm.context(q_end)), radius, centre)
+    law = DoubleS(0.0, path.length, v_max, a_max, j_max)
+    t, logs = simulate(build_tracking_diagram(model_file=model_file, frame=frame, law=law, path=path,
+                                              q_start=np.asarray(q_start, float), config=config,
+                                              gravity=gravity))
+    q, v = logs["q"], logs["v"]
+    s = logs["s"][:, 0]
+    R_d = path.rotation(s)
+    ctx = arm.plant.CreateDefaultContext()
+    poses = []
+    for qi in q:
+        arm.set_state(ctx, qi)
+        poses.append(arm.pose(ctx))
+    p = np.array([X.translation() for X in poses])
+    euler = np.unwrap(np.array([RollPitchYaw(X.rotation()).vector() for X in poses]), axis=0)
+    pos_err = np.linalg.norm(p - path.position(s), axis=1)
+    rot_err = np.array([np.linalg.norm(rotation_error(Rd, X.rotation())) for Rd, X in zip(R_d, poses)])
+    qd_cmd = logs["velocity_command"]
+    qdd_cmd = logs["acceleration_command"]
+    summary = {
+        "duration_s": law.duration,
+        "arc_length_m": path.length,
+        "max_position_error_m": float(pos_err.max()),
+        "max_orientation_error_rad": float(rot_err.max()),
+        "max_joint_speed_rad_s": float(np.abs(v).max()),
+        "max_joint_acceleration_rad_s2": float(np.abs(qdd_cmd).max()),
+        "max_commanded_joint_speed_rad_s": float(np.abs(qd_cmd).max()),
+        "end_joint_error_rad": float(np.abs(q[-1] - np.asarray(q_end)).max()),
+        "limits": {"v_max_m_s": v_max, "a_max_m_s2": a_max, "j_max_m_s3": j_max},
+        "phases_s": {"Tj1": law.Tj1, "Ta": law.Ta, "Tv": law.Tv, "Tj2": law.Tj2, "Td": law.Td},
+    }
+    if out_dir is not None:
+        out_dir = Path(out_dir)
+        write_json(summary, out_dir / "tracking.json")
+        plot_torch_motion(t, p, euler, out_dir / "torch_pose.png",
+                          title=f"torch position and attitude (T = {law.duration:.3f} s)")
+        plot_joint_curves(t, {"angle (deg)": np.degrees(q), "speed (rad/s)": v,
+                              "acceleration (rad/s$^2$)": qdd_cmd},
+                          out_dir / "joints.png", title="joint angle, speed and acceleration (Fig 13-15 style)")
+    return summary

@@ -1,0 +1,193 @@
+"""The diagrams: the fast candidate diagram (a batch of candidates over the path tables), the
+reference candidate diagram (every stage simulated), and the tracking diagram they share with
+``track_arc``.  Loggers are added by one helper and named after the ports they log.
+
+    fast:       path_timing -> path_state -> path_projected_robot
+                                           -> flexible_structure (reduced)        -> loggers
+    reference:  path_timing -> path_state -> pose_path -> synchronous_controller
+                -> inverse_dynamics_controller -> plant -> plant_state
+                -> drive_torques, flexible_structure (132 DOF)                   -> loggers
+"""
+from __future__ import annotations
+
+import dataclasses as dc
+
+import numpy as np
+from pydrake.multibody.plant import AddMultibodyPlantSceneGraph
+from pydrake.systems.analysis import Simulator
+from pydrake.systems.controllers import InverseDynamicsController
+from pydrake.systems.framework import Diagram, DiagramBuilder, OutputPort
+from pydrake.systems.primitives import Demultiplexer, LogVectorOutput, VectorLogSink
+
+from weld_robot.robot.dynamics import RobotDynamics
+from weld_robot.robot.kinematics import Arm, load_arm_plant
+from weld_robot.systems.config import SimulationConfig
+from weld_robot.systems.drive_torques import DriveTorques
+from weld_robot.systems.flexible_structure import FlexibleStructure
+from weld_robot.systems.path_projected import PathProjectedRobot, ReducedFlexibleStructure
+from weld_robot.systems.path_timing import add_path_timing
+from weld_robot.systems.pose_path import PosePath
+from weld_robot.systems.synchronous_controller import SynchronousController
+
+
+def add_loggers(builder: DiagramBuilder, ports: dict[str, OutputPort], period: float
+                ) -> dict[str, VectorLogSink]:
+    """A VectorLogSink per port, sampling every ``period`` s, named ``log_<name>``."""
+    loggers = {}
+    for name, port in ports.items():
+        loggers[name] = LogVectorOutput(port, builder, period)
+        loggers[name].set_name(f"log_{name}")
+    return loggers
+
+
+@dc.dataclass
+class LoggedDiagram:
+    """A built diagram, its loggers (by quantity) and how to run it.
+
+    ``initial_positions``: (plant, q) to set in the plant's context before initialising, or None.
+    """
+    diagram: Diagram
+    loggers: dict[str, VectorLogSink]
+    period: float                 # s, the loggers' sampling period (the logs' time base)
+    t_end: float                  # s, simulated time
+    initial_positions: tuple | None = None
+
+
+def simulate(ld: LoggedDiagram) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+    """Run the diagram to ``t_end``; returns the sample times (m,) and each logger's data (m, size)."""
+    sim = Simulator(ld.diagram)
+    ctx = sim.get_mutable_context()
+    if ld.initial_positions is not None:
+        plant, q = ld.initial_positions
+        plant.SetPositions(plant.GetMyMutableContextFromRoot(ctx), q)
+    sim.Initialize()
+    sim.AdvanceTo(ld.t_end)
+    logs = {name: lg.FindLog(ctx) for name, lg in ld.loggers.items()}
+    t = next(iter(logs.values())).sample_times().copy()
+    return t, {name: log.data().T.copy() for name, log in logs.items()}
+
+
+def log_end_time(duration: float, hold: float, period: float) -> float:
+    """The end of a candidate's simulation: the motion plus the hold, rounded up to a sample."""
+    return period * np.ceil((duration + hold) / period - 1e-9)
+
+
+# -- the fast candidate diagram ------------------------------------------------------------------
+def build_candidate_diagram(*, laws: list, tables, hold: float, log_every: int = 2) -> LoggedDiagram:
+    """Wire N candidates (``laws``) over the path tables: ``path_timing`` -> ``path_projected_robot``
+    and ``flexible_structure`` (the reduced structure, stepped every ``tables.flex.step`` s) ->
+    loggers every ``log_every`` steps.  Runs to the longest law plus ``hold``.  Every logged
+    quantity, and ``elastic_coordinates``, is also an output port of the diagram."""
+    if tables.flex is None:
+        raise ValueError("the fast candidate diagram needs path tables with the structure (model given)")
+    count = len(laws)
+    period = tables.flex.step * log_every
+    t_end = max(log_end_time(law.duration, hold, period) for law in laws)
+    builder = DiagramBuilder()
+    path = add_path_timing(builder, laws, t_end)
+    robot = builder.AddNamedSystem("path_projected_robot", PathProjectedRobot(tables.rigid, count))
+    flex = builder.AddNamedSystem("flexible_structure", ReducedFlexibleStructure(tables.flex, count))
+    for name, port in path.items():
+        builder.Connect(port, robot.GetInputPort(name))
+        builder.Connect(port, flex.GetInputPort(name))
+    ports = dict(path)
+    ports.update({name: robot.GetOutputPort(name) for name in PathProjectedRobot.QUANTITIES})
+    ports.update({name: flex.GetOutputPort(name)
+                  for name in ("torch_total", "torch_vibration", "torch_quasi_static")})
+    loggers = add_loggers(builder, ports, period)
+    ports["elastic_coordinates"] = flex.GetOutputPort("elastic_coordinates")
+    for name, port in ports.items():            # the diagram's own ports, for diagrams that embed it
+        builder.ExportOutput(port, name)
+    diagram = builder.Build()
+    diagram.set_name("candidate")
+    return LoggedDiagram(diagram, loggers, period, t_end)
+
+
+# -- the tracking loop, and the reference diagram built on it -------------------------------------
+@dc.dataclass
+class TrackingLoop:
+    """The subsystems of the tracking loop inside a builder."""
+    plant: object
+    arm: Arm
+    path_ports: dict
+    pose_path: PosePath
+    controller: SynchronousController
+    inverse_dynamics: InverseDynamicsController
+    plant_state: Demultiplexer       # plant state [q; v] split into q and v
+
+
+def _add_tracking_loop(builder: DiagramBuilder, *, model_file, frame: str, gravity, law, path,
+                       q_start: np.ndarray, config: SimulationConfig, t_end: float) -> TrackingLoop:
+    plant, _ = AddMultibodyPlantSceneGraph(builder, time_step=config.plant_time_step)
+    load_arm_plant(model_file, plant=plant, gravity=gravity)
+    plant.set_name("plant")
+    arm = Arm(model_file, frame, gravity=gravity)            # the controller's own model
+    n = arm.n
+    path_ports = add_path_timing(builder, [law], t_end)
+    pose_path = builder.AddNamedSystem("pose_path", PosePath(path))
+    sync = builder.AddNamedSystem("synchronous_controller",
+                                  SynchronousController(arm, config.controller, q_start))
+    tr = config.tracking
+    idc = builder.AddNamedSystem("inverse_dynamics_controller", InverseDynamicsController(
+        load_arm_plant(model_file, gravity=gravity), kp=np.full(n, tr.kp), ki=np.zeros(n),
+        kd=np.full(n, tr.kd), has_reference_acceleration=True))
+    demux = builder.AddNamedSystem("plant_state", Demultiplexer([n, n]))
+    for name, port in path_ports.items():
+        builder.Connect(port, pose_path.GetInputPort(name))
+    for name in ("X_WE_desired", "V_WE_desired", "A_WE_desired"):
+        builder.Connect(pose_path.GetOutputPort(name), sync.GetInputPort(name))
+    builder.Connect(sync.GetOutputPort("state_command"), idc.get_input_port_desired_state())
+    builder.Connect(sync.GetOutputPort("acceleration_command"), idc.get_input_port_desired_acceleration())
+    builder.Connect(plant.get_state_output_port(), idc.get_input_port_estimated_state())
+    builder.Connect(idc.get_output_port_control(), plant.get_actuation_input_port())
+    builder.Connect(plant.get_state_output_port(), demux.get_input_port())
+    return TrackingLoop(plant, arm, path_ports, pose_path, sync, idc, demux)
+
+
+def build_tracking_diagram(*, model_file, frame: str, law, path, q_start: np.ndarray,
+                           config: SimulationConfig, gravity: float | None = None) -> LoggedDiagram:
+    """Timing -> pose path -> synchronous controller -> plant tracked by inverse dynamics, with
+    loggers every controller period: s, p_WE_desired, velocity_command, acceleration_command,
+    torch_error, q, v, actuation."""
+    builder = DiagramBuilder()
+    t_end = law.duration + config.hold
+    loop = _add_tracking_loop(builder, model_file=model_file, frame=frame, gravity=gravity, law=law,
+                              path=path, q_start=q_start, config=config, t_end=t_end)
+    ports = {"s": loop.path_ports["s"], "p_WE_desired": loop.pose_path.GetOutputPort("p_WE_desired"),
+             "velocity_command": loop.controller.GetOutputPort("velocity_command"),
+             "acceleration_command": loop.controller.GetOutputPort("acceleration_command"),
+             "torch_error": loop.controller.GetOutputPort("torch_error"),
+             "q": loop.plant_state.get_output_port(0), "v": loop.plant_state.get_output_port(1),
+             "actuation": loop.inverse_dynamics.get_output_port_control()}
+    loggers = add_loggers(builder, ports, config.controller.period)
+    diagram = builder.Build()
+    diagram.set_name("tracking")
+    return LoggedDiagram(diagram, loggers, config.controller.period, t_end,
+                         (loop.plant, np.asarray(q_start, float)))
+
+
+def build_reference_diagram(*, law, dyn: RobotDynamics, path, q_start: np.ndarray, flex_model,
+                            config: SimulationConfig, flex_dt: float = 1e-3) -> LoggedDiagram:
+    """One candidate with every stage simulated, on the robot that ``dyn`` holds: the tracking
+    loop, then ``drive_torques`` and the full ``flexible_structure`` (Newmark every ``flex_dt`` s)
+    fed by the plant's state and the commanded acceleration; logged every ``flex_dt`` s."""
+    builder = DiagramBuilder()
+    t_end = log_end_time(law.duration, config.hold, flex_dt)
+    loop = _add_tracking_loop(builder, model_file=dyn.model_file, frame=dyn.frame_name,
+                              gravity=dyn.gravity, law=law, path=path, q_start=q_start,
+                              config=config, t_end=t_end)
+    drives = builder.AddNamedSystem("drive_torques", DriveTorques(dyn))
+    flex = builder.AddNamedSystem("flexible_structure", FlexibleStructure(flex_model, dt=flex_dt))
+    motion = {"q": loop.plant_state.get_output_port(0), "v": loop.plant_state.get_output_port(1),
+              "a": loop.controller.GetOutputPort("acceleration_command")}
+    for name, port in motion.items():
+        builder.Connect(port, drives.GetInputPort(name))
+        builder.Connect(port, flex.GetInputPort(name))
+    ports = dict(loop.path_ports) | motion
+    ports.update({name: drives.GetOutputPort(name) for name in ("motor_torque", "motor_power")})
+    ports.update({name: flex.GetOutputPort(name)
+                  for name in ("torch_total", "torch_vibration", "torch_quasi_static")})
+    loggers = add_loggers(builder, ports, flex_dt)
+    diagram = builder.Build()
+    diagram.set_name("candidate_reference")
+    return LoggedDiagram(diagram, loggers, flex_dt, t_end, (loop.plant, np.asarray(q_start, float)))

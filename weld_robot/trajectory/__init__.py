@@ -1,0 +1,1 @@
+"""Paths and their timing: timing laws, pose paths, the task, the synchronous controller's maths."""
