@@ -30,7 +30,7 @@ def main() -> None:
     ev = CandidateEvaluator()
     print(f"evaluator set-up (path tables, reduced structure): {time.perf_counter() - t:.2f} s")
     rng = np.random.default_rng(0)
-    lo, hi = np.array(ev.params.task.lower), np.array(ev.params.task.upper)
+    lo, hi = ev.task.lower, ev.task.upper
     laws = [ev.law("double_s", *x) for x in rng.uniform(lo, hi, size=(25, 3))]
     ev.evaluate(laws[0])
     t = time.perf_counter()

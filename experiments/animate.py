@@ -15,7 +15,7 @@ from pathlib import Path
 from weld_robot import paper
 from weld_robot.evaluation.evaluator import CandidateEvaluator
 from weld_robot.studies.animation import default_magnification, plot_side_by_side, record_weld
-from weld_robot.studies.cli import OneLineParser, fail, positive_float
+from weld_robot.studies.cli import OneLineParser, add_task_arguments, fail, positive_float, scenario_file
 from weld_robot.trajectory.profiles import LAWS, Quintic
 
 DEFAULT_SCHEMES = Path("results/paper/optimize/schemes.json")
@@ -32,6 +32,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--schemes", type=Path, default=DEFAULT_SCHEMES)
     ap.add_argument("--live", action="store_true", help="print the live Meshcat URL and wait 10 s")
     ap.add_argument("--out", type=Path, default=Path("results/animate"))
+    add_task_arguments(ap)
     args = ap.parse_args(argv)
     if args.law not in LAWS:
         ap.error(f"argument --law: {args.law!r} does not exist; choose one of {', '.join(LAWS)}")
@@ -51,7 +52,7 @@ def main(argv: list[str] | None = None) -> int:
     elif None in limits:
         ap.error("--vmax, --amax and --jmax go together")
     try:
-        ev = CandidateEvaluator()
+        ev = CandidateEvaluator(scenario_file(args))
         law = ev.law(args.law, *limits)
         k = args.magnify or default_magnification(ev, law)
         r = record_weld(ev, law, k, args.out / "weld.html", title=f"{name}, {args.law}")

@@ -10,7 +10,7 @@ from pathlib import Path
 
 from weld_robot import paper
 from weld_robot.evaluation.evaluator import CandidateEvaluator
-from weld_robot.studies.cli import OneLineParser
+from weld_robot.studies.cli import OneLineParser, add_task_arguments, fail, scenario_file
 from weld_robot.studies.compare import compare
 
 
@@ -18,6 +18,7 @@ def main(argv: list[str] | None = None) -> int:
     ap = OneLineParser(prog="compare_quintic", description=__doc__)
     ap.add_argument("--schemes", type=Path, default=None, help="schemes.json of an optimisation")
     ap.add_argument("--out", type=Path, default=Path("results/compare"))
+    add_task_arguments(ap)
     args = ap.parse_args(argv)
     if args.schemes is not None:
         if not args.schemes.is_file():
@@ -26,8 +27,11 @@ def main(argv: list[str] | None = None) -> int:
     else:
         p = paper.TABLE6["B"]
         b = {"v_max_m_s": p["v_max"], "a_max_m_s2": p["a_max"], "j_max_m_s3": p["j_max"]}
-    ev = CandidateEvaluator()
-    out = compare(ev, b, ev.params.task.upper, args.out)
+    try:
+        ev = CandidateEvaluator(scenario_file(args))
+        out = compare(ev, b, ev.task.upper, args.out)
+    except (ValueError, RuntimeError) as err:
+        return fail("compare_quintic", err)
     for name, row in out["laws"].items():
         print(f"{name:28s} T {row['duration_s']:7.3f} s  energy {row['energy_J']:7.3f} J  "
               f"Ob3 {row['Ob3_mm']:.4g} mm  residual {row['residual_rms_mm']:.3g} mm")

@@ -13,7 +13,7 @@ from pathlib import Path
 from weld_robot.evaluation.evaluator import CandidateEvaluator
 from weld_robot.optimisation.problem import ProblemSpec
 from weld_robot.optimisation.run import RunSettings
-from weld_robot.studies.cli import OneLineParser, fail, positive_int
+from weld_robot.studies.cli import OneLineParser, add_task_arguments, fail, positive_int, scenario_file
 from weld_robot.studies.optimisation_report import optimisation_outputs, optimise
 
 
@@ -26,14 +26,15 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--batch", type=positive_int, default=None,
                     help="candidates per batch (default: the population split over the workers)")
     ap.add_argument("--scheduler", default=None, help="Dask scheduler address")
+    add_task_arguments(ap)
     ap.add_argument("--out", type=Path, default=Path("results/optimize"))
     args = ap.parse_args(argv)
     try:
-        spec = ProblemSpec()
+        spec = ProblemSpec(scenario=str(scenario_file(args)))
         run = RunSettings(pop=args.pop, gen=args.gen, seed=args.seed, workers=args.workers,
                           scheduler=args.scheduler, batch=args.batch, spec=spec)
         res = optimise(run, args.out)
-        schemes = optimisation_outputs(res, CandidateEvaluator(), args.out, spec.law, spec.vibration)
+        schemes = optimisation_outputs(res, CandidateEvaluator(spec.scenario), args.out, spec.law, spec.vibration)
     except (ValueError, RuntimeError) as err:
         return fail("optimize_trajectory", err)
     for name, s in schemes.items():

@@ -13,7 +13,6 @@ from pathlib import Path
 from weld_robot.evaluation.evaluator import CandidateEvaluator
 from weld_robot.flex.calibration import FIT_PARAMETERS, get_value
 from weld_robot.optimisation.run import RunSettings
-from weld_robot.robot.sdf import TORCH_FRAME
 from weld_robot.studies.candidate_report import evaluate_and_report
 from weld_robot.studies.cli import OneLineParser, positive_int
 from weld_robot.studies.compare import compare
@@ -22,7 +21,7 @@ from weld_robot.studies.modal_report import modal_validation
 from weld_robot.studies.model_report import model_summary
 from weld_robot.studies.optimisation_report import optimisation_outputs, optimise
 from weld_robot.studies.summary import write_summary
-from weld_robot.studies.tracking import track_arc
+from weld_robot.studies.tracking import track_path
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -40,10 +39,10 @@ def main(argv: list[str] | None = None) -> int:
     t0 = time.time()
     ev = CandidateEvaluator()
     dyn, p = ev.dyn, ev.params
-    print("[1/6] robot model"); model = model_summary(dyn, out)
+    print("[1/6] robot model"); model = model_summary(ev.task, out)
     print("[2/6] modal validation")
     fitted = {fp.path: get_value(p, fp.path) for fp in FIT_PARAMETERS}
-    modal = modal_validation(dyn, p, out / "modal", fitted)
+    modal = modal_validation(ev.flex_model, ev.tables, out / "modal", fitted)
     print(f"[3/6] NSGA-II: population {pop}, {gen} generations, {args.workers} workers")
     t_opt = time.time()
     res = optimise(RunSettings(pop=pop, gen=gen, seed=args.seed, workers=args.workers), out / "optimize")
@@ -53,12 +52,11 @@ def main(argv: list[str] | None = None) -> int:
     print("[4/6] scheme B: candidate figures and tracking")
     evaluate_and_report(ev, ev.law("double_s", b["v_max_m_s"], b["a_max_m_s2"], b["j_max_m_s3"]),
                         out / "scheme_B", "scheme B")
-    tracking = track_arc(model_file=dyn.model_file, frame=TORCH_FRAME, q_start=p.task.q_start,
-                         q_end=p.task.q_end, radius=p.task.radius, centre=p.task.centre,
-                         v_max=b["v_max_m_s"], a_max=b["a_max_m_s2"], j_max=b["j_max_m_s3"],
-                         config=ev.config, gravity=p.gravity, out_dir=out / "track_B")
+    tracking = track_path(model_file=dyn.model_file, frame=dyn.frame_name, path=ev.path, q_start=ev.q_start,
+                          v_max=b["v_max_m_s"], a_max=b["a_max_m_s2"], j_max=b["j_max_m_s3"],
+                          config=ev.config, gravity=dyn.gravity, out_dir=out / "track_B")
     print("[5/6] quintic comparison")
-    cmp = compare(ev, b, p.task.upper, out / "compare")
+    cmp = compare(ev, b, ev.task.upper, out / "compare")
     print("[6/6] summary")
     run = {"mode": "full" if args.full else "reduced", "pop": pop, "gen": gen, "seed": args.seed,
            "evaluations": res["n_eval"], "seconds": seconds}

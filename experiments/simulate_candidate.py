@@ -10,7 +10,7 @@ from pathlib import Path
 
 from weld_robot.evaluation.evaluator import CandidateEvaluator
 from weld_robot.studies.candidate_report import evaluate_and_report
-from weld_robot.studies.cli import OneLineParser, fail, positive_float
+from weld_robot.studies.cli import OneLineParser, add_task_arguments, fail, positive_float, scenario_file
 from weld_robot.trajectory.profiles import LAWS
 
 
@@ -23,12 +23,13 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--duration", type=positive_float, default=None,
                     help="s, for the quintic (default: the double-S duration with these limits)")
     ap.add_argument("--reference", action="store_true", help="simulate the full reference diagram")
+    add_task_arguments(ap)
     ap.add_argument("--out", type=Path, default=Path("results/candidate"))
     args = ap.parse_args(argv)
     if args.law not in LAWS:
         ap.error(f"argument --law: {args.law!r} does not exist; choose one of {', '.join(LAWS)}")
     try:
-        ev = CandidateEvaluator()
+        ev = CandidateEvaluator(scenario_file(args))
         law = ev.law(args.law, args.vmax, args.amax, args.jmax, args.duration)
         r, _ = evaluate_and_report(ev, law, args.out, args.law, reference=args.reference,
                                    extra={"limits": {"v_max": args.vmax, "a_max": args.amax, "j_max": args.jmax}})

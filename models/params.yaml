@@ -1,7 +1,8 @@
 # Parameters of the series-parallel hybrid welding manipulator (Ban et al., MSSP 2024).
-# Every number the code uses comes from here.  Units are SI unless a field's name says _deg.
+# Every number of the robot comes from here; the weld task is models/paper_task.yaml.
+# Units are SI unless a field's name says _deg.
 # Paper tables: Table 1 (links), Table 2 (drives), Table 3 (bearings, damping row only), Eq 58
-# (limits), Sec 5.1 (task).  Values marked "assumed" are not in the paper: models/README.md says why.
+# (limits, written into the SDF).  Values marked "assumed" are not in the paper: models/README.md says why.
 
 gravity: 9.8062                 # m/s^2, Sec 2.3
 
@@ -73,12 +74,3 @@ limits:
   velocity: 0.5                  # rad/s
   acceleration: 5.0              # rad/s^2
   torque: [25.0, 12.0, 7.1, 16.0, 3.0, 5.0]   # N m, motor side
-
-# The welding task of Sec 5.1.
-task:
-  radius: 0.6                    # m, arc radius
-  centre: [0.300, 0.495, 0.554]  # m, P_c: fixes the arc's plane and side (see weld_robot/path.py)
-  q_start_deg: [0.0, 60.0, 0.0, 0.0, -60.0, 0.0]   # P_0
-  q_end_deg: [5.0, 45.0, 12.0, 15.0, -67.0, 0.0]   # P_f
-  lower: [0.0281, 0.0157, 0.0136]   # [v_max m/s, a_max m/s^2, j_max m/s^3] lower bounds
-  upper: [0.0445, 0.0376, 0.0454]   # upper bounds

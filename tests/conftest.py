@@ -11,6 +11,24 @@ from weld_robot.robot.dynamics import RobotDynamics, weld_robot_dynamics  # noqa
 from weld_robot.robot.params import load_params  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
+P0 = np.radians([0.0, 60.0, 0.0, 0.0, -60.0, 0.0])        # Sec 5.1's start pose
+PF = np.radians([5.0, 45.0, 12.0, 15.0, -67.0, 0.0])       # and end pose
+
+
+def scenario_copy(tmp_path: Path, *replacements: tuple[str, str], source: Path | None = None) -> Path:
+    """A copy of a scenario file (default the paper's task) in tmp_path, the files it names made
+    absolute, with text replacements (each must apply)."""
+    from weld_robot.scenario import PAPER_TASK
+    source = PAPER_TASK if source is None else source
+    text = source.read_text()
+    for name in ("weld_robot.sdf", "params.yaml", "weld_robot_structure.yaml"):
+        text = text.replace(f": {name}", f": {source.parent / name}")
+    for old, new in replacements:
+        assert old in text, old
+        text = text.replace(old, new)
+    out = tmp_path / source.name
+    out.write_text(text)
+    return out
 
 
 @pytest.fixture(scope="session")
@@ -21,6 +39,13 @@ def params():
 @pytest.fixture(scope="session")
 def dyn(params):
     return weld_robot_dynamics(params)
+
+
+@pytest.fixture(scope="session")
+def paper_task():
+    """The paper's task (models/paper_task.yaml) built: robot, structure, seam, limits."""
+    from weld_robot.task import build_task
+    return build_task(ROOT / "models" / "paper_task.yaml")
 
 
 @pytest.fixture(scope="session")

@@ -6,8 +6,8 @@ the dataclass schema and raises ``ValueError`` naming the dotted field, the valu
 then lets Drake build the dataclasses.
 
 Which fields must be present: a field whose type is ``Optional[...]`` may be absent (None), and so
-may a field with a real default; a nested dataclass, and a field whose default is NaN, "" or an
-empty list, must be given.
+may a field with a real default; a field whose default is NaN, "" or an empty list must be given,
+and so must a nested dataclass with such a field.
 """
 from __future__ import annotations
 
@@ -33,8 +33,9 @@ def _optional_inner(hint):
 def _required(f: dc.Field, hint) -> bool:
     if _optional_inner(hint) is not None:
         return False
-    if dc.is_dataclass(hint):
-        return True
+    if dc.is_dataclass(hint):         # needed when any of its own fields is
+        inner = typing.get_type_hints(hint)
+        return any(_required(g, inner[g.name]) for g in dc.fields(hint))
     if f.default is not dc.MISSING:
         d = f.default
         return (isinstance(d, float) and math.isnan(d)) or d == ""

@@ -32,7 +32,7 @@ def test_a_batch_of_five_scores_as_five_single_runs(evaluator):
     as in five single-candidate runs, to 1e-9."""
     ev = evaluator
     rng = np.random.default_rng(11)
-    lo, hi = np.array(ev.params.task.lower), np.array(ev.params.task.upper)
+    lo, hi = ev.task.lower, ev.task.upper
     laws = [ev.law("double_s", *x) for x in rng.uniform(lo, hi, size=(5, 3))]
     assert np.ptp([law.duration for law in laws]) > 0.5
     batch = ev.evaluate_batch(laws)

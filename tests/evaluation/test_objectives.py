@@ -2,7 +2,8 @@
 import numpy as np
 import pytest
 
-from weld_robot.evaluation.objectives import JointLimits, score
+from weld_robot.evaluation.objectives import score
+from weld_robot.task import JointLimits
 from weld_robot.evaluation.record import CandidateRecord
 
 
@@ -22,8 +23,8 @@ def synthetic(T=2.0, hold=1.0, dt=1e-3, n=6, amplitude=2e-6, f=5.0, residual=3e-
                            torch_quasi_static=vib * 0, duration=T)
 
 
-LIMITS = JointLimits(position=np.full(6, 0.7), velocity=np.full(6, 0.5), acceleration=np.full(6, 5.0),
-                     torque=np.array([25, 12, 7.1, 16, 3, 5.0]))
+LIMITS = JointLimits(lower=np.full(6, -0.7), upper=np.full(6, 0.7), velocity=np.full(6, 0.5),
+                     acceleration=np.full(6, 5.0), torque=np.array([25, 12, 7.1, 16, 3, 5.0]))
 
 
 def test_eq57_energy_constraints_and_residual():
@@ -42,5 +43,5 @@ def test_eq57_energy_constraints_and_residual():
 
 
 def test_a_limit_crossed_is_infeasible():
-    m = score(synthetic(), JointLimits(LIMITS.position, np.full(6, 0.05), LIMITS.acceleration, LIMITS.torque))
+    m = score(synthetic(), JointLimits(LIMITS.lower, LIMITS.upper, np.full(6, 0.05), LIMITS.acceleration, LIMITS.torque))
     assert m["constraints"]["speed"] == pytest.approx(1.0) and not m["feasible"]

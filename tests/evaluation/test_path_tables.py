@@ -8,12 +8,11 @@ from scipy.linalg import eigh
 from weld_robot.evaluation.path_tables import lerp, rigid_tables
 from weld_robot.flex.modal import natural_modes
 from weld_robot.trajectory.profiles import DoubleS
-from weld_robot.trajectory.task import task_arc
 
 
 @pytest.fixture(scope="module")
-def rigid(dyn):
-    return rigid_tables(dyn, task_arc(dyn), dyn.params.task.q_start)
+def rigid(paper_task):
+    return rigid_tables(paper_task.dyn, paper_task.path, paper_task.q_start)
 
 
 @pytest.fixture(scope="module")
@@ -21,17 +20,17 @@ def tables(evaluator):
     return evaluator.tables
 
 
-def test_q_of_s_follows_the_arc(dyn, rigid):
-    path = task_arc(dyn)
+def test_q_of_s_follows_the_arc(dyn, rigid, paper_task):
+    path = paper_task.path
     for s in np.linspace(0, path.length, 7):
         q = rigid.motion(s, 0.0, 0.0).q[0]
         np.testing.assert_allclose(dyn.arm.pose(dyn.context(q)).translation(), path.position(s), atol=1e-6)
 
 
-def test_path_projected_torques_equal_inverse_dynamics(dyn, rigid):
+def test_path_projected_torques_equal_inverse_dynamics(dyn, rigid, paper_task):
     """tau_m = a s'' + b s'^2 + d s' + g against RobotDynamics at the same (q, qdot, qddot), and
     the joint motion against the arc's twist and acceleration (J qdot = V, J qddot + Jdot qdot = A)."""
-    path = task_arc(dyn)
+    path = paper_task.path
     law = DoubleS(0, path.length, 0.044, 0.037, 0.045)
     t = np.array([0.7, 2.0, 4.5, 6.3])
     s, sd, sdd, _ = law.evaluate(t)

@@ -8,7 +8,7 @@ from weld_robot.flex.model import FlexModel
 from weld_robot.paper import TABLE4_EXPERIMENT_HZ, TEST_POSE_DEG
 from weld_robot.robot.params import validate
 
-from conftest import random_configuration
+from conftest import P0, PF, random_configuration
 
 
 @pytest.fixture(scope="module")
@@ -64,7 +64,7 @@ def test_rigid_accelerations_against_finite_differences(model, dyn, rng):
 
 
 def test_frequencies_vary_continuously_with_q(model, params):
-    q0, q1 = params.task.q_start, params.task.q_end
+    q0, q1 = P0, PF
     prev = None
     for lam in np.linspace(0, 1, 11):
         S = model.matrices(q0 + lam * (q1 - q0))

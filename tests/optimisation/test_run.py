@@ -10,8 +10,9 @@ import pytest
 from weld_robot.optimisation import problem as problem_module
 from weld_robot.optimisation.problem import ProblemSpec, WeldTrajectoryProblem
 from weld_robot.optimisation.run import BatchRunner, RunSettings, objective_frame, run_nsga2
-from weld_robot.robot.params import DEFAULT_PARAMS
 from weld_robot.studies.optimisation_report import optimise
+
+from conftest import scenario_copy
 
 
 def tiny(**kw) -> RunSettings:
@@ -102,11 +103,8 @@ def test_dask_runner_against_a_local_cluster(tmp_path):
 
 
 def test_infeasible_candidates_keep_their_constraint_values(tmp_path):
-    text = DEFAULT_PARAMS.read_text().replace("torque: [25.0, 12.0, 7.1, 16.0, 3.0, 5.0]",
-                                              "torque: [25.0, 1.0, 7.1, 16.0, 3.0, 5.0]")
-    params = tmp_path / "tight.yaml"
-    params.write_text(text)
-    problem = WeldTrajectoryProblem(ProblemSpec(params_path=str(params)))
+    tight = scenario_copy(tmp_path, ("torque: [25.0, 12.0, 7.1", "torque: [25.0, 1.0, 7.1"))
+    problem = WeldTrajectoryProblem(ProblemSpec(scenario=str(tight)))
     out = problem.evaluate(np.array([[0.035, 0.036, 0.016]]), return_as_dictionary=True)
     g = out["G"][0]
     assert g[3] > 0                       # motor 2 needs ~2 N m > 1 N m

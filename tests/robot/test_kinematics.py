@@ -4,7 +4,7 @@ from pydrake.math import RigidTransform, RotationMatrix
 
 from weld_robot.robot.kinematics import Arm, IKError, pose_error, rotation_log
 
-from conftest import random_configuration
+from conftest import P0, random_configuration
 
 
 def u(a):
@@ -38,7 +38,7 @@ def test_forward_kinematics_by_hand(params, dyn, q_deg):
 
 
 def test_P0_points_the_torch_straight_down(params, dyn):
-    R = dyn.arm.pose(dyn.arm.context(params.task.q_start)).rotation().matrix()
+    R = dyn.arm.pose(dyn.arm.context(P0)).rotation().matrix()
     np.testing.assert_allclose(R[:, 2], [0, 0, -1], atol=1e-12)
 
 

@@ -11,6 +11,8 @@ from weld_robot.flex.response import elastic_response
 from weld_robot.systems.flexible_structure import FlexibleStructure
 from weld_robot.trajectory.profiles import Quintic
 
+from conftest import P0, PF
+
 
 @pytest.fixture(scope="module")
 def model(dyn):
@@ -21,7 +23,7 @@ def test_leaf_system_matches_the_plain_function(model, params):
     """The same numbers come out of FlexibleStructure and of elastic_response on one trajectory,
     sample for sample: the logger at t_k sees the state of t_k (the update that t_k commits)."""
     law = Quintic(0.0, 1.0, 0.3)
-    q0, q1 = params.task.q_start, params.task.q_end
+    q0, q1 = P0, PF
     dt, steps = 1e-3, 200
     t = dt * np.arange(steps)
     s, sd, sdd, _ = law.evaluate(t)

@@ -10,7 +10,8 @@ from weld_robot.systems.path_timing import add_path_timing
 from weld_robot.systems.pose_path import PosePath
 from weld_robot.systems.synchronous_controller import SynchronousController
 from weld_robot.trajectory.profiles import DoubleS
-from weld_robot.trajectory.task import task_arc
+
+from conftest import P0, PF
 
 
 def run_controller(dyn, law, path, q0, config, t_end, log_period=None):
@@ -36,24 +37,24 @@ def run_controller(dyn, law, path, q0, config, t_end, log_period=None):
 
 
 @pytest.fixture(scope="module")
-def arc(dyn):
-    return task_arc(dyn)
+def arc(paper_task):
+    return paper_task.path
 
 
 def test_on_the_path_the_torch_error_stays_below_a_micrometre(dyn, params, arc):
     law = DoubleS(0, arc.length, 0.044, 0.037, 0.045)   # scheme A, the fastest
-    t, e, cmd, _, _ = run_controller(dyn, law, arc, params.task.q_start, ControllerConfig(), law.duration + 0.5)
+    t, e, cmd, _, _ = run_controller(dyn, law, arc, P0, ControllerConfig(), law.duration + 0.5)
     assert np.linalg.norm(e[:, 3:], axis=1).max() < 1e-6
     assert np.linalg.norm(e[:, :3], axis=1).max() < 1e-6
-    np.testing.assert_allclose(cmd[-1], params.task.q_end, atol=1e-6)   # ends at P_f
+    np.testing.assert_allclose(cmd[-1], PF, atol=1e-6)   # ends at P_f
 
 
 def test_error_decays_at_the_rate_kp_sets(dyn, params, arc):
     """Started 5 mm and 2 deg off the path: |e(t)| = |e(0)| exp(-kp t)."""
-    X0 = dyn.arm.pose(dyn.arm.context(params.task.q_start))
+    X0 = dyn.arm.pose(dyn.arm.context(P0))
     off = RigidTransform(RotationMatrix.MakeZRotation(np.radians(2.0)) @ X0.rotation(),
                          X0.translation() + np.array([0.003, 0.004, 0.0]))
-    q_off = dyn.arm.ik(off, params.task.q_start)
+    q_off = dyn.arm.ik(off, P0)
     law = DoubleS(0, arc.length, 0.044, 0.037, 0.045)
     for kp in (5.0, 20.0):
         cfg = ControllerConfig(kp=kp, kv=kp, period=0.001)
@@ -74,7 +75,7 @@ def test_commands_are_consistent_derivatives(dyn, params, arc):
     small correction: the position stays continuous."""
     law = DoubleS(0, arc.length, 0.044, 0.037, 0.045)
     cfg = ControllerConfig(period=0.002)
-    t, _, q, qd, acc = run_controller(dyn, law, arc, params.task.q_start, cfg, 3.0, log_period=0.0005)
+    t, _, q, qd, acc = run_controller(dyn, law, arc, P0, cfg, 3.0, log_period=0.0005)
     phase = np.round(t / 0.0005).astype(int) % 4              # 0: an update instant
     dq, dqd = np.gradient(q, t, axis=0), np.gradient(qd, t, axis=0)
     # (phases 1 and 3 difference across an update instant's sample: q must be continuous there)

@@ -69,3 +69,73 @@ def test_refusals():
         ArcPath(X0, RigidTransform([0.5, 0, 0]), -1.0, [0, 1, 0])
     with pytest.raises(ValueError, match="coincide"):
         ArcPath(X0, X0, 1.0, [0, 1, 0])
+
+
+# -- seams -------------------------------------------------------------------------------------
+from weld_robot.trajectory.path import Circle, Line, PosePath, round_corners  # noqa: E402
+
+P_START = np.array([0.6, 0.1, 0.3])
+SEAM = [Line(P_START, [0.6, 0.16, 0.3]), Circle.through([0.6, 0.16, 0.3], [0.6, 0.19, 0.287], [0.6, 0.205, 0.26])]
+
+
+def test_circle_through_three_points():
+    p0, via, p1 = np.array([0.1, 0.0, 0.2]), np.array([0.2, 0.05, 0.25]), np.array([0.25, 0.15, 0.2])
+    c = Circle.through(p0, via, p1)
+    u = np.linspace(0, c.length, 2001)
+    pts = np.array([c.frame(x)[0] for x in u])
+    np.testing.assert_allclose(pts[0], p0, atol=1e-12)
+    np.testing.assert_allclose(pts[-1], p1, atol=1e-12)
+    assert np.min(np.linalg.norm(pts - via, axis=1)) < 1e-4          # passes through via
+    np.testing.assert_allclose(np.linalg.norm(pts - c.centre, axis=1), c.radius, rtol=1e-12)
+    with pytest.raises(ValueError, match="lie on one line"):
+        Circle.through(p0, 2 * p0, 3 * p0)
+
+
+def test_rounded_corners_are_curvature_continuous_and_arc_length_parametrised():
+    segs = round_corners(SEAM, 0.005)
+    assert [s.kind for s in segs] == ["line", "blend", "arc"]
+    for a, b in zip(segs[:-1], segs[1:]):
+        pa, ta, ka, _ = a.frame(a.length)
+        pb, tb, kb, _ = b.frame(0.0)
+        np.testing.assert_allclose(pa, pb, atol=1e-12)
+        np.testing.assert_allclose(ta, tb, atol=1e-9)
+        np.testing.assert_allclose(ka, kb, atol=1e-6 * max(1.0, np.abs(ka).max()))
+    blend = segs[1]
+    h = 1e-6
+    for u in np.linspace(h, blend.length - h, 7):
+        dp = (blend.frame(u + h)[0] - blend.frame(u - h)[0]) / (2 * h)
+        assert np.linalg.norm(dp) == pytest.approx(1.0, abs=1e-8)       # unit speed in its parameter
+
+
+def test_seam_derivatives_against_finite_differences():
+    """p'(s) and p''(s) of a seam with a blend, a weave and an interpolated attitude, from
+    evaluate(s, 1, 0), against central differences of its positions (same segment)."""
+    R0 = RollPitchYaw(0.1, -1.4, 0.2).ToRotationMatrix().matrix()
+    R1 = RollPitchYaw(0.3, -1.3, 0.1).ToRotationMatrix().matrix()
+    path = PosePath(round_corners(SEAM, 0.005), R0, R1, weave=(0.002, 0.01))
+    h, hv = 2e-5, 1e-6          # (the weave's derivatives grow as (2 pi / 0.01 m)^k)
+    for s in np.r_[np.linspace(0.004, 0.052, 5), np.linspace(0.06, path.length - 0.004, 5)]:
+        _, _, V, A = path.evaluate(np.array(s), np.array(1.0), np.array(0.0))
+        p = path.position(np.array([s - h, s, s + h]))
+        pv = path.position(np.array([s - hv, s + hv]))
+        np.testing.assert_allclose(V[3:], (pv[1] - pv[0]) / (2 * hv), atol=1e-6)
+        np.testing.assert_allclose(A[3:], (p[2] - 2 * p[1] + p[0]) / h**2, atol=2e-3 * max(1, np.abs(A[3:]).max()))
+        # the angular part is the attitude's rate: R' R^T
+        Rp, Rm = path.rotation(s + h), path.rotation(s - h)
+        W = (Rp - Rm) / (2 * h) @ path.rotation(s).T
+        np.testing.assert_allclose(V[:3], [W[2, 1], W[0, 2], W[1, 0]], atol=1e-8)
+
+
+def test_the_weave_is_a_sine_across_the_seam():
+    path = PosePath([Line(P_START, P_START + [0, 0.1, 0])], np.diag([1.0, -1.0, -1.0]), weave=(0.002, 0.02))
+    s = np.linspace(0, 0.1, 41)
+    d = path.position(s) - (P_START + np.outer(s, [0, 1, 0]))      # torch axis -z, seam along +y
+    np.testing.assert_allclose(np.abs(d[:, 0]), np.abs(0.002 * np.sin(2 * np.pi * s / 0.02)), atol=1e-15)
+    np.testing.assert_allclose(d[:, 1:], 0, atol=1e-15)
+
+
+def test_corners_that_cannot_be_rounded_are_refused():
+    with pytest.raises(ValueError, match=r"seam.blend_radius = 0.0: the corner at .* needs a blend radius > 0"):
+        round_corners(SEAM, 0.0)
+    with pytest.raises(ValueError, match=r"seam.blend_radius = 0.07 m is longer than segment 1 \(a line of 0.06 m\)"):
+        round_corners(SEAM, 0.07)

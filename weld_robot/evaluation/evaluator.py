@@ -1,21 +1,21 @@
-"""Evaluate candidate timings along the weld path: build their diagram, simulate, score."""
+"""Evaluate candidate timings along a scenario's seam: build their diagram, simulate, score."""
 from __future__ import annotations
 
 import dataclasses as dc
+from pathlib import Path
 
 import numpy as np
 
-from weld_robot.evaluation.objectives import JointLimits, score
+from weld_robot.evaluation.objectives import score
 from weld_robot.evaluation.path_tables import PathTables, path_tables
 from weld_robot.evaluation.record import CandidateRecord, records_from_logs
 from weld_robot.flex.model import FlexModel
-from weld_robot.robot.dynamics import weld_robot_dynamics
-from weld_robot.robot.params import RobotParams, load_params
+from weld_robot.scenario import PAPER_TASK, Scenario
 from weld_robot.systems.config import SimulationConfig, load_simulation_config
 from weld_robot.systems.diagrams import (build_candidate_diagram, build_reference_diagram,
                                          log_end_time, simulate)
+from weld_robot.task import Task, build_task
 from weld_robot.trajectory.profiles import PiecewiseProfile, make_law
-from weld_robot.trajectory.task import task_arc
 
 
 @dc.dataclass(frozen=True)
@@ -30,30 +30,37 @@ class EvaluatorSettings:
 
 
 class CandidateEvaluator:
-    """Holds the robot, the path and its tables; evaluates laws by simulating their diagram.
+    """Holds the task (robot, structure, seam, limits) and its path tables; evaluates laws by
+    simulating their diagram.
 
     Args:
-        params: robot parameters (default models/params.yaml).
+        scenario: a scenario file or a loaded Scenario (default: the paper's task).
         config: simulation settings (default models/simulation.yaml).
         settings: fidelity of the fast diagram.
+
+    Raises:
+        ValueError: a bad scenario, or a seam the arm cannot follow (one line naming why).
     """
 
-    def __init__(self, params: RobotParams | None = None, config: SimulationConfig | None = None,
+    def __init__(self, scenario: str | Path | Scenario = PAPER_TASK, config: SimulationConfig | None = None,
                  settings: EvaluatorSettings = EvaluatorSettings()) -> None:
-        self.params = load_params() if params is None else params
+        self.task: Task = build_task(scenario)
+        self.scenario = self.task.scenario
         self.config = load_simulation_config() if config is None else config
         self.settings = settings
-        self.dyn = weld_robot_dynamics(self.params)
-        self.path = task_arc(self.dyn)
-        self.q_start = self.params.task.q_start
-        self.flex_model = FlexModel(self.dyn)
-        self.tables: PathTables = path_tables(
-            self.dyn, self.path, self.q_start, self.flex_model, grid=settings.grid,
-            flex_grid=settings.flex_grid, flex_step=settings.flex_step, modes=settings.modes)
-        lim = self.params.limits
-        n = self.dyn.n
-        self.limits = JointLimits(np.radians(lim.position_deg), np.full(n, lim.velocity),
-                                  np.full(n, lim.acceleration), np.array(lim.torque))
+        self.dyn = self.task.dyn
+        self.params = self.dyn.params
+        self.path = self.task.path
+        self.q_start = self.task.q_start
+        self.limits = self.task.limits
+        self.flex_model = FlexModel(self.dyn, self.task.structure)
+        try:
+            self.tables: PathTables = path_tables(
+                self.dyn, self.path, self.q_start, self.flex_model, grid=settings.grid,
+                flex_grid=settings.flex_grid, flex_step=settings.flex_step, modes=settings.modes)
+        except ValueError as err:
+            raise ValueError(f"{self.scenario.source}: {err}") from None
+        check_followable(self.task, self.tables)
 
     @property
     def length(self) -> float:
@@ -95,10 +102,30 @@ class CandidateEvaluator:
             out.append((self.score(rec), rec))
         return out
 
-    def score(self, record: CandidateRecord) -> dict:
-        """Objectives, constraints and vibration metrics of a record (this robot's limits)."""
-        return score(record, self.limits)
-
     def evaluate(self, law: PiecewiseProfile, reference: bool = False) -> tuple[dict, CandidateRecord]:
         """(metrics, record) of one law."""
         return self.evaluate_batch([law], reference)[0]
+
+    def score(self, record: CandidateRecord) -> dict:
+        """Objectives, constraints and vibration metrics of a record (this task's limits)."""
+        return score(record, self.limits)
+
+
+def check_followable(task: Task, tables: PathTables) -> None:
+    """ValueError when even the slowest candidate (cruising at the lower bound of v_max) would
+    need a joint speed or acceleration beyond the limits somewhere along the seam: no timing in
+    the bounds could follow it (a weave too fine or too wide, a corner too tight)."""
+    v = float(task.lower[0])
+    r = tables.rigid
+    for name, need, limit in (("velocity", np.abs(r.q1) * v, task.limits.velocity),
+                              ("acceleration", np.abs(r.q2) * v * v, task.limits.acceleration)):
+        ratio = need / limit
+        k, j = np.unravel_index(np.argmax(ratio), ratio.shape)
+        if ratio[k, j] > 1:
+            seam = task.scenario.seam
+            what = (f"seam.weave = {{amplitude: {seam.weave.amplitude}, wavelength: {seam.weave.wavelength}}}"
+                    if seam.weave is not None else "seam")
+            unit = "rad/s" if name == "velocity" else "rad/s^2"
+            raise ValueError(f"{task.scenario.source}: {what}: cruising at the slowest v_max (bounds.lower[0] = "
+                             f"{v} m/s) joint {j + 1} needs {need[k, j]:.3g} {unit} at s = {r.s[k]:.4g} m "
+                             f"(limits.{name}[{j}] = {limit[j]}): the limits cannot follow it")

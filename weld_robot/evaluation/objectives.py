@@ -9,7 +9,8 @@
   eps is the motion-induced part of the elastic displacement: the total minus the static gravity
   deflection at the current pose.  (The total's RMS is dominated by how the gravity sag changes
   along the path, the same for every timing; it is reported as ``Ob3_total_mm``.)
-* Eq 58 as normalised g <= 0: g_pos = max_i max_t |q_i| / q_max,i - 1, likewise speed,
+* Eq 58 as normalised g <= 0: g_pos = max_i max_t |q_i| / q_max,i - 1 (for a range
+  [lower, upper] around 0: q / upper - 1 above 0, q / lower - 1 below), likewise speed,
   acceleration and motor torque (per joint limits).
 * Residual vibration (beyond the paper): over the hold after the stop, the RMS and peak of the
   norm of eps's translation (mm), i.e. its deviation from the final static deflection.
@@ -18,24 +19,24 @@ Integrals are trapezoidal over the record's samples.
 """
 from __future__ import annotations
 
-import dataclasses as dc
-
 import numpy as np
 
 from weld_robot.evaluation.record import CandidateRecord
+from weld_robot.task import JointLimits
 
 CONSTRAINTS = ("position", "speed", "acceleration", "torque")
 COMPONENTS = ("dx_mm", "dy_mm", "dz_mm", "rx_rad", "ry_rad", "rz_rad")
 UNIT = np.r_[1e3, 1e3, 1e3, 1.0, 1.0, 1.0]          # torch components to mm, rad
 
 
-@dc.dataclass(frozen=True)
-class JointLimits:
-    """Eq 58's limits, per joint (n,): rad, rad/s, rad/s^2, N m (motor side)."""
-    position: np.ndarray
-    velocity: np.ndarray
-    acceleration: np.ndarray
-    torque: np.ndarray
+def position_constraint(q: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> float:
+    """max over samples and joints of q/upper - 1 (q > 0) and q/lower - 1 (q < 0): Eq 58's
+    |q| / q_max - 1 for a range around 0; a range not around 0 is scaled by its width instead."""
+    around = (lower < 0) & (upper > 0)
+    g = np.where(q >= 0, q / np.where(around, upper, 1.0), q / np.where(around, lower, 1.0)) - 1
+    span = upper - lower
+    g_off = np.maximum(q - upper, lower - q) / span
+    return float(np.max(np.where(around, g, g_off)))
 
 
 def trapezoid(y: np.ndarray, t: np.ndarray) -> np.ndarray:
@@ -61,7 +62,7 @@ def score(record: CandidateRecord, limits: JointLimits) -> dict:
     rms_total = eq57_rms(total[during], td, T)
     energy = trapezoid(np.abs(record.motor_power[during]), td)
     g = {
-        "position": float(np.max(np.abs(record.q[during]) / limits.position) - 1),
+        "position": position_constraint(record.q[during], limits.lower, limits.upper),
         "speed": float(np.max(np.abs(record.v[during]) / limits.velocity) - 1),
         "acceleration": float(np.max(np.abs(record.a[during]) / limits.acceleration) - 1),
         "torque": float(np.max(np.abs(record.motor_torque[during]) / limits.torque) - 1),

@@ -26,6 +26,7 @@ from weld_robot.flex.modal import natural_modes
 from weld_robot.flex.model import FlexModel
 from weld_robot.flex.reduction import foh_discretisation, ritz_basis
 from weld_robot.robot.dynamics import RobotDynamics, motor_power, motor_speed, motor_torque
+from weld_robot.robot.kinematics import IKError
 
 
 def locate(grid: np.ndarray, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -79,6 +80,22 @@ class RigidTables:
                            motor_power(tau, row(self.motor_rate) * sd_))
 
 
+def joint_trajectory(tables: RigidTables, s, sd, sdd) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """q, qdot, qddot (N, n) at path states, for export: q(s) and q'(s) are cubic Hermite
+    interpolants of the tables (exact values and slopes at the grid points; error O(h^4)), q''(s)
+    linear."""
+    s, sd, sdd = (np.atleast_1d(np.asarray(x, float)) for x in (s, sd, sdd))
+    i, w = locate(tables.s, s)
+    h = (tables.s[i + 1] - tables.s[i])[:, None]
+    w = w[:, None]
+    h00, h10, h01, h11 = 2 * w**3 - 3 * w**2 + 1, w**3 - 2 * w**2 + w, -2 * w**3 + 3 * w**2, w**3 - w**2
+    herm = lambda y, dy: h00 * y[i] + h10 * h * dy[i] + h01 * y[i + 1] + h11 * h * dy[i + 1]
+    q = herm(tables.q, tables.q1)
+    q1 = herm(tables.q1, tables.q2)
+    q2 = (1 - w) * tables.q2[i] + w * tables.q2[i + 1]
+    return q, q1 * sd[:, None], q1 * sdd[:, None] + q2 * (sd * sd)[:, None]
+
+
 def rigid_tables(dyn: RobotDynamics, path, q_start: np.ndarray, grid: int = 401) -> RigidTables:
     """IK along ``path`` from ``q_start`` (each point seeded by the last) and the
     path-projected dynamics at ``grid`` points.
@@ -92,7 +109,11 @@ def rigid_tables(dyn: RobotDynamics, path, q_start: np.ndarray, grid: int = 401)
     q, q1, q2 = [], [], []
     qk = np.asarray(q_start, float)
     for s in s_grid:
-        qk = arm.ik(path.pose(s), qk, context=ctx)
+        try:
+            qk = arm.ik(path.pose(s), qk, context=ctx)
+        except IKError as err:
+            p = np.round(path.pose(s).translation(), 4).tolist()
+            raise IKError(f"seam: the torch pose at s = {s:.4g} m (p = {p} m) cannot be followed: {err}") from None
         _, _, V1, A1 = path.evaluate(s, 1.0, 0.0)
         arm.set_state(ctx, qk)
         J = arm.jacobian(ctx)

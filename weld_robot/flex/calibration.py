@@ -26,6 +26,7 @@ from scipy.optimize import least_squares
 
 from weld_robot import paper
 from weld_robot.flex.modal import natural_modes
+from weld_robot.flex.layout import weld_robot_structure
 from weld_robot.flex.model import FlexModel
 from weld_robot.robot.dynamics import RobotDynamics
 from weld_robot.robot.params import RobotParams
@@ -66,7 +67,7 @@ def with_values(params: RobotParams, values: dict[str, float]) -> RobotParams:
 
 
 def frequencies(dyn: RobotDynamics, params: RobotParams, q: np.ndarray, count: int = 10) -> np.ndarray:
-    S = FlexModel(dyn, params).matrices(q)
+    S = FlexModel(dyn, weld_robot_structure(params)).matrices(q)
     return natural_modes(S.M, S.K, count)[0]
 
 

@@ -1,24 +1,22 @@
-"""Kineto-elastodynamic model of the welding robot (paper Sec 3, Eq 17-40): substructures and assembly.
+"""Kineto-elastodynamic model (paper Sec 3, Eq 17-40): the assembly of a structure (data, see
+:mod:`weld_robot.flex.structure`) over a robot's rigid motion.
 
-Instantaneous structure (assumption 2): at a configuration q the links are beams fixed in their
-current poses, and the elastic coordinates U are small motions about them.  Substructures:
+Instantaneous structure (assumption 2): at a configuration q the bodies are fixed in their current
+poses and the elastic coordinates U are small motions about them: 6 per node (translations and
+rotations, world frame) and one rotor angle per drive.  Substructures:
 
-* beams (Eq 24-36): 11 spatial Euler-Bernoulli elements: rear arm 2, pull rod 2, rotating arm 2
-  (its rear and front parts), left crank, right crank, auxiliary rod, forearm, wrist; each link's
-  density makes rho A L its Table 1 mass; Rayleigh damping C = alpha M + beta K;
-* rigid bodies on nodes: the waist (on its bearing) and the flange with the torch;
-* bearings (Eq 37-38) at every joint and pin: a spring-damper between the two sides, stiff in the
+* beams (Eq 24-36): spatial Euler-Bernoulli elements in their current frames, Rayleigh damping
+  C = alpha M + beta K;
+* rigid bodies on nodes (lumped masses);
+* bearings (Eq 37-38) at joints and pins: a spring-damper between the two sides, stiff in the
   three translations and the two tilts, free about the pin axis;
-* drives (Eq 19-23) at the six driven joints: a rotor coordinate theta_m with I_m, the servo's
-  C_m and K_m to its stator (theta_d = 0 in the instantaneous structure), and the reducer
-  K_H, C_H on the twist theta_m / i - theta_R, theta_R the joint's elastic rotation about its axis.
-  Motors 2 and 3 sit on the waist and turn the right and left cranks.
+* drives (Eq 19-23): a rotor coordinate theta_m with I_m, the servo's C_m and K_m to its stator
+  (theta_d = 0 in the instantaneous structure), and the reducer K_H, C_H on the twist
+  theta_m / i - theta_R, theta_R the joint's elastic rotation about its axis.
 
-Every pin keeps its two sides as separate 6-DOF nodes joined by a bearing, so the model has
-21 nodes x 6 + 6 rotors = 132 coordinates, not the paper's 57 + 6 = 63 (the paper does not give
-its node layout; a bearing needs both sides).  Equation (Eq 40): M U'' + C U' + K U = F - M U''_r with
-F the gravity load and U''_r the nodal accelerations of the rigid motion (rotors: i phi'').
-The rotors' stator motion is neglected in their kinetic energy (it is 1/i of theirs).
+Equation (Eq 40): M U'' + C U' + K U = F - M U''_r with F the gravity load and U''_r the nodal
+accelerations of the rigid motion (rotors: i phi'').  The rotors' stator motion is neglected in
+their kinetic energy (it is 1/i of theirs).
 """
 from __future__ import annotations
 
@@ -27,10 +25,9 @@ import dataclasses as dc
 import numpy as np
 
 from weld_robot.flex.beam import element_frame, element_matrices, transformation, tube_section
+from weld_robot.flex.structure import Joint, Structure, validate_structure
 from weld_robot.robot.dynamics import RobotDynamics
 from weld_robot.robot.parallelogram import point_kinematics
-from weld_robot.robot.params import RobotParams
-from weld_robot.robot.sdf import body_inertias
 
 
 def _skew(r: np.ndarray) -> np.ndarray:
@@ -42,58 +39,6 @@ def _offset(r: np.ndarray) -> np.ndarray:
     T = np.eye(6)
     T[:3, 3:] = -_skew(r)
     return T
-
-
-@dc.dataclass
-class Joint:
-    name: str
-    parent: str | None       # node (None: the ground)
-    parent_offset: tuple     # (body, point in body frame) of the pin on the parent side, or None
-    child: str
-    axis: tuple              # (body, axis in body frame)
-    drive: int | None        # motor index 0..5
-
-
-def _layout(p: RobotParams):
-    L = p.links
-    d = p.geometry.side_offset
-    l1, l2, l4, l5, l6 = (L.left_crank.length, L.pull_rod.length, L.rear_arm.length,
-                          L.auxiliary_rod.length, L.right_crank.length)
-    nodes = {
-        "W0": ("waist", (0, 0, 0)),
-        "S_ra": ("rear_arm", (0, 0, 0)), "M_ra": ("rear_arm", (l6, 0, 0)), "E_ra": ("rear_arm", (l4, 0, 0)),
-        "P_rc": ("right_crank", (0, 0, 0)), "N_rc": ("right_crank", (l6, 0, 0)),
-        "N_ar": ("auxiliary_rod", (0, 0, 0)), "M_ar": ("auxiliary_rod", (l5, 0, 0)),
-        "O_lc": ("left_crank", (0, 0, 0)), "G_lc": ("left_crank", (0, 0, l1)),
-        "G_pr": ("pull_rod", (0, 0, 0)), "Q_pr": ("pull_rod", (l2 / 2, 0, 0)), "F_pr": ("pull_rod", (l2, 0, 0)),
-        "F_rot": ("rotating_arm", (0, 0, L.rotating_arm_rear.length)), "E_rot": ("rotating_arm", (0, 0, 0)),
-        "W4_rot": ("rotating_arm", (0, 0, -L.rotating_arm_front.length)),
-        "W4_fa": ("forearm", (0, 0, 0)), "W5_fa": ("forearm", (0, 0, -L.forearm.length)),
-        "W5_wr": ("wrist", (0, 0, 0)), "W6_wr": ("wrist", (0, 0, -L.wrist.length)),
-        "T": ("flange", (0, 0, 0)),
-    }
-    elements = [("rear_arm", "S_ra", "M_ra"), ("rear_arm", "M_ra", "E_ra"),
-                ("right_crank", "P_rc", "N_rc"), ("auxiliary_rod", "N_ar", "M_ar"),
-                ("left_crank", "O_lc", "G_lc"), ("pull_rod", "G_pr", "Q_pr"), ("pull_rod", "Q_pr", "F_pr"),
-                ("rotating_arm_rear", "F_rot", "E_rot"), ("rotating_arm_front", "E_rot", "W4_rot"),
-                ("forearm", "W4_fa", "W5_fa"), ("wrist", "W5_wr", "W6_wr")]
-    pin = ("waist", (0, -1, 0))
-    S = np.array([p.geometry.shoulder_forward, 0.0, p.geometry.shoulder_height])
-    joints = [
-        Joint("joint_1", None, None, "W0", ("waist", (0, 0, 1)), 0),
-        Joint("shoulder", "W0", ("waist", tuple(S)), "S_ra", pin, None),
-        Joint("right_crank_pivot", "W0", ("waist", tuple(S + [-l5, -d, 0])), "P_rc", pin, 1),
-        Joint("left_crank_pivot", "W0", ("waist", tuple(S + [0, d, 0])), "O_lc", pin, 2),
-        Joint("pin_N", "N_rc", None, "N_ar", pin, None),
-        Joint("pin_M", "M_ra", ("rear_arm", (l6, -d, 0)), "M_ar", pin, None),
-        Joint("pin_G", "G_lc", None, "G_pr", pin, None),
-        Joint("pin_F", "F_rot", ("rotating_arm", (0, d, L.rotating_arm_rear.length)), "F_pr", pin, None),
-        Joint("elbow", "E_ra", None, "E_rot", pin, None),
-        Joint("joint_4", "W4_rot", None, "W4_fa", ("rotating_arm", (0, 0, -1)), 3),
-        Joint("joint_5", "W5_fa", None, "W5_wr", ("forearm", (0, -1, 0)), 4),
-        Joint("joint_6", "W6_wr", None, "T", ("wrist", (0, 0, -1)), 5),
-    ]
-    return nodes, elements, joints
 
 
 def elastic_load(M: np.ndarray, gravity_field: np.ndarray, rigid_acc: np.ndarray) -> np.ndarray:
@@ -125,38 +70,48 @@ class StructureMatrices:
 
 
 class FlexModel:
-    """The assembled KED model; physical parameters come from ``params`` (models/params.yaml).
+    """The assembled KED model of ``structure`` on the robot ``dyn``.
 
     Args:
-        dyn: the robot (kinematics of every body, open chain and parallelogram links).
-        params: robot parameters; defaults to ``dyn.params``.
+        dyn: the robot (kinematics of every body its nodes name, open chain and passive links).
+        structure: the structure (default: the welding robot's, from ``dyn.params``).
+
+    Attributes:
+        nodes: name -> (body, point); elements: (link, node a, node b) per beam; joints;
+        node_index: name -> first DOF; motor_index: DOF of each motor's rotor; N: DOF count.
     """
 
-    def __init__(self, dyn: RobotDynamics, params: RobotParams | None = None) -> None:
-        self.dyn = dyn
-        self.p = p = dyn.params if params is None else params
-        self.nodes, self.elements, self.joints = _layout(p)
+    def __init__(self, dyn: RobotDynamics, structure: Structure | None = None) -> None:
+        if structure is None:
+            if dyn.params is None:
+                raise ValueError("a structure is needed for a robot without the welding robot's parameters")
+            from weld_robot.flex.layout import weld_robot_structure
+            structure = weld_robot_structure(dyn.params)
+        self.dyn, self.structure = dyn, validate_structure(structure)
+        s = structure
+        self.nodes = {n.name: (n.body, tuple(n.point)) for n in s.nodes}
+        self.elements = [(b.link, b.a, b.b) for b in s.beams]
+        self.joints: list[Joint] = list(s.joints)
         self.node_index = {n: 6 * i for i, n in enumerate(self.nodes)}
         self.n_nodes = len(self.nodes)
-        self.motor_index = [6 * self.n_nodes + k for k in range(6)]
-        self.N = 6 * self.n_nodes + 6
-        fx = p.flex
+        drives = sorted((j.drive for j in s.joints if j.drive is not None), key=lambda d: d.motor)
+        self.drives = drives
+        self.motor_index = [6 * self.n_nodes + k for k in range(len(drives))]
+        self.gear_ratios = np.array([d.gear_ratio for d in drives])
+        self.N = 6 * self.n_nodes + len(drives)
         self._local = []
-        for link_name, a, b in self.elements:
-            link = getattr(p.links, link_name)
-            sec = getattr(fx.sections, link_name)
-            A, Iy, Iz, J = tube_section(sec.outer_diameter, sec.wall)
-            n_el = sum(1 for e in self.elements if e[0] == link_name)
-            rho = link.mass / (A * link.length)
-            Me, Ke = element_matrices(length=link.length / n_el, area=A, Iy=Iy, Iz=Iz, J=J,
-                                      E=fx.youngs_modulus, G=fx.shear_modulus, rho=rho)
-            self._local.append((Me, Ke))
-        bi = body_inertias(p)
-        self._rigid = {"W0": bi["waist"], "T": bi["flange"]}
-        b = p.bearing
-        self._kb = np.diag([b.stiffness_translation] * 3 + [b.stiffness_tilt] * 2 + [0.0])
-        self._cb = np.diag([b.damping_translation] * 3 + [b.damping_rotation] * 2 + [0.0])
+        for b in s.beams:
+            A, Iy, Iz, J = tube_section(b.section.outer_diameter, b.section.wall)
+            self._local.append(element_matrices(length=b.length, area=A, Iy=Iy, Iz=Iz, J=J,
+                                                E=b.youngs_modulus, G=b.shear_modulus, rho=b.density))
+        self._masses = [(m.node, m.mass, np.array(m.com, float) - np.array(self.nodes[m.node][1], float),
+                         np.array(m.inertia, float).reshape(3, 3)) for m in s.masses]
+        self._bearing = [(np.diag([j.bearing.stiffness_translation] * 3 + [j.bearing.stiffness_tilt] * 2 + [0.0]),
+                          np.diag([j.bearing.damping_translation] * 3 + [j.bearing.damping_rotation] * 2 + [0.0]))
+                         for j in s.joints]
         self.G = dyn.G
+        if len(drives) and self.G.shape[0] < len(drives):
+            raise ValueError(f"the structure drives {len(drives)} motors; the robot has {self.G.shape[0]}")
 
     # -- geometry at q ---------------------------------------------------------------------------
     def node_positions(self, q: np.ndarray) -> dict[str, np.ndarray]:
@@ -173,13 +128,14 @@ class FlexModel:
             _, a, alpha = point_kinematics(m[b], np.asarray(r, float), v, vdot)
             i = self.node_index[n]
             acc[i:i + 3], acc[i + 3:i + 6] = a, alpha
-        acc[self.motor_index] = self.p.gear_ratios * (self.G @ vdot)
+        if self.motor_index:
+            acc[self.motor_index] = self.gear_ratios * (self.G @ vdot)[:len(self.drives)]
         return acc
 
     def gravity_field(self) -> np.ndarray:
         """(N,) gravity acceleration on every node's translational z coordinate (m/s^2)."""
         g = np.zeros(self.N)
-        g[2:6 * self.n_nodes:6] = -self.p.gravity
+        g[2:6 * self.n_nodes:6] = self.dyn.plant.gravity_field().gravity_vector()[2]
         return g
 
     # -- assembly ---------------------------------------------------------------------------------
@@ -187,12 +143,12 @@ class FlexModel:
                  ) -> StructureMatrices:
         """Assemble M, C, K at q and the load F - M U''_r for the rigid motion (q, v, vdot)
         (only gravity when v and vdot are None)."""
-        p, N = self.p, self.N
+        N = self.N
         ctx = self.dyn.context(q)
         mo = self.dyn.body_motions(ctx)
         pos = {n: mo[b].p + mo[b].R @ np.asarray(r, float) for n, (b, r) in self.nodes.items()}
         M, K, C = np.zeros((N, N)), np.zeros((N, N)), np.zeros((N, N))
-        fx = p.flex
+        alpha, beta = self.structure.rayleigh_alpha, self.structure.rayleigh_beta
         for (link_name, a, b), (Me, Ke) in zip(self.elements, self._local):
             body = self.nodes[a][0]
             lam = element_frame(pos[a], pos[b], mo[body].R @ np.array([0.0, 1.0, 0.0]))
@@ -202,48 +158,46 @@ class FlexModel:
             ix = np.ix_(idx, idx)
             M[ix] += Mw
             K[ix] += Kw
-            C[ix] += fx.rayleigh_alpha * Mw + fx.rayleigh_beta * Kw
-        for n, body_inertia in self._rigid.items():
-            R = mo[self.nodes[n][0]].R
-            i = self.node_index[n]
-            M[i:i + 6, i:i + 6] += rigid_body_mass(body_inertia.mass, R @ body_inertia.com,
-                                                   R @ body_inertia.inertia @ R.T)
-        for j in self.joints:
-            self._add_joint(j, mo, pos, M, C, K)
+            C[ix] += alpha * Mw + beta * Kw
+        for node, mass, com, inertia in self._masses:
+            R = mo[self.nodes[node][0]].R
+            i = self.node_index[node]
+            M[i:i + 6, i:i + 6] += rigid_body_mass(mass, R @ com, R @ inertia @ R.T)
+        for j, (kb, cb) in zip(self.joints, self._bearing):
+            self._add_joint(j, kb, cb, mo, pos, M, C, K)
         acc = np.zeros(N) if v is None else self.rigid_accelerations(q, v, vdot)
         load = elastic_load(M, self.gravity_field(), acc)
         tip = np.zeros((6, N))
-        iT = self.node_index["T"]
-        r_tip = self.dyn.arm.pose(ctx).translation() - pos["T"]
+        iT = self.node_index[self.structure.torch_node]
+        r_tip = self.dyn.arm.pose(ctx).translation() - pos[self.structure.torch_node]
         tip[:, iT:iT + 6] = _offset(r_tip)
         return StructureMatrices(M, C, K, load, tip)
 
-    def _add_joint(self, j: Joint, mo, pos, M, C, K) -> None:
+    def _add_joint(self, j: Joint, kb: np.ndarray, cb: np.ndarray, mo, pos, M, C, K) -> None:
         N = self.N
-        axis_body, axis_local = j.axis
-        e = mo[axis_body].R @ np.asarray(axis_local, float)
+        e = mo[j.axis.body].R @ np.asarray(j.axis.direction, float)
         # relative displacement (child side - parent side) of the pin, 6 x N
         Lmap = np.zeros((6, N))
         ic = self.node_index[j.child]
         Lmap[:, ic:ic + 6] += np.eye(6)
         if j.parent is not None:
             ip = self.node_index[j.parent]
-            if j.parent_offset is None:
+            if j.parent_point is None:
                 r = pos[j.child] - pos[j.parent]
             else:
-                b, r_B = j.parent_offset
-                r = mo[b].p + mo[b].R @ np.asarray(r_B, float) - pos[j.parent]
+                b = j.parent_point.body
+                r = mo[b].p + mo[b].R @ np.asarray(j.parent_point.point, float) - pos[j.parent]
             Lmap[:, ip:ip + 6] -= _offset(r)
         # bearing frame: z along the pin axis
         frame = element_frame(np.zeros(3), e, np.array([1.0, 0.0, 0.0]))   # rows: e, y, z
         Rb = np.vstack([frame[1], frame[2], frame[0]])                       # z = axis
         B = np.zeros((6, 6)); B[:3, :3] = Rb; B[3:, 3:] = Rb
         D = B @ Lmap
-        K += D.T @ self._kb @ D
-        C += D.T @ self._cb @ D
+        K += D.T @ kb @ D
+        C += D.T @ cb @ D
         if j.drive is not None:
-            d = self.p.drives[j.drive]
-            im = self.motor_index[j.drive]
+            d = j.drive
+            im = self.motor_index[d.motor]
             l = np.zeros(N)
             l[im] = 1.0 / d.gear_ratio
             l -= e @ Lmap[3:, :]          # theta_R: elastic twist of the joint about its axis

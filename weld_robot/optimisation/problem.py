@@ -16,9 +16,9 @@ from typing import Callable
 import numpy as np
 from pymoo.core.problem import Problem
 
-from weld_robot.evaluation.objectives import CONSTRAINTS
 from weld_robot.evaluation.evaluator import CandidateEvaluator, EvaluatorSettings
-from weld_robot.robot.params import DEFAULT_PARAMS, load_params
+from weld_robot.evaluation.objectives import CONSTRAINTS
+from weld_robot.scenario import PAPER_TASK, load_scenario
 
 FAILED_F = 1e6           # objective value given to a failed candidate
 VIBRATION = {"eq57": "Ob3_mm"}
@@ -28,11 +28,11 @@ LAW_FAMILIES = ("double_s",)
 @dc.dataclass(frozen=True)
 class ProblemSpec:
     """Everything a worker needs to build its evaluator and score rows x (picklable)."""
-    params_path: str = str(DEFAULT_PARAMS)
+    scenario: str = str(PAPER_TASK)
     settings: EvaluatorSettings = dc.field(default_factory=EvaluatorSettings)
     law: str = "double_s"
     vibration: str = "eq57"
-    lower: tuple | None = None      # bounds of x; None: the task's
+    lower: tuple | None = None      # bounds of x; None: the scenario's
     upper: tuple | None = None
 
     def __post_init__(self) -> None:
@@ -43,9 +43,9 @@ class ProblemSpec:
                              f"choose one of {', '.join(VIBRATION)}")
 
     def bounds(self) -> tuple[np.ndarray, np.ndarray]:
-        task = load_params(self.params_path).task
-        lo = np.array(task.lower if self.lower is None else self.lower, float)
-        hi = np.array(task.upper if self.upper is None else self.upper, float)
+        b = load_scenario(self.scenario).bounds
+        lo = np.array(b.lower if self.lower is None else self.lower, float)
+        hi = np.array(b.upper if self.upper is None else self.upper, float)
         if lo.shape != (3,) or hi.shape != (3,) or np.any(lo <= 0) or np.any(lo >= hi):
             raise ValueError(f"bounds lower {lo.tolist()} and upper {hi.tolist()} must be three "
                              "positive values each, lower < upper")
@@ -58,9 +58,9 @@ _EVALUATORS: dict = {}   # per process: spec -> CandidateEvaluator
 def worker_evaluator(spec: ProblemSpec) -> CandidateEvaluator:
     """The evaluator of this process for ``spec``, built once (no Drake object crosses a process
     boundary: each worker builds its own path tables)."""
-    key = (spec.params_path, spec.settings)
+    key = (spec.scenario, spec.settings)
     if key not in _EVALUATORS:
-        _EVALUATORS[key] = CandidateEvaluator(load_params(spec.params_path), settings=spec.settings)
+        _EVALUATORS[key] = CandidateEvaluator(spec.scenario, settings=spec.settings)
     return _EVALUATORS[key]
 
 

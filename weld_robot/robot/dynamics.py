@@ -194,3 +194,30 @@ def weld_robot_dynamics(params: RobotParams | None = None, model_file: str | Pat
     drives = Drives(gear_ratio=p.gear_ratios, rotor_inertia=p.rotor_inertias,
                     motor_damping=p.motor_dampings, G=drive_map(len(p.drives)))
     return RobotDynamics(model_file, frame, p.gravity, drives, passive_bodies(p), params=p)
+
+
+def arm_dynamics(model_file: str | Path, frame: str, gravity: float, defaults=None) -> RobotDynamics:
+    """Any serial arm: one drive per joint (G = I).  A drive's gear ratio and rotor inertia come
+    from the model file (``drake:gear_ratio``, ``drake:rotor_inertia``) where it gives a rotor
+    inertia, else from ``defaults`` (an object with gear_ratio, rotor_inertia, motor_damping);
+    the motor damping always from ``defaults`` (0 without them).
+
+    Raises:
+        ValueError: a joint without rotor data in the model and no defaults to fill it.
+    """
+    arm = Arm(model_file, frame, gravity=gravity)
+    n = arm.n
+    ratio, rotor = np.zeros(n), np.zeros(n)
+    plant = arm.plant
+    for a in plant.GetJointActuatorIndices():
+        act = plant.get_joint_actuator(a)
+        k = act.joint().velocity_start()
+        if act.default_rotor_inertia() > 0:
+            ratio[k], rotor[k] = act.default_gear_ratio(), act.default_rotor_inertia()
+        elif defaults is not None:
+            ratio[k], rotor[k] = defaults.gear_ratio, defaults.rotor_inertia
+        else:
+            raise ValueError(f"joint {act.joint().name()} of {model_file} has no rotor inertia or gear "
+                             "ratio, and there are no drive_defaults to give it one")
+    damping = np.full(n, 0.0 if defaults is None else defaults.motor_damping)
+    return RobotDynamics(model_file, frame, gravity, Drives(ratio, rotor, damping, np.eye(n)))

@@ -1,7 +1,7 @@
 """Typed parameters of the welding robot, loaded from ``models/params.yaml``.
 
-Every physical number the package uses is read from that file through these dataclasses
-(Drake's ``yaml_load_typed``).  A file with a missing field, a wrong type or a non-physical value
+Every physical number of the robot is read from that file through these dataclasses (Drake's
+``yaml_load_typed``); the weld task (seam, limits, bounds) is a scenario file (weld_robot.scenario).  A file with a missing field, a wrong type or a non-physical value
 is refused with a ``ValueError`` that names the field.
 """
 import dataclasses as dc
@@ -105,26 +105,6 @@ class Limits:
 
 
 @dc.dataclass
-class Task:
-    radius: float = _NAN                                      # m
-    centre: list[float] = dc.field(default_factory=list)      # m
-    q_start_deg: list[float] = dc.field(default_factory=list)  # deg
-    q_end_deg: list[float] = dc.field(default_factory=list)    # deg
-    lower: list[float] = dc.field(default_factory=list)  # [m/s, m/s^2, m/s^3]
-    upper: list[float] = dc.field(default_factory=list)  # [m/s, m/s^2, m/s^3]
-
-    @property
-    def q_start(self) -> np.ndarray:
-        """P_0 in rad, shape (6,)."""
-        return np.radians(self.q_start_deg)
-
-    @property
-    def q_end(self) -> np.ndarray:
-        """P_f in rad, shape (6,)."""
-        return np.radians(self.q_end_deg)
-
-
-@dc.dataclass
 class RobotParams:
     gravity: float = _NAN  # m/s^2
     links: Links = dc.field(default_factory=Links)
@@ -133,7 +113,6 @@ class RobotParams:
     flex: Flex = dc.field(default_factory=Flex)
     geometry: Geometry = dc.field(default_factory=Geometry)
     limits: Limits = dc.field(default_factory=Limits)
-    task: Task = dc.field(default_factory=Task)
 
     @property
     def gear_ratios(self) -> np.ndarray:
@@ -149,11 +128,10 @@ class RobotParams:
 
 
 # Fields that may be zero or negative (offsets); every other number must be finite and > 0.
-_SIGNED = {"geometry.shoulder_forward", "task.centre", "task.q_start_deg", "task.q_end_deg"}
+_SIGNED = {"geometry.shoulder_forward"}
 _NON_NEGATIVE = {"geometry.side_offset", "geometry.torch_mass", "flex.rayleigh_alpha",
                  "flex.rayleigh_beta"}
-_LENGTHS = {"limits.position_deg": 6, "limits.torque": 6, "task.centre": 3,
-            "task.q_start_deg": 6, "task.q_end_deg": 6, "task.lower": 3, "task.upper": 3}
+_LENGTHS = {"limits.position_deg": 6, "limits.torque": 6}
 
 
 def _check_value(name: str, value: object) -> float:
@@ -192,9 +170,6 @@ def validate(params: RobotParams) -> RobotParams:
     _validate(params)
     if len(params.drives) != 6:
         raise ValueError(f"drives has {len(params.drives)} entries; 6 expected")
-    lo, hi = np.array(params.task.lower), np.array(params.task.upper)
-    if np.any(lo >= hi):
-        raise ValueError(f"task.lower {lo.tolist()} must be below task.upper {hi.tolist()}")
     for name in (f.name for f in dc.fields(Sections)):
         sec = getattr(params.flex.sections, name)
         if 2 * sec.wall > sec.outer_diameter:

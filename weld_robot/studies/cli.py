@@ -45,3 +45,19 @@ def fail(prog: str, err: Exception) -> int:
     """Report an error as one line on stderr; the exit status."""
     print(f"{prog}: {err}", file=sys.stderr)
     return 2
+
+
+def add_task_arguments(ap) -> None:
+    """--task NAME | --scenario FILE: which weld task (default: the paper's, reconstructed)."""
+    from weld_robot.scenario import TASKS
+    g = ap.add_mutually_exclusive_group()
+    g.add_argument("--task", choices=list(TASKS), default=None,
+                   help="a task of the paper: reconstructed (default; our arm's arc from P_0 to P_f) "
+                        "or paper-length (the same circle for Table 6's 0.2913 m)")
+    g.add_argument("--scenario", default=None, help="a scenario file (README.md: the schema)")
+
+
+def scenario_file(args):
+    """The scenario file the --task / --scenario arguments name."""
+    from weld_robot.scenario import scenario_for
+    return scenario_for(args.task, args.scenario)

@@ -9,25 +9,17 @@ import numpy as np
 from weld_robot import paper
 from weld_robot.flex.modal import base_influence, effective_mass, hammer_test, natural_modes
 from weld_robot.flex.model import FlexModel
-from weld_robot.robot.dynamics import RobotDynamics
-from weld_robot.robot.params import RobotParams
 from weld_robot.studies.files import write_json
 from weld_robot.studies.plotting import plt, save
-from weld_robot.trajectory.task import task_arc
+from weld_robot.evaluation.path_tables import PathTables
 
 
-def frequencies_along_path(dyn: RobotDynamics, model: FlexModel, samples: int = 21, count: int = 6
-                           ) -> tuple[np.ndarray, np.ndarray]:
-    """(s (samples,) m, frequencies (samples, count) Hz) along the weld arc from P_0 to P_f."""
-    arc = task_arc(dyn)
-    s = np.linspace(0, arc.length, samples)
-    q = dyn.params.task.q_start.copy()
-    out = []
-    for si in s:
-        q = dyn.arm.ik(arc.pose(si), q)
-        S = model.matrices(q)
-        out.append(natural_modes(S.M, S.K, count)[0])
-    return s, np.array(out)
+def frequencies_along_path(tables: PathTables, samples: int = 21) -> tuple[np.ndarray, np.ndarray]:
+    """(s (samples,) m, frequencies (samples, count) Hz) along the seam, from the path tables
+    (the full model's eigenvalues at their grid points)."""
+    ft = tables.flex
+    idx = np.unique(np.round(np.linspace(0, len(ft.s) - 1, samples)).astype(int))
+    return ft.s[idx], ft.frequencies_hz[idx]
 
 
 def plot_mode_shapes(model: FlexModel, q: np.ndarray, phi: np.ndarray, freqs: np.ndarray,
@@ -57,21 +49,21 @@ def plot_mode_shapes(model: FlexModel, q: np.ndarray, phi: np.ndarray, freqs: np
     return save(fig, path)
 
 
-def modal_validation(dyn: RobotDynamics, params: RobotParams, out_dir: str | Path,
+def modal_validation(model: FlexModel, tables: PathTables, out_dir: str | Path,
                      fitted: dict | None = None) -> dict:
     """Write modal.json and the figures (mode shapes, frequencies along the path, hammer FRF)."""
     out_dir = Path(out_dir)
-    model = FlexModel(dyn, params)
+    params = model.dyn.params
     q = np.radians(paper.TEST_POSE_DEG)
     S = model.matrices(q)
     f, phi = natural_modes(S.M, S.K, 10)
-    m_eff, m_tot = effective_mass(S.M, phi, base_influence(model.n_nodes, 6))
+    m_eff, m_tot = effective_mass(S.M, phi, base_influence(model.n_nodes, model.N - 6 * model.n_nodes))
     first3 = m_eff[:3].sum(axis=0) / m_tot
     damping = [float(phi[:, i] @ S.C @ phi[:, i] / (4 * np.pi * f[i])) for i in range(10)]
     hammer = hammer_test(S.M, S.C, S.K, S.torch_map)
     peaks = np.array(hammer["peaks_hz"])
     matched = [float(peaks[np.argmin(np.abs(peaks - fi))]) if len(peaks) else None for fi in f[:3]]
-    s, f_path = frequencies_along_path(dyn, model)
+    s, f_path = frequencies_along_path(tables)
     exp = np.array(paper.TABLE4_EXPERIMENT_HZ)
     result = {
         "pose_deg": paper.TEST_POSE_DEG,

@@ -9,7 +9,7 @@ from weld_robot import paper
 from weld_robot.robot.dynamics import RobotDynamics
 from weld_robot.studies.files import write_json
 from weld_robot.studies.plotting import plot_arm_poses
-from weld_robot.trajectory.task import task_arc
+from weld_robot.task import Task
 
 
 def arm_points(dyn: RobotDynamics, q: np.ndarray) -> dict[str, np.ndarray]:
@@ -35,28 +35,34 @@ def arm_points(dyn: RobotDynamics, q: np.ndarray) -> dict[str, np.ndarray]:
     }
 
 
-def model_summary(dyn: RobotDynamics, out_dir: str | Path) -> dict:
-    """Torch poses at P_0 and P_f, chord and arc length; writes model.json and arm_poses.png."""
+def model_summary(task: Task, out_dir: str | Path) -> dict:
+    """Torch poses at the start and end of the seam, and its length; writes model.json and
+    arm_poses.png (the arm drawn with its named pins when it is the welding robot)."""
     out_dir = Path(out_dir)
-    t = dyn.params.task
-    arc = task_arc(dyn)
+    dyn, path = task.dyn, task.path
+    ends = {"start": task.q_start}
+    arc = task.scenario.seam.segments[-1].arc
+    if arc is not None and arc.to_joints is not None:
+        ends["end"] = np.asarray(arc.to_joints, float)
     poses = {}
-    for name, q in (("P_0", t.q_start), ("P_f", t.q_end)):
+    for name, q in ends.items():
         ctx = dyn.context(q)
         poses[name] = {"q_deg": np.degrees(q), "torch_position_m": dyn.arm.pose(ctx).translation(),
                        "torch_euler_deg": np.degrees(dyn.arm.euler(ctx))}
-    summary = {
-        "poses": poses,
-        "chord_m": arc.chord,
-        "arc_length_m": arc.length,
-        "arc_angle_deg": np.degrees(arc.angle),
-        "arc_centre_m": arc.centre,
-        "attitude_change_deg": np.degrees(arc.rotation_angle),
-        "paper_implied_arc_length_m": paper.IMPLIED_ARC_LENGTH_M,
-    }
+    summary = {"scenario": str(task.scenario.source), "poses": poses, "arc_length_m": path.length,
+               "attitude_change_deg": np.degrees(path.rotation_angle),
+               "paper_implied_arc_length_m": paper.IMPLIED_ARC_LENGTH_M}
+    for key in ("chord", "angle", "centre"):
+        if hasattr(path, key):
+            value = getattr(path, key)
+            summary[{"chord": "chord_m", "angle": "arc_angle_deg", "centre": "arc_centre_m"}[key]] = (
+                np.degrees(value) if key == "angle" else value)
     write_json(summary, out_dir / "model.json")
-    s = np.linspace(0, arc.length, 60)
-    plot_arm_poses([("P_0", arm_points(dyn, t.q_start)), ("P_f", arm_points(dyn, t.q_end))],
-                   out_dir / "arm_poses.png", arc=arc.position(s),
-                   title=f"weld arc: chord {arc.chord:.4f} m, length {arc.length:.4f} m (R = {t.radius} m)")
+    if dyn.params is not None:
+        s = np.linspace(0, path.length, 60)
+        title = f"weld path: length {path.length:.4f} m"
+        if hasattr(path, "chord"):
+            title = f"weld arc: chord {path.chord:.4f} m, length {path.length:.4f} m (R = {path.radius} m)"
+        plot_arm_poses([(name, arm_points(dyn, q)) for name, q in ends.items()],
+                       out_dir / "arm_poses.png", arc=path.position(s), title=title)
     return summary

@@ -20,9 +20,8 @@ def track_arc(*, model_file: str | Path, frame: str, q_start: np.ndarray, q_end:
               radius: float, centre: np.ndarray, v_max: float, a_max: float, j_max: float,
               config: SimulationConfig, gravity: float | None = None,
               out_dir: str | Path | None = None) -> dict:
-    """Simulate the arc from FK(q_start) to FK(q_end) timed by a dual-S of (v_max m/s,
-    a_max m/s^2, j_max m/s^3); returns the tracking summary and writes it (tracking.json and
-    figures) under ``out_dir`` when given.
+    """Track the arc from FK(q_start) to FK(q_end) (radius m, centre hint m) timed by a dual-S of
+    (v_max m/s, a_max m/s^2, j_max m/s^3); see :func:`track_path`.
 
     Raises:
         ValueError: bad limits, no arc of that radius, or joint vectors of the wrong length.
@@ -32,6 +31,18 @@ def track_arc(*, model_file: str | Path, frame: str, q_start: np.ndarray, q_end:
         if np.shape(q) != (arm.n,):
             raise ValueError(f"{name} has {np.size(q)} values; the arm in {model_file} has {arm.n} joints")
     path = ArcPath(arm.pose(arm.context(q_start)), arm.pose(arm.context(q_end)), radius, centre)
+    return track_path(model_file=model_file, frame=frame, path=path, q_start=q_start, v_max=v_max,
+                      a_max=a_max, j_max=j_max, config=config, gravity=gravity, q_end=q_end,
+                      out_dir=out_dir)
+
+
+def track_path(*, model_file: str | Path, frame: str, path, q_start: np.ndarray, v_max: float,
+               a_max: float, j_max: float, config: SimulationConfig, gravity: float | None = None,
+               q_end: np.ndarray | None = None, out_dir: str | Path | None = None) -> dict:
+    """Simulate the synchronous controller and the plant along any pose path, timed by a dual-S;
+    returns the tracking summary and writes it (tracking.json and figures) under ``out_dir``
+    when given."""
+    arm = Arm(model_file, frame, gravity=gravity)
     law = DoubleS(0.0, path.length, v_max, a_max, j_max)
     t, logs = simulate(build_tracking_diagram(model_file=model_file, frame=frame, law=law, path=path,
                                               q_start=np.asarray(q_start, float), config=config,
@@ -58,7 +69,7 @@ def track_arc(*, model_file: str | Path, frame: str, q_start: np.ndarray, q_end:
         "max_joint_speed_rad_s": float(np.abs(v).max()),
         "max_joint_acceleration_rad_s2": float(np.abs(qdd_cmd).max()),
         "max_commanded_joint_speed_rad_s": float(np.abs(qd_cmd).max()),
-        "end_joint_error_rad": float(np.abs(q[-1] - np.asarray(q_end)).max()),
+        "end_joint_error_rad": None if q_end is None else float(np.abs(q[-1] - np.asarray(q_end)).max()),
         "limits": {"v_max_m_s": v_max, "a_max_m_s2": a_max, "j_max_m_s3": j_max},
         "phases_s": {"Tj1": law.Tj1, "Ta": law.Ta, "Tv": law.Tv, "Tj2": law.Tj2, "Td": law.Td},
     }

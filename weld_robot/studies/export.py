@@ -1,0 +1,70 @@
+"""Export a chosen plan for a controller: trajectory.csv (joint positions, rates and
+accelerations at a fixed rate), torch.csv (the planned torch pose and the predicted elastic
+deviation of the torch) and plan.json (the limits, the objectives, the scenario's hash)."""
+from __future__ import annotations
+
+import dataclasses as dc
+from pathlib import Path
+
+import numpy as np
+from pydrake.math import RotationMatrix
+
+from weld_robot.evaluation.evaluator import CandidateEvaluator, EvaluatorSettings
+from weld_robot.evaluation.path_tables import joint_trajectory
+from weld_robot.studies.files import write_csv, write_json
+
+RATES_HZ = (100.0, 1000.0)
+
+
+def export_plan(scenario, law_name: str, limits: tuple, rate: float, out_dir: str | Path,
+                duration: float | None = None, settings: EvaluatorSettings = EvaluatorSettings()) -> dict:
+    """Evaluate the plan with the structure stepped at 1/rate, and write the three files.
+
+    The elastic deviation is the torch's total elastic displacement (the static sag of the pose
+    and the motion's vibration) that the fast diagram predicts; the joint trajectory is the
+    seam's IK (tabulated, cubic Hermite between grid points) timed by the law.
+
+    Raises:
+        ValueError: a rate outside 100 Hz - 1 kHz, a bad scenario or law.
+    """
+    if not (RATES_HZ[0] <= rate <= RATES_HZ[1]):
+        raise ValueError(f"rate = {rate} Hz is outside {RATES_HZ[0]:g}-{RATES_HZ[1]:g} Hz")
+    h = 1.0 / rate
+    ev = CandidateEvaluator(scenario, settings=dc.replace(settings, flex_step=h, log_every=1))
+    law = ev.law(law_name, *limits, duration)
+    metrics, rec = ev.evaluate(law)
+    T = law.duration
+    t = np.arange(0.0, T + 1e-12, h)
+    if T - t[-1] > 1e-9:
+        t = np.r_[t, T]
+    s, sd, sdd, _ = law.evaluate(t)
+    q, qd, qdd = joint_trajectory(ev.tables.rigid, s, sd, sdd)
+    n = ev.dyn.n
+    out_dir = Path(out_dir)
+    write_csv(out_dir / "trajectory.csv",
+              ["t", *[f"q{i}" for i in range(1, n + 1)], *[f"qd{i}" for i in range(1, n + 1)],
+               *[f"qdd{i}" for i in range(1, n + 1)]],
+              (np.r_[tk, a, b, c] for tk, a, b, c in zip(t, q, qd, qdd)))
+    p, R, _, _ = ev.path.evaluate(s, sd, sdd)
+    dev = np.array([np.interp(t, rec.t, rec.torch_total[:, k]) for k in range(3)]).T
+    quat = np.array([RotationMatrix(Rk).ToQuaternion().wxyz() for Rk in R])
+    flip = np.r_[1.0, np.sign(np.einsum("ij,ij->i", quat[1:], quat[:-1]))]   # one hemisphere, no jumps
+    quat *= np.cumprod(np.where(flip == 0, 1.0, flip))[:, None]
+    write_csv(out_dir / "torch.csv", ["t", "x", "y", "z", "qw", "qx", "qy", "qz", "dx", "dy", "dz"],
+              (np.r_[tk, pk, qk, dk] for tk, pk, qk, dk in zip(t, p, quat, dev)))
+    task = ev.task
+    plan = {
+        "scenario": str(ev.scenario.source), "scenario_sha256": ev.scenario.digest(),
+        "law": law_name, "duration_s": T, "seam_length_m": ev.length,
+        "limits_along_seam": dict(zip(("v_max_m_s", "a_max_m_s2", "j_max_m_s3"), limits)),
+        "rate_hz": rate, "samples": len(t),
+        "joint_limits": {"lower_rad": task.limits.lower, "upper_rad": task.limits.upper,
+                         "velocity_rad_s": task.limits.velocity, "acceleration_rad_s2": task.limits.acceleration,
+                         "torque_motor_Nm": task.limits.torque},
+        "objectives": metrics,
+        "files": {"trajectory.csv": "t s; q rad, qd rad/s, qdd rad/s^2 per joint",
+                  "torch.csv": "t s; planned torch position x, y, z m and attitude quaternion (w, x, y, z), "
+                               "world frame; predicted elastic deviation dx, dy, dz m (static sag and vibration)"},
+    }
+    write_json(plan, out_dir / "plan.json")
+    return plan
