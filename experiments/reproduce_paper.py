@@ -1,18 +1,21 @@
 """The main job: reproduce the paper end to end and write results/paper/summary.md.
 
 Runs the robot model summary, the modal validation (Table 4), the NSGA-II optimisation (Fig 11,
-Table 6; reduced population and generations by default, --full for the paper's 50 x 50), scheme B's
-tracking and candidate figures (Fig 12-17) and the quintic comparison (Fig 18).  Every stage writes
-under --out; the optimisation resumes from its checkpoint when run again.
+Table 6) on both tasks (our reconstructed arc and the paper's arc length; reduced population and
+generations by default, --full for the paper's 50 x 50), scheme B's tracking and candidate
+figures (Fig 12-17) and the quintic comparison (Fig 18).  Every stage writes under --out; the
+optimisations resume from their checkpoints when run again.
 """
 from __future__ import annotations
 
 import time
 from pathlib import Path
 
+from weld_robot import paper
 from weld_robot.evaluation.evaluator import CandidateEvaluator
-from weld_robot.flex.calibration import FIT_PARAMETERS, get_value
+from weld_robot.optimisation.problem import ProblemSpec
 from weld_robot.optimisation.run import RunSettings
+from weld_robot.scenario import TASKS
 from weld_robot.studies.candidate_report import evaluate_and_report
 from weld_robot.studies.cli import OneLineParser, positive_int
 from weld_robot.studies.compare import compare
@@ -37,21 +40,30 @@ def main(argv: list[str] | None = None) -> int:
     gen = args.gen or (50 if args.full else 10)
     out = args.out
     t0 = time.time()
-    ev = CandidateEvaluator()
-    dyn, p = ev.dyn, ev.params
-    print("[1/6] robot model"); model = model_summary(ev.task, out)
+    evs = {name: CandidateEvaluator(path) for name, path in TASKS.items()}
+    ev = evs["reconstructed"]
+    print("[1/6] robot model")
+    models = {name: model_summary(e.task, out if name == "reconstructed" else out / name) for name, e in evs.items()}
     print("[2/6] modal validation")
-    fitted = {fp.path: get_value(p, fp.path) for fp in FIT_PARAMETERS}
-    modal = modal_validation(ev.flex_model, ev.tables, out / "modal", fitted)
-    print(f"[3/6] NSGA-II: population {pop}, {gen} generations, {args.workers} workers")
-    t_opt = time.time()
-    res = optimise(RunSettings(pop=pop, gen=gen, seed=args.seed, workers=args.workers), out / "optimize")
-    seconds = time.time() - t_opt
-    schemes = optimisation_outputs(res, ev, out / "optimize")
-    b = schemes["B"]
+    modal = modal_validation(ev.flex_model, ev.tables, out / "modal")
+    tasks, seconds, evaluations = {}, 0.0, 0
+    for k, (name, e) in enumerate(evs.items()):
+        where = "optimize" if name == "reconstructed" else f"{name}/optimize"
+        print(f"[3/6] NSGA-II on the {name} task: population {pop}, {gen} generations, {args.workers} workers")
+        t_opt = time.time()
+        res = optimise(RunSettings(pop=pop, gen=gen, seed=args.seed, workers=args.workers,
+                                   spec=ProblemSpec(scenario=str(TASKS[name]))), out / where)
+        seconds += time.time() - t_opt
+        evaluations += res["n_eval"]
+        schemes = optimisation_outputs(res, e, out / where)
+        limits = {s: e.evaluate(e.law("double_s", p["v_max"], p["a_max"], p["j_max"]))[0] for s, p in paper.TABLE6.items()}
+        tasks[name] = {"model": models[name], "schemes": schemes, "table6_limits": limits,
+                       "dir": "." if name == "reconstructed" else name}
+    b = tasks["reconstructed"]["schemes"]["B"]
     print("[4/6] scheme B: candidate figures and tracking")
     evaluate_and_report(ev, ev.law("double_s", b["v_max_m_s"], b["a_max_m_s2"], b["j_max_m_s3"]),
                         out / "scheme_B", "scheme B")
+    dyn = ev.dyn
     tracking = track_path(model_file=dyn.model_file, frame=dyn.frame_name, path=ev.path, q_start=ev.q_start,
                           v_max=b["v_max_m_s"], a_max=b["a_max_m_s2"], j_max=b["j_max_m_s3"],
                           config=ev.config, gravity=dyn.gravity, out_dir=out / "track_B")
@@ -59,8 +71,8 @@ def main(argv: list[str] | None = None) -> int:
     cmp = compare(ev, b, ev.task.upper, out / "compare")
     print("[6/6] summary")
     run = {"mode": "full" if args.full else "reduced", "pop": pop, "gen": gen, "seed": args.seed,
-           "evaluations": res["n_eval"], "seconds": seconds}
-    path = write_summary(out, model, modal, schemes, cmp, tracking, run)
+           "evaluations": evaluations, "seconds": seconds}
+    path = write_summary(out, modal, tasks, cmp, tracking, run)
     write_json(run, out / "run.json")
     print(cmp["verdict"])
     print(f"wrote {path} in {time.time() - t0:.0f} s")

@@ -9,53 +9,58 @@ gravity: 9.8062                 # m/s^2, Sec 2.3
 links:
   # length: m; com: m from the proximal pin (Table 1's L_s; "assumed" mid-length where Table 1 has "-");
   # mass: kg; inertia: kg m^2 about the centre of mass and the axis of the joint that swings the link.
-  left_crank:        {length: 0.2,    com: 0.1,     mass: 1.677,  inertia: 8.40e-3}
-  pull_rod:          {length: 0.6,    com: 0.3,     mass: 4.222,  inertia: 1.474e-1}
-  rotating_arm_rear: {length: 0.2,    com: 0.1,     mass: 4.274,  inertia: 3.026e-2}   # com assumed
-  rotating_arm_front: {length: 0.1725, com: 0.08625, mass: 2.0,   inertia: 3.026e-2}   # com assumed
-  rear_arm:          {length: 0.6,    com: 0.3,     mass: 12.68,  inertia: 4.443e-1}
-  auxiliary_rod:     {length: 0.26,   com: 0.13,    mass: 1.994,  inertia: 1.681e-2}
-  right_crank:       {length: 0.3,    com: 0.15,    mass: 2.440,  inertia: 2.314e-2}
-  forearm:           {length: 0.366,  com: 0.183,   mass: 3.699,  inertia: 7.633e-3}   # com assumed; inertia about its roll axis (joint 4)
-  wrist:             {length: 0.257,  com: 0.1285,  mass: 3.145,  inertia: 2.816e-2}   # com assumed
+  left_crank: {length: 0.2, com: 0.1, mass: 1.677, inertia: 8.40e-3}
+  pull_rod: {length: 0.6, com: 0.3, mass: 4.222, inertia: 1.474e-1}
+  rotating_arm_rear: {length: 0.2, com: 0.1, mass: 4.274, inertia: 3.026e-2}           # com assumed
+  rotating_arm_front: {length: 0.1725, com: 0.08625, mass: 2.0, inertia: 3.026e-2}     # com assumed
+  rear_arm: {length: 0.6, com: 0.3, mass: 12.68, inertia: 4.443e-1}
+  auxiliary_rod: {length: 0.26, com: 0.13, mass: 1.994, inertia: 1.681e-2}
+  right_crank: {length: 0.3, com: 0.15, mass: 2.440, inertia: 2.314e-2}
+  forearm: {length: 0.366, com: 0.183, mass: 3.699, inertia: 7.633e-3}                 # com assumed; inertia about its roll axis (joint 4)
+  wrist: {length: 0.257, com: 0.1285, mass: 3.145, inertia: 2.816e-2}                  # com assumed
 
 # Drives 1..6 (Table 2).  rotor_inertia: kg m^2; motor_damping C_m: N m s/rad; servo_stiffness K_m:
 # N m/rad; reducer_damping C_H: N m s/rad; reducer_stiffness K_H: N m/rad; gear_ratio i_H: -.
 drives:
   - {rotor_inertia: 3.9e-3, motor_damping: 0.142, servo_stiffness: 130.0, reducer_damping: 76.2, reducer_stiffness: 1.27e5, gear_ratio: 100.0}
-  - {rotor_inertia: 2.5e-3, motor_damping: 0.21,  servo_stiffness: 50.0,  reducer_damping: 76.2, reducer_stiffness: 1.8e5,  gear_ratio: 50.0}
-  - {rotor_inertia: 2.5e-3, motor_damping: 0.21,  servo_stiffness: 50.0,  reducer_damping: 76.2, reducer_stiffness: 1.8e5,  gear_ratio: 50.0}
-  - {rotor_inertia: 2.5e-3, motor_damping: 0.21,  servo_stiffness: 50.0,  reducer_damping: 76.2, reducer_stiffness: 1.8e5,  gear_ratio: 50.0}
-  - {rotor_inertia: 1.5e-3, motor_damping: 0.34,  servo_stiffness: 80.0,  reducer_damping: 76.2, reducer_stiffness: 1.6e5,  gear_ratio: 80.0}
-  - {rotor_inertia: 1.5e-3, motor_damping: 0.34,  servo_stiffness: 80.0,  reducer_damping: 76.2, reducer_stiffness: 1.6e5,  gear_ratio: 80.0}
+  - {rotor_inertia: 2.5e-3, motor_damping: 0.21, servo_stiffness: 50.0, reducer_damping: 76.2, reducer_stiffness: 1.8e5, gear_ratio: 50.0}
+  - {rotor_inertia: 2.5e-3, motor_damping: 0.21, servo_stiffness: 50.0, reducer_damping: 76.2, reducer_stiffness: 1.8e5, gear_ratio: 50.0}
+  - {rotor_inertia: 2.5e-3, motor_damping: 0.21, servo_stiffness: 50.0, reducer_damping: 76.2, reducer_stiffness: 1.8e5, gear_ratio: 50.0}
+  - {rotor_inertia: 1.5e-3, motor_damping: 0.34, servo_stiffness: 80.0, reducer_damping: 76.2, reducer_stiffness: 1.6e5, gear_ratio: 80.0}
+  - {rotor_inertia: 1.5e-3, motor_damping: 0.34, servo_stiffness: 80.0, reducer_damping: 76.2, reducer_stiffness: 1.6e5, gear_ratio: 80.0}
 
 # Crossed-roller bearings (Table 3).  The damping row is the paper's; its stiffness row repeats
-# Table 2 and is not physical (NOTES.md), so the stiffnesses are catalogue-order values: the
-# translational one assumed, the tilt one fitted to Table 4 (bounds 1e5-1e7 N m/rad).
+# Table 2 and is not physical (NOTES.md), so the stiffnesses are catalogue-order values (assumed).
 bearing:
   stiffness_translation: 5.0e8   # N/m, radial and axial (assumed)
-  stiffness_tilt: 1e+07          # N m/rad, about the two axes normal to the pin (fitted, at its upper bound)
+  stiffness_tilt: 1.0e+7         # N m/rad, about the two axes normal to the pin (assumed)
   damping_translation: 500.0     # N s/m (Table 3)
   damping_rotation: 700.0        # N m s/rad (Table 3)
 
+# Radial and axial stiffness of the parallelograms' pins, fitted to Table 4's f1 and f2
+# (weld_robot.flex.calibration; bounds 1e5-1e9 N/m; models/README.md discusses the values).
+pins:
+  right: 569490.0                # N/m, pins P, N, M of the right parallelogram (drive 2) (fitted)
+  left: 5471870.0                # N/m, pins O, G, F of the left parallelogram (drive 3) (fitted)
+
 # Flexible model (paper Sec 3).  Sections and material are not in the paper (assumed: circular tubes of
-# cast aluminium); each element's density is set so that rho A L equals the link's Table 1 mass.
-# Values marked "fitted" are calibrated to Table 4 by experiments/modal_validation.py --calibrate.
+# cast aluminium); each element's density is set so that rho A L equals the link's Table 1 mass, and
+# the sections are chosen so that it stays within 1500-9000 kg/m^3 (light alloy to steel with fittings).
 flex:
   youngs_modulus: 7.0e10         # Pa
   shear_modulus: 2.6e10          # Pa
   rayleigh_alpha: 0.0            # 1/s, beam damping C = alpha M + beta K
   rayleigh_beta: 2.0e-4          # s
   sections:                      # circular tubes: outer diameter and wall, m
-    left_crank:         {outer_diameter: 0.0329196, wall: 0.010}   # outer_diameter fitted
-    pull_rod:           {outer_diameter: 0.05, wall: 0.006}
-    rotating_arm_rear:  {outer_diameter: 0.12, wall: 0.010}
+    left_crank: {outer_diameter: 0.05, wall: 0.008}
+    pull_rod: {outer_diameter: 0.05, wall: 0.006}
+    rotating_arm_rear: {outer_diameter: 0.12, wall: 0.010}
     rotating_arm_front: {outer_diameter: 0.12, wall: 0.010}
-    rear_arm:           {outer_diameter: 0.12, wall: 0.008}
-    auxiliary_rod:      {outer_diameter: 0.05, wall: 0.006}
-    right_crank:        {outer_diameter: 0.026356, wall: 0.010}    # outer_diameter fitted
-    forearm:            {outer_diameter: 0.10, wall: 0.008}
-    wrist:              {outer_diameter: 0.08, wall: 0.008}
+    rear_arm: {outer_diameter: 0.12, wall: 0.008}
+    auxiliary_rod: {outer_diameter: 0.05, wall: 0.007}
+    right_crank: {outer_diameter: 0.06, wall: 0.008}
+    forearm: {outer_diameter: 0.10, wall: 0.008}
+    wrist: {outer_diameter: 0.08, wall: 0.008}
 
 # Link geometry the paper does not give (NOTES.md item 7); all assumed, see models/README.md.
 geometry:

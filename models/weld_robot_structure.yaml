@@ -85,26 +85,26 @@ beams:
   a: P_rc
   b: N_rc
   length: 0.3
-  section: {outer_diameter: 0.026356, wall: 0.01}
+  section: {outer_diameter: 0.06, wall: 0.008}
   youngs_modulus: 70000000000.0
   shear_modulus: 26000000000.0
-  density: 15828.566933407705
+  density: 6223.366364490779
 - link: auxiliary_rod
   a: N_ar
   b: M_ar
   length: 0.26
-  section: {outer_diameter: 0.05, wall: 0.006}
+  section: {outer_diameter: 0.05, wall: 0.007}
   youngs_modulus: 70000000000.0
   shear_modulus: 26000000000.0
-  density: 9246.939292693452
+  density: 8110.272336448741
 - link: left_crank
   a: O_lc
   b: G_lc
   length: 0.2
-  section: {outer_diameter: 0.0329196, wall: 0.01}
+  section: {outer_diameter: 0.05, wall: 0.008}
   youngs_modulus: 70000000000.0
   shear_modulus: 26000000000.0
-  density: 11645.178779957265
+  density: 7943.536891818702
 - link: pull_rod
   a: G_pr
   b: Q_pr
@@ -181,7 +181,7 @@ joints:
   axis:
     body: waist
     direction: [0.0, -1.0, 0.0]
-  bearing: {stiffness_translation: 500000000.0, stiffness_tilt: 10000000.0, damping_translation: 500.0, damping_rotation: 700.0}
+  bearing: {stiffness_translation: 569490.0, stiffness_tilt: 10000000.0, damping_translation: 500.0, damping_rotation: 700.0}
   drive: {motor: 1, gear_ratio: 50.0, rotor_inertia: 0.0025, motor_damping: 0.21, servo_stiffness: 50.0, reducer_stiffness: 180000.0,
     reducer_damping: 76.2}
 - name: left_crank_pivot
@@ -193,7 +193,7 @@ joints:
   axis:
     body: waist
     direction: [0.0, -1.0, 0.0]
-  bearing: {stiffness_translation: 500000000.0, stiffness_tilt: 10000000.0, damping_translation: 500.0, damping_rotation: 700.0}
+  bearing: {stiffness_translation: 5471870.0, stiffness_tilt: 10000000.0, damping_translation: 500.0, damping_rotation: 700.0}
   drive: {motor: 2, gear_ratio: 50.0, rotor_inertia: 0.0025, motor_damping: 0.21, servo_stiffness: 50.0, reducer_stiffness: 180000.0,
     reducer_damping: 76.2}
 - name: pin_N
@@ -202,7 +202,7 @@ joints:
   axis:
     body: waist
     direction: [0.0, -1.0, 0.0]
-  bearing: {stiffness_translation: 500000000.0, stiffness_tilt: 10000000.0, damping_translation: 500.0, damping_rotation: 700.0}
+  bearing: {stiffness_translation: 569490.0, stiffness_tilt: 10000000.0, damping_translation: 500.0, damping_rotation: 700.0}
 - name: pin_M
   parent: M_ra
   parent_point:
@@ -212,14 +212,14 @@ joints:
   axis:
     body: waist
     direction: [0.0, -1.0, 0.0]
-  bearing: {stiffness_translation: 500000000.0, stiffness_tilt: 10000000.0, damping_translation: 500.0, damping_rotation: 700.0}
+  bearing: {stiffness_translation: 569490.0, stiffness_tilt: 10000000.0, damping_translation: 500.0, damping_rotation: 700.0}
 - name: pin_G
   parent: G_lc
   child: G_pr
   axis:
     body: waist
     direction: [0.0, -1.0, 0.0]
-  bearing: {stiffness_translation: 500000000.0, stiffness_tilt: 10000000.0, damping_translation: 500.0, damping_rotation: 700.0}
+  bearing: {stiffness_translation: 5471870.0, stiffness_tilt: 10000000.0, damping_translation: 500.0, damping_rotation: 700.0}
 - name: pin_F
   parent: F_rot
   parent_point:
@@ -229,7 +229,7 @@ joints:
   axis:
     body: waist
     direction: [0.0, -1.0, 0.0]
-  bearing: {stiffness_translation: 500000000.0, stiffness_tilt: 10000000.0, damping_translation: 500.0, damping_rotation: 700.0}
+  bearing: {stiffness_translation: 5471870.0, stiffness_tilt: 10000000.0, damping_translation: 500.0, damping_rotation: 700.0}
 - name: elbow
   parent: E_ra
   child: E_rot

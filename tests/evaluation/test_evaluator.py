@@ -8,14 +8,15 @@ import pytest
 
 from conftest import ROOT
 
-# Scheme B (0.035, 0.036, 0.016) through experiments/simulate_candidate.py.  Re-pinned once, with
-# the layout of issue 9 (Ob1 and Ob2 unchanged to 1e-15): the fast diagram used to log the torch
-# one step late and re-time it, and Drake orders a logger and an update at the same instant by
-# their float times, so 15 % of the old samples were labelled one step early (Ob3 was
-# 0.007567976325097514 mm); and the Ritz basis now keeps the static directions it used to drop
-# (its rank cut was relative to the modes' M-norm), so the reduced sag matches the full model's
-# to 2e-4 instead of 1.3e-3.
-PINNED_B = {"Ob1_s": 8.889138407326728, "Ob2_J": 29.46520242827178, "Ob3_mm": 0.007567653173669185}
+# Scheme B (0.035, 0.036, 0.016) through experiments/simulate_candidate.py.  Pinned values and
+# why they moved (Ob1 and Ob2 never did):
+# - issue 9's layout: the fast diagram used to log the torch one step late and re-time it, and Drake
+#   orders a logger and an update at the same instant by their float times, so 15 % of the old
+#   samples were labelled one step early; and the Ritz basis keeps the static directions it used
+#   to drop.  Ob3 0.007567976325097514 -> 0.007567653173669185 mm.
+# - issue 10's calibration (the modal-fidelity issue): physical sections and the fitted pin
+#   stiffnesses instead of thin cranks.  Ob3 -> 0.010770095671749101 mm.
+PINNED_B = {"Ob1_s": 8.889138407326728, "Ob2_J": 29.46520242827178, "Ob3_mm": 0.010770095671749101}
 
 
 def test_scheme_B_through_the_experiment_is_pinned(tmp_path):

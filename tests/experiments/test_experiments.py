@@ -50,21 +50,59 @@ def test_modal_validation_meets_the_target(tmp_path):
     assert r.returncode == 0, r.stderr
     m = json.loads((tmp_path / "m" / "modal.json").read_text())
     assert len(m["frequencies_hz"]) == 10
-    assert max(abs(e) for e in m["relative_error"]) < 0.05
+    paired = m["paired_modes"]
+    assert [p["experiment_hz"] for p in paired] == [6.836, 15.625, 23.438]
+    assert all(abs(p["relative_error"]) < 0.03 for p in paired)
+    for p in paired:                      # a hammer at the torch sees them; each says what dominates
+        assert p["torch_participation"] >= m["visible_threshold"] and "strain:" in p["dominant"]
+        assert m["frequencies_hz"][p["mode_index"]] == p["model_hz"]
+    rotor = [x for x in m["modes"] if not x["seen_at_torch"]]
+    assert rotor and all(x["mode_index"] not in {p["mode_index"] for p in paired} for x in rotor)
     assert all(abs(d) < 0.02 for d in m["hammer_vs_eigen_relative_difference"])
+    assert all(1500 <= rho <= 9000 for rho in m["implied_density_kg_m3"].values())
+    assert set(m["fitted_parameters"]) == {"pins.right", "pins.left"}
+    assert not any(v["at_bound"] for v in m["fitted_parameters"].values())
+    em = m["effective_mass"]
+    assert "Table 1" in em["definition"] and len(em["per_mode_per_direction"]) == 10
+    assert em["first3_translations_over_moving_mass"] == pytest.approx(
+        sum(map(sum, em["per_mode_per_direction"][:3])) / em["moving_mass_kg"])
     for f in ("mode_shapes.png", "frequencies_along_path.png", "hammer_frf.png"):
         assert (tmp_path / "m" / f).stat().st_size > 10_000
 
 
 def test_modal_calibration_writes_back(tmp_path):
     params = tmp_path / "params.yaml"
-    text = (ROOT / "models" / "params.yaml").read_text().replace("stiffness_tilt: 1e+07", "stiffness_tilt: 5e+05")
-    params.write_text(text)
+    text = (ROOT / "models" / "params.yaml").read_text()
+    assert "  right: 569490.0" in text
+    params.write_text(text.replace("  right: 569490.0", "  right: 2.0e+06"))
     r = run("modal_validation.py", "--calibrate", "--params", str(params), "--out", "m", cwd=tmp_path)
     assert r.returncode == 0, r.stderr
-    assert "stiffness_tilt: 5e+05" not in params.read_text()
+    assert "right: 2.0e+06" not in params.read_text()
+    assert "# Radial and axial stiffness of the parallelograms' pins" in params.read_text()   # comments kept
     m = json.loads((tmp_path / "m" / "modal.json").read_text())
-    assert max(abs(e) for e in m["relative_error"]) < 0.05
+    assert m["fitted_parameters"]["pins.right"]["value"] == pytest.approx(569490.0, rel=1e-3)
+    assert max(abs(p["relative_error"]) for p in m["paired_modes"]) < 0.03
+
+
+def test_modal_validation_of_any_arm(tmp_path):
+    r = run("modal_validation.py", "--scenario", str(ROOT / "tests" / "data" / "six_r_seam.yaml"), "--out", "m",
+            cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    m = json.loads((tmp_path / "m" / "modal.json").read_text())
+    assert "paired_modes" not in m and len(m["frequencies_along_path"]["s_m"]) > 5
+    assert m["modes"][0]["seen_at_torch"]
+
+
+@pytest.mark.parametrize("limits, paper_T", [(("0.044", "0.037", "0.045"), 8.629), (("0.035", "0.036", "0.016"), 11.281),
+                                             (("0.029", "0.016", "0.014"), 13.065)])
+def test_the_paper_length_task_gives_table6_durations(tmp_path, limits, paper_T):
+    v, a, j = limits
+    r = run("simulate_candidate.py", "--task", "paper-length", "--vmax", v, "--amax", a, "--jmax", j, "--out", "c",
+            cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    c = json.loads((tmp_path / "c" / "candidate.json").read_text())
+    assert c["arc_length_m"] == pytest.approx(0.2913, abs=1e-4)
+    assert c["Ob1_s"] == pytest.approx(paper_T, rel=0.006)
 
 
 def test_simulate_candidate(tmp_path):
@@ -135,6 +173,14 @@ def test_compare_quintic(tmp_path):
     # quasi-static: the ratio of Eq 57 follows the ratio of the RMS path accelerations (5 %)
     acc = c["rms_path_acceleration_m_s2"]
     assert d["Ob3_mm"] / q["Ob3_mm"] == pytest.approx(acc["dual_s_B"] / acc["quintic"], rel=0.05)
+    assert c["residual_change_dual_s_vs_quintic"] == pytest.approx(d["residual_rms_mm"] / q["residual_rms_mm"] - 1)
+    sweep = c["first_mode_sweep"]
+    assert len(sweep) >= 5 and min(x["first_mode_hz"] for x in sweep) <= 3.01 and max(x["first_mode_hz"] for x in sweep) >= 11.99
+    for x in sweep:                       # Eq 57 stays quasi-static; the residual swings
+        assert x["Ob3_ratio"] == pytest.approx(acc["dual_s_B"] / acc["quintic"], rel=0.05)
+    ratios = [x["residual_ratio"] for x in sweep]
+    assert max(ratios) > 1.5 * min(ratios)
+    assert f"{c['residual_change_dual_s_vs_quintic']:+.1%}" in c["verdict"]
     assert (tmp_path / "q" / "fig18_compare.png").stat().st_size > 10_000
 
 
@@ -160,11 +206,13 @@ def test_reproduce_paper_shrunken(tmp_path):
     compare = json.loads((out / "compare" / "compare.json").read_text())
     run_info = json.loads((out / "run.json").read_text())
     # the summary carries this run's numbers, not a template
-    assert " | ".join(f"{x:.3f}" for x in modal["frequencies_hz"][:3]) in s
-    for name, scheme in schemes.items():
-        assert f"| **{name} ours** | {scheme['v_max_m_s']:.4f} |" in s and f"{scheme['Ob1_s']:.3f}" in s
+    assert " | ".join(f"{p['model_hz']:.3f} ({p['mode_index'] + 1})" for p in modal["paired_modes"]) in s
+    longer = json.loads((out / "paper-length" / "optimize" / "schemes.json").read_text())
+    for name in schemes:
+        row = f"| {name} | Ob1 (s) | " + str(__import__("weld_robot.paper").paper.TABLE6[name]["Ob1_s"])
+        assert f"{row} | {schemes[name]['Ob1_s']:.3f} | {longer[name]['Ob1_s']:.3f} |" in s   # both tasks side by side
     assert compare["verdict"] in s
-    assert f"{run_info['evaluations']} evaluations" in s and run_info["evaluations"] == 12
+    assert f"{run_info['evaluations']} evaluations" in s and run_info["evaluations"] == 2 * 12
     for fig in ("arm_poses.png", "modal/mode_shapes.png", "optimize/fig11_pareto.png",
                 "scheme_B/joints.png", "scheme_B/torch_vibration.png", "track_B/torch_pose.png",
                 "compare/fig18_compare.png"):

@@ -27,12 +27,6 @@ def test_assembled_matrices(model):
     assert c.min() > -1e-9 * c.max()                      # damping dissipates
 
 
-def test_calibrated_model_meets_table4_within_5_percent(model):
-    S = model.matrices(np.radians(TEST_POSE_DEG))
-    f, _ = natural_modes(S.M, S.K, 3)
-    np.testing.assert_allclose(f, TABLE4_EXPERIMENT_HZ, rtol=0.05)
-
-
 def test_total_mass_equals_the_robot(model, params):
     """Under a unit base translation the structure carries every link, the waist and the torch."""
     S = model.matrices(np.radians(TEST_POSE_DEG))

@@ -31,7 +31,7 @@ def test_the_paper_scenario_holds_the_same_limits_as_the_model(params, paper_tas
     ("mass: 12.68", "mass: -12.68", "links.rear_arm.mass = -12.68 must be > 0"),
     ("gravity: 9.8062", "gravity: heavy", "gravity = 'heavy' is not a number"),
     ("gravity: 9.8062", "", "gravity is missing"),
-    ("com: 0.3,     mass: 12.68", "mass: 12.68", "links.rear_arm.com is missing"),
+    ("com: 0.3, mass: 12.68", "mass: 12.68", "links.rear_arm.com is missing"),
     ("velocity: 0.5 ", "velocity: [0.5] ", "limits.velocity = [0.5] is not a number"),
     ("torque: [25.0, ", "torque: [", "limits.torque has 5 values; 6 expected"),
     ("gear_ratio: 80.0}", "gear_ratio: 0.0}", "drives[4].gear_ratio = 0.0 must be > 0"),

@@ -139,3 +139,18 @@ def test_corners_that_cannot_be_rounded_are_refused():
         round_corners(SEAM, 0.0)
     with pytest.raises(ValueError, match=r"seam.blend_radius = 0.07 m is longer than segment 1 \(a line of 0.06 m\)"):
         round_corners(SEAM, 0.07)
+
+
+def test_the_paper_length_arc(dyn):
+    """--task paper-length: from P_0's torch pose on the reconstructed task's circle (R = 0.6 m,
+    same plane and direction) for 0.2913 m, the attitude ending at P_f's."""
+    from weld_robot.task import build_task
+    from weld_robot.scenario import PAPER_LENGTH_TASK, PAPER_TASK
+    long, short = build_task(PAPER_LENGTH_TASK).path, build_task(PAPER_TASK).path
+    assert long.length == pytest.approx(0.2913, abs=1e-12) and long.radius == 0.6
+    np.testing.assert_allclose(long.centre, short.centre, atol=1e-12)
+    s = np.linspace(0, long.length, 9)
+    np.testing.assert_allclose(np.linalg.norm(long.position(s) - long.centre, axis=1), 0.6, atol=1e-12)
+    np.testing.assert_allclose(long.position(s[:3] * short.length / long.length), short.position(s[:3] * short.length / long.length), atol=1e-12)
+    np.testing.assert_allclose(long.rotation(long.length), short.rotation(short.length), atol=1e-12)   # P_f's attitude
+    np.testing.assert_allclose(long.rotation(0.0), short.rotation(0.0), atol=1e-12)

@@ -62,6 +62,17 @@ class CandidateEvaluator:
             raise ValueError(f"{self.scenario.source}: {err}") from None
         check_followable(self.task, self.tables)
 
+    def with_stiffness_scaled(self, factor: float) -> "CandidateEvaluator":
+        """This evaluator with every stiffness of the structure times ``factor`` and every damping
+        matrix kept (frequencies times sqrt(factor)); the Ritz basis and the rigid tables are
+        reused (:meth:`weld_robot.evaluation.path_tables.ReducedPath.scaled`)."""
+        import copy
+        from weld_robot.evaluation.path_tables import PathTables, tabulate
+        other = copy.copy(self)
+        flex = self.tables.flex
+        other.tables = PathTables(self.path, self.tables.rigid, tabulate(flex.reduced.scaled(factor), flex.step))
+        return other
+
     @property
     def length(self) -> float:
         return self.path.length

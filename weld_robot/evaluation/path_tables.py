@@ -139,6 +139,62 @@ def rigid_tables(dyn: RobotDynamics, path, q_start: np.ndarray, grid: int = 401)
 
 
 @dc.dataclass(frozen=True)
+class ReducedPath:
+    """The structure on its Ritz basis V at grid points along the path, before discretisation."""
+    s: np.ndarray               # (k,) m
+    M: np.ndarray               # (k, r, r) V^T M V
+    C: np.ndarray               # (k, r, r) V^T C V
+    K: np.ndarray               # (k, r, r) V^T K V
+    inertial: np.ndarray        # (k, 2, r): -V^T M U''_r per unit sddot and per unit sdot^2
+    gravity: np.ndarray         # (k, r): V^T M g
+    torch: np.ndarray           # (k, 6, r): torch elastic displacement per unit Ritz coordinate
+    static_full: np.ndarray     # (k, 6): the full model's torch gravity deflection
+    frequencies_hz: np.ndarray  # (k, m): the full model's first natural frequencies
+    basis: np.ndarray           # (N, r)
+    first_mode_hz: float        # at mid-path (full model)
+    first_mode_damping: float   # its modal damping ratio
+
+    def scaled(self, factor: float) -> "ReducedPath":
+        """Every stiffness times ``factor``, every damping matrix kept: frequencies times
+        sqrt(factor), damping ratios over it, static deflections over factor (the basis holds:
+        the modes keep their shapes and the static responses their directions)."""
+        root = float(np.sqrt(factor))
+        return dc.replace(self, K=self.K * factor, static_full=self.static_full / factor,
+                          frequencies_hz=self.frequencies_hz * root, first_mode_hz=self.first_mode_hz * root,
+                          first_mode_damping=self.first_mode_damping / root)
+
+
+def reduce_along_path(model: FlexModel, rigid: RigidTables, grid: int = 41, modes: int = 10,
+                      frequencies: int = 6) -> ReducedPath:
+    """The full model assembled at ``grid`` points along the path and reduced on one Ritz basis."""
+    s_f = np.linspace(0.0, rigid.s[-1], grid)
+    q_f, q1_f, q2_f = (lerp(rigid.s, t, s_f) for t in (rigid.q, rigid.q1, rigid.q2))
+    g_field = model.gravity_field()
+    zero = np.zeros(q_f.shape[1])
+    mats = []
+    for qk, dq, ddq in zip(q_f, q1_f, q2_f):
+        S = model.matrices(qk)
+        N1 = model.rigid_accelerations(qk, zero, dq)
+        N2 = model.rigid_accelerations(qk, dq, ddq)
+        mats.append((S, N1, N2))
+    mid = grid // 2
+    V = ritz_basis([(S.M, S.K, np.column_stack([S.M @ g_field, S.M @ N1, S.M @ N2]))
+                    for S, N1, N2 in (mats[0], mats[mid], mats[-1])], reference=1, modes=modes)
+    out = {k: [] for k in ("M", "C", "K", "inertial", "gravity", "torch", "static_full", "frequencies_hz")}
+    for S, N1, N2 in mats:
+        out["M"].append(V.T @ S.M @ V); out["C"].append(V.T @ S.C @ V); out["K"].append(V.T @ S.K @ V)
+        out["inertial"].append([-V.T @ S.M @ N1, -V.T @ S.M @ N2])
+        out["gravity"].append(V.T @ S.M @ g_field)
+        out["torch"].append(S.torch_map @ V)
+        out["static_full"].append(S.torch_map @ np.linalg.solve(S.K, S.M @ g_field))
+        out["frequencies_hz"].append(natural_modes(S.M, S.K, frequencies)[0])
+    S_mid = mats[mid][0]
+    f, phi = natural_modes(S_mid.M, S_mid.K, 1)
+    zeta = float(phi[:, 0] @ S_mid.C @ phi[:, 0] / (4 * np.pi * f[0]))
+    return ReducedPath(s_f, *(np.array(out[k]) for k in out), V, float(f[0]), zeta)
+
+
+@dc.dataclass(frozen=True)
 class FlexTables:
     """The reduced structure along the path, for a batch of candidates stepped every ``step`` s.
 
@@ -157,6 +213,7 @@ class FlexTables:
     step: float                 # s, h
     first_mode_hz: float        # at mid-path
     first_mode_damping: float   # damping ratio of that mode
+    reduced: ReducedPath | None = None
 
     @property
     def r(self) -> int:
@@ -200,49 +257,30 @@ class FlexTables:
         return lerp(self.s, self.torch_static if reduced else self.static_full, s)
 
 
-def flex_tables(model: FlexModel, rigid: RigidTables, grid: int = 41, step: float = 0.01,
-                modes: int = 10, frequencies: int = 6) -> FlexTables:
-    """The reduced structure at ``grid`` points along the path (see the module docstring)."""
-    s_f = np.linspace(0.0, rigid.s[-1], grid)
-    q_f, q1_f, q2_f = (lerp(rigid.s, t, s_f) for t in (rigid.q, rigid.q1, rigid.q2))
-    g_field = model.gravity_field()
-    zero = np.zeros(q_f.shape[1])
-    mats = []
-    for qk, dq, ddq in zip(q_f, q1_f, q2_f):
-        S = model.matrices(qk)
-        N1 = model.rigid_accelerations(qk, zero, dq)
-        N2 = model.rigid_accelerations(qk, dq, ddq)
-        mats.append((S, N1, N2))
-    mid = grid // 2
-    V = ritz_basis([(S.M, S.K, np.column_stack([S.M @ g_field, S.M @ N1, S.M @ N2]))
-                    for S, N1, N2 in (mats[0], mats[mid], mats[-1])], reference=1, modes=modes)
-    trans, f1, f2, torch, Ms, Cs, xs, st_red, st_full, freqs, Kinv = ([] for _ in range(11))
-    for S, N1, N2 in mats:
-        Mr, Cr, Kr = V.T @ S.M @ V, V.T @ S.C @ V, V.T @ S.K @ V
-        xs.append(np.linalg.solve(Kr, V.T @ S.M @ g_field))
-        st_full.append(S.torch_map @ np.linalg.solve(S.K, S.M @ g_field))
-        trans.append(np.concatenate(foh_discretisation(Mr, Cr, Kr, step), axis=1))
-        f1.append(-V.T @ S.M @ N1); f2.append(-V.T @ S.M @ N2)
-        torch.append(S.torch_map @ V)
-        Ms.append(Mr); Cs.append(Cr); Kinv.append(np.linalg.inv(Kr))
-        st_red.append(torch[-1] @ xs[-1])
-        freqs.append(natural_modes(S.M, S.K, frequencies)[0])
+def tabulate(red: ReducedPath, step: float) -> FlexTables:
+    """The stepping tables of a reduced structure for a step of ``step`` s (see the module doc)."""
+    s_f = red.s
+    xs = np.linalg.solve(red.K, red.gravity[..., None])[..., 0]           # static gravity response
     # x = x_s(s) + y: x_s the static gravity response (smooth in s, handled exactly); y obeys
     # M y'' + C y' + K y = f_1 sddot + f_2 sdot^2 - M (x_s' sddot + x_s'' sdot^2) - C x_s' sdot
-    xs, Ms, Cs = np.array(xs), np.array(Ms), np.array(Cs)
     dxs = np.gradient(xs, s_f, axis=0)
     ddxs = np.gradient(dxs, s_f, axis=0)
-    f1 = np.array(f1) - np.einsum("kij,kj->ki", Ms, dxs)
-    f2 = np.array(f2) - np.einsum("kij,kj->ki", Ms, ddxs)
-    f3 = -np.einsum("kij,kj->ki", Cs, dxs)
+    f1 = red.inertial[:, 0] - np.einsum("kij,kj->ki", red.M, dxs)
+    f2 = red.inertial[:, 1] - np.einsum("kij,kj->ki", red.M, ddxs)
+    f3 = -np.einsum("kij,kj->ki", red.C, dxs)
     loads = np.stack([f1, f2, f3], axis=1)                               # (k, 3, r)
-    torch = np.array(torch)
-    quasi = np.einsum("kir,krs,kjs->kij", torch, np.array(Kinv), loads)   # (k, 6, 3)
-    S_mid = mats[mid][0]
-    f, phi = natural_modes(S_mid.M, S_mid.K, 1)
-    zeta = float(phi[:, 0] @ S_mid.C @ phi[:, 0] / (4 * np.pi * f[0]))
-    return FlexTables(s_f, np.array(trans), loads, torch, np.array(st_red), np.array(st_full),
-                      quasi, np.array(freqs), V, step, float(f[0]), zeta)
+    trans = np.array([np.concatenate(foh_discretisation(M, C, K, step), axis=1)
+                      for M, C, K in zip(red.M, red.C, red.K)])
+    quasi = np.einsum("kir,krs,kjs->kij", red.torch, np.linalg.inv(red.K), loads)   # (k, 6, 3)
+    torch_static = np.einsum("kij,kj->ki", red.torch, xs)
+    return FlexTables(s_f, trans, loads, red.torch, torch_static, red.static_full, quasi, red.frequencies_hz,
+                      red.basis, step, red.first_mode_hz, red.first_mode_damping, red)
+
+
+def flex_tables(model: FlexModel, rigid: RigidTables, grid: int = 41, step: float = 0.01,
+                modes: int = 10, frequencies: int = 6) -> FlexTables:
+    """The reduced structure at ``grid`` points along the path, tabulated for a step (s)."""
+    return tabulate(reduce_along_path(model, rigid, grid, modes, frequencies), step)
 
 
 @dc.dataclass(frozen=True)

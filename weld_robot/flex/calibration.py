@@ -1,20 +1,19 @@
-"""Calibration of the flexible model to the paper's hammer test (Table 4): the fit only.
+"""Calibration of the welding robot's flexible model to the paper's hammer test (Table 4).
 
-What is fitted, and why these three: with Table 2's drives and Table 1's masses the low modes are
-(i) the rear arm's pitch, driven by motor 2 through the right parallelogram, (ii) the lateral
-rocking of the arm on its bearings, (iii) the rotating arm's pitch through the left parallelogram,
-and (iv) the forearm roll on drive 4 (fixed by Table 2 alone, ~22.5 Hz).  The paper gives neither
-bearing stiffness (Table 3's row is not physical) nor section sizes, so we fit three of them to the
-measured 6.836 / 15.625 / 23.438 Hz by scipy least squares on the relative errors:
+What the torch sees at theta = [0, 90 deg, 0, 0, 0, 0] (modes paired by torch participation,
+weld_robot.flex.modal.pair_modes): (1) the rear arm's pitch on drive 2 through the right
+parallelogram, (2) the rotating arm's pitch on drive 3 through the left one, (3) the waist's yaw
+on drive 1.  Drive 4's rotor ringing on its servo stiffness (22.5 Hz) moves the torch by 0.4 % of
+mode 3's and is not seen.
 
-* ``bearing.stiffness_tilt``: tilt stiffness of every crossed-roller bearing, bounds 1e5-1e7 N m/rad
-  (catalogue range for robot-joint bearings);
-* ``flex.sections.right_crank.outer_diameter`` and ``flex.sections.left_crank.outer_diameter``:
-  the two driven cranks' tube diameters, bounds 21-150 mm (walls kept; a crank's mass stays Table 1's).
-
-Everything else (material, other sections, translational bearing stiffness, Rayleigh damping) is
-assumed and documented in models/params.yaml.  The fit is started from a few points and the best
-kept.  Writing the values back is the studies' job (:mod:`weld_robot.studies.params_file`).
+With Table 2's drives, Table 1's masses and physical sections, modes (1) and (2) come out at
+12.9 and 17.5 Hz against the measured 6.836 and 15.625: their strain energy is 65-81 % in the
+servo and reducer, which Table 2 fixes.  No bearing tilt or section within real materials lowers
+(1) by half while leaving (2) near 15.6 Hz (both drives and their inertias are alike); what
+separates them is each parallelogram's own load path.  So the fit takes the radial stiffness of
+the pins of each parallelogram (three per side; bounds 1e5-1e9 N/m, from a pin with clearance to a
+preloaded crossed-roller bearing), two parameters for Table 4's f1 and f2; f3 is a prediction.
+models/README.md discusses the values.
 """
 from __future__ import annotations
 
@@ -25,11 +24,14 @@ import numpy as np
 from scipy.optimize import least_squares
 
 from weld_robot import paper
-from weld_robot.flex.modal import natural_modes
+from weld_robot.flex.beam import tube_section
 from weld_robot.flex.layout import weld_robot_structure
+from weld_robot.flex.modal import natural_modes, pair_modes, torch_participation
 from weld_robot.flex.model import FlexModel
 from weld_robot.robot.dynamics import RobotDynamics
-from weld_robot.robot.params import RobotParams
+from weld_robot.robot.params import PinStiffness, RobotParams
+
+DENSITY_RANGE = (1500.0, 9000.0)     # kg/m^3: light alloy to steel with fittings
 
 
 @dc.dataclass(frozen=True)
@@ -41,10 +43,10 @@ class FitParameter:
 
 
 FIT_PARAMETERS = (
-    FitParameter("bearing.stiffness_tilt", 1e5, 1e7, True),
-    FitParameter("flex.sections.right_crank.outer_diameter", 0.021, 0.15, False),
-    FitParameter("flex.sections.left_crank.outer_diameter", 0.021, 0.15, False),
+    FitParameter("pins.right", 1e5, 1e9, True),
+    FitParameter("pins.left", 1e5, 1e9, True),
 )
+FITTED_TARGETS = (0, 1)              # Table 4's f1 and f2; f3 is predicted
 
 
 def get_value(obj, path: str):
@@ -57,6 +59,9 @@ def get_value(obj, path: str):
 def with_values(params: RobotParams, values: dict[str, float]) -> RobotParams:
     """A copy of ``params`` with the dotted-path ``values`` set."""
     p = copy.deepcopy(params)
+    if p.pins is None:
+        k = p.bearing.stiffness_translation
+        p.pins = PinStiffness(k, k)
     for key, value in values.items():
         *head, last = key.split(".")
         obj = p
@@ -66,15 +71,34 @@ def with_values(params: RobotParams, values: dict[str, float]) -> RobotParams:
     return p
 
 
-def frequencies(dyn: RobotDynamics, params: RobotParams, q: np.ndarray, count: int = 10) -> np.ndarray:
-    S = FlexModel(dyn, weld_robot_structure(params)).matrices(q)
-    return natural_modes(S.M, S.K, count)[0]
+def implied_densities(params: RobotParams) -> dict[str, float]:
+    """rho = m / (A L) of every link's tube (kg/m^3)."""
+    out = {}
+    for name in params.links.__dataclass_fields__:
+        link, sec = getattr(params.links, name), getattr(params.flex.sections, name)
+        out[name] = link.mass / (tube_section(sec.outer_diameter, sec.wall)[0] * link.length)
+    return out
+
+
+def paired_frequencies(dyn: RobotDynamics, params: RobotParams, modes: int = 12) -> dict:
+    """At Table 4's pose: frequencies (modes,), participation, and the modes paired with Table 4."""
+    S = FlexModel(dyn, weld_robot_structure(params)).matrices(np.radians(paper.TEST_POSE_DEG))
+    f, phi = natural_modes(S.M, S.K, modes)
+    part = torch_participation(phi, S.torch_map)
+    idx = pair_modes(f, part, paper.TABLE4_EXPERIMENT_HZ)
+    return {"frequencies_hz": f, "participation": part, "paired": idx, "paired_hz": f[idx]}
 
 
 def calibrate(dyn: RobotDynamics, params: RobotParams | None = None) -> dict:
-    """Fit FIT_PARAMETERS to Table 4; returns the fitted values, frequencies and residuals."""
+    """Fit FIT_PARAMETERS so that the paired f1, f2 meet Table 4; f3 follows.
+
+    Returns the fitted values, the paired frequencies, their relative errors, which fitted
+    values sit at a bound, and the implied densities (ValueError when one leaves DENSITY_RANGE).
+    """
     params = dyn.params if params is None else params
-    q = np.radians(paper.TEST_POSE_DEG)
+    bad = {k: v for k, v in implied_densities(params).items() if not DENSITY_RANGE[0] <= v <= DENSITY_RANGE[1]}
+    if bad:
+        raise ValueError(f"implied densities {bad} kg/m^3 are outside {DENSITY_RANGE}: fix the sections first")
     target = np.array(paper.TABLE4_EXPERIMENT_HZ)
     enc = lambda fp, v: np.log(v) if fp.log else v
     dec = lambda fp, x: float(np.exp(x)) if fp.log else float(x)
@@ -85,19 +109,30 @@ def calibrate(dyn: RobotDynamics, params: RobotParams | None = None) -> dict:
         return {fp.path: dec(fp, xi) for fp, xi in zip(FIT_PARAMETERS, x)}
 
     def residual(x):
-        return frequencies(dyn, with_values(params, values(x)), q, 3) / target - 1
+        f = paired_frequencies(dyn, with_values(params, values(x)))["paired_hz"]
+        return (f / target - 1)[list(FITTED_TARGETS)]
 
-    starts = [np.array([enc(fp, np.clip(get_value(params, fp.path), fp.lower, fp.upper)) for fp in FIT_PARAMETERS])]
-    starts += [lo + f * (hi - lo) for f in (np.array([0.8, 0.1, 0.1]), np.array([0.5, 0.3, 0.3]),
-                                            np.array([0.95, 0.05, 0.1]))]
+    starts = [lo + s * (hi - lo) for s in (np.array([0.25, 0.5]), np.array([0.5, 0.5]), np.array([0.4, 0.7]))]
     best = None
     for x0 in starts:
-        r = least_squares(residual, x0, bounds=(lo, hi), diff_step=1e-3)
+        r = least_squares(residual, x0, bounds=(lo, hi), diff_step=1e-4, xtol=1e-12, ftol=1e-12)
         if best is None or r.cost < best.cost:
             best = r
     fitted = values(best.x)
-    f = frequencies(dyn, with_values(params, fitted), q, 3)
-    return {"fitted": fitted, "frequencies_hz": f, "relative_error": f / target - 1,
-            "at_bounds": [fp.path for fp, xi, a, b in zip(FIT_PARAMETERS, best.x, lo, hi)
-                          if np.isclose(xi, a, rtol=1e-6, atol=1e-9) or np.isclose(xi, b, rtol=1e-6, atol=1e-9)],
-            "starts": len(starts)}
+    result = paired_frequencies(dyn, with_values(params, fitted))
+    at_bound = {fp.path: bool(np.isclose(xi, a, rtol=0, atol=1e-6 * (b - a)) or np.isclose(xi, b, rtol=0, atol=1e-6 * (b - a)))
+                for fp, xi, a, b in zip(FIT_PARAMETERS, best.x, lo, hi)}
+    return {"fitted": fitted, "frequencies_hz": result["paired_hz"], "relative_error": result["paired_hz"] / target - 1,
+            "at_bounds": [k for k, v in at_bound.items() if v], "fitted_targets": list(FITTED_TARGETS),
+            "implied_density_kg_m3": implied_densities(params)}
+
+
+def fitted_parameters(params: RobotParams) -> dict:
+    """The fitted parameters' values in ``params`` with their bounds, for a report."""
+    p = with_values(params, {})
+    out = {}
+    for fp in FIT_PARAMETERS:
+        v = float(get_value(p, fp.path))
+        out[fp.path] = {"value": v, "lower": fp.lower, "upper": fp.upper,
+                        "at_bound": bool(np.isclose(v, fp.lower, rtol=1e-6) or np.isclose(v, fp.upper, rtol=1e-6))}
+    return out

@@ -8,7 +8,8 @@ current poses, and the elastic coordinates U are small motions about them.  Subs
   density makes rho A L its Table 1 mass; Rayleigh damping C = alpha M + beta K;
 * rigid bodies on nodes: the waist (on its bearing) and the flange with the torch;
 * bearings (Eq 37-38) at every joint and pin: stiff in the three translations and the two
-  tilts, free about the pin axis;
+  tilts, free about the pin axis; the parallelograms' pins may have their own radial stiffness
+  (``params.pins``: right and left);
 * drives (Eq 19-23) at the six driven joints; motors 2 and 3 sit on the waist and turn the right
   and left cranks.
 
@@ -25,6 +26,10 @@ from weld_robot.flex.beam import tube_section
 from weld_robot.flex.structure import Axis, Beam, Bearing, BodyPoint, Drive, Joint, LumpedMass, Node, Section, Structure
 from weld_robot.robot.params import RobotParams
 from weld_robot.robot.sdf import body_inertias
+
+
+RIGHT_PINS = ("right_crank_pivot", "pin_N", "pin_M")   # drive 2's load path to the rear arm
+LEFT_PINS = ("left_crank_pivot", "pin_G", "pin_F")     # drive 3's load path to the rotating arm
 
 
 def weld_robot_structure(p: RobotParams) -> Structure:
@@ -79,6 +84,10 @@ def weld_robot_structure(p: RobotParams) -> Structure:
     ]
     bp = p.bearing
     bearing = Bearing(bp.stiffness_translation, bp.stiffness_tilt, bp.damping_translation, bp.damping_rotation)
+    pins = {}
+    if p.pins is not None:
+        pins = {name: Bearing(k, bp.stiffness_tilt, bp.damping_translation, bp.damping_rotation)
+                for names, k in ((RIGHT_PINS, p.pins.right), (LEFT_PINS, p.pins.left)) for name in names}
     joints = []
     for name, parent, ppoint, child, (ax_body, ax_dir), motor in layout:
         drive = None
@@ -89,7 +98,7 @@ def weld_robot_structure(p: RobotParams) -> Structure:
         joints.append(Joint(name=name, parent=parent,
                             parent_point=None if ppoint is None else BodyPoint(ppoint[0], [float(x) for x in ppoint[1]]),
                             child=child, axis=Axis(ax_body, [float(x) for x in ax_dir]),
-                            bearing=bearing, drive=drive))
+                            bearing=pins.get(name, bearing), drive=drive))
     bi = body_inertias(p)
     masses = [LumpedMass(node, bi[body].mass, [float(x) for x in bi[body].com],
                          [float(x) for x in np.asarray(bi[body].inertia).ravel()])

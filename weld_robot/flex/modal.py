@@ -54,3 +54,49 @@ def hammer_test(M: np.ndarray, C: np.ndarray, K: np.ndarray, torch_map: np.ndarr
             shift = 0.5 * (a - c) / (a - 2 * b + c)
             peaks.append(float(freq[k[i]] + shift * (freq[1] - freq[0])))
     return {"freq_hz": freq[k], "frf_m_per_n": H_sum[k], "peaks_hz": peaks}
+
+
+VISIBLE = 0.05   # a mode whose torch displacement is below 5 % of the largest is not seen at the torch
+
+
+def torch_participation(phi: np.ndarray, torch_map: np.ndarray, among: int = 10) -> np.ndarray:
+    """Each mode's translation at the torch |T phi_i| as a fraction of the largest among the first
+    ``among`` modes (mass-normalised phi (N, k), torch map (6, N)); (k,)."""
+    t = np.linalg.norm(torch_map[:3] @ phi, axis=0)
+    return t / t[:among].max()
+
+
+def pair_modes(freqs: np.ndarray, participation: np.ndarray, targets, threshold: float = VISIBLE
+               ) -> list[int]:
+    """The mode index paired with each target frequency, as a hammer test at the torch sees them:
+    the modes the torch sees (participation >= threshold), in ascending frequency, paired with the
+    targets in order.  Modes below the threshold (a rotor ringing on its servo, say) are never
+    paired.  ValueError when fewer modes are seen than there are targets."""
+    seen = [i for i in np.argsort(freqs) if participation[i] >= threshold]
+    if len(seen) < len(targets):
+        raise ValueError(f"only {len(seen)} of the modes are seen at the torch; {len(targets)} targets")
+    return [int(i) for i in seen[:len(targets)]]
+
+
+def energy_shares(phi: np.ndarray, parts: dict[str, np.ndarray]) -> list[dict[str, float]]:
+    """Each mode's energy (phi^T P phi) split over the parts P (dicts of shares summing to 1)."""
+    out = []
+    for i in range(phi.shape[1]):
+        e = {k: float(phi[:, i] @ P @ phi[:, i]) for k, P in parts.items()}
+        total = sum(e.values())
+        out.append({k: v / total for k, v in sorted(e.items(), key=lambda kv: -kv[1])})
+    return out
+
+
+def dominant(strain: dict[str, float], kinetic: dict[str, float], top: int = 3) -> str:
+    """What dominates a mode, in words: its largest strain-energy shares (which drive, which
+    bearing or beam deforms) and kinetic-energy shares (which link moves)."""
+    def words(shares: dict[str, float]) -> str:
+        merged: dict[str, float] = {}
+        for k, v in shares.items():
+            kind, name = k.split(" ", 1)
+            key = f"drive {name} ({kind})" if kind in ("servo", "reducer", "rotor") else (
+                name if kind in ("beam", "mass") else f"{kind} {name}")
+            merged[key] = merged.get(key, 0.0) + v
+        return ", ".join(f"{k} {v:.0%}" for k, v in sorted(merged.items(), key=lambda kv: -kv[1])[:top])
+    return f"strain: {words(strain)}; motion: {words(kinetic)}"

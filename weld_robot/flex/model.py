@@ -143,12 +143,29 @@ class FlexModel:
                  ) -> StructureMatrices:
         """Assemble M, C, K at q and the load F - M U''_r for the rigid motion (q, v, vdot)
         (only gravity when v and vdot are None)."""
+        return self._assemble(q, v, vdot)
+
+    def parts(self, q: np.ndarray) -> tuple[dict[str, np.ndarray], dict[str, np.ndarray]]:
+        """Each component's share of K and of M at q, (N, N) each, summing to K and M: beams by
+        link (``beam <link>``), bearings by joint (``bearing <joint>``), drives (``reducer <k>``,
+        ``servo <k>``, ``rotor <k>``, k from 1) and lumped masses (``mass <node>``)."""
+        stiff, mass = {}, {}
+        self._assemble(q, None, None, (stiff, mass))
+        return stiff, mass
+
+    def _assemble(self, q, v, vdot, collect=None) -> StructureMatrices:
         N = self.N
         ctx = self.dyn.context(q)
         mo = self.dyn.body_motions(ctx)
         pos = {n: mo[b].p + mo[b].R @ np.asarray(r, float) for n, (b, r) in self.nodes.items()}
         M, K, C = np.zeros((N, N)), np.zeros((N, N)), np.zeros((N, N))
         alpha, beta = self.structure.rayleigh_alpha, self.structure.rayleigh_beta
+
+        def share(kind: str, name: str, ix, value) -> None:
+            if collect is not None:
+                target = collect[0] if kind == "K" else collect[1]
+                target.setdefault(name, np.zeros((N, N)))[ix] += value
+
         for (link_name, a, b), (Me, Ke) in zip(self.elements, self._local):
             body = self.nodes[a][0]
             lam = element_frame(pos[a], pos[b], mo[body].R @ np.array([0.0, 1.0, 0.0]))
@@ -159,12 +176,16 @@ class FlexModel:
             M[ix] += Mw
             K[ix] += Kw
             C[ix] += alpha * Mw + beta * Kw
+            share("K", f"beam {link_name}", ix, Kw)
+            share("M", f"beam {link_name}", ix, Mw)
         for node, mass, com, inertia in self._masses:
             R = mo[self.nodes[node][0]].R
             i = self.node_index[node]
-            M[i:i + 6, i:i + 6] += rigid_body_mass(mass, R @ com, R @ inertia @ R.T)
+            Mn = rigid_body_mass(mass, R @ com, R @ inertia @ R.T)
+            M[i:i + 6, i:i + 6] += Mn
+            share("M", f"mass {node}", (slice(i, i + 6), slice(i, i + 6)), Mn)
         for j, (kb, cb) in zip(self.joints, self._bearing):
-            self._add_joint(j, kb, cb, mo, pos, M, C, K)
+            self._add_joint(j, kb, cb, mo, pos, M, C, K, share)
         acc = np.zeros(N) if v is None else self.rigid_accelerations(q, v, vdot)
         load = elastic_load(M, self.gravity_field(), acc)
         tip = np.zeros((6, N))
@@ -173,7 +194,7 @@ class FlexModel:
         tip[:, iT:iT + 6] = _offset(r_tip)
         return StructureMatrices(M, C, K, load, tip)
 
-    def _add_joint(self, j: Joint, kb: np.ndarray, cb: np.ndarray, mo, pos, M, C, K) -> None:
+    def _add_joint(self, j: Joint, kb: np.ndarray, cb: np.ndarray, mo, pos, M, C, K, share) -> None:
         N = self.N
         e = mo[j.axis.body].R @ np.asarray(j.axis.direction, float)
         # relative displacement (child side - parent side) of the pin, 6 x N
@@ -193,16 +214,23 @@ class FlexModel:
         Rb = np.vstack([frame[1], frame[2], frame[0]])                       # z = axis
         B = np.zeros((6, 6)); B[:3, :3] = Rb; B[3:, 3:] = Rb
         D = B @ Lmap
-        K += D.T @ kb @ D
+        Kj = D.T @ kb @ D
+        K += Kj
         C += D.T @ cb @ D
+        everything = (slice(None), slice(None))
+        share("K", f"bearing {j.name}", everything, Kj)
         if j.drive is not None:
             d = j.drive
             im = self.motor_index[d.motor]
             l = np.zeros(N)
             l[im] = 1.0 / d.gear_ratio
             l -= e @ Lmap[3:, :]          # theta_R: elastic twist of the joint about its axis
-            K += d.reducer_stiffness * np.outer(l, l)
+            Kr = d.reducer_stiffness * np.outer(l, l)
+            K += Kr
             C += d.reducer_damping * np.outer(l, l)
             M[im, im] += d.rotor_inertia
             K[im, im] += d.servo_stiffness
             C[im, im] += d.motor_damping
+            share("K", f"reducer {d.motor + 1}", everything, Kr)
+            share("K", f"servo {d.motor + 1}", (im, im), d.servo_stiffness)
+            share("M", f"rotor {d.motor + 1}", (im, im), d.rotor_inertia)

@@ -49,11 +49,28 @@ def ritz_basis(samples: list[tuple[np.ndarray, np.ndarray, np.ndarray]], referen
 def foh_discretisation(Mr: np.ndarray, Cr: np.ndarray, Kr: np.ndarray, h: float
                        ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(Phi (2r, 2r), Gam0 (2r, r), Gam1 (2r, r)) of the reduced model M x'' + C x' + K x = f
-    for a step h s under a first-order hold of f (see the module docstring)."""
+    for a step h s under a first-order hold of f (see the module docstring).
+
+    With the state matrix A = W diag(lambda) W^-1 the integrals are closed-form per eigenvalue:
+    Phi = W e^(lambda h) W^-1, Gam_a = W (e^(lambda h) - 1)/lambda W^-1 B (the step's integral of
+    e^(A(h - tau)) B), Gam1 = W (e^(lambda h) - 1 - lambda h)/(lambda^2 h) W^-1 B, Gam0 = Gam_a - Gam1.
+    When the eigenvectors are ill-conditioned the augmented matrix exponential is used instead.
+    """
     r = Mr.shape[0]
     Minv = np.linalg.inv(Mr)
     A = np.block([[np.zeros((r, r)), np.eye(r)], [-Minv @ Kr, -Minv @ Cr]])
     B = np.vstack([np.zeros((r, r)), Minv])
+    lam, W = np.linalg.eig(A)
+    if np.linalg.cond(W) < 1e8 and np.all(np.abs(lam) * h > 1e-6):
+        Winv = np.linalg.inv(W)
+        e = np.exp(lam * h)
+        a = (e - 1) / lam
+        b = (e - 1 - lam * h) / (lam * lam * h)
+        WB = Winv @ B
+        Phi = np.real((W * e) @ Winv)
+        Ga = np.real((W * a) @ WB)
+        G1 = np.real((W * b) @ WB)
+        return Phi, Ga - G1, G1
     n = 2 * r
     big = np.zeros((n + 2 * r, n + 2 * r))
     big[:n, :n] = A * h

@@ -194,3 +194,4 @@ def structure_data(s: Structure) -> dict:
             return obj.item()
         return obj
     return clean(dc.asdict(s))
+

@@ -6,6 +6,7 @@ is refused with a ``ValueError`` that names the field.
 """
 import dataclasses as dc
 import math
+import typing
 from pathlib import Path
 
 import numpy as np
@@ -55,6 +56,12 @@ class Bearing:
     stiffness_tilt: float = _NAN         # N m/rad
     damping_translation: float = _NAN    # N s/m
     damping_rotation: float = _NAN       # N m s/rad
+
+
+@dc.dataclass
+class PinStiffness:
+    right: float = _NAN   # N/m, radial and axial, pins P, N, M of the right parallelogram (drive 2)
+    left: float = _NAN    # N/m, radial and axial, pins O, G, F of the left parallelogram (drive 3)
 
 
 @dc.dataclass
@@ -110,6 +117,7 @@ class RobotParams:
     links: Links = dc.field(default_factory=Links)
     drives: list[Drive] = dc.field(default_factory=list)
     bearing: Bearing = dc.field(default_factory=Bearing)
+    pins: typing.Optional[PinStiffness] = None     # None: the pins take bearing.stiffness_translation
     flex: Flex = dc.field(default_factory=Flex)
     geometry: Geometry = dc.field(default_factory=Geometry)
     limits: Limits = dc.field(default_factory=Limits)
@@ -153,6 +161,8 @@ def _validate(obj: object, prefix: str = "") -> None:
         value = getattr(obj, f.name)
         if dc.is_dataclass(value):
             _validate(value, name + ".")
+        elif value is None:
+            continue
         elif isinstance(value, list):
             if name in _LENGTHS and len(value) != _LENGTHS[name]:
                 raise ValueError(f"{name} has {len(value)} values; {_LENGTHS[name]} expected")

@@ -22,6 +22,8 @@ def write_values(path: str | Path, values: dict[str, float]) -> Path:
     path = Path(path)
     yaml = YAML()
     yaml.preserve_quotes = True
+    yaml.width = 4096                               # never re-wrap a line
+    yaml.indent(mapping=2, sequence=4, offset=2)    # models/params.yaml's own layout
     data = yaml.load(path.read_text())
     for key, value in values.items():
         node = data
