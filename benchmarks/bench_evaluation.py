@@ -1,13 +1,22 @@
-"""Seconds per candidate evaluation (the fast candidate diagram, one candidate and a batch, and
-the full reference diagram), then the wall time of the paper's full NSGA-II run (population 50,
-50 generations) on 2 workers.
+"""How fast candidates are scored, and how good the paper's full NSGA-II run is for the time.
 
-Usage: python benchmarks/bench_evaluation.py [--skip-reference] [--skip-full] [--out DIR]
-The last line printed is `full 50x50 run: N s`.
+Measures, on this machine: the experiments' candidate diagram one at a time and as a batch, the
+reference diagram (unless --skip-reference), the optimiser's throughput (its settings, its
+process pool), the exhaustive grid over the bounds, and the paper's full run (population 50,
+50 generations, seed 1) held to the grid's front.  Prints, last and in this order:
+
+    batched: K candidates/s
+    exhaustive 30^3 grid: N s
+    hypervolume vs exhaustive front: X
+    full 50x50 run: N s
+
+Usage: python benchmarks/bench_evaluation.py [--skip-reference] [--grid 30] [--workers 2] [--out DIR]
 """
 from __future__ import annotations
 
 import argparse
+import os
+import platform
 import shutil
 import tempfile
 import time
@@ -16,49 +25,82 @@ from pathlib import Path
 import numpy as np
 
 from weld_robot.evaluation.evaluator import CandidateEvaluator
-from weld_robot.optimisation.run import RunSettings, run_nsga2
+from weld_robot.optimisation.exhaustive import exhaustive_front
+from weld_robot.optimisation.problem import ProblemSpec
+from weld_robot.optimisation.run import BatchRunner, RunSettings, run_nsga2
+from weld_robot.studies.exhaustive_report import against_exhaustive, write_exhaustive
 
 
-def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__)
-    ap.add_argument("--skip-reference", action="store_true")
-    ap.add_argument("--skip-full", action="store_true")
-    ap.add_argument("--workers", type=int, default=2)
-    ap.add_argument("--out", type=Path, default=None, help="keep the full run's files here")
-    args = ap.parse_args()
+def machine() -> str:
+    cpu = next((line.split(":", 1)[1].strip() for line in open("/proc/cpuinfo") if line.startswith("model name")),
+               platform.processor()) if os.path.exists("/proc/cpuinfo") else platform.processor()
+    return f"{os.cpu_count()} cores, {cpu}, Python {platform.python_version()}"
+
+
+def experiments_diagram(skip_reference: bool) -> None:
+    """Seconds per candidate of the experiments' diagram (5 ms step) and of the reference one."""
     t = time.perf_counter()
     ev = CandidateEvaluator()
     print(f"evaluator set-up (path tables, reduced structure): {time.perf_counter() - t:.2f} s")
     rng = np.random.default_rng(0)
-    lo, hi = ev.task.lower, ev.task.upper
-    laws = [ev.law("double_s", *x) for x in rng.uniform(lo, hi, size=(25, 3))]
+    laws = [ev.law("double_s", *x) for x in rng.uniform(ev.task.lower, ev.task.upper, size=(25, 3))]
     ev.evaluate(laws[0])
     t = time.perf_counter()
     for law in laws:
         ev.evaluate(law)
     single = (time.perf_counter() - t) / len(laws)
-    durations = [law.duration for law in laws]
-    print(f"fast candidate diagram, one at a time: {single:.4f} s per candidate (mean of {len(laws)}; "
-          f"motions {min(durations):.1f}-{max(durations):.1f} s plus {ev.config.hold} s hold)")
+    print(f"experiments' candidate diagram, one at a time: {single:.4f} s per candidate")
     t = time.perf_counter()
     ev.evaluate_batch(laws)
-    batch = time.perf_counter() - t
-    print(f"fast candidate diagram, a batch of {len(laws)}: {batch:.3f} s ({len(laws) / batch:.1f} candidates/s)")
-    if not args.skip_reference:
-        law = ev.law("double_s", 0.035, 0.036, 0.016)
+    print(f"experiments' candidate diagram, a batch of {len(laws)}: "
+          f"{len(laws) / (time.perf_counter() - t):.1f} candidates/s")
+    if not skip_reference:
         t = time.perf_counter()
-        ev.evaluate(law, reference=True)
+        ev.evaluate(ev.law("double_s", 0.035, 0.036, 0.016), reference=True)
         print(f"reference candidate diagram (CLIK, plant, 132-DOF structure): "
               f"{time.perf_counter() - t:.1f} s per candidate")
-    if not args.skip_full:
-        out = Path(tempfile.mkdtemp()) if args.out is None else args.out
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--skip-reference", action="store_true")
+    ap.add_argument("--grid", type=int, default=30)
+    ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--out", type=Path, default=None, help="keep the grid's and the full run's files here")
+    args = ap.parse_args()
+    if args.out is not None and args.out.exists() and any(args.out.iterdir()):
+        ap.error(f"--out {args.out} is not empty: the runs would resume from its checkpoints, not be timed")
+    print(f"machine: {machine()}")
+    experiments_diagram(args.skip_reference)
+    spec = ProblemSpec()
+    out = Path(tempfile.mkdtemp()) if args.out is None else args.out
+    try:
+        with BatchRunner(spec, args.workers, batch=25) as runner:
+            X = np.random.default_rng(1).uniform(*spec.bounds(), size=(1000, 3))
+            runner(X[:50])                                         # the workers are up
+            t = time.perf_counter()
+            runner(X)
+            rate = len(X) / (time.perf_counter() - t)
         t = time.perf_counter()
-        res = run_nsga2(RunSettings(pop=50, gen=50, seed=1, workers=args.workers), out, log=lambda s: None)
-        wall = time.perf_counter() - t
-        print(f"full run: {res['n_eval']} evaluations on {args.workers} workers")
+        grid = exhaustive_front(spec, args.grid, out / "exhaustive", workers=args.workers, log=lambda s: None)
+        grid_s = time.perf_counter() - t
+        write_exhaustive(grid, out / "exhaustive", args.grid, spec)
+        t = time.perf_counter()
+        res = run_nsga2(RunSettings(pop=50, gen=50, seed=1, workers=args.workers, spec=spec), out / "optimize",
+                        log=lambda s: None)
+        full_s = time.perf_counter() - t
+        held = against_exhaustive(res, out / "exhaustive")
+    finally:
         if args.out is None:
             shutil.rmtree(out)
-        print(f"full 50x50 run: {wall:.1f} s")
+    print(f"full run: {res['n_eval']} evaluations on {args.workers} workers, settings {spec.settings}")
+    print(f"exhaustive front: {held['grid_front_size']} points; the run's final front {held['final_front']['points']} "
+          f"points; every evaluation's front {held['every_evaluation']['points']} points, "
+          f"hypervolume fraction {held['every_evaluation']['fraction']:.3f}")
+    print(f"batched: {rate:.0f} candidates/s")
+    print(f"exhaustive {args.grid}^3 grid: {grid_s:.1f} s")
+    print(f"hypervolume vs exhaustive front: {held['final_front']['fraction']:.3f}")
+    print(f"full 50x50 run: {full_s:.1f} s")
 
 
 if __name__ == "__main__":

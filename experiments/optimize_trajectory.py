@@ -4,7 +4,8 @@ Paper settings by default: population 50, 50 generations, SBX and PM with eta = 
 is simulated in batches, in a local process pool (--workers) or on a Dask cluster (--scheduler
 tcp://host:port).  A checkpoint is written after every generation: run again with the same --out to
 resume.  Writes OUT/pareto.csv, schemes.json, history.csv, evaluations.csv, frame.json,
-fig11_pareto.png, hypervolume.png.
+fig11_pareto.png, hypervolume.png; with --exhaustive GRID_DIR (from exhaustive_front.py) also
+exhaustive.json and the grid front overlaid in Fig 11.
 """
 from __future__ import annotations
 
@@ -13,7 +14,9 @@ from pathlib import Path
 from weld_robot.evaluation.evaluator import CandidateEvaluator
 from weld_robot.optimisation.problem import ProblemSpec
 from weld_robot.optimisation.run import RunSettings
-from weld_robot.studies.cli import OneLineParser, add_task_arguments, fail, positive_int, scenario_file
+from weld_robot.studies.cli import (OneLineParser, add_bounds_arguments, add_task_arguments, bounds_of, fail,
+                                    positive_int, scenario_file)
+from weld_robot.studies.exhaustive_report import check_same_problem, write_front_quality
 from weld_robot.studies.optimisation_report import optimisation_outputs, optimise
 
 
@@ -27,19 +30,32 @@ def main(argv: list[str] | None = None) -> int:
                     help="candidates per batch (default: the population split over the workers)")
     ap.add_argument("--scheduler", default=None, help="Dask scheduler address")
     add_task_arguments(ap)
+    add_bounds_arguments(ap)
+    ap.add_argument("--exhaustive", type=Path, default=None, metavar="GRID_DIR",
+                    help="a folder written by exhaustive_front.py for the same problem: report the "
+                         "front's hypervolume as a fraction of the grid front's (exhaustive.json) "
+                         "and overlay the two in Fig 11")
     ap.add_argument("--out", type=Path, default=Path("results/optimize"))
     args = ap.parse_args(argv)
     try:
-        spec = ProblemSpec(scenario=str(scenario_file(args)))
+        spec = ProblemSpec(scenario=str(scenario_file(args)), **bounds_of(args))
         run = RunSettings(pop=args.pop, gen=args.gen, seed=args.seed, workers=args.workers,
                           scheduler=args.scheduler, batch=args.batch, spec=spec)
+        if args.exhaustive is not None:
+            check_same_problem(args.exhaustive, spec)   # refused before the run
         res = optimise(run, args.out)
-        schemes = optimisation_outputs(res, CandidateEvaluator(spec.scenario), args.out, spec.law, spec.vibration)
+        quality = (None if args.exhaustive is None
+                   else write_front_quality(res, args.exhaustive, args.out, spec.vibration))
+        schemes = optimisation_outputs(res, CandidateEvaluator(spec.scenario), args.out, spec.law, spec.vibration,
+                                       overlay=None if quality is None else quality["front"])
     except (ValueError, RuntimeError) as err:
         return fail("optimize_trajectory", err)
     for name, s in schemes.items():
         print(f"scheme {name}: v {s['v_max_m_s']:.4f} a {s['a_max_m_s2']:.4f} j {s['j_max_m_s3']:.4f} -> "
               f"T {s['Ob1_s']:.3f} s, {s['Ob2_J']:.2f} J, Ob3 {s['Ob3_mm']:.3g} mm")
+    if quality is not None:
+        print(f"hypervolume vs the exhaustive front: final front {quality['final_front']['fraction']:.3f}, "
+              f"every evaluation {quality['every_evaluation']['fraction']:.3f} (exhaustive.json)")
     print(f"wrote {args.out / 'pareto.csv'}, schemes.json, history.csv, fig11_pareto.png")
     return 0
 

@@ -1,10 +1,12 @@
 """The main job: reproduce the paper end to end and write results/paper/summary.md.
 
 Runs the robot model summary, the modal validation (Table 4), the NSGA-II optimisation (Fig 11,
-Table 6) on both tasks (our reconstructed arc and the paper's arc length; reduced population and
-generations by default, --full for the paper's 50 x 50), scheme B's tracking and candidate
-figures (Fig 12-17) and the quintic comparison (Fig 18).  Every stage writes under --out; the
-optimisations resume from their checkpoints when run again.
+Table 6) on both tasks (our reconstructed arc and the paper's arc length) with the paper's
+population 50 and 50 generations, the exhaustive grid front that the reconstructed task's run is
+held to (--grid points per variable, 30 by default; 0 to skip), scheme B's tracking and
+candidate figures (Fig 12-17) and the quintic comparison (Fig 18).  About two minutes on two
+cores.  Every stage writes under --out; the optimisations and the grid resume from their
+checkpoints when run again.
 """
 from __future__ import annotations
 
@@ -13,12 +15,14 @@ from pathlib import Path
 
 from weld_robot import paper
 from weld_robot.evaluation.evaluator import CandidateEvaluator
+from weld_robot.optimisation.exhaustive import exhaustive_front
 from weld_robot.optimisation.problem import ProblemSpec
 from weld_robot.optimisation.run import RunSettings
 from weld_robot.scenario import TASKS
 from weld_robot.studies.candidate_report import evaluate_and_report
 from weld_robot.studies.cli import OneLineParser, positive_int
 from weld_robot.studies.compare import compare
+from weld_robot.studies.exhaustive_report import write_exhaustive, write_front_quality
 from weld_robot.studies.files import write_json
 from weld_robot.studies.modal_report import modal_validation
 from weld_robot.studies.model_report import model_summary
@@ -30,15 +34,15 @@ from weld_robot.studies.tracking import track_path
 def main(argv: list[str] | None = None) -> int:
     ap = OneLineParser(prog="reproduce_paper", description=__doc__)
     ap.add_argument("--out", type=Path, default=Path("results/paper"))
-    ap.add_argument("--full", action="store_true", help="the paper's population 50, 50 generations")
-    ap.add_argument("--pop", type=positive_int, default=None)
-    ap.add_argument("--gen", type=positive_int, default=None)
+    ap.add_argument("--pop", type=positive_int, default=50)
+    ap.add_argument("--gen", type=positive_int, default=50)
+    ap.add_argument("--grid", type=int, default=30, help="exhaustive grid points per variable (0: none)")
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--workers", type=positive_int, default=2)
     args = ap.parse_args(argv)
-    pop = args.pop or (50 if args.full else 20)
-    gen = args.gen or (50 if args.full else 10)
-    out = args.out
+    pop, gen, out = args.pop, args.gen, args.out
+    if args.grid == 1 or args.grid < 0:
+        ap.error(f"--grid {args.grid}: give 0 (no grid) or at least 2 points per variable")
     t0 = time.time()
     evs = {name: CandidateEvaluator(path) for name, path in TASKS.items()}
     ev = evs["reconstructed"]
@@ -46,16 +50,24 @@ def main(argv: list[str] | None = None) -> int:
     models = {name: model_summary(e.task, out if name == "reconstructed" else out / name) for name, e in evs.items()}
     print("[2/6] modal validation")
     modal = modal_validation(ev.flex_model, ev.tables, out / "modal")
-    tasks, seconds, evaluations = {}, 0.0, 0
+    tasks, seconds, evaluations, exhaustive = {}, 0.0, 0, None
     for k, (name, e) in enumerate(evs.items()):
         where = "optimize" if name == "reconstructed" else f"{name}/optimize"
+        spec = ProblemSpec(scenario=str(TASKS[name]))
         print(f"[3/6] NSGA-II on the {name} task: population {pop}, {gen} generations, {args.workers} workers")
         t_opt = time.time()
-        res = optimise(RunSettings(pop=pop, gen=gen, seed=args.seed, workers=args.workers,
-                                   spec=ProblemSpec(scenario=str(TASKS[name]))), out / where)
+        res = optimise(RunSettings(pop=pop, gen=gen, seed=args.seed, workers=args.workers, spec=spec), out / where)
         seconds += time.time() - t_opt
         evaluations += res["n_eval"]
-        schemes = optimisation_outputs(res, e, out / where)
+        overlay = None
+        if name == "reconstructed" and args.grid:
+            print(f"[3/6] exhaustive {args.grid}^3 grid on the {name} task")
+            grid = exhaustive_front(spec, args.grid, out / "exhaustive", workers=args.workers)
+            exhaustive = write_exhaustive(grid, out / "exhaustive", args.grid, spec)
+            quality = write_front_quality(res, out / "exhaustive", out / where)
+            exhaustive |= {k: v for k, v in quality.items() if k != "front"} | {"evaluations": res["n_eval"]}
+            overlay = quality["front"]
+        schemes = optimisation_outputs(res, e, out / where, overlay=overlay)
         limits = {s: e.evaluate(e.law("double_s", p["v_max"], p["a_max"], p["j_max"]))[0] for s, p in paper.TABLE6.items()}
         tasks[name] = {"model": models[name], "schemes": schemes, "table6_limits": limits,
                        "dir": "." if name == "reconstructed" else name}
@@ -70,9 +82,9 @@ def main(argv: list[str] | None = None) -> int:
     print("[5/6] quintic comparison")
     cmp = compare(ev, b, ev.task.upper, out / "compare")
     print("[6/6] summary")
-    run = {"mode": "full" if args.full else "reduced", "pop": pop, "gen": gen, "seed": args.seed,
-           "evaluations": evaluations, "seconds": seconds}
-    path = write_summary(out, modal, tasks, cmp, tracking, run)
+    run = {"pop": pop, "gen": gen, "seed": args.seed, "evaluations": evaluations, "seconds": seconds,
+           "workers": args.workers}
+    path = write_summary(out, modal, tasks, cmp, tracking, run, exhaustive)
     write_json(run, out / "run.json")
     print(cmp["verdict"])
     print(f"wrote {path} in {time.time() - t0:.0f} s")

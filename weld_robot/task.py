@@ -8,7 +8,6 @@ import dataclasses as dc
 import numpy as np
 
 from weld_robot.flex.generate import generate_structure
-from weld_robot.flex.layout import weld_robot_structure
 from weld_robot.flex.structure import Structure, load_structure
 from weld_robot.robot.dynamics import RobotDynamics, arm_dynamics, weld_robot_dynamics
 from weld_robot.robot.kinematics import IKError

@@ -19,17 +19,21 @@ def test_halving_the_step_changes_every_objective_by_less_than_1_percent(evaluat
 
 
 @pytest.mark.slow
-def test_fast_diagram_matches_the_reference_diagram(evaluator):
-    """The optimiser's diagram against the full one (CLIK, plant, 132-DOF structure, Newmark 1 ms
-    re-assembled every step), at schemes B and A.  Tolerances are about twice what README.md
-    reports as measured (energy 2e-5, Ob3 0.2 %, residual 7 %, peak motor torque 1e-4)."""
-    ev = evaluator
+def test_fast_diagrams_match_the_reference_diagram(evaluator):
+    """The experiments' and the optimiser's diagrams against the full one (CLIK, plant, 132-DOF
+    structure re-assembled every step, Newmark 0.5 ms), at schemes B and A.  The experiments'
+    diagram holds the tolerances README.md states (energy 1e-4, Eq 57 0.5 %, residual 15 %, peak
+    motor torque 1e-3); the optimiser's, the guard's 1 % on the objectives."""
+    from weld_robot.evaluation.fidelity import OPTIMISATION
+    ev, opt = evaluator, evaluator.with_settings(OPTIMISATION)
     for x in CORNERS[:2]:
         law = ev.law("double_s", *x)
-        (fast, _), = ev.evaluate_batch([law])
         ref, _ = ev.evaluate(law, reference=True)
-        assert fast["Ob1_s"] == ref["Ob1_s"]
+        (fast, _), (quick, _) = ev.evaluate_batch([law]) + opt.evaluate_batch([law])
+        assert fast["Ob1_s"] == ref["Ob1_s"] == quick["Ob1_s"]
         assert fast["Ob2_J"] == pytest.approx(ref["Ob2_J"], rel=1e-4)
         assert fast["Ob3_mm"] == pytest.approx(ref["Ob3_mm"], rel=0.005)
         assert fast["residual_rms_mm"] == pytest.approx(ref["residual_rms_mm"], rel=0.15)
         np.testing.assert_allclose(fast["peak_motor_torque_Nm"], ref["peak_motor_torque_Nm"], rtol=1e-3)
+        assert quick["Ob2_J"] == pytest.approx(ref["Ob2_J"], rel=0.01)
+        assert quick["Ob3_mm"] == pytest.approx(ref["Ob3_mm"], rel=0.01)

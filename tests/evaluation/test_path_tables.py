@@ -112,3 +112,25 @@ def test_quasi_static_table_is_where_a_held_load_settles(tables):
     settled = ft.torch[k] @ z[:r]
     predicted = ft.quasi_static[k] @ np.array([sdd, sd**2, sd])
     np.testing.assert_allclose(predicted, settled, rtol=1e-6, atol=1e-7 * np.abs(settled).max())
+
+
+@pytest.mark.parametrize("stepped", [None, 16, 8])
+def test_a_held_load_settles_to_the_full_static_response_whatever_is_stepped(tables, stepped):
+    """Stepping only the first Ritz coordinates (the rest condensed statically, Guyan) keeps the
+    static response exact: under a held path state at a grid point the torch settles where the
+    tables of all coordinates say, T K_r^-1 f.  (Between grid points the interpolated transition's
+    fixed point departs from the interpolated static response by ~3e-4 of it.)"""
+    from weld_robot.evaluation.path_tables import tabulate
+    full = tables.flex
+    ft = tabulate(full.reduced, 0.04, stepped)
+    assert ft.r == (full.r if stepped is None else stepped)
+    s = full.s[11:12]
+    sd, sdd = np.array([0.04]), np.array([0.03])
+    z, f = ft.initial_state(1)
+    for _ in range(2500):                       # 100 s
+        z, f = ft.advance(z, f, s, sd, sdd)
+    total, vib, quasi = ft.torch_parts(z, s, sd, sdd)
+    _, _, predicted = full.torch_parts(np.zeros((1, 2 * full.r)), s, sd, sdd)
+    np.testing.assert_allclose(vib, predicted, rtol=1e-6, atol=1e-7 * np.abs(predicted).max())
+    np.testing.assert_allclose(quasi, predicted, rtol=1e-9, atol=1e-12)
+    np.testing.assert_allclose(total - vib, full.static_torch(s), rtol=1e-9, atol=1e-12)

@@ -1,9 +1,11 @@
 """Smoke tests: every experiment script runs in a temporary folder with shrunken settings."""
+import csv
 import json
 import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -188,7 +190,7 @@ def test_render_diagrams(tmp_path):
     r = run("render_diagrams.py", "--out", "d", cwd=tmp_path)
     assert r.returncode == 0, r.stderr
     dot = (tmp_path / "d" / "candidate_reference.dot").read_text()
-    for name in ("path_timing_0", "pose_path", "synchronous_controller", "plant", "plant_state",
+    for name in ("path_timing", "pose_path", "synchronous_controller", "plant", "plant_state",
                  "drive_torques", "flexible_structure", "log_torch_vibration"):
         assert name in dot
     fast = (tmp_path / "d" / "candidate.dot").read_text()
@@ -196,8 +198,39 @@ def test_render_diagrams(tmp_path):
         assert name in fast
 
 
+def test_exhaustive_front_and_the_optimisation_held_to_it(tmp_path):
+    r = run("exhaustive_front.py", "--grid", "4", "--workers", "1", "--out", "g", cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    g = tmp_path / "g"
+    with open(g / "grid.csv", newline="") as f:
+        grid = list(csv.DictReader(f))
+    with open(g / "front.csv", newline="") as f:
+        front = list(csv.DictReader(f))
+    assert len(grid) == 64 and 0 < len(front) <= 64
+    F = np.array([[float(r[k]) for k in ("Ob1_s", "Ob2_J", "Ob3_mm")] for r in grid])
+    feasible = np.array([r["feasible"] == "True" for r in grid])
+    for r in front:           # no feasible grid point dominates a front point
+        f = np.array([float(r[k]) for k in ("Ob1_s", "Ob2_J", "Ob3_mm")])
+        assert not np.any(feasible & np.all(F <= f, axis=1) & np.any(F < f, axis=1))
+    frame = json.loads((g / "frame.json").read_text())
+    assert frame["ideal"] == pytest.approx(F.min(axis=0)) and frame["nadir"] == pytest.approx(F.max(axis=0))
+    r = run("optimize_trajectory.py", "--pop", "6", "--gen", "2", "--workers", "1", "--exhaustive", "g",
+            "--out", "o", cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    held = json.loads((tmp_path / "o" / "exhaustive.json").read_text())
+    assert json.loads((tmp_path / "o" / "frame.json").read_text()) == frame     # one frame
+    assert held["hypervolume_exhaustive"] == pytest.approx(json.loads((g / "grid.json").read_text())["hypervolume"])
+    assert 0 < held["final_front"]["fraction"] <= held["every_evaluation"]["fraction"]
+    # a grid of another problem is refused in one line, before the run
+    r = run("optimize_trajectory.py", "--pop", "6", "--gen", "2", "--workers", "1", "--exhaustive", "g",
+            "--upper", "0.05", "0.04", "0.05", "--out", "o2", cwd=tmp_path)
+    assert r.returncode != 0 and "grid of another problem" in r.stderr and "upper" in r.stderr
+    assert not (tmp_path / "o2").exists()
+
+
 def test_reproduce_paper_shrunken(tmp_path):
-    r = run("reproduce_paper.py", "--pop", "6", "--gen", "2", "--workers", "1", "--out", "p", cwd=tmp_path)
+    r = run("reproduce_paper.py", "--pop", "6", "--gen", "2", "--grid", "3", "--workers", "1", "--out", "p",
+            cwd=tmp_path)
     assert r.returncode == 0, r.stderr
     out = tmp_path / "p"
     s = (out / "summary.md").read_text()
@@ -213,6 +246,9 @@ def test_reproduce_paper_shrunken(tmp_path):
         assert f"{row} | {schemes[name]['Ob1_s']:.3f} | {longer[name]['Ob1_s']:.3f} |" in s   # both tasks side by side
     assert compare["verdict"] in s
     assert f"{run_info['evaluations']} evaluations" in s and run_info["evaluations"] == 2 * 12
+    held = json.loads((out / "optimize" / "exhaustive.json").read_text())
+    grid = json.loads((out / "exhaustive" / "grid.json").read_text())
+    assert grid["points"] == 27 and f"reaches {held['final_front']['fraction']:.3f} of it" in s
     for fig in ("arm_poses.png", "modal/mode_shapes.png", "optimize/fig11_pareto.png",
                 "scheme_B/joints.png", "scheme_B/torch_vibration.png", "track_B/torch_pose.png",
                 "compare/fig18_compare.png"):

@@ -5,7 +5,7 @@ import pytest
 from weld_robot.flex.generate import generate_structure
 from weld_robot.flex.modal import base_influence, effective_mass, natural_modes
 from weld_robot.flex.model import FlexModel
-from weld_robot.robot.dynamics import arm_dynamics, weld_robot_dynamics
+from weld_robot.robot.dynamics import arm_dynamics
 from weld_robot.scenario import BearingDefaults, DriveDefaults, Material
 
 from conftest import ROOT

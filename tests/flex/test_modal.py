@@ -6,7 +6,6 @@ import pytest
 
 from weld_robot import paper
 from weld_robot.flex.calibration import paired_frequencies
-from weld_robot.flex.layout import weld_robot_structure
 from weld_robot.flex.modal import (VISIBLE, base_influence, effective_mass, energy_shares, hammer_test,
                                    natural_modes, pair_modes, torch_participation)
 from weld_robot.flex.model import FlexModel

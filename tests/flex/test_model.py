@@ -5,7 +5,7 @@ import pytest
 
 from weld_robot.flex.modal import base_influence, effective_mass, natural_modes
 from weld_robot.flex.model import FlexModel
-from weld_robot.paper import TABLE4_EXPERIMENT_HZ, TEST_POSE_DEG
+from weld_robot.paper import TEST_POSE_DEG
 from weld_robot.robot.params import validate
 
 from conftest import P0, PF, random_configuration

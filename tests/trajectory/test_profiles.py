@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from weld_robot.trajectory.profiles import DoubleS, Quintic, Shaped, Trapezoid, batch_trajectory
+from weld_robot.trajectory.profiles import DoubleS, LawBatch, Quintic, Shaped, Trapezoid
 
 ruckig = pytest.importorskip("ruckig")
 
@@ -141,20 +141,16 @@ def test_trapezoid():
     assert p.evaluate(p.duration)[0] == 10
 
 
-def test_batch_trajectory_reproduces_every_law():
-    """One Drake PiecewisePolynomial holds laws of different families and durations, each exact
-    and held at its end value (CubicHermite for piecewise cubics, Taylor segments for the quintic)."""
-    cubic = [DoubleS(0, 0.2913, 0.035, 0.036, 0.016), DoubleS(0, 0.2913, 0.044, 0.037, 0.045),
-             Trapezoid(0, 0.2913, 0.04, 0.03), Shaped(DoubleS(0, 0.2913, 0.035, 0.036, 0.016), [0.5, 0.5], [0, 0.07])]
-    for laws in (cubic, cubic[:2] + [Quintic(0, 0.2913, 9.0)]):
-        t_end = max(law.duration for law in laws) + 1.0
-        traj = batch_trajectory(laws, t_end)
-        assert traj.rows() == len(laws) and traj.end_time() == pytest.approx(t_end)
-        t = np.linspace(0, t_end, 301)
+def test_a_batch_of_laws_reproduces_every_law():
+    """Laws of different families and durations evaluated together: each as alone, held at its
+    end values before 0 and after its duration."""
+    laws = [DoubleS(0, 0.2913, 0.035, 0.036, 0.016), DoubleS(0, 0.2913, 0.044, 0.037, 0.045),
+            Trapezoid(0, 0.2913, 0.04, 0.03), Quintic(0, 0.2913, 9.0),
+            Shaped(DoubleS(0, 0.2913, 0.035, 0.036, 0.016), [0.5, 0.5], [0, 0.07])]
+    batch = LawBatch(laws)
+    for t in np.linspace(-1.0, 15.0, 641):
+        s, sd, sdd = batch.evaluate(t)
         for k, law in enumerate(laws):
-            q, v, a, _ = law.evaluate(t)
-            inside = np.abs(t[:, None] - law.breaks[None, :]).min(axis=1) > 1e-6   # second derivative jumps
-            np.testing.assert_allclose([traj.value(x)[k, 0] for x in t], q, atol=1e-12)
-            np.testing.assert_allclose([traj.EvalDerivative(x, 1)[k, 0] for x in t], v, atol=1e-12)
-            np.testing.assert_allclose([traj.EvalDerivative(x, 2)[k, 0] for x in t[inside]], a[inside],
-                                       atol=1e-9 * np.abs(a).max())
+            np.testing.assert_allclose([s[k], sd[k], sdd[k]], law.evaluate(t)[:3], atol=1e-13)
+    alone = LawBatch(laws[3:4]).evaluate(4.2)
+    np.testing.assert_array_equal([x[3] for x in batch.evaluate(4.2)], [x[0] for x in alone])   # bit for bit

@@ -25,8 +25,10 @@ class EvaluatorSettings:
     grid: int = 401              # rigid path-table points
     flex_grid: int = 41          # structure path-table points
     modes: int = 10              # modes per configuration in the Ritz basis
-    reference_flex_dt: float = 1e-3  # s, Newmark step of the reference diagram
+    reference_flex_dt: float = 5e-4  # s, Newmark step of the reference diagram (1 ms: Eq 57 +1.2 % from
+                                     # its converged value, 0.5 ms: +0.3 %; measured at scheme B)
     log_every: int = 2           # the fast diagram logs every log_every steps
+    stepped: int | None = None   # Ritz coordinates stepped, the rest condensed statically (None: all)
 
 
 class CandidateEvaluator:
@@ -57,10 +59,24 @@ class CandidateEvaluator:
         try:
             self.tables: PathTables = path_tables(
                 self.dyn, self.path, self.q_start, self.flex_model, grid=settings.grid,
-                flex_grid=settings.flex_grid, flex_step=settings.flex_step, modes=settings.modes)
+                flex_grid=settings.flex_grid, flex_step=settings.flex_step, modes=settings.modes,
+                stepped=settings.stepped)
         except ValueError as err:
             raise ValueError(f"{self.scenario.source}: {err}") from None
         check_followable(self.task, self.tables)
+
+    def with_settings(self, settings: EvaluatorSettings) -> "CandidateEvaluator":
+        """This evaluator with another step, logging or stepped coordinates (the structure is
+        re-tabulated from its reduced model; grids and modes must stay)."""
+        import copy
+        from weld_robot.evaluation.path_tables import PathTables, tabulate
+        if (settings.grid, settings.flex_grid, settings.modes) != (self.settings.grid, self.settings.flex_grid, self.settings.modes):
+            raise ValueError("with_settings changes only flex_step, log_every, stepped and reference_flex_dt")
+        other = copy.copy(self)
+        other.settings = settings
+        other.tables = PathTables(self.path, self.tables.rigid,
+                                  tabulate(self.tables.flex.reduced, settings.flex_step, settings.stepped))
+        return other
 
     def with_stiffness_scaled(self, factor: float) -> "CandidateEvaluator":
         """This evaluator with every stiffness of the structure times ``factor`` and every damping
@@ -70,7 +86,8 @@ class CandidateEvaluator:
         from weld_robot.evaluation.path_tables import PathTables, tabulate
         other = copy.copy(self)
         flex = self.tables.flex
-        other.tables = PathTables(self.path, self.tables.rigid, tabulate(flex.reduced.scaled(factor), flex.step))
+        other.tables = PathTables(self.path, self.tables.rigid,
+                                  tabulate(flex.reduced.scaled(factor), flex.step, self.settings.stepped))
         return other
 
     @property

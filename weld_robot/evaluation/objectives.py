@@ -80,8 +80,10 @@ def score(record: CandidateRecord, limits: JointLimits) -> dict:
         "feasible": bool(all(v <= 0 for v in g.values())),
         "peak_motor_torque_Nm": np.max(np.abs(record.motor_torque[during]), axis=0),
     }
-    if after.any():
-        dev = np.linalg.norm(eps[after, :3], axis=1)
-        out["residual_rms_mm"] = float(np.sqrt(np.mean(dev**2)))
-        out["residual_peak_mm"] = float(dev.max())
+    hold = t >= T - 1e-9
+    if np.count_nonzero(hold) >= 2 and after.any():      # a simulated hold after the stop
+        dev = np.linalg.norm(eps[hold, :3], axis=1)
+        th = t[hold]
+        out["residual_rms_mm"] = float(np.sqrt(trapezoid(dev**2, th) / (th[-1] - th[0])))
+        out["residual_peak_mm"] = float(dev[1:].max())
     return out

@@ -29,11 +29,30 @@ from weld_robot.robot.dynamics import RobotDynamics, motor_power, motor_speed, m
 from weld_robot.robot.kinematics import IKError
 
 
+class Grid:
+    """A sorted grid of points, located fast when uniform (every grid here is a linspace)."""
+
+    def __init__(self, points: np.ndarray) -> None:
+        g = np.asarray(points, float)
+        self.points, self.k = g, len(g)
+        self.lo, self.hi = float(g[0]), float(g[-1])
+        self.dx = (self.hi - self.lo) / (self.k - 1)
+        self.uniform = bool(np.allclose(np.diff(g), self.dx, rtol=1e-9, atol=0))
+
+    def locate(self, x) -> tuple[np.ndarray, np.ndarray]:
+        """Segment indices (N,) and weights (N,) of points x (N,), clamped to the ends."""
+        x = np.minimum(np.maximum(np.asarray(x, float), self.lo), self.hi)
+        g = self.points
+        if self.uniform:
+            i = np.minimum(((x - self.lo) / self.dx).astype(np.intp), self.k - 2)
+        else:
+            i = np.minimum(np.maximum(np.searchsorted(g, x, side="right") - 1, 0), self.k - 2)
+        return i, (x - g[i]) / (g[i + 1] - g[i])
+
+
 def locate(grid: np.ndarray, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Segment indices (N,) and weights (N,) of points x (N,) in a sorted grid, clamped to its ends."""
-    x = np.clip(np.asarray(x, float), grid[0], grid[-1])
-    i = np.clip(np.searchsorted(grid, x, side="right") - 1, 0, len(grid) - 2)
-    return i, (x - grid[i]) / (grid[i + 1] - grid[i])
+    return Grid(grid).locate(x)
 
 
 def lerp(grid: np.ndarray, table: np.ndarray, x: np.ndarray) -> np.ndarray:
@@ -66,18 +85,22 @@ class RigidTables:
     tau_g: np.ndarray        # (k, n) N m
     motor_rate: np.ndarray   # (k, n) motor rad/s per m/s
 
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "_rows", np.stack([self.q, self.q1, self.q2, self.tau_a, self.tau_b,
+                                                    self.tau_d, self.tau_g, self.motor_rate], axis=1))
+        object.__setattr__(self, "grid", Grid(self.s))
+
     def motion(self, s, sd, sdd) -> RigidMotion:
         """The rigid motion at path states s, sd, sdd (N,) m, m/s, m/s^2 (or scalars)."""
         s, sd, sdd = (np.atleast_1d(np.asarray(x, float)) for x in (s, sd, sdd))
-        i, w = locate(self.s, s)
-        w = w[:, None]
-        row = lambda t: (1 - w) * t[i] + w * t[i + 1]
+        i, w = self.grid.locate(s)
+        w = w[:, None, None]
+        rows = (1 - w) * self._rows[i] + w * self._rows[i + 1]
+        q, q1, q2, ta, tb, td, tg, mr = (rows[:, k] for k in range(8))
         sd_, sdd_ = sd[:, None], sdd[:, None]
         sd2 = sd_ * sd_
-        q1 = row(self.q1)
-        tau = row(self.tau_a) * sdd_ + row(self.tau_b) * sd2 + row(self.tau_d) * sd_ + row(self.tau_g)
-        return RigidMotion(row(self.q), q1 * sd_, q1 * sdd_ + row(self.q2) * sd2, tau,
-                           motor_power(tau, row(self.motor_rate) * sd_))
+        tau = ta * sdd_ + tb * sd2 + td * sd_ + tg
+        return RigidMotion(q, q1 * sd_, q1 * sdd_ + q2 * sd2, tau, motor_power(tau, mr * sd_))
 
 
 def joint_trajectory(tables: RigidTables, s, sd, sdd) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -214,6 +237,7 @@ class FlexTables:
     first_mode_hz: float        # at mid-path
     first_mode_damping: float   # damping ratio of that mode
     reduced: ReducedPath | None = None
+    correction: np.ndarray | None = None   # (k, 6, 3): static torch response of the coordinates not stepped
 
     @property
     def r(self) -> int:
@@ -223,43 +247,60 @@ class FlexTables:
         """At rest in static equilibrium (no motion-induced deflection): z (count, 2r), f (count, r)."""
         return np.zeros((count, 2 * self.r)), np.zeros((count, self.r))
 
-    def load(self, s, sd, sdd) -> np.ndarray:
-        """Load on y (N, r) at path states (N,): f_1 sddot + f_2 sdot^2 + f_3 sdot."""
-        i, w = locate(self.s, s)
+    def __post_init__(self) -> None:
+        # the outputs as one map of [y; 1; sddot; sdot^2; sdot]: rows vib (6), total (6), quasi-static (6)
+        k, _, m = self.torch.shape
+        O = np.zeros((k, 18, m + 4))
+        R = np.zeros((k, 6, 3)) if self.correction is None else self.correction
+        O[:, 0:6, :m], O[:, 0:6, m + 1:] = self.torch, R
+        O[:, 6:12, :m], O[:, 6:12, m], O[:, 6:12, m + 1:] = self.torch, self.torch_static, R
+        O[:, 12:18, m + 1:] = self.quasi_static
+        object.__setattr__(self, "_outputs", O)
+        object.__setattr__(self, "grid", Grid(self.s))
+
+    def load(self, s, sd, sdd, at=None) -> np.ndarray:
+        """Load on y (N, r) at path states (N,): f_1 sddot + f_2 sdot^2 + f_3 sdot (``at``: the
+        states' location in the grid, when known)."""
+        i, w = self.grid.locate(s) if at is None else at
         w = w[:, None, None]
         L = (1 - w) * self.loads[i] + w * self.loads[i + 1]
         return L[:, 0] * sdd[:, None] + L[:, 1] * (sd * sd)[:, None] + L[:, 2] * sd[:, None]
 
-    def advance(self, z: np.ndarray, f0: np.ndarray, s1, sd1, sdd1) -> tuple[np.ndarray, np.ndarray]:
+    def advance(self, z: np.ndarray, f0: np.ndarray, s1, sd1, sdd1, at=None) -> tuple[np.ndarray, np.ndarray]:
         """One step of every candidate to its path state 1 (N,): (z1 (N, 2r), f1 (N, r)).  The
         transition is interpolated at s1 (s moves < 0.1 mm in a step at welding speeds)."""
-        f1 = self.load(s1, sd1, sdd1)
-        zf = np.concatenate([z, f0, f1], axis=1)
-        i, w = locate(self.s, s1)
-        lo = np.matmul(self.trans[i], zf[:, :, None])[:, :, 0]
-        hi = np.matmul(self.trans[i + 1], zf[:, :, None])[:, :, 0]
+        i, w = self.grid.locate(s1) if at is None else at
+        f1 = self.load(s1, sd1, sdd1, (i, w))
+        zf = np.concatenate([z, f0, f1], axis=1)[:, :, None]
+        lo = np.matmul(self.trans[i], zf)[:, :, 0]
+        hi = np.matmul(self.trans[i + 1], zf)[:, :, 0]
         return (1 - w)[:, None] * lo + w[:, None] * hi, f1
 
-    def torch_parts(self, z: np.ndarray, s, sd, sdd) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    def torch_parts(self, z: np.ndarray, s, sd, sdd, at=None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(total, motion-induced, quasi-static motion-induced) torch elastic displacement
         (N, 6) [m; rad] of states z (N, 2r) at path states (N,)."""
-        i, w = locate(self.s, s)
-        y = z[:, :self.r, None]
-        vib = ((1 - w)[:, None] * np.matmul(self.torch[i], y)[:, :, 0]
-               + w[:, None] * np.matmul(self.torch[i + 1], y)[:, :, 0])
-        static = (1 - w)[:, None] * self.torch_static[i] + w[:, None] * self.torch_static[i + 1]
-        Q = (1 - w)[:, None, None] * self.quasi_static[i] + w[:, None, None] * self.quasi_static[i + 1]
-        qs = Q[:, :, 0] * sdd[:, None] + Q[:, :, 1] * (sd * sd)[:, None] + Q[:, :, 2] * sd[:, None]
-        return vib + static, vib, qs
+        i, w = self.grid.locate(s) if at is None else at
+        u = np.concatenate([z[:, :self.r], np.ones((len(z), 1)), sdd[:, None], (sd * sd)[:, None], sd[:, None]],
+                           axis=1)[:, :, None]
+        out = (1 - w)[:, None] * np.matmul(self._outputs[i], u)[:, :, 0] + w[:, None] * np.matmul(self._outputs[i + 1], u)[:, :, 0]
+        return out[:, 6:12], out[:, 0:6], out[:, 12:18]
 
     def static_torch(self, s: np.ndarray, reduced: bool = True) -> np.ndarray:
         """Torch static deflection under gravity (m, 6) at path positions s (m,)."""
         return lerp(self.s, self.torch_static if reduced else self.static_full, s)
 
 
-def tabulate(red: ReducedPath, step: float) -> FlexTables:
-    """The stepping tables of a reduced structure for a step of ``step`` s (see the module doc)."""
+def tabulate(red: ReducedPath, step: float, modes: int | None = None) -> FlexTables:
+    """The stepping tables of a reduced structure for a step of ``step`` s (see the module doc).
+
+    ``modes``: step only the first ``modes`` Ritz coordinates (the basis is ordered by frequency at
+    mid-path); the rest are condensed statically onto them (they follow the kept coordinates and
+    the load without inertia, Guyan's reduction), so that the static response stays exact.
+    None: all of them.  (The animation, which draws U = basis @ y, needs all of them.)
+    """
     s_f = red.s
+    r = red.K.shape[1]
+    m = r if modes is None else int(min(modes, r))
     xs = np.linalg.solve(red.K, red.gravity[..., None])[..., 0]           # static gravity response
     # x = x_s(s) + y: x_s the static gravity response (smooth in s, handled exactly); y obeys
     # M y'' + C y' + K y = f_1 sddot + f_2 sdot^2 - M (x_s' sddot + x_s'' sdot^2) - C x_s' sdot
@@ -269,18 +310,34 @@ def tabulate(red: ReducedPath, step: float) -> FlexTables:
     f2 = red.inertial[:, 1] - np.einsum("kij,kj->ki", red.M, ddxs)
     f3 = -np.einsum("kij,kj->ki", red.C, dxs)
     loads = np.stack([f1, f2, f3], axis=1)                               # (k, 3, r)
-    trans = np.array([np.concatenate(foh_discretisation(M, C, K, step), axis=1)
-                      for M, C, K in zip(red.M, red.C, red.K)])
     quasi = np.einsum("kir,krs,kjs->kij", red.torch, np.linalg.inv(red.K), loads)   # (k, 6, 3)
     torch_static = np.einsum("kij,kj->ki", red.torch, xs)
-    return FlexTables(s_f, trans, loads, red.torch, torch_static, red.static_full, quasi, red.frequencies_hz,
-                      red.basis, step, red.first_mode_hz, red.first_mode_damping, red)
+    if m == r:
+        M, C, K, loads_m, torch_m, correction, basis = red.M, red.C, red.K, loads, red.torch, None, red.basis
+    else:
+        # static condensation of the dropped coordinates h onto the kept ones m: y = Psi y_m + y_h0,
+        # Psi = [I; -K_hh^-1 K_hm], y_h0 = [0; K_hh^-1 F_h]: exact in the static limit, the plain
+        # truncation at mid-path (where the basis diagonalises K)
+        K_hh, K_hm = red.K[:, m:, m:], red.K[:, m:, :m]
+        G = -np.linalg.solve(K_hh, K_hm)                                   # (k, r-m, m)
+        Psi = np.concatenate([np.broadcast_to(np.eye(m), (len(s_f), m, m)), G], axis=1)   # (k, r, m)
+        PsiT = np.transpose(Psi, (0, 2, 1))
+        M, C, K = (PsiT @ X @ Psi for X in (red.M, red.C, red.K))
+        loads_m = np.einsum("kri,kjr->kji", Psi, loads)                    # Psi^T F per load shape
+        torch_m = red.torch @ Psi
+        static_h = np.linalg.solve(K_hh, loads[:, :, m:].transpose(0, 2, 1))   # (k, r-m, 3)
+        correction = red.torch[:, :, m:] @ static_h                           # (k, 6, 3)
+        basis = None
+    trans = np.array([np.concatenate(foh_discretisation(Mk, Ck, Kk, step), axis=1) for Mk, Ck, Kk in zip(M, C, K)])
+    return FlexTables(s_f, trans, loads_m, torch_m, torch_static, red.static_full, quasi, red.frequencies_hz,
+                      basis, step, red.first_mode_hz, red.first_mode_damping, red, correction)
 
 
 def flex_tables(model: FlexModel, rigid: RigidTables, grid: int = 41, step: float = 0.01,
-                modes: int = 10, frequencies: int = 6) -> FlexTables:
-    """The reduced structure at ``grid`` points along the path, tabulated for a step (s)."""
-    return tabulate(reduce_along_path(model, rigid, grid, modes, frequencies), step)
+                modes: int = 10, frequencies: int = 6, stepped: int | None = None) -> FlexTables:
+    """The reduced structure at ``grid`` points along the path, tabulated for a step (s);
+    ``stepped`` Ritz coordinates stepped (None: all), see :func:`tabulate`."""
+    return tabulate(reduce_along_path(model, rigid, grid, modes, frequencies), step, stepped)
 
 
 @dc.dataclass(frozen=True)
@@ -297,8 +354,8 @@ class PathTables:
 
 def path_tables(dyn: RobotDynamics, path, q_start: np.ndarray, model: FlexModel | None = None,
                 grid: int = 401, flex_grid: int = 41, flex_step: float = 0.01,
-                modes: int = 10) -> PathTables:
+                modes: int = 10, stepped: int | None = None) -> PathTables:
     """Tabulate ``path`` for the robot ``dyn`` and, when ``model`` is given, its structure."""
     rigid = rigid_tables(dyn, path, q_start, grid)
-    flex = None if model is None else flex_tables(model, rigid, flex_grid, flex_step, modes)
+    flex = None if model is None else flex_tables(model, rigid, flex_grid, flex_step, modes, stepped=stepped)
     return PathTables(path, rigid, flex)

@@ -49,13 +49,11 @@ def records_from_logs(t: np.ndarray, logs: dict[str, np.ndarray], durations: lis
     """Split a batch's logs (each (m, N k), candidate by candidate) into one record per candidate,
     each kept up to its own ``t_end`` (its motion plus the hold)."""
     count = len(durations)
+    per = {name: logs[name].reshape(len(t), count, -1) for name in QUANTITIES}
     out = []
     for c, (T, t_end) in enumerate(zip(durations, t_ends)):
-        keep = t <= t_end + 1e-9
-        fields = {}
-        for name in QUANTITIES:
-            data = logs[name][keep]
-            per = data.reshape(len(data), count, -1)[:, c]
-            fields[name] = per[:, 0] if name in ("s", "sdot", "sddot") else per
-        out.append(CandidateRecord(t=t[keep], duration=float(T), **fields))
+        m = int(np.searchsorted(t, t_end + 1e-9, side="right"))
+        fields = {name: (per[name][:m, c, 0] if name in ("s", "sdot", "sddot") else per[name][:m, c])
+                  for name in QUANTITIES}
+        out.append(CandidateRecord(t=t[:m], duration=float(T), **fields))
     return out

@@ -17,6 +17,7 @@ import numpy as np
 from pymoo.core.problem import Problem
 
 from weld_robot.evaluation.evaluator import CandidateEvaluator, EvaluatorSettings
+from weld_robot.evaluation.fidelity import OPTIMISATION
 from weld_robot.evaluation.objectives import CONSTRAINTS
 from weld_robot.scenario import PAPER_TASK, load_scenario
 
@@ -29,7 +30,7 @@ LAW_FAMILIES = ("double_s",)
 class ProblemSpec:
     """Everything a worker needs to build its evaluator and score rows x (picklable)."""
     scenario: str = str(PAPER_TASK)
-    settings: EvaluatorSettings = dc.field(default_factory=EvaluatorSettings)
+    settings: EvaluatorSettings = dc.field(default_factory=lambda: OPTIMISATION)
     law: str = "double_s"
     vibration: str = "eq57"
     lower: tuple | None = None      # bounds of x; None: the scenario's
@@ -51,16 +52,31 @@ class ProblemSpec:
                              "positive values each, lower < upper")
         return lo, hi
 
+    def identity(self) -> dict:
+        """What makes two specs the same problem, as plain values: the scenario's digest (its file
+        and every file it names), the bounds, the law, the vibration objective and the settings."""
+        lo, hi = self.bounds()
+        return {"scenario_sha256": load_scenario(self.scenario).digest(), "lower": lo.tolist(),
+                "upper": hi.tolist(), "law": self.law, "vibration": self.vibration,
+                "settings": dc.asdict(self.settings)}
+
 
 _EVALUATORS: dict = {}   # per process: spec -> CandidateEvaluator
 
 
+NEEDS_HOLD = {"eq57": False}      # whether a vibration objective reads the hold after the stop
+
+
 def worker_evaluator(spec: ProblemSpec) -> CandidateEvaluator:
     """The evaluator of this process for ``spec``, built once (no Drake object crosses a process
-    boundary: each worker builds its own path tables)."""
-    key = (spec.scenario, spec.settings)
+    boundary: each worker builds its own path tables).  When nothing scored reads the hold after
+    the stop, it is not simulated."""
+    key = (spec.scenario, spec.settings, spec.vibration)
     if key not in _EVALUATORS:
-        _EVALUATORS[key] = CandidateEvaluator(spec.scenario, settings=spec.settings)
+        ev = CandidateEvaluator(spec.scenario, settings=spec.settings)
+        if not NEEDS_HOLD[spec.vibration]:
+            ev.config = dc.replace(ev.config, hold=0.0)
+        _EVALUATORS[key] = ev
     return _EVALUATORS[key]
 
 

@@ -14,12 +14,11 @@ with its origin on the link's proximal joint axis.
 from __future__ import annotations
 
 import dataclasses as dc
-from pathlib import Path
 
 import numpy as np
 
 from weld_robot import MODELS_DIR
-from weld_robot.robot.params import DEFAULT_PARAMS, Link, RobotParams, load_params
+from weld_robot.robot.params import Link, RobotParams
 
 DEFAULT_SDF = MODELS_DIR / "weld_robot.sdf"
 TORCH_FRAME = "torch_tip"

@@ -61,3 +61,16 @@ def scenario_file(args):
     """The scenario file the --task / --scenario arguments name."""
     from weld_robot.scenario import scenario_for
     return scenario_for(args.task, args.scenario)
+
+
+def add_bounds_arguments(ap) -> None:
+    """--lower V A J / --upper V A J: the optimisation's bounds (default the scenario's)."""
+    for side in ("lower", "upper"):
+        ap.add_argument(f"--{side}", type=positive_float, nargs=3, default=None, metavar=("V", "A", "J"),
+                        help=f"{side} bounds of v_max (m/s), a_max (m/s^2), j_max (m/s^3); default the scenario's")
+
+
+def bounds_of(args) -> dict:
+    """ProblemSpec keyword arguments for the --lower / --upper arguments."""
+    return {side: None if getattr(args, side) is None else tuple(getattr(args, side))
+            for side in ("lower", "upper")}

@@ -9,7 +9,7 @@ import numpy as np
 from weld_robot import paper
 from weld_robot.evaluation.evaluator import CandidateEvaluator
 from weld_robot.evaluation.objectives import CONSTRAINTS
-from weld_robot.optimisation.run import HV_REFERENCE, RunSettings, run_nsga2
+from weld_robot.optimisation.run import HV_REFERENCE, ObjectiveFrame, RunSettings, run_nsga2
 from weld_robot.studies.candidate_report import candidate_summary
 from weld_robot.studies.files import write_csv, write_json
 from weld_robot.studies.plotting import plt, save
@@ -40,11 +40,15 @@ def optimise(run: RunSettings, out_dir: str | Path, log=print) -> dict:
     objectives = objective_names(run.spec.vibration)
     res = run_nsga2(run, out_dir, log=log,
                     on_generation=lambda st: write_generation(out_dir, st, variables, objectives))
-    write_json({"ideal": res["frame"].ideal, "nadir": res["frame"].nadir, "reference": HV_REFERENCE,
-                "objectives": objectives, "definition": "objectives scaled to [0, 1] by their range "
-                "over the bounds' corners; hypervolume of the feasible front up to the reference point"},
-               out_dir / "frame.json")
+    write_json(frame_record(res["frame"], objectives), out_dir / "frame.json")
     return res
+
+
+def frame_record(frame: ObjectiveFrame, objectives: list[str]) -> dict:
+    """frame.json's content (the same for an optimisation and an exhaustive grid of one problem)."""
+    return {"ideal": frame.ideal, "nadir": frame.nadir, "reference": HV_REFERENCE,
+            "objectives": objectives, "definition": "objectives scaled to [0, 1] by their range "
+            "over the bounds' corners; hypervolume of the feasible front up to the reference point"}
 
 
 def variable_names(law: str) -> list[str]:
@@ -70,7 +74,8 @@ def pick_schemes(res: dict) -> dict[str, int]:
 
 
 def plot_front(res: dict, schemes: dict[str, int], path: Path, objectives: list[str],
-               overlay: np.ndarray | None = None, overlay_label: str = "") -> None:
+               overlay: np.ndarray | None = None, overlay_label: str = "",
+               title: str = "Pareto front (Fig 11 style): 3D and 2D projections; stars: schemes A, B, C") -> None:
     """Fig 11: the feasible front in 3D and its three 2D projections (stars: schemes); with
     ``overlay`` another front (e.g. the exhaustive grid's) drawn behind it."""
     F = res["F"][np.all(res["G"] <= 0, axis=1)]
@@ -92,7 +97,7 @@ def plot_front(res: dict, schemes: dict[str, int], path: Path, objectives: list[
         a.set_xlabel(labels[i]); a.set_ylabel(labels[j]); a.grid(alpha=0.3)
         if overlay is not None and k == 0:
             a.legend(fontsize=7)
-    fig.suptitle("Pareto front (Fig 11 style): 3D and 2D projections; stars: schemes A, B, C")
+    fig.suptitle(title)
     fig.tight_layout()
     save(fig, path)
 

@@ -1,7 +1,6 @@
 """Typed simulation settings (controller gains, tracking gains, timing) from models/simulation.yaml."""
 
 import dataclasses as dc
-from pathlib import Path
 
 from weld_robot import MODELS_DIR
 from weld_robot.typed_yaml import load_typed

@@ -1,7 +1,6 @@
 """Motor torques and power of the drives as a Drake system (over RobotDynamics)."""
 from __future__ import annotations
 
-import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import LeafSystem, ValueProducer
 

@@ -2,7 +2,6 @@
 tables, for a batch of N candidates stepped in lockstep (N = 1: one candidate)."""
 from __future__ import annotations
 
-import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import BasicVector, LeafSystem, ValueProducer
 
@@ -73,7 +72,8 @@ class ReducedFlexibleStructure(LeafSystem):
     The outputs are the structure at the current time on the update grid: after the update at
     t_k they are the state it committed; at t_k before it (where loggers sample, Drake
     publishing before updating) they are the step the update will commit, computed once in a
-    declared cache entry that the update then reads.
+    declared cache entry that the update then reads.  The torch outputs are a second cache entry
+    over that one, computed only where an output is read.
     """
 
     def __init__(self, tables: FlexTables, count: int = 1) -> None:
@@ -86,16 +86,20 @@ class ReducedFlexibleStructure(LeafSystem):
         self._t = self.DeclareDiscreteState(1)
         self.DeclareInitializationDiscreteUpdateEvent(self.Initialize)
         self.DeclarePeriodicDiscreteUpdateEvent(tables.step, tables.step, self.Update)
-        self._now = self.DeclareCacheEntry(
-            "structure_now", ValueProducer(allocate=AbstractValue.Make(None).Clone, calc=self.CalcNow),
-            {self.xd_ticket(), self.time_ticket()} | {self.input_port_ticket(p.get_index()) for p in self._inputs})
-        ticket = {self._now.ticket()}
-        self.DeclareVectorOutputPort("torch_total", 6 * count, self._output(2), prerequisites_of_calc=ticket)
-        self.DeclareVectorOutputPort("torch_vibration", 6 * count, self._output(3), prerequisites_of_calc=ticket)
-        self.DeclareVectorOutputPort("torch_quasi_static", 6 * count, self._output(4), prerequisites_of_calc=ticket)
+        inputs = {self.input_port_ticket(p.get_index()) for p in self._inputs}
+        self._step = self.DeclareCacheEntry(
+            "structure_step", ValueProducer(allocate=AbstractValue.Make(None).Clone, calc=self.CalcStep),
+            {self.xd_ticket(), self.time_ticket()} | inputs)
+        self._torch = self.DeclareCacheEntry(
+            "torch_now", ValueProducer(allocate=AbstractValue.Make(None).Clone, calc=self.CalcTorch),
+            {self._step.ticket()} | inputs)
+        ticket = {self._torch.ticket()}
+        self.DeclareVectorOutputPort("torch_total", 6 * count, self._output(0), prerequisites_of_calc=ticket)
+        self.DeclareVectorOutputPort("torch_vibration", 6 * count, self._output(1), prerequisites_of_calc=ticket)
+        self.DeclareVectorOutputPort("torch_quasi_static", 6 * count, self._output(2), prerequisites_of_calc=ticket)
         self.DeclareVectorOutputPort("elastic_coordinates", r * count,
-                                     lambda c, o: o.SetFromVector(self._now.Eval(c)[0][:, :r].ravel()),
-                                     prerequisites_of_calc=ticket)
+                                     lambda c, o: o.SetFromVector(self._step.Eval(c)[0][:, :r].ravel()),
+                                     prerequisites_of_calc={self._step.ticket()})
 
     def _path(self, context):
         return [p.Eval(context) for p in self._inputs]
@@ -106,23 +110,27 @@ class ReducedFlexibleStructure(LeafSystem):
         discrete_state.get_mutable_vector(self._f).SetFromVector(self.tables.load(*self._path(context)).ravel())
         discrete_state.get_mutable_vector(self._t).SetFromVector([context.get_time()])
 
-    def CalcNow(self, context, value) -> None:
-        """(z, f, torch_total, torch_vibration, torch_quasi_static) at the current time."""
+    def CalcStep(self, context, value) -> None:
+        """(z, f) at the current time: the state committed at this instant, or the step to it."""
         n, r = self.count, self.tables.r
         z = context.get_discrete_state(self._z).get_value().reshape(n, 2 * r)
         f = context.get_discrete_state(self._f).get_value().reshape(n, r)
-        path = self._path(context)
         if not _is_current(context, self._t, self.tables.step):
-            z, f = self.tables.advance(z, f, *path)
-        value.set_value((z, f) + self.tables.torch_parts(z, *path))
+            z, f = self.tables.advance(z, f, *self._path(context))
+        value.set_value((z, f))
+
+    def CalcTorch(self, context, value) -> None:
+        """(torch_total, torch_vibration, torch_quasi_static) at the current time (only where an
+        output is read: the loggers' instants)."""
+        value.set_value(self.tables.torch_parts(self._step.Eval(context)[0], *self._path(context)))
 
     def Update(self, context, discrete_state) -> None:
-        z, f = self._now.Eval(context)[:2]
+        z, f = self._step.Eval(context)
         discrete_state.get_mutable_vector(self._z).SetFromVector(z.ravel())
         discrete_state.get_mutable_vector(self._f).SetFromVector(f.ravel())
         discrete_state.get_mutable_vector(self._t).SetFromVector([context.get_time()])
 
     def _output(self, k: int):
         def calc(context, output: BasicVector) -> None:
-            output.SetFromVector(self._now.Eval(context)[k].ravel())
+            output.SetFromVector(self._torch.Eval(context)[k].ravel())
         return calc

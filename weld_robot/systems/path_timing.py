@@ -1,30 +1,40 @@
-"""The timing of a batch of candidates as Drake systems: one TrajectorySource per candidate,
-gathered into three ports of N values each."""
+"""The timing of a batch of candidates as a Drake system."""
 from __future__ import annotations
 
-from pydrake.systems.framework import DiagramBuilder, OutputPort
-from pydrake.systems.primitives import Demultiplexer, Multiplexer, TrajectorySource
+from pydrake.common.value import AbstractValue
+from pydrake.systems.framework import DiagramBuilder, LeafSystem, OutputPort, ValueProducer
 
-from weld_robot.trajectory.profiles import PiecewiseProfile, batch_trajectory
+from weld_robot.trajectory.profiles import LawBatch, PiecewiseProfile
 
 
-def add_path_timing(builder: DiagramBuilder, laws: list[PiecewiseProfile], t_end: float
-                    ) -> dict[str, OutputPort]:
-    """Add the laws' path state as three ports of N values each, each law held after it ends.
+class PathTiming(LeafSystem):
+    """The path state of N timing laws at the context's time, each law held at its end values
+    after its duration (:class:`weld_robot.trajectory.profiles.LawBatch`: each law's own exact
+    polynomial, so what a candidate sees does not depend on the batch it runs in).
 
-    Subsystems: ``path_timing_<k>`` (Drake's TrajectorySource of law k's exact polynomial, output
-    [s; sdot; sddot]), ``path_state_<k>`` (its Demultiplexer), and ``s``, ``sdot``, ``sddot``
-    (Multiplexers over the candidates).  Each candidate has its own trajectory, so what it sees
-    does not depend on the batch it runs in.  Returns the ports ``s`` (m), ``sdot`` (m/s),
-    ``sddot`` (m/s^2).
+    Output ports (N,) each: s (m), sdot (m/s), sddot (m/s^2).  The three come from one declared
+    cache entry of the time.
     """
-    n = len(laws)
-    mux = {name: builder.AddNamedSystem(name, Multiplexer(n)) for name in ("s", "sdot", "sddot")}
-    for k, law in enumerate(laws):
-        src = builder.AddNamedSystem(f"path_timing_{k}", TrajectorySource(
-            batch_trajectory([law], t_end), output_derivative_order=2, zero_derivatives_beyond_limits=True))
-        demux = builder.AddNamedSystem(f"path_state_{k}", Demultiplexer(3))
-        builder.Connect(src.get_output_port(), demux.get_input_port())
-        for i, name in enumerate(("s", "sdot", "sddot")):
-            builder.Connect(demux.get_output_port(i), mux[name].get_input_port(k))
-    return {name: m.get_output_port() for name, m in mux.items()}
+
+    def __init__(self, laws: list[PiecewiseProfile]) -> None:
+        super().__init__()
+        self.batch = LawBatch(laws)
+        n = len(laws)
+        self._state = self.DeclareCacheEntry(
+            "path_state", ValueProducer(allocate=AbstractValue.Make(None).Clone,
+                                        calc=lambda c, v: v.set_value(self.batch.evaluate(c.get_time()))),
+            {self.time_ticket()})
+        for k, name in enumerate(("s", "sdot", "sddot")):
+            self.DeclareVectorOutputPort(name, n, self._output(k), prerequisites_of_calc={self._state.ticket()})
+
+    def _output(self, k: int):
+        def calc(context, output) -> None:
+            output.SetFromVector(self._state.Eval(context)[k])
+        return calc
+
+
+def add_path_timing(builder: DiagramBuilder, laws: list[PiecewiseProfile], t_end: float | None = None
+                    ) -> dict[str, OutputPort]:
+    """Add the laws' :class:`PathTiming` (named ``path_timing``); its ports ``s``, ``sdot``, ``sddot``."""
+    timing = builder.AddNamedSystem("path_timing", PathTiming(laws))
+    return {name: timing.GetOutputPort(name) for name in ("s", "sdot", "sddot")}

@@ -2,7 +2,7 @@
 
 All laws share one interface: ``duration``, ``evaluate(t) -> (q, qd, qdd, qddd)`` vectorised over
 t and held at the end values (q0, v0, 0, 0) before 0 and (q1, v1, 0, 0) after ``duration``, and
-:func:`batch_trajectory` giving the exact Drake ``PiecewisePolynomial`` of one law or many.  Each law is stored as
+:class:`LawBatch` evaluating many laws at once.  Each law is stored as
 polynomial segments derived from its highest derivative, never copied from Table 5 (which has
 typos: NOTES.md item 3).
 
@@ -26,8 +26,6 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from pydrake.polynomial import Polynomial
-from pydrake.trajectories import PiecewisePolynomial
 
 
 def _check_positive(**limits: float) -> None:
@@ -332,29 +330,42 @@ def make_law(name: str, length: float, v_max: float | None = None, a_max: float 
     return Quintic(0.0, length, duration)
 
 
-def batch_trajectory(laws: "list[PiecewiseProfile]", t_end: float) -> PiecewisePolynomial:
-    """One Drake PiecewisePolynomial (N x 1) holding N laws over [0, t_end], each held at its end.
+class LawBatch:
+    """N laws evaluated together: each law's own polynomial segments, padded to a common count,
+    so that a law's values do not depend on the batch it is in (elementwise arithmetic only).
 
-    The breaks are the union of the laws' breaks (merged closer than 1 ns).  Laws of degree <= 3
-    (dual-S, trapezoid, shaped dual-S) go through ``CubicHermite`` from their exact values and
-    slopes at the breaks, which reproduces a piecewise cubic exactly; higher-degree laws (the
-    quintic) are built segment by segment from their Taylor coefficients.
+    ``evaluate(t)`` gives (s, sdot, sddot) (N,) at time t (s), each law held at its end values
+    before 0 and after its duration.
     """
-    if not laws:
-        raise ValueError("no laws to build a trajectory from")
-    end = max(max(law.breaks[-1] for law in laws), float(t_end))
-    b = np.unique(np.concatenate([law.breaks for law in laws] + [[0.0, end]]))
-    b = b[(b >= 0.0) & (b <= end)]
-    keep = np.r_[True, np.diff(b) > 1e-9]
-    keep[-1] = True
-    b = b[keep]
-    if len(b) > 2 and b[-1] - b[-2] <= 1e-9:
-        b = np.delete(b, -2)
-    if max(law.degree for law in laws) <= 3:
-        vals = np.array([law.evaluate(b)[:2] for law in laws])          # (N, 2, K)
-        return PiecewisePolynomial.CubicHermite(b, vals[:, 0], vals[:, 1])
-    polys = []
-    for lo, hi in zip(b[:-1], b[1:]):
-        probe = lo + 0.5 * (hi - lo)
-        polys.append(np.array([[Polynomial(list(law.taylor(lo, probe)))] for law in laws]))
-    return PiecewisePolynomial(polys, list(b))
+
+    def __init__(self, laws: "list[PiecewiseProfile]") -> None:
+        n = len(laws)
+        K = max(len(law.coeffs) for law in laws)
+        D = max(law.coeffs.shape[1] for law in laws)
+        self.starts = np.full((n, K), np.inf)
+        self.coeffs = np.zeros((n, K, D))
+        for k, law in enumerate(laws):
+            m = len(law.coeffs)
+            self.starts[k, :m] = law.breaks[:-1]
+            self.coeffs[k, :m, :law.coeffs.shape[1]] = law.coeffs
+        self.t0 = np.array([law.breaks[0] for law in laws])
+        self.t1 = np.array([law.breaks[-1] for law in laws])
+        self.first = np.array([[law.q0, law.v0] for law in laws])
+        self.last = np.array([[law.q1, law.v1] for law in laws])
+        powers = np.arange(D)
+        d1 = np.zeros_like(self.coeffs); d1[:, :, :-1] = self.coeffs[:, :, 1:] * powers[1:]
+        d2 = np.zeros_like(self.coeffs); d2[:, :, :-1] = d1[:, :, 1:] * powers[1:]
+        self._all = np.stack([self.coeffs, d1, d2], axis=2)             # (N, K, 3, D): s, s', s''
+        self._rows = np.arange(n)
+        z = np.zeros((n, 1))
+        self._first, self._last = np.hstack([self.first, z]), np.hstack([self.last, z])   # (N, 3), no acceleration
+
+    def evaluate(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        seg = np.maximum((t >= self.starts).sum(axis=1) - 1, 0)
+        c = self._all[self._rows, seg]                                     # (N, 3, D) ascending powers
+        tau = (t - self.starts[self._rows, seg])[:, None]
+        v = c[:, :, -1]
+        for j in range(c.shape[2] - 2, -1, -1):                           # Horner, the three at once
+            v = v * tau + c[:, :, j]
+        out = np.where((t <= self.t0)[:, None], self._first, np.where((t >= self.t1)[:, None], self._last, v))
+        return out[:, 0], out[:, 1], out[:, 2]

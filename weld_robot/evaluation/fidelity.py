@@ -1,0 +1,59 @@
+"""How fine the fast diagram must be for a problem: the step-halving guard and the
+reduced-versus-full check, on the objectives the problem scores, at the bounds' corners.
+
+The guard accepts a step when halving it changes every objective by at most ``tol`` (default
+0.5 %: for an error of first order in the step, the error of the accepted step is about twice
+that, so within 1 %); likewise it accepts stepping ``stepped`` Ritz coordinates (the rest
+condensed statically) when stepping all of them changes every objective by at most ``tol``.
+"""
+from __future__ import annotations
+
+import dataclasses as dc
+import itertools
+
+from weld_robot.evaluation.evaluator import CandidateEvaluator, EvaluatorSettings
+
+# what the optimiser uses on the paper's task (Eq 57): chosen by choose_settings and held by
+# tests/evaluation/test_fidelity.py
+OPTIMISATION = EvaluatorSettings(flex_step=0.04, log_every=1, stepped=16)
+
+
+def corner_laws(ev: CandidateEvaluator, lower, upper, law: str = "double_s") -> list:
+    """The law family's candidates at the 2^n corners of the bounds."""
+    return [ev.law(law, *x) for x in itertools.product(*zip(lower, upper))]
+
+
+def worst_change(ev_a: CandidateEvaluator, ev_b: CandidateEvaluator, laws: list, keys) -> float:
+    """The largest relative change of any of ``keys`` between two evaluators over ``laws``."""
+    a = [m for m, _ in ev_a.evaluate_batch(laws)]
+    b = [m for m, _ in ev_b.evaluate_batch(laws)]
+    return max(abs(x[k] / y[k] - 1) for x, y in zip(a, b) for k in keys)
+
+
+def choose_settings(ev: CandidateEvaluator, laws: list, keys=("Ob1_s", "Ob2_J", "Ob3_mm"),
+                    tol: float = 0.005, start: float = 0.04, smallest: float = 0.625e-3,
+                    stepped=(8, 12, 16, 20, 24)) -> tuple[EvaluatorSettings, dict]:
+    """The largest step (start, start/2, ...) that the guard accepts for ``laws`` on ``keys``,
+    and the fewest ``stepped`` coordinates that the reduced-versus-full check accepts at it (else
+    all).  Returns the settings and what was measured."""
+    base = dc.replace(ev.settings, log_every=1, stepped=None)
+    h = start
+    measured = {}
+    while True:
+        coarse = ev.with_settings(dc.replace(base, flex_step=h))
+        fine = ev.with_settings(dc.replace(base, flex_step=h / 2))
+        change = worst_change(coarse, fine, laws, keys)
+        measured[f"halving {h * 1e3:g} ms"] = change
+        if change <= tol or h / 2 < smallest:
+            break
+        h /= 2
+    chosen = dc.replace(base, flex_step=h)
+    for m in stepped:
+        if m >= coarse.tables.flex.r:
+            break
+        change = worst_change(ev.with_settings(dc.replace(chosen, stepped=m)), coarse, laws, keys)
+        measured[f"{m} stepped coordinates against all"] = change
+        if change <= tol:
+            chosen = dc.replace(chosen, stepped=m)
+            break
+    return chosen, measured

@@ -1,0 +1,77 @@
+"""The ground-truth front: every point of an N^n grid over the bounds, scored by the same runner
+and in the same hypervolume frame as the NSGA-II run, and its non-dominated feasible subset.
+
+The grid is evaluated in chunks; after each chunk ``grid_checkpoint.npz`` (atomic) holds what is
+done, so an interrupted run started again on the same folder resumes.
+"""
+from __future__ import annotations
+
+import io
+import itertools
+import time
+from pathlib import Path
+from typing import Callable
+
+import numpy as np
+from pymoo.util.nds.non_dominated_sorting import find_non_dominated
+
+from weld_robot.atomic import write_atomic
+from weld_robot.optimisation.problem import ProblemSpec
+from weld_robot.optimisation.run import BatchRunner, ObjectiveFrame, objective_frame
+
+CHUNK = 1000            # grid points between checkpoints
+
+
+def grid_points(lower: np.ndarray, upper: np.ndarray, n: int) -> np.ndarray:
+    """The n^d points (n^d, d) of a uniform grid over [lower, upper], corners included, the
+    last variable varying fastest."""
+    if n < 2:
+        raise ValueError(f"grid = {n} points per variable: at least 2 are needed (the corners)")
+    axes = [np.linspace(lo, hi, n) for lo, hi in zip(lower, upper)]
+    return np.array(list(itertools.product(*axes)), float)
+
+
+def front_indices(F: np.ndarray, G: np.ndarray) -> np.ndarray:
+    """Indices of the feasible (G <= 0) rows of F (m, k) that no other feasible row dominates."""
+    feas = np.flatnonzero(np.all(G <= 0, axis=1))
+    return feas[find_non_dominated(F[feas])] if feas.size else feas
+
+
+def exhaustive_front(spec: ProblemSpec, n: int, out_dir: str | Path, workers: int = 2,
+                     scheduler: str | None = None, batch: int = 25,
+                     log: Callable[[str], None] = print) -> dict:
+    """Score the n^3 grid over ``spec``'s bounds (resuming from ``out_dir``); returns ``X``,
+    ``F``, ``G``, ``status`` of every point, ``front`` (indices), ``frame`` and ``elapsed_s``."""
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    ckpt = out_dir / "grid_checkpoint.npz"
+    lo, hi = spec.bounds()
+    X = grid_points(lo, hi, n)
+    m = len(X)
+    F, G, status, done = np.zeros((m, 3)), np.zeros((m, 4)), np.full(m, "", dtype=object), 0
+    key = repr((spec, n))
+    if ckpt.exists():
+        saved = np.load(ckpt, allow_pickle=False)
+        if str(saved["key"]) != key:
+            raise ValueError(f"{ckpt} is another grid ({saved['key']}); use another --out or the same settings")
+        done = int(saved["done"])
+        F[:done], G[:done], status[:done] = saved["F"], saved["G"], saved["status"]
+        frame = ObjectiveFrame(tuple(saved["ideal"]), tuple(saved["nadir"]))
+        log(f"resuming the grid after {done}/{m} points in {out_dir}")
+    t0, first = time.perf_counter(), done
+    with BatchRunner(spec, workers, scheduler, batch) as runner:
+        if not done:
+            frame = objective_frame(runner, spec)
+        while done < m:
+            stop = min(m, done + CHUNK)
+            for k, r in enumerate(runner(X[done:stop]), start=done):
+                F[k], G[k], status[k] = r["F"], r["G"], r["status"]
+            done = stop
+            buf = io.BytesIO()
+            np.savez(buf, key=key, done=done, F=F[:done], G=G[:done], status=status[:done].astype(str),
+                     ideal=frame.ideal, nadir=frame.nadir)
+            write_atomic(ckpt, buf.getvalue())
+            rate = (done - first) / max(time.perf_counter() - t0, 1e-9)
+            log(f"grid {done}/{m} points, ~{(m - done) / rate:.0f} s left")
+    return {"X": X, "F": F, "G": G, "status": status.tolist(), "front": front_indices(F, G),
+            "frame": frame, "elapsed_s": time.perf_counter() - t0}
