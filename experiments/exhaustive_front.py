@@ -15,6 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
+from weld_robot.evaluation.evaluator import CandidateEvaluator
 from weld_robot.optimisation.exhaustive import exhaustive_front
 from weld_robot.optimisation.problem import ProblemSpec
 from weld_robot.studies.cli import (OneLineParser, add_bounds_arguments, add_task_arguments, bounds_of, fail,
@@ -34,6 +35,7 @@ def main(argv: list[str] | None = None) -> int:
     args = ap.parse_args(argv)
     try:
         spec = ProblemSpec(scenario=str(scenario_file(args)), **bounds_of(args))
+        CandidateEvaluator(spec.scenario)               # a bad scenario or seam is refused before any file
         res = exhaustive_front(spec, args.grid, args.out, workers=args.workers, scheduler=args.scheduler)
         summary = write_exhaustive(res, args.out, args.grid, spec)
     except (ValueError, RuntimeError) as err:

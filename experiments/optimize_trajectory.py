@@ -39,6 +39,8 @@ def main(argv: list[str] | None = None) -> int:
     args = ap.parse_args(argv)
     try:
         spec = ProblemSpec(scenario=str(scenario_file(args)), **bounds_of(args))
+        spec.bounds()
+        ev = CandidateEvaluator(spec.scenario)          # a bad scenario is refused before the run
         run = RunSettings(pop=args.pop, gen=args.gen, seed=args.seed, workers=args.workers,
                           scheduler=args.scheduler, batch=args.batch, spec=spec)
         if args.exhaustive is not None:
@@ -46,7 +48,7 @@ def main(argv: list[str] | None = None) -> int:
         res = optimise(run, args.out)
         quality = (None if args.exhaustive is None
                    else write_front_quality(res, args.exhaustive, args.out, spec.vibration))
-        schemes = optimisation_outputs(res, CandidateEvaluator(spec.scenario), args.out, spec.law, spec.vibration,
+        schemes = optimisation_outputs(res, ev, args.out, spec.law, spec.vibration,
                                        overlay=None if quality is None else quality["front"])
     except (ValueError, RuntimeError) as err:
         return fail("optimize_trajectory", err)

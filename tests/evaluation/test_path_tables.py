@@ -134,3 +134,22 @@ def test_a_held_load_settles_to_the_full_static_response_whatever_is_stepped(tab
     np.testing.assert_allclose(vib, predicted, rtol=1e-6, atol=1e-7 * np.abs(predicted).max())
     np.testing.assert_allclose(quasi, predicted, rtol=1e-9, atol=1e-12)
     np.testing.assert_allclose(total - vib, full.static_torch(s), rtol=1e-9, atol=1e-12)
+
+
+def test_the_exported_joint_motion_is_one_function_and_its_derivatives(tables):
+    """joint_trajectory's qdot and qddot are the time derivatives of its q along a law (central
+    differences, error O(d^2)), and q is the IK at the grid points."""
+    from weld_robot.evaluation.path_tables import joint_trajectory
+    rigid = tables.rigid
+    law = DoubleS(0, rigid.s[-1], 0.04, 0.03, 0.03)
+    t = np.random.default_rng(5).uniform(0.1, law.duration - 0.1, 40)
+    d = 1e-4
+
+    def at(tt):
+        return joint_trajectory(rigid, *law.evaluate(tt)[:3])
+
+    (q, qd, qdd), (qp, qdp, _), (qm, qdm, _) = at(t), at(t + d), at(t - d)
+    np.testing.assert_allclose((qp - qm) / (2 * d), qd, rtol=0, atol=1e-7 * np.abs(qd).max())
+    np.testing.assert_allclose((qdp - qdm) / (2 * d), qdd, rtol=0, atol=1e-5 * np.abs(qdd).max())
+    q_grid, _, _ = joint_trajectory(rigid, rigid.s, 0 * rigid.s, 0 * rigid.s)
+    np.testing.assert_allclose(q_grid, rigid.q, atol=1e-12)

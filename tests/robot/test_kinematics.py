@@ -86,7 +86,7 @@ def test_ik_unreachable_pose_is_refused(dyn):
 
 def test_ik_pose_outside_joint_limits_is_refused(dyn):
     q = np.radians([0, 60, 80, 0, -60, 0])   # joint 3 beyond its 70 deg limit
-    with pytest.raises(IKError, match="joint 3 = 80.00 deg outside"):
+    with pytest.raises(IKError, match=r"joint 3 = 1.3963 rad \(80.00 deg\) outside its limits \[-?\d\.\d{4}, 1.2217\] rad"):
         dyn.arm.ik(pose(dyn.arm, q), q + 0.01)
 
 

@@ -103,19 +103,26 @@ class RigidTables:
         return RigidMotion(q, q1 * sd_, q1 * sdd_ + q2 * sd2, tau, motor_power(tau, mr * sd_))
 
 
+# quintic Hermite basis on u in [0, 1] (rows: p0, h m0, h^2 a0, p1, h m1, h^2 a1; columns: u^0..u^5)
+_QUINTIC_HERMITE = np.array([[1, 0, 0, -10, 15, -6], [0, 1, 0, -6, 8, -3], [0, 0, 0.5, -1.5, 1.5, -0.5],
+                             [0, 0, 0, 10, -15, 6], [0, 0, 0, -4, 7, -3], [0, 0, 0, 0.5, -1, 0.5]])
+
+
 def joint_trajectory(tables: RigidTables, s, sd, sdd) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """q, qdot, qddot (N, n) at path states, for export: q(s) and q'(s) are cubic Hermite
-    interpolants of the tables (exact values and slopes at the grid points; error O(h^4)), q''(s)
-    linear."""
+    """q, qdot, qddot (N, n) at path states, for export.  q(s) is the quintic Hermite interpolant
+    of the tables (exact q, q', q'' at the grid points; error O(h^6)) and q', q'' are its exact
+    derivatives, so qdot = q' sdot and qddot = q' sddot + q'' sdot^2 are the exact time
+    derivatives of the exported q(s(t)) (what a controller's feedforward needs)."""
     s, sd, sdd = (np.atleast_1d(np.asarray(x, float)) for x in (s, sd, sdd))
-    i, w = locate(tables.s, s)
+    i, u = locate(tables.s, s)
     h = (tables.s[i + 1] - tables.s[i])[:, None]
-    w = w[:, None]
-    h00, h10, h01, h11 = 2 * w**3 - 3 * w**2 + 1, w**3 - 2 * w**2 + w, -2 * w**3 + 3 * w**2, w**3 - w**2
-    herm = lambda y, dy: h00 * y[i] + h10 * h * dy[i] + h01 * y[i + 1] + h11 * h * dy[i + 1]
-    q = herm(tables.q, tables.q1)
-    q1 = herm(tables.q1, tables.q2)
-    q2 = (1 - w) * tables.q2[i] + w * tables.q2[i + 1]
+    P = u[:, None] ** np.arange(6)                                         # (N, 6) powers of u
+    dP = np.c_[np.zeros(len(u)), P[:, :5] * np.arange(1, 6)]
+    ddP = np.c_[np.zeros((len(u), 2)), P[:, :4] * np.arange(2, 6) * np.arange(1, 5)]
+    ends = np.stack([tables.q[i], h * tables.q1[i], h * h * tables.q2[i],
+                     tables.q[i + 1], h * tables.q1[i + 1], h * h * tables.q2[i + 1]], axis=1)   # (N, 6, n)
+    q, q1, q2 = (np.einsum("Nb,Nbj->Nj", B @ _QUINTIC_HERMITE.T, ends) / h**k
+                 for k, B in enumerate((P, dP, ddP)))
     return q, q1 * sd[:, None], q1 * sdd[:, None] + q2 * (sd * sd)[:, None]
 
 

@@ -42,11 +42,11 @@ def exhaustive_front(spec: ProblemSpec, n: int, out_dir: str | Path, workers: in
                      log: Callable[[str], None] = print) -> dict:
     """Score the n^3 grid over ``spec``'s bounds (resuming from ``out_dir``); returns ``X``,
     ``F``, ``G``, ``status`` of every point, ``front`` (indices), ``frame`` and ``elapsed_s``."""
+    lo, hi = spec.bounds()                 # a bad scenario or bounds: refused before any file
+    X = grid_points(lo, hi, n)
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     ckpt = out_dir / "grid_checkpoint.npz"
-    lo, hi = spec.bounds()
-    X = grid_points(lo, hi, n)
     m = len(X)
     F, G, status, done = np.zeros((m, 3)), np.zeros((m, 4)), np.full(m, "", dtype=object), 0
     key = repr((spec, n))

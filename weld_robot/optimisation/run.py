@@ -173,6 +173,7 @@ def run_nsga2(run: RunSettings, out_dir: str | Path, log: Callable[[str], None] 
     (one row per generation), ``evaluations`` (every individual of every generation), ``frame``
     and ``pop``.  Returns the final front's arrays, the history, the evaluations and the frame.
     """
+    run.spec.bounds()                               # a bad scenario or bounds: refused before any file
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     ckpt = out_dir / "checkpoint.pkl"

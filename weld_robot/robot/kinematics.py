@@ -143,9 +143,8 @@ class Arm:
         if check_limits:
             bad = np.flatnonzero((q < self.q_lower - 1e-9) | (q > self.q_upper + 1e-9))
             if bad.size:
-                details = ", ".join(f"joint {i + 1} = {np.degrees(q[i]):.2f} deg outside "
-                                    f"[{np.degrees(self.q_lower[i]):.1f}, {np.degrees(self.q_upper[i]):.1f}]"
-                                    for i in bad)
+                details = ", ".join(f"joint {i + 1} = {q[i]:.4f} rad ({np.degrees(q[i]):.2f} deg) outside its limits "
+                                    f"[{self.q_lower[i]:.4f}, {self.q_upper[i]:.4f}] rad" for i in bad)
                 raise IKError(f"pose needs {details}")
         return q
 

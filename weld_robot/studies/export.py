@@ -20,6 +20,9 @@ def export_plan(scenario, law_name: str, limits: tuple, rate: float, out_dir: st
                 duration: float | None = None, settings: EvaluatorSettings = EvaluatorSettings()) -> dict:
     """Evaluate the plan with the structure stepped at 1/rate, and write the three files.
 
+    Samples are at k / rate, k = 0 ... ceil(T rate): the last one, at or just after the duration
+    T, holds the end pose at rest (the law's end values).
+
     The elastic deviation is the torch's total elastic displacement (the static sag of the pose
     and the motion's vibration) that the fast diagram predicts; the joint trajectory is the
     seam's IK (tabulated, cubic Hermite between grid points) timed by the law.
@@ -34,10 +37,8 @@ def export_plan(scenario, law_name: str, limits: tuple, rate: float, out_dir: st
     law = ev.law(law_name, *limits, duration)
     metrics, rec = ev.evaluate(law)
     T = law.duration
-    t = np.arange(0.0, T + 1e-12, h)
-    if T - t[-1] > 1e-9:
-        t = np.r_[t, T]
-    s, sd, sdd, _ = law.evaluate(t)
+    t = np.arange(int(np.ceil(T / h - 1e-9)) + 1) * h         # a constant rate; the last sample at or
+    s, sd, sdd, _ = law.evaluate(t)                          # after T holds the end at rest
     q, qd, qdd = joint_trajectory(ev.tables.rigid, s, sd, sdd)
     n = ev.dyn.n
     out_dir = Path(out_dir)
