@@ -16,7 +16,8 @@ from weld_robot import paper
 from weld_robot.evaluation.evaluator import CandidateEvaluator
 from weld_robot.studies.animation import default_magnification, plot_side_by_side, record_weld
 from weld_robot.studies.cli import OneLineParser, add_task_arguments, fail, positive_float, scenario_file
-from weld_robot.trajectory.profiles import LAWS, Quintic
+from weld_robot.trajectory.families import LAWS
+from weld_robot.trajectory.profiles import Quintic
 
 DEFAULT_SCHEMES = Path("results/paper/optimize/schemes.json")
 

@@ -11,11 +11,13 @@ of this front's and overlay the two in Fig 11.
 """
 from __future__ import annotations
 
+import dataclasses as dc
 from pathlib import Path
 
 import numpy as np
 
 from weld_robot.evaluation.evaluator import CandidateEvaluator
+from weld_robot.evaluation.fidelity import settings_for
 from weld_robot.optimisation.exhaustive import exhaustive_front
 from weld_robot.optimisation.problem import ProblemSpec
 from weld_robot.studies.cli import (OneLineParser, add_bounds_arguments, add_task_arguments, bounds_of, fail,
@@ -36,6 +38,7 @@ def main(argv: list[str] | None = None) -> int:
     try:
         spec = ProblemSpec(scenario=str(scenario_file(args)), **bounds_of(args))
         CandidateEvaluator(spec.scenario)               # a bad scenario or seam is refused before any file
+        spec = dc.replace(spec, settings=settings_for(spec)[0])    # as optimize_trajectory.py chooses them
         res = exhaustive_front(spec, args.grid, args.out, workers=args.workers, scheduler=args.scheduler)
         summary = write_exhaustive(res, args.out, args.grid, spec)
     except (ValueError, RuntimeError) as err:

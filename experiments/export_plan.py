@@ -15,7 +15,7 @@ from weld_robot import paper
 from weld_robot.scenario import TASKS
 from weld_robot.studies.cli import OneLineParser, add_task_arguments, fail, positive_float, scenario_file
 from weld_robot.studies.export import export_plan
-from weld_robot.trajectory.profiles import LAWS
+from weld_robot.trajectory.families import LAWS
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -1,6 +1,11 @@
 """NSGA-II over (v_max, a_max, j_max) of the dual-S timing (paper Sec 4.5, 5.1-5.2, Fig 11, Table 6).
 
-Paper settings by default: population 50, 50 generations, SBX and PM with eta = 20.  The population
+Paper settings by default: population 50, 50 generations, SBX and PM with eta = 20, the dual-S and
+Eq 57.  --law picks another family (synced_double_s, synced2_double_s, zv_double_s, zvd_double_s:
+the same three limits; quintic: its duration, bounded by the dual-S's durations at the bounds'
+corners) and --vibration another vibration objective (cruise: the oscillation through the
+constant-speed phase; residual: after the stop).  The fast diagram's step and reduction are
+chosen for the problem by the step-halving guard at its bounds' corners (printed, fidelity.json).  The population
 is simulated in batches, in a local process pool (--workers) or on a Dask cluster (--scheduler
 tcp://host:port).  A checkpoint is written after every generation: run again with the same --out to
 resume.  Writes OUT/pareto.csv, schemes.json, history.csv, evaluations.csv, frame.json,
@@ -9,14 +14,17 @@ exhaustive.json and the grid front overlaid in Fig 11.
 """
 from __future__ import annotations
 
+import dataclasses as dc
 from pathlib import Path
 
 from weld_robot.evaluation.evaluator import CandidateEvaluator
-from weld_robot.optimisation.problem import ProblemSpec
+from weld_robot.evaluation.fidelity import settings_for
+from weld_robot.optimisation.problem import LAW_FAMILIES, VIBRATION, ProblemSpec
 from weld_robot.optimisation.run import RunSettings
 from weld_robot.studies.cli import (OneLineParser, add_bounds_arguments, add_task_arguments, bounds_of, fail,
                                     positive_int, scenario_file)
 from weld_robot.studies.exhaustive_report import check_same_problem, write_front_quality
+from weld_robot.studies.files import write_json
 from weld_robot.studies.optimisation_report import optimisation_outputs, optimise
 
 
@@ -29,6 +37,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--batch", type=positive_int, default=None,
                     help="candidates per batch (default: the population split over the workers)")
     ap.add_argument("--scheduler", default=None, help="Dask scheduler address")
+    ap.add_argument("--law", default="double_s", choices=LAW_FAMILIES, help="the family of timing laws")
+    ap.add_argument("--vibration", default="eq57", choices=list(VIBRATION), help="the vibration objective")
     add_task_arguments(ap)
     add_bounds_arguments(ap)
     ap.add_argument("--exhaustive", type=Path, default=None, metavar="GRID_DIR",
@@ -38,23 +48,33 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--out", type=Path, default=Path("results/optimize"))
     args = ap.parse_args(argv)
     try:
-        spec = ProblemSpec(scenario=str(scenario_file(args)), **bounds_of(args))
+        spec = ProblemSpec(scenario=str(scenario_file(args)), law=args.law, vibration=args.vibration,
+                           **bounds_of(args))
         spec.bounds()
         ev = CandidateEvaluator(spec.scenario)          # a bad scenario is refused before the run
+        settings, measured = settings_for(spec)
+        spec = dc.replace(spec, settings=settings)
+        print(f"fast diagram: {settings.flex_step * 1e3:g} ms step, "
+              f"{settings.stepped or 'all'} Ritz coordinates stepped; the guard measured "
+              + ", ".join(f"{k}: {v:.2%}" for k, v in measured.items()))
         run = RunSettings(pop=args.pop, gen=args.gen, seed=args.seed, workers=args.workers,
                           scheduler=args.scheduler, batch=args.batch, spec=spec)
         if args.exhaustive is not None:
             check_same_problem(args.exhaustive, spec)   # refused before the run
         res = optimise(run, args.out)
+        write_json({"settings": dc.asdict(settings), "measured_worst_change": measured,
+                    "objectives": ["Ob1_s", "Ob2_J", VIBRATION[spec.vibration]]}, args.out / "fidelity.json")
         quality = (None if args.exhaustive is None
                    else write_front_quality(res, args.exhaustive, args.out, spec.vibration))
         schemes = optimisation_outputs(res, ev, args.out, spec.law, spec.vibration,
                                        overlay=None if quality is None else quality["front"])
     except (ValueError, RuntimeError) as err:
         return fail("optimize_trajectory", err)
+    vib = VIBRATION[spec.vibration]
     for name, s in schemes.items():
-        print(f"scheme {name}: v {s['v_max_m_s']:.4f} a {s['a_max_m_s2']:.4f} j {s['j_max_m_s3']:.4f} -> "
-              f"T {s['Ob1_s']:.3f} s, {s['Ob2_J']:.2f} J, Ob3 {s['Ob3_mm']:.3g} mm")
+        x = (f"v {s['v_max_m_s']:.4f} a {s['a_max_m_s2']:.4f} j {s['j_max_m_s3']:.4f}" if "v_max_m_s" in s
+             else f"duration {s['duration_s']:.3f} s")
+        print(f"scheme {name}: {x} -> T {s['Ob1_s']:.3f} s, {s['Ob2_J']:.2f} J, {vib} {s[vib]:.3g}")
     if quality is not None:
         print(f"hypervolume vs the exhaustive front: final front {quality['final_front']['fraction']:.3f}, "
               f"every evaluation {quality['every_evaluation']['fraction']:.3f} (exhaustive.json)")

@@ -1,7 +1,9 @@
 """Simulate one candidate timing of the weld arc (paper Sec 4.3-4.4, Fig 13-17).
 
-Writes OUT/candidate.json (Ob1-Ob3 with the six vibration components, Eq 58's constraints,
-residual vibration, peak motor torques) and joints.png, torch_vibration.png.  --reference runs the
+Writes OUT/candidate.json (Ob1-Ob3 with the six vibration components, Eq 58's constraints, the
+weld-quality metrics: cruise vibration, residual vibration and settling time; peak motor torques)
+and joints.png, torch_vibration.png.  --law picks the family, the structure-aware ones included
+(synced_double_s: jerk phases of whole periods of the local first mode).  --reference runs the
 full diagram (CLIK, plant, full 132-DOF structure) instead of the fast path-projected one.
 """
 from __future__ import annotations
@@ -11,7 +13,7 @@ from pathlib import Path
 from weld_robot.evaluation.evaluator import CandidateEvaluator
 from weld_robot.studies.candidate_report import evaluate_and_report
 from weld_robot.studies.cli import OneLineParser, add_task_arguments, fail, positive_float, scenario_file
-from weld_robot.trajectory.profiles import LAWS
+from weld_robot.trajectory.families import LAWS
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -35,8 +37,11 @@ def main(argv: list[str] | None = None) -> int:
                                    extra={"limits": {"v_max": args.vmax, "a_max": args.amax, "j_max": args.jmax}})
     except (ValueError, RuntimeError) as err:
         return fail("simulate_candidate", err)
+    settle = r.get("settling_time_s")
     print(f"{args.law}: T = {r['Ob1_s']:.3f} s, energy {r['Ob2_J']:.2f} J, Ob3 {r['Ob3_mm']:.3g} mm, "
-          f"residual {r['residual_rms_mm']:.3g} mm, feasible {r['feasible']}; wrote {args.out / 'candidate.json'}")
+          f"cruise {r['cruise_vibration_rms_mm']:.3g} mm RMS, residual {r['residual_rms_mm']:.3g} mm, settles "
+          + ("beyond the hold" if settle is None else f"in {settle:.3f} s")
+          + f", feasible {r['feasible']}; wrote {args.out / 'candidate.json'}")
     return 0
 
 

@@ -16,7 +16,12 @@ from conftest import ROOT
 #   to drop.  Ob3 0.007567976325097514 -> 0.007567653173669185 mm.
 # - issue 10's calibration (the modal-fidelity issue): physical sections and the fitted pin
 #   stiffnesses instead of thin cranks.  Ob3 -> 0.010770095671749101 mm.
-PINNED_B = {"Ob1_s": 8.889138407326728, "Ob2_J": 29.46520242827178, "Ob3_mm": 0.010770095671749101}
+# - issue 13 (weld-quality metrics): the structure is stepped as its deviation from the
+#   quasi-static response, the static map's change along s a ramp over each step; the old tables
+#   interpolated the step's transition matrices along s, a bias of the order of the step in the
+#   oscillation that the cruise metric exposed.  Ob3 -> 0.01077678548865281 mm (the 0.5 ms
+#   reference: 0.010792 mm).
+PINNED_B = {"Ob1_s": 8.889138407326728, "Ob2_J": 29.46520242827178, "Ob3_mm": 0.01077678548865281}
 
 
 def test_scheme_B_through_the_experiment_is_pinned(tmp_path):

@@ -80,8 +80,9 @@ def reduced_model(evaluator, tables, k):
 
 
 def test_the_step_is_the_exact_solution_for_a_ramp_load(evaluator, tables):
-    """The first-order-hold step of a grid point against an ODE solver on the continuous reduced
-    model, for a load linear over the step, from a non-zero state."""
+    """The first-order-hold step at a grid point against an ODE solver on the continuous reduced
+    model, for a load linear over the step, from a non-zero state: the stepped deviation from the
+    quasi-static response plus that response is the solution y."""
     ft, k = tables.flex, 7
     r, h = ft.r, ft.step
     Mr, Cr, Kr = reduced_model(evaluator, tables, k)
@@ -94,46 +95,73 @@ def test_the_step_is_the_exact_solution_for_a_ramp_load(evaluator, tables):
         return np.r_[z[r:], Minv @ (f - Cr @ z[r:] - Kr @ z[:r])]
 
     sol = solve_ivp(rhs, (0, h), z0, method="DOP853", rtol=1e-12, atol=1e-18)
-    step = ft.trans[k] @ np.r_[z0, f0, f1]
-    np.testing.assert_allclose(step, sol.y[:, -1], rtol=1e-8, atol=1e-8 * np.abs(sol.y[:, -1]).max())
+    static = lambda f: np.r_[np.linalg.solve(Kr, f), np.zeros(r)]
+    np.testing.assert_allclose(ft.stiffness[k], Kr, rtol=1e-9, atol=1e-12 * np.abs(Kr).max())
+    ys0, ys1 = np.linalg.solve(Kr, f0), np.linalg.solve(Kr, f1)
+    e1 = ft.phi[k] @ (z0 - static(f0)) + ft.ramp[k] @ (ys0 - ys1)
+    np.testing.assert_allclose(e1 + static(f1), sol.y[:, -1], rtol=1e-8, atol=1e-8 * np.abs(sol.y[:, -1]).max())
 
 
 def test_quasi_static_table_is_where_a_held_load_settles(tables):
-    """Under a load held constant the stepped structure settles to the quasi-static torch
-    displacement the table predicts (Q [sddot, sdot^2, sdot] = T K_r^-1 f)."""
+    """Under a load held constant the stepped structure, started away from it, settles to the
+    quasi-static torch displacement the table predicts (Q [sddot, sdot^2, sdot] = T K_r^-1 f)."""
     ft, k = tables.flex, 11
-    r = ft.r
-    sdd, sd = 0.3, 0.7
-    f = ft.loads[k, 0] * sdd + ft.loads[k, 1] * sd**2 + ft.loads[k, 2] * sd
-    Phi, G = ft.trans[k][:, :2 * r], ft.trans[k][:, 2 * r:3 * r] + ft.trans[k][:, 3 * r:]
-    z = np.zeros(2 * r)
-    for _ in range(20000):                     # 100 s: the slowest mode has decayed to < 1e-7
-        z = Phi @ z + G @ f
-    settled = ft.torch[k] @ z[:r]
-    predicted = ft.quasi_static[k] @ np.array([sdd, sd**2, sd])
-    np.testing.assert_allclose(predicted, settled, rtol=1e-6, atol=1e-7 * np.abs(settled).max())
+    s, sd, sdd = ft.s[k:k + 1], np.array([0.7]), np.array([0.3])
+    x = ft.initial_state(s, 0 * sd, 0 * sdd)                 # at rest, unloaded
+    for _ in range(20000):                                   # 100 s: the slowest mode has decayed to < 1e-7
+        x = ft.advance(x, s, sd, sdd)
+    _, vib, quasi = ft.torch_parts(x, s, sd, sdd)
+    predicted = ft.quasi_static[k] @ np.array([sdd[0], sd[0]**2, sd[0]])
+    np.testing.assert_allclose(quasi[0], predicted, rtol=1e-12)
+    np.testing.assert_allclose(vib[0], predicted, rtol=1e-6, atol=1e-7 * np.abs(predicted).max())
 
 
 @pytest.mark.parametrize("stepped", [None, 16, 8])
-def test_a_held_load_settles_to_the_full_static_response_whatever_is_stepped(tables, stepped):
-    """Stepping only the first Ritz coordinates (the rest condensed statically, Guyan) keeps the
-    static response exact: under a held path state at a grid point the torch settles where the
-    tables of all coordinates say, T K_r^-1 f.  (Between grid points the interpolated transition's
-    fixed point departs from the interpolated static response by ~3e-4 of it.)"""
+def test_a_held_load_is_held_at_the_full_static_response_anywhere(tables, stepped):
+    """Whatever is stepped (the rest condensed statically, Guyan) and wherever s is (between grid
+    points too, for a long step whose stiff modes' Phi changes fast along s), a held load is held
+    at its quasi-static response: no oscillation appears, the torch is where the tables of all
+    coordinates say, T K_r^-1 f."""
     from weld_robot.evaluation.path_tables import tabulate
     full = tables.flex
     ft = tabulate(full.reduced, 0.04, stepped)
     assert ft.r == (full.r if stepped is None else stepped)
-    s = full.s[11:12]
+    s = np.array([0.37 * full.s[11] + 0.63 * full.s[12]])
     sd, sdd = np.array([0.04]), np.array([0.03])
-    z, f = ft.initial_state(1)
-    for _ in range(2500):                       # 100 s
-        z, f = ft.advance(z, f, s, sd, sdd)
-    total, vib, quasi = ft.torch_parts(z, s, sd, sdd)
-    _, _, predicted = full.torch_parts(np.zeros((1, 2 * full.r)), s, sd, sdd)
-    np.testing.assert_allclose(vib, predicted, rtol=1e-6, atol=1e-7 * np.abs(predicted).max())
-    np.testing.assert_allclose(quasi, predicted, rtol=1e-9, atol=1e-12)
-    np.testing.assert_allclose(total - vib, full.static_torch(s), rtol=1e-9, atol=1e-12)
+    x = ft.initial_state(s, sd, sdd)
+    for _ in range(250):                        # 10 s
+        x = ft.advance(x, s, sd, sdd)
+    total, vib, quasi = ft.torch_parts(x, s, sd, sdd)
+    _, _, predicted = full.torch_parts(full.initial_state(s, sd, sdd), s, sd, sdd)
+    np.testing.assert_allclose(quasi, predicted, rtol=1e-9, atol=1e-15)
+    np.testing.assert_allclose(vib, predicted, rtol=1e-9, atol=1e-15)
+    np.testing.assert_allclose(total - vib, full.static_torch(s), rtol=1e-9, atol=1e-15)
+
+
+def test_cruising_leaves_only_the_physical_lag_whatever_the_step(tables):
+    """Cruising at a constant speed through the grid, the oscillatory deviation (vibration minus
+    quasi-static) that a 40 ms step leaves, stepping all coordinates or 16, is the 2.5 ms step's:
+    the physics (the lag behind a slowly changing quasi-static response), not the interpolation
+    of the step along s."""
+    from weld_robot.evaluation.path_tables import tabulate
+    full = tables.flex
+    v = np.array([0.035])
+
+    def cruise(ft):
+        s = np.array([0.05])
+        x = ft.initial_state(s, v, 0 * v)
+        osc = []
+        for _ in range(int(round(2.0 / ft.step))):
+            s = s + v * ft.step
+            x = ft.advance(x, s, v, 0 * v)
+            _, vib, quasi = ft.torch_parts(x, s, v, 0 * v)
+            osc.append(np.linalg.norm((vib - quasi)[0, :3]))
+        return np.array(osc), np.linalg.norm(quasi[0, :3])
+
+    fine, quasi = cruise(tabulate(full.reduced, 0.0025))
+    for ft in (tabulate(full.reduced, 0.04), tabulate(full.reduced, 0.04, 16)):
+        coarse, _ = cruise(ft)
+        assert abs(coarse[-10:].mean() - fine[-160:].mean()) <= 0.01 * quasi
 
 
 def test_the_exported_joint_motion_is_one_function_and_its_derivatives(tables):

@@ -134,7 +134,7 @@ def test_quintic_vibration_scales_as_the_inverse_square_of_its_duration(tmp_path
 @pytest.mark.parametrize("args, message", [
     (["--vmax", "fast"], "simulate_candidate: argument --vmax: 'fast' is not a number"),
     (["--amax", "0"], "simulate_candidate: argument --amax: 0 must be a finite number > 0"),
-    (["--law", "cubic"], "simulate_candidate: argument --law: 'cubic' does not exist; choose one of double_s, quintic, trapezoid"),
+    (["--law", "cubic"], "simulate_candidate: argument --law: 'cubic' does not exist; choose one of double_s, synced_double_s, synced2_double_s, zv_double_s, zvd_double_s, quintic, trapezoid"),
 ])
 def test_simulate_candidate_bad_input(tmp_path, args, message):
     r = run("simulate_candidate.py", *args, "--out", "c", cwd=tmp_path)

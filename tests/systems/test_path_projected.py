@@ -60,7 +60,7 @@ def test_reduced_structure_rings_at_the_full_models_first_mode(evaluator):
     sim = Simulator(b.Build())
     sim.Initialize()
     ctx = flex.GetMyMutableContextFromRoot(sim.get_mutable_context())
-    ctx.get_mutable_discrete_state(0).SetFromVector(np.r_[y0, np.zeros(ft.r)])
+    ctx.get_mutable_discrete_state(0).SetFromVector(np.r_[y0, np.zeros(2 * ft.r)])
     sim.AdvanceTo(4.0)
     t = log.FindLog(sim.get_context()).sample_times()[1:]      # [0]: logged before the release
     x = log.FindLog(sim.get_context()).data().T[1:]

@@ -15,7 +15,8 @@ from weld_robot.systems.config import SimulationConfig, load_simulation_config
 from weld_robot.systems.diagrams import (build_candidate_diagram, build_reference_diagram,
                                          log_end_time, simulate)
 from weld_robot.task import Task, build_task
-from weld_robot.trajectory.profiles import PiecewiseProfile, make_law
+from weld_robot.trajectory.families import ModesAlongPath, make_law
+from weld_robot.trajectory.profiles import PiecewiseProfile
 
 
 @dc.dataclass(frozen=True)
@@ -94,8 +95,17 @@ class CandidateEvaluator:
     def length(self) -> float:
         return self.path.length
 
+    @property
+    def modes(self) -> ModesAlongPath:
+        """The structure's first two frequencies along the path (the path tables') and the first
+        mode's damping at mid-path: what the structure-aware laws are tuned to."""
+        flex = self.tables.flex
+        return ModesAlongPath(flex.s, flex.frequencies_hz[:, 0], flex.frequencies_hz[:, 1], flex.first_mode_damping)
+
     def law(self, name: str, v_max=None, a_max=None, j_max=None, duration=None) -> PiecewiseProfile:
-        return make_law(name, self.path.length, v_max, a_max, j_max, duration)
+        """The law ``name`` on this seam (weld_robot.trajectory.families), tuned to this
+        structure's modes where the law needs them."""
+        return make_law(name, self.path.length, v_max, a_max, j_max, duration, modes=self.modes)
 
     def fast_diagram(self, laws: list[PiecewiseProfile]):
         return build_candidate_diagram(laws=laws, tables=self.tables, hold=self.config.hold,
@@ -114,12 +124,12 @@ class CandidateEvaluator:
             for law in laws:
                 ld = self.reference_diagram(law)
                 t, logs = simulate(ld)
-                out += records_from_logs(t, logs, [law.duration], [ld.t_end])
+                out += records_from_logs(t, logs, [law], [ld.t_end])
             return out
         ld = self.fast_diagram(laws)
         t, logs = simulate(ld)
         ends = [log_end_time(law.duration, self.config.hold, ld.period) for law in laws]
-        return records_from_logs(t, logs, [law.duration for law in laws], ends)
+        return records_from_logs(t, logs, laws, ends)
 
     def evaluate_batch(self, laws: list[PiecewiseProfile], reference: bool = False
                        ) -> list[tuple[dict, CandidateRecord]]:

@@ -20,7 +20,8 @@ OPTIMISATION = EvaluatorSettings(flex_step=0.04, log_every=1, stepped=16)
 
 def corner_laws(ev: CandidateEvaluator, lower, upper, law: str = "double_s") -> list:
     """The law family's candidates at the 2^n corners of the bounds."""
-    return [ev.law(law, *x) for x in itertools.product(*zip(lower, upper))]
+    from weld_robot.optimisation.problem import family_law
+    return [family_law(ev, law, x) for x in itertools.product(*zip(lower, upper))]
 
 
 def worst_change(ev_a: CandidateEvaluator, ev_b: CandidateEvaluator, laws: list, keys) -> float:
@@ -57,3 +58,16 @@ def choose_settings(ev: CandidateEvaluator, laws: list, keys=("Ob1_s", "Ob2_J", 
             chosen = dc.replace(chosen, stepped=m)
             break
     return chosen, measured
+
+
+def settings_for(spec) -> tuple[EvaluatorSettings, dict]:
+    """The fast diagram's settings for an optimisation problem (a ProblemSpec): the guard and the
+    reduced-versus-full check at its bounds' corners, on its own objectives (with the hold
+    after the stop only where its vibration objective reads it)."""
+    from weld_robot.optimisation.problem import NEEDS_HOLD, VIBRATION
+    ev = CandidateEvaluator(spec.scenario, settings=dc.replace(spec.settings, log_every=1, stepped=None))
+    if not NEEDS_HOLD[spec.vibration]:
+        ev.config = dc.replace(ev.config, hold=0.0)
+    lo, hi = spec.bounds()
+    laws = corner_laws(ev, lo, hi, spec.law)
+    return choose_settings(ev, laws, keys=("Ob1_s", "Ob2_J", VIBRATION[spec.vibration]))

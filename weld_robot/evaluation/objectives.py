@@ -12,8 +12,10 @@
 * Eq 58 as normalised g <= 0: g_pos = max_i max_t |q_i| / q_max,i - 1 (for a range
   [lower, upper] around 0: q / upper - 1 above 0, q / lower - 1 below), likewise speed,
   acceleration and motor torque (per joint limits).
-* Residual vibration (beyond the paper): over the hold after the stop, the RMS and peak of the
-  norm of eps's translation (mm), i.e. its deviation from the final static deflection.
+* Weld quality (beyond the paper, :mod:`weld_robot.evaluation.weld_quality`): the oscillatory
+  deviation through the constant-speed phase, the residual after the stop (RMS and peak of the
+  norm of eps's translation, mm: its deviation from the final static deflection) and the
+  settling time.
 
 Integrals are trapezoidal over the record's samples.
 """
@@ -22,6 +24,7 @@ from __future__ import annotations
 import numpy as np
 
 from weld_robot.evaluation.record import CandidateRecord
+from weld_robot.evaluation.weld_quality import weld_quality
 from weld_robot.task import JointLimits
 
 CONSTRAINTS = ("position", "speed", "acceleration", "torque")
@@ -80,10 +83,5 @@ def score(record: CandidateRecord, limits: JointLimits) -> dict:
         "feasible": bool(all(v <= 0 for v in g.values())),
         "peak_motor_torque_Nm": np.max(np.abs(record.motor_torque[during]), axis=0),
     }
-    hold = t >= T - 1e-9
-    if np.count_nonzero(hold) >= 2 and after.any():      # a simulated hold after the stop
-        dev = np.linalg.norm(eps[hold, :3], axis=1)
-        th = t[hold]
-        out["residual_rms_mm"] = float(np.sqrt(trapezoid(dev**2, th) / (th[-1] - th[0])))
-        out["residual_peak_mm"] = float(dev[1:].max())
+    out |= weld_quality(t, eps[:, :3], record.torch_quasi_static[:, :3] * 1e3, T, record.cruise)
     return out

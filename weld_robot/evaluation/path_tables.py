@@ -11,7 +11,8 @@ derivatives), any candidate's rigid motion is q(s), qdot = q' sdot, qddot = q' s
   M_r(s), C_r(s), K_r(s) and the torch map.  The reduced coordinates are split x = x_s(s) + y,
   x_s the static gravity response (tabulated, exact), y the motion-induced part driven by
   f_1(s) sddot + f_2(s) sdot^2 + f_3(s) sdot (inertial loads, and the x_s terms they imply), and
-  stepped by the exact first-order-hold discretisation for a step h (:class:`FlexTables`).
+  stepped as its deviation from the quasi-static response by the exact first-order-hold
+  discretisation for a step h (:class:`FlexTables`).
 
 Tables are linear in s between grid points (``grid`` for the rigid part, ``flex_grid`` for the
 structure).  Every per-step function takes arrays over a batch of N candidates.
@@ -228,69 +229,99 @@ def reduce_along_path(model: FlexModel, rigid: RigidTables, grid: int = 41, mode
 class FlexTables:
     """The reduced structure along the path, for a batch of candidates stepped every ``step`` s.
 
-    A candidate's structure state is z = [y; y'] (2r,), y the motion-induced Ritz coordinates,
-    plus the load on y at its last update (r,).
+    The motion-induced Ritz coordinates y are stepped as their deviation from the quasi-static
+    response, e = [y - y_s; y'], y_s = K^-1(s) f the static response to the load f on y.  Over a
+    step ending at path position s the system is frozen there (M, C, K at s) and y_s is taken
+    linear in time from its value y_s0 at the step's start to y_s1 at its end (a first-order hold
+    of the equivalent load K(s) y_s).  The exact step of that system is
+
+        e_1 = Phi e_0 + R (y_s0 - y_s1),   R = [I; 0] - Gam1 K,
+
+    (from the identity Gam0 + Gam1 = (I - Phi) [K^-1; 0] of a first-order-hold step), and Phi, R
+    and the quasi-static response per unit [sddot, sdot^2, sdot] are interpolated linearly in s
+    between the grid points.  Both the load's change and the static map's change along s are
+    ramps over the step, so a held load is held exactly at its quasi-static response wherever s
+    is, and a candidate cruising at constant speed keeps only the physical lag behind its slowly
+    changing quasi-static response, whatever the step (holding the map's change at the start of
+    the step instead, or stepping y itself with interpolated transition tables, leaves a bias
+    proportional to the step).  The torch: the quasi-static Q u (u = [sddot, sdot^2, sdot]) plus
+    the oscillation T e_y.
+
+    A candidate's state (3m,) is [e (2m); y_s (m)] at its last update.
     """
     s: np.ndarray               # (k,) m
-    trans: np.ndarray           # (k, 2r, 4r): [Phi | Gam0 | Gam1] of the FOH step
-    loads: np.ndarray           # (k, 3, r): load on y per unit sddot, sdot^2, sdot
-    torch: np.ndarray           # (k, 6, r): torch elastic displacement per unit y
+    phi: np.ndarray             # (k, 2m, 2m) Phi of the FOH step
+    ramp: np.ndarray            # (k, 2m, m) R = [I; 0] - Gam1 K: e's step per unit fall of y_s
+    static: np.ndarray          # (k, 3, m) y_s per unit sddot, sdot^2, sdot (K^-1 f_1, K^-1 f_2, K^-1 f_3)
+    loads: np.ndarray           # (k, 3, m): load on y per unit sddot, sdot^2, sdot
+    stiffness: np.ndarray       # (k, m, m) K of the stepped coordinates
+    torch: np.ndarray           # (k, 6, m): torch elastic displacement per unit y
     torch_static: np.ndarray    # (k, 6): static gravity deflection of the torch, reduced model
     static_full: np.ndarray     # (k, 6): the same, full model
     quasi_static: np.ndarray    # (k, 6, 3): torch quasi-static displacement per sddot, sdot^2, sdot
     frequencies_hz: np.ndarray  # (k, m): the full model's first natural frequencies along the path
-    basis: np.ndarray           # (N, r): the Ritz vectors, U = basis @ y
+    basis: np.ndarray | None    # (N, r): the Ritz vectors, U = basis @ y (None when condensed)
     step: float                 # s, h
     first_mode_hz: float        # at mid-path
     first_mode_damping: float   # damping ratio of that mode
     reduced: ReducedPath | None = None
-    correction: np.ndarray | None = None   # (k, 6, 3): static torch response of the coordinates not stepped
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "grid", Grid(self.s))
 
     @property
     def r(self) -> int:
+        """Stepped coordinates m."""
         return self.loads.shape[2]
 
-    def initial_state(self, count: int) -> tuple[np.ndarray, np.ndarray]:
-        """At rest in static equilibrium (no motion-induced deflection): z (count, 2r), f (count, r)."""
-        return np.zeros((count, 2 * self.r)), np.zeros((count, self.r))
+    def _lerp(self, table: np.ndarray, at) -> np.ndarray:
+        i, w = at
+        w = w.reshape(w.shape + (1,) * (table.ndim - 1))
+        return (1 - w) * table[i] + w * table[i + 1]
 
-    def __post_init__(self) -> None:
-        # the outputs as one map of [y; 1; sddot; sdot^2; sdot]: rows vib (6), total (6), quasi-static (6)
-        k, _, m = self.torch.shape
-        O = np.zeros((k, 18, m + 4))
-        R = np.zeros((k, 6, 3)) if self.correction is None else self.correction
-        O[:, 0:6, :m], O[:, 0:6, m + 1:] = self.torch, R
-        O[:, 6:12, :m], O[:, 6:12, m], O[:, 6:12, m + 1:] = self.torch, self.torch_static, R
-        O[:, 12:18, m + 1:] = self.quasi_static
-        object.__setattr__(self, "_outputs", O)
-        object.__setattr__(self, "grid", Grid(self.s))
-
-    def load(self, s, sd, sdd, at=None) -> np.ndarray:
-        """Load on y (N, r) at path states (N,): f_1 sddot + f_2 sdot^2 + f_3 sdot (``at``: the
-        states' location in the grid, when known)."""
-        i, w = self.grid.locate(s) if at is None else at
-        w = w[:, None, None]
-        L = (1 - w) * self.loads[i] + w * self.loads[i + 1]
+    def _per_unit(self, table: np.ndarray, s, sd, sdd, at=None) -> np.ndarray:
+        """table (k, 3, m) at path states (N,), times [sddot, sdot^2, sdot]: (N, m)."""
+        L = self._lerp(table, self.grid.locate(s) if at is None else at)
         return L[:, 0] * sdd[:, None] + L[:, 1] * (sd * sd)[:, None] + L[:, 2] * sd[:, None]
 
-    def advance(self, z: np.ndarray, f0: np.ndarray, s1, sd1, sdd1, at=None) -> tuple[np.ndarray, np.ndarray]:
-        """One step of every candidate to its path state 1 (N,): (z1 (N, 2r), f1 (N, r)).  The
-        transition is interpolated at s1 (s moves < 0.1 mm in a step at welding speeds)."""
-        i, w = self.grid.locate(s1) if at is None else at
-        f1 = self.load(s1, sd1, sdd1, (i, w))
-        zf = np.concatenate([z, f0, f1], axis=1)[:, :, None]
-        lo = np.matmul(self.trans[i], zf)[:, :, 0]
-        hi = np.matmul(self.trans[i + 1], zf)[:, :, 0]
-        return (1 - w)[:, None] * lo + w[:, None] * hi, f1
+    def load(self, s, sd, sdd, at=None) -> np.ndarray:
+        """Load on y (N, m) at path states (N,): f_1 sddot + f_2 sdot^2 + f_3 sdot (``at``: the
+        states' location in the grid, when known)."""
+        return self._per_unit(self.loads, s, sd, sdd, at)
 
-    def torch_parts(self, z: np.ndarray, s, sd, sdd, at=None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    def static_response(self, s, sd, sdd, at=None) -> np.ndarray:
+        """The quasi-static y_s (N, m) at path states (N,)."""
+        return self._per_unit(self.static, s, sd, sdd, at)
+
+    def initial_state(self, s, sd, sdd) -> np.ndarray:
+        """At rest relative to the quasi-static response of path states (N,): (N, 3m)."""
+        s, sd, sdd = (np.atleast_1d(np.asarray(x, float)) for x in (s, sd, sdd))
+        ys = self.static_response(s, sd, sdd)
+        return np.concatenate([np.zeros((len(s), 2 * self.r)), ys], axis=1)
+
+    def advance(self, state: np.ndarray, s1, sd1, sdd1) -> np.ndarray:
+        """One step of every candidate to its path state 1 (N,): the new state (N, 3m)."""
+        m = self.r
+        at = self.grid.locate(s1)
+        e, ys0 = state[:, :2 * m], state[:, 2 * m:]
+        ys1 = self.static_response(s1, sd1, sdd1, at)
+        e1 = (np.matmul(self._lerp(self.phi, at), e[:, :, None])
+              + np.matmul(self._lerp(self.ramp, at), (ys0 - ys1)[:, :, None]))[:, :, 0]
+        return np.concatenate([e1, ys1], axis=1)
+
+    def coordinates(self, state: np.ndarray) -> np.ndarray:
+        """The motion-induced Ritz coordinates y (N, m) of states (N, 3m)."""
+        m = self.r
+        return state[:, :m] + state[:, 2 * m:]
+
+    def torch_parts(self, state: np.ndarray, s, sd, sdd, at=None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(total, motion-induced, quasi-static motion-induced) torch elastic displacement
-        (N, 6) [m; rad] of states z (N, 2r) at path states (N,)."""
-        i, w = self.grid.locate(s) if at is None else at
-        u = np.concatenate([z[:, :self.r], np.ones((len(z), 1)), sdd[:, None], (sd * sd)[:, None], sd[:, None]],
-                           axis=1)[:, :, None]
-        out = (1 - w)[:, None] * np.matmul(self._outputs[i], u)[:, :, 0] + w[:, None] * np.matmul(self._outputs[i + 1], u)[:, :, 0]
-        return out[:, 6:12], out[:, 0:6], out[:, 12:18]
+        (N, 6) [m; rad] of states (N, 3m) at path states (N,)."""
+        at = self.grid.locate(s) if at is None else at
+        u = np.stack([sdd, sd * sd, sd], axis=1)[:, :, None]
+        quasi = np.matmul(self._lerp(self.quasi_static, at), u)[:, :, 0]
+        vib = quasi + np.matmul(self._lerp(self.torch, at), state[:, :self.r, None])[:, :, 0]
+        return vib + self._lerp(self.torch_static, at), vib, quasi
 
     def static_torch(self, s: np.ndarray, reduced: bool = True) -> np.ndarray:
         """Torch static deflection under gravity (m, 6) at path positions s (m,)."""
@@ -302,8 +333,9 @@ def tabulate(red: ReducedPath, step: float, modes: int | None = None) -> FlexTab
 
     ``modes``: step only the first ``modes`` Ritz coordinates (the basis is ordered by frequency at
     mid-path); the rest are condensed statically onto them (they follow the kept coordinates and
-    the load without inertia, Guyan's reduction), so that the static response stays exact.
-    None: all of them.  (The animation, which draws U = basis @ y, needs all of them.)
+    the load without inertia, Guyan's reduction), so that the static response stays exact: the
+    torch's quasi-static response is the full reduced model's, the oscillation the kept
+    coordinates'.  None: all of them.  (The animation, which draws U = basis @ y, needs all of them.)
     """
     s_f = red.s
     r = red.K.shape[1]
@@ -320,11 +352,12 @@ def tabulate(red: ReducedPath, step: float, modes: int | None = None) -> FlexTab
     quasi = np.einsum("kir,krs,kjs->kij", red.torch, np.linalg.inv(red.K), loads)   # (k, 6, 3)
     torch_static = np.einsum("kij,kj->ki", red.torch, xs)
     if m == r:
-        M, C, K, loads_m, torch_m, correction, basis = red.M, red.C, red.K, loads, red.torch, None, red.basis
+        M, C, K, loads_m, torch_m, basis = red.M, red.C, red.K, loads, red.torch, red.basis
     else:
         # static condensation of the dropped coordinates h onto the kept ones m: y = Psi y_m + y_h0,
-        # Psi = [I; -K_hh^-1 K_hm], y_h0 = [0; K_hh^-1 F_h]: exact in the static limit, the plain
-        # truncation at mid-path (where the basis diagonalises K)
+        # Psi = [I; -K_hh^-1 K_hm], y_h0 = [0; K_hh^-1 F_h]: exact in the static limit (the
+        # quasi-static table is the full model's), the plain truncation at mid-path (where the
+        # basis diagonalises K)
         K_hh, K_hm = red.K[:, m:, m:], red.K[:, m:, :m]
         G = -np.linalg.solve(K_hh, K_hm)                                   # (k, r-m, m)
         Psi = np.concatenate([np.broadcast_to(np.eye(m), (len(s_f), m, m)), G], axis=1)   # (k, r, m)
@@ -332,12 +365,17 @@ def tabulate(red: ReducedPath, step: float, modes: int | None = None) -> FlexTab
         M, C, K = (PsiT @ X @ Psi for X in (red.M, red.C, red.K))
         loads_m = np.einsum("kri,kjr->kji", Psi, loads)                    # Psi^T F per load shape
         torch_m = red.torch @ Psi
-        static_h = np.linalg.solve(K_hh, loads[:, :, m:].transpose(0, 2, 1))   # (k, r-m, 3)
-        correction = red.torch[:, :, m:] @ static_h                           # (k, 6, 3)
         basis = None
-    trans = np.array([np.concatenate(foh_discretisation(Mk, Ck, Kk, step), axis=1) for Mk, Ck, Kk in zip(M, C, K)])
-    return FlexTables(s_f, trans, loads_m, torch_m, torch_static, red.static_full, quasi, red.frequencies_hz,
-                      basis, step, red.first_mode_hz, red.first_mode_damping, red, correction)
+    static = np.transpose(np.linalg.solve(K, np.transpose(loads_m, (0, 2, 1))), (0, 2, 1))   # (k, 3, m)
+    phi, ramp = [], []
+    eye = np.vstack([np.eye(m), np.zeros((m, m))])
+    for Mk, Ck, Kk in zip(M, C, K):
+        Phi, _, G1 = foh_discretisation(Mk, Ck, Kk, step)
+        phi.append(Phi)
+        ramp.append(eye - G1 @ Kk)
+    return FlexTables(s_f, np.array(phi), np.array(ramp), static, loads_m, K, torch_m, torch_static,
+                      red.static_full, quasi, red.frequencies_hz, basis, step, red.first_mode_hz,
+                      red.first_mode_damping, red)
 
 
 def flex_tables(model: FlexModel, rigid: RigidTables, grid: int = 41, step: float = 0.01,

@@ -22,6 +22,7 @@ class CandidateRecord:
     vibration that follows the load without ringing).
 
     ``duration`` is the motion's T (s); samples after it form the hold after the stop.
+    ``cruise`` is the law's constant-speed phase (t0, t1) s, None if it has none.
     """
     t: np.ndarray
     s: np.ndarray
@@ -36,6 +37,7 @@ class CandidateRecord:
     torch_vibration: np.ndarray
     torch_quasi_static: np.ndarray
     duration: float
+    cruise: tuple[float, float] | None = None
 
     def check_finite(self) -> None:
         """RuntimeError naming the first quantity with a non-finite value."""
@@ -44,16 +46,17 @@ class CandidateRecord:
                 raise RuntimeError(f"simulation produced non-finite {name}")
 
 
-def records_from_logs(t: np.ndarray, logs: dict[str, np.ndarray], durations: list[float],
-                      t_ends: list[float]) -> list[CandidateRecord]:
-    """Split a batch's logs (each (m, N k), candidate by candidate) into one record per candidate,
-    each kept up to its own ``t_end`` (its motion plus the hold)."""
-    count = len(durations)
+def records_from_logs(t: np.ndarray, logs: dict[str, np.ndarray], laws: list, t_ends: list[float]
+                      ) -> list[CandidateRecord]:
+    """Split a batch's logs (each (m, N k), candidate by candidate) into one record per candidate
+    (its law: duration and constant-speed phase), each kept up to its own ``t_end`` (its motion
+    plus the hold)."""
+    count = len(laws)
     per = {name: logs[name].reshape(len(t), count, -1) for name in QUANTITIES}
     out = []
-    for c, (T, t_end) in enumerate(zip(durations, t_ends)):
+    for c, (law, t_end) in enumerate(zip(laws, t_ends)):
         m = int(np.searchsorted(t, t_end + 1e-9, side="right"))
         fields = {name: (per[name][:m, c, 0] if name in ("s", "sdot", "sddot") else per[name][:m, c])
                   for name in QUANTITIES}
-        out.append(CandidateRecord(t=t[:m], duration=float(T), **fields))
+        out.append(CandidateRecord(t=t[:m], duration=float(law.duration), cruise=law.cruise(), **fields))
     return out

@@ -3,14 +3,16 @@ evaluates.  Algorithm, termination, seed and runner are chosen outside it (:mod:
 
 Each row x of the population is one timing of the weld path (its law family decides what x is:
 ``(v_max, a_max, j_max)`` of a dual-S family, or the duration of a quintic); F = (Ob1 s, Ob2 J,
-vibration mm) with the vibration objective chosen by the spec (Eq 57 by default), G = Eq 58's four
-normalised constraints (<= 0).  The population is simulated in batches (one Drake diagram steps a
+vibration mm) with the vibration objective chosen by the spec (``VIBRATION``: Eq 57 by default,
+the paper's; or the weld-quality metrics, the cruise vibration or the residual after the stop),
+G = Eq 58's four normalised constraints (<= 0).  The population is simulated in batches (one Drake diagram steps a
 batch in lockstep); a candidate that fails is scored F = FAILED_F, G = +1 with its reason as
 ``status``, without failing its batch.
 """
 from __future__ import annotations
 
 import dataclasses as dc
+import functools
 from typing import Callable
 
 import numpy as np
@@ -20,10 +22,13 @@ from weld_robot.evaluation.evaluator import CandidateEvaluator, EvaluatorSetting
 from weld_robot.evaluation.fidelity import OPTIMISATION
 from weld_robot.evaluation.objectives import CONSTRAINTS
 from weld_robot.scenario import PAPER_TASK, load_scenario
+from weld_robot.trajectory.profiles import PiecewiseProfile
 
 FAILED_F = 1e6           # objective value given to a failed candidate
-VIBRATION = {"eq57": "Ob3_mm"}
-LAW_FAMILIES = ("double_s",)
+VIBRATION = {"eq57": "Ob3_mm", "cruise": "cruise_vibration_rms_mm", "residual": "residual_rms_mm"}
+NEEDS_HOLD = {"eq57": False, "cruise": False, "residual": True}   # whether it reads the hold after the stop
+LAW_FAMILIES = ("double_s", "synced_double_s", "synced2_double_s", "zv_double_s", "zvd_double_s", "quintic")
+DURATION_FAMILIES = ("quintic",)                                   # x = (duration,)
 
 
 @dc.dataclass(frozen=True)
@@ -33,8 +38,8 @@ class ProblemSpec:
     settings: EvaluatorSettings = dc.field(default_factory=lambda: OPTIMISATION)
     law: str = "double_s"
     vibration: str = "eq57"
-    lower: tuple | None = None      # bounds of x; None: the scenario's
-    upper: tuple | None = None
+    lower: tuple | None = None      # bounds of x; None: the scenario's (for a duration family the
+    upper: tuple | None = None      # dual-S's durations at the scenario's fastest and slowest corner)
 
     def __post_init__(self) -> None:
         if self.law not in LAW_FAMILIES:
@@ -44,12 +49,20 @@ class ProblemSpec:
                              f"choose one of {', '.join(VIBRATION)}")
 
     def bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        """The bounds (lower, upper) of x."""
         b = load_scenario(self.scenario).bounds
+        n = 1 if self.law in DURATION_FAMILIES else 3
         lo = np.array(b.lower if self.lower is None else self.lower, float)
         hi = np.array(b.upper if self.upper is None else self.upper, float)
-        if lo.shape != (3,) or hi.shape != (3,) or np.any(lo <= 0) or np.any(lo >= hi):
-            raise ValueError(f"bounds lower {lo.tolist()} and upper {hi.tolist()} must be three "
-                             "positive values each, lower < upper")
+        if n == 1 and lo.shape == hi.shape == (3,) and np.all(lo > 0) and np.all(lo < hi):
+            # a duration family over the dual-S's bounds: its durations at the fastest and the
+            # slowest corner
+            T = _durations_of_corners(self.scenario, tuple(lo), tuple(hi))
+            lo, hi = np.array([T[0]]), np.array([T[1]])
+        what = "a duration (s)" if n == 1 else "three values (v_max m/s, a_max m/s^2, j_max m/s^3)"
+        if lo.shape != (n,) or hi.shape != (n,) or np.any(lo <= 0) or np.any(lo >= hi):
+            raise ValueError(f"bounds lower {lo.tolist()} and upper {hi.tolist()} of law {self.law}: "
+                             f"each must be {what}, positive, lower < upper")
         return lo, hi
 
     def identity(self) -> dict:
@@ -61,10 +74,23 @@ class ProblemSpec:
                 "settings": dc.asdict(self.settings)}
 
 
+@functools.lru_cache(maxsize=None)
+def _durations_of_corners(scenario: str, lower: tuple, upper: tuple) -> tuple[float, float]:
+    """The dual-S's durations (s) at the upper (fastest) and the lower (slowest) corner of the
+    bounds on the scenario's seam."""
+    from weld_robot.task import build_task
+    from weld_robot.trajectory.profiles import DoubleS
+    L = build_task(scenario).path.length
+    return DoubleS(0, L, *upper).duration, DoubleS(0, L, *lower).duration
+
+
+def family_law(ev: CandidateEvaluator, law: str, x) -> PiecewiseProfile:
+    """The law of family ``law`` at x: (v_max, a_max, j_max), or (duration,) for a duration family."""
+    x = [float(v) for v in np.atleast_1d(x)]
+    return ev.law(law, duration=x[0]) if law in DURATION_FAMILIES else ev.law(law, *x)
+
+
 _EVALUATORS: dict = {}   # per process: spec -> CandidateEvaluator
-
-
-NEEDS_HOLD = {"eq57": False}      # whether a vibration objective reads the hold after the stop
 
 
 def worker_evaluator(spec: ProblemSpec) -> CandidateEvaluator:
@@ -87,7 +113,7 @@ def evaluate_rows(spec: ProblemSpec, X: np.ndarray) -> list[dict]:
     laws, rows = [], []
     for k, x in enumerate(np.atleast_2d(X)):
         try:
-            laws.append(ev.law(spec.law, *map(float, x)))
+            laws.append(family_law(ev, spec.law, x))
             rows.append(k)
         except ValueError as err:
             out[k] = _failed(err)

@@ -35,7 +35,23 @@ def candidate_summary(ev: CandidateEvaluator, law, metrics: dict, reference: boo
                       extra: dict | None = None) -> dict:
     """What candidate.json holds: the law, the path, the fidelity and the metrics."""
     return ({"law": type(law).__name__, "duration_s": law.duration, "arc_length_m": ev.length,
-             "fidelity": "reference" if reference else "fast"} | (extra or {}) | metrics)
+             "fidelity": "reference" if reference else "fast"} | law_details(law) | (extra or {}) | metrics)
+
+
+def law_details(law) -> dict:
+    """What a structure-aware law was tuned to (empty for the others)."""
+    base = getattr(law, "base", None)
+    out = {}
+    if hasattr(law, "periods"):
+        out["synchronised_jerk_phases"] = {
+            "durations_s": law.phases, "whole_periods": law.periods, "sync_error_periods": law.sync_error,
+            "frequencies_hz": law.periods / law.phases, "peak_speed_m_s": law.v_lim, "peak_acceleration_m_s2": law.a_lim}
+    if hasattr(law, "width"):
+        out["averaged_over_s"] = law.width
+        out |= law_details(base)
+    if hasattr(law, "amplitudes"):
+        out["shaper"] = {"amplitudes": law.amplitudes, "delays_s": law.delays}
+    return out
 
 
 def evaluate_and_report(ev: CandidateEvaluator, law, out_dir: str | Path, title: str,

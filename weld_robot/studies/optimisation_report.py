@@ -9,6 +9,7 @@ import numpy as np
 from weld_robot import paper
 from weld_robot.evaluation.evaluator import CandidateEvaluator
 from weld_robot.evaluation.objectives import CONSTRAINTS
+from weld_robot.optimisation.problem import DURATION_FAMILIES, VIBRATION, family_law
 from weld_robot.optimisation.run import HV_REFERENCE, ObjectiveFrame, RunSettings, run_nsga2
 from weld_robot.studies.candidate_report import candidate_summary
 from weld_robot.studies.files import write_csv, write_json
@@ -18,7 +19,7 @@ HISTORY_COLUMNS = ["generation", "evaluations", "feasible", "front_size", "hyper
 
 
 def objective_names(vibration: str = "eq57") -> list[str]:
-    return ["Ob1_s", "Ob2_J", {"eq57": "Ob3_mm"}.get(vibration, f"{vibration}_mm")]
+    return ["Ob1_s", "Ob2_J", VIBRATION[vibration]]
 
 
 def write_generation(out_dir: Path, state: dict, variables: list[str], objectives: list[str]) -> None:
@@ -52,7 +53,7 @@ def frame_record(frame: ObjectiveFrame, objectives: list[str]) -> dict:
 
 
 def variable_names(law: str) -> list[str]:
-    return ["duration_s"] if law == "quintic" else ["v_max", "a_max", "j_max"]
+    return ["duration_s"] if law in DURATION_FAMILIES else ["v_max", "a_max", "j_max"]
 
 
 def write_pareto(res: dict, path: Path, variables: list[str], objectives: list[str]) -> None:
@@ -120,7 +121,7 @@ def optimisation_outputs(res: dict, ev: CandidateEvaluator, out_dir: Path, law: 
     schemes = {}
     for name, i in idx.items():
         x = res["X"][i]
-        the_law = ev.law(law, *x)
+        the_law = family_law(ev, law, x)
         m, _ = ev.evaluate(the_law)
         limits = {"v_max_m_s": x[0], "a_max_m_s2": x[1], "j_max_m_s3": x[2]} if len(x) == 3 else {"duration_s": x[0]}
         schemes[name] = limits | candidate_summary(ev, the_law, m) | {"paper": paper.TABLE6[name]}

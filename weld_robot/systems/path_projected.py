@@ -66,8 +66,9 @@ class ReducedFlexibleStructure(LeafSystem):
         torch_quasi_static (6N,): the static response of the torch to the motion's load (the
             part of torch_vibration that follows the load without ringing).
         elastic_coordinates (rN,): the motion-induced Ritz coordinates y; U = basis @ y.
-    Discrete state: z = [y; y'] (2rN,), the load on y at the last update (rN,), and the time of
-    that update (1,).
+    Discrete state: each candidate's (3r,) of :class:`FlexTables` (the deviation from the
+    quasi-static response and that response) at the last update, and the time of that
+    update (1,).
 
     The outputs are the structure at the current time on the update grid: after the update at
     t_k they are the state it committed; at t_k before it (where loggers sample, Drake
@@ -81,8 +82,7 @@ class ReducedFlexibleStructure(LeafSystem):
         self.tables, self.count = tables, count
         r = tables.r
         self._inputs = _path_inputs(self, count)
-        self._z = self.DeclareDiscreteState(2 * r * count)
-        self._f = self.DeclareDiscreteState(r * count)
+        self._x = self.DeclareDiscreteState(3 * r * count)
         self._t = self.DeclareDiscreteState(1)
         self.DeclareInitializationDiscreteUpdateEvent(self.Initialize)
         self.DeclarePeriodicDiscreteUpdateEvent(tables.step, tables.step, self.Update)
@@ -98,36 +98,32 @@ class ReducedFlexibleStructure(LeafSystem):
         self.DeclareVectorOutputPort("torch_vibration", 6 * count, self._output(1), prerequisites_of_calc=ticket)
         self.DeclareVectorOutputPort("torch_quasi_static", 6 * count, self._output(2), prerequisites_of_calc=ticket)
         self.DeclareVectorOutputPort("elastic_coordinates", r * count,
-                                     lambda c, o: o.SetFromVector(self._step.Eval(c)[0][:, :r].ravel()),
+                                     lambda c, o: o.SetFromVector(tables.coordinates(self._step.Eval(c)).ravel()),
                                      prerequisites_of_calc={self._step.ticket()})
 
     def _path(self, context):
         return [p.Eval(context) for p in self._inputs]
 
     def Initialize(self, context, discrete_state) -> None:
-        z, f = self.tables.initial_state(self.count)
-        discrete_state.get_mutable_vector(self._z).SetFromVector(z.ravel())
-        discrete_state.get_mutable_vector(self._f).SetFromVector(self.tables.load(*self._path(context)).ravel())
+        x = self.tables.initial_state(*self._path(context))
+        discrete_state.get_mutable_vector(self._x).SetFromVector(x.ravel())
         discrete_state.get_mutable_vector(self._t).SetFromVector([context.get_time()])
 
     def CalcStep(self, context, value) -> None:
-        """(z, f) at the current time: the state committed at this instant, or the step to it."""
-        n, r = self.count, self.tables.r
-        z = context.get_discrete_state(self._z).get_value().reshape(n, 2 * r)
-        f = context.get_discrete_state(self._f).get_value().reshape(n, r)
+        """The candidates' states (N, 3r) at the current time: as committed at this instant, or
+        the step to it."""
+        x = context.get_discrete_state(self._x).get_value().reshape(self.count, 3 * self.tables.r)
         if not _is_current(context, self._t, self.tables.step):
-            z, f = self.tables.advance(z, f, *self._path(context))
-        value.set_value((z, f))
+            x = self.tables.advance(x, *self._path(context))
+        value.set_value(x)
 
     def CalcTorch(self, context, value) -> None:
         """(torch_total, torch_vibration, torch_quasi_static) at the current time (only where an
         output is read: the loggers' instants)."""
-        value.set_value(self.tables.torch_parts(self._step.Eval(context)[0], *self._path(context)))
+        value.set_value(self.tables.torch_parts(self._step.Eval(context), *self._path(context)))
 
     def Update(self, context, discrete_state) -> None:
-        z, f = self._step.Eval(context)
-        discrete_state.get_mutable_vector(self._z).SetFromVector(z.ravel())
-        discrete_state.get_mutable_vector(self._f).SetFromVector(f.ravel())
+        discrete_state.get_mutable_vector(self._x).SetFromVector(self._step.Eval(context).ravel())
         discrete_state.get_mutable_vector(self._t).SetFromVector([context.get_time()])
 
     def _output(self, k: int):

@@ -80,6 +80,26 @@ class PiecewiseProfile:
         """Polynomial degree of the segments."""
         return self.coeffs.shape[1] - 1
 
+    def cruise(self) -> tuple[float, float] | None:
+        """The constant-speed phase (t0, t1) s: the longest run of consecutive segments whose
+        acceleration is zero (below 1e-9 of the law's peak) at a non-zero speed; None if the law
+        has none (a quintic, a dual-S that never reaches v_max)."""
+        c = self.coeffs
+        if c.shape[1] < 3 or len(c) == 0:
+            return None
+        scale = np.abs(c[:, 2:]).max()
+        flat = (np.abs(c[:, 2:]).max(axis=1) <= 1e-9 * max(scale, 1e-300)) & (np.abs(c[:, 1]) > 0)
+        best, start = None, None
+        for k in range(len(c) + 1):
+            if k < len(c) and flat[k]:
+                start = k if start is None else start
+            elif start is not None:
+                t0, t1 = float(self.breaks[start]), float(self.breaks[k])
+                if t1 > t0 and (best is None or t1 - t0 > best[1] - best[0]):
+                    best = (t0, t1)
+                start = None
+        return best
+
     def peak(self) -> tuple[float, float, float]:
         """Largest |velocity|, |acceleration|, |jerk| reached (from the segment ends and jerk)."""
         t = np.linspace(self.breaks[0], self.breaks[-1], 2001)
@@ -252,9 +272,6 @@ class Trapezoid(PiecewiseProfile):
         self.Ta, self.Tv = Ta, Tv
 
 
-LAWS = ("double_s", "quintic", "trapezoid")
-
-
 class Shaped(PiecewiseProfile):
     """A law convolved with an input shaper: q(t) = sum_k A_k base(t - t_k), sum A_k = 1.
 
@@ -302,6 +319,50 @@ def _taylor(self: PiecewiseProfile, t: float, probe: float) -> np.ndarray:
 PiecewiseProfile.taylor = _taylor
 
 
+class Averaged(PiecewiseProfile):
+    """A law averaged over a sliding window: q(t) = 1/W int_{t-W}^{t} base(tau) dtau.
+
+    A moving average is a continuous input shaper whose spectrum vanishes at k / W (k = 1, 2, ...):
+    averaged over one period of a mode, the law excites that mode no more.  Velocity,
+    acceleration and jerk are averages of the base law's, so never exceed its peaks; the motion
+    lasts W longer and one polynomial degree higher (built from the exact antiderivative on the
+    union of the base's breakpoints and their shifts by W).
+    """
+
+    def __init__(self, base: PiecewiseProfile, width: float) -> None:
+        _check_positive(width=width)
+        self.base, self.width = base, float(width)
+        self.q0, self.q1, self.v0, self.v1 = base.q0, base.q1, 0.0, 0.0
+        b, c = base.breaks, base.coeffs
+        n = c.shape[1]
+        powers = np.arange(1, n + 1)
+        seg_int = np.array([np.sum(ck / powers * (b1 - b0) ** powers) for ck, b0, b1 in zip(c, b[:-1], b[1:])])
+        self._Q = np.r_[0.0, np.cumsum(seg_int)]                      # int_{b0}^{b_k} base
+        W = self.width
+        breaks = np.unique(np.concatenate([b, b + W]))
+        coeffs = []
+        for lo, hi in zip(breaks[:-1], breaks[1:]):
+            probe = lo + 1e-12 * max(1.0, hi - lo)
+            coeffs.append((self._antiderivative_taylor(lo, probe) - self._antiderivative_taylor(lo - W, probe - W)) / W)
+        self.breaks, self.coeffs = breaks, np.array(coeffs)
+
+    def _antiderivative_taylor(self, t: float, probe: float) -> np.ndarray:
+        """Ascending Taylor coefficients at t of Q(t) = int_{b0}^{t} base (extended by its end
+        values), for the piece containing ``probe``."""
+        b, base = self.base.breaks, self.base
+        if probe <= b[0]:
+            Qt, q_taylor = base.q0 * (t - b[0]), np.r_[base.q0, np.zeros(base.coeffs.shape[1] - 1)]
+        elif probe >= b[-1]:
+            Qt, q_taylor = self._Q[-1] + base.q1 * (t - b[-1]), np.r_[base.q1, np.zeros(base.coeffs.shape[1] - 1)]
+        else:
+            k = int(np.clip(np.searchsorted(b, probe, side="right") - 1, 0, len(base.coeffs) - 1))
+            ck = base.coeffs[k]
+            powers = np.arange(1, len(ck) + 1)
+            Qt = self._Q[k] + float(np.sum(ck / powers * (t - b[k]) ** powers))
+            q_taylor = base.taylor(t, probe)
+        return np.r_[Qt, q_taylor / np.arange(1, len(q_taylor) + 1)]
+
+
 def zv_shaper(frequency_hz: float, damping: float, derivative: bool = False):
     """ZV (two impulses) or, with ``derivative``, ZVD (three) shaper for one mode:
     amplitudes and delays (s).  Singer & Seering 1990."""
@@ -313,21 +374,6 @@ def zv_shaper(frequency_hz: float, damping: float, derivative: bool = False):
         A = np.array([1, 2 * K, K * K]) / (1 + K) ** 2
         return A, np.array([0.0, half, 2 * half])
     return np.array([1, K]) / (1 + K), np.array([0.0, half])
-
-
-def make_law(name: str, length: float, v_max: float | None = None, a_max: float | None = None,
-             j_max: float | None = None, duration: float | None = None) -> PiecewiseProfile:
-    """A law over [0, length] by name: double_s (v, a, j), trapezoid (v, a) or quintic (duration,
-    or by default the duration of the double-S with the same limits)."""
-    if name not in LAWS:
-        raise ValueError(f"law {name!r} does not exist; choose one of {', '.join(LAWS)}")
-    if name == "double_s":
-        return DoubleS(0.0, length, v_max, a_max, j_max)
-    if name == "trapezoid":
-        return Trapezoid(0.0, length, v_max, a_max)
-    if duration is None:
-        duration = DoubleS(0.0, length, v_max, a_max, j_max).duration
-    return Quintic(0.0, length, duration)
 
 
 class LawBatch:
