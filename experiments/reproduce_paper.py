@@ -4,8 +4,9 @@ Runs the robot model summary, the modal validation (Table 4), the NSGA-II optimi
 Table 6) on both tasks (our reconstructed arc and the paper's arc length) with the paper's
 population 50 and 50 generations, the exhaustive grid front that the reconstructed task's run is
 held to (--grid points per variable, 30 by default; 0 to skip), scheme B's tracking and
-candidate figures (Fig 12-17) and the quintic comparison (Fig 18).  About two minutes on two
-cores.  Every stage writes under --out; the optimisations and the grid resume from their
+candidate figures (Fig 12-17), the quintic comparison (Fig 18) with the structure-aware laws at
+scheme B, and with --laws the families' comparison of compare_laws.py (its quick settings, both
+regimes).  About two minutes on two cores (without --laws).  Every stage writes under --out; the optimisations and the grid resume from their
 checkpoints when run again.
 """
 from __future__ import annotations
@@ -22,6 +23,7 @@ from weld_robot.scenario import TASKS
 from weld_robot.studies.candidate_report import evaluate_and_report
 from weld_robot.studies.cli import OneLineParser, positive_int
 from weld_robot.studies.compare import compare
+from weld_robot.studies.compare_laws import CompareSettings, compare_laws
 from weld_robot.studies.exhaustive_report import write_exhaustive, write_front_quality
 from weld_robot.studies.files import write_json
 from weld_robot.studies.modal_report import modal_validation
@@ -39,6 +41,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--grid", type=int, default=30, help="exhaustive grid points per variable (0: none)")
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--workers", type=positive_int, default=2)
+    ap.add_argument("--laws", action="store_true", help="also compare the families of laws (compare_laws.py)")
     args = ap.parse_args(argv)
     pop, gen, out = args.pop, args.gen, args.out
     if args.grid == 1 or args.grid < 0:
@@ -81,10 +84,15 @@ def main(argv: list[str] | None = None) -> int:
                           config=ev.config, gravity=dyn.gravity, out_dir=out / "track_B")
     print("[5/6] quintic comparison")
     cmp = compare(ev, b, ev.task.upper, out / "compare")
+    laws = None
+    if args.laws:
+        print("[5/6] the families of laws (compare_laws)")
+        laws = compare_laws(CompareSettings(scenario=str(TASKS["reconstructed"]), seed=args.seed,
+                                            workers=args.workers), out / "laws")
     print("[6/6] summary")
     run = {"pop": pop, "gen": gen, "seed": args.seed, "evaluations": evaluations, "seconds": seconds,
            "workers": args.workers}
-    path = write_summary(out, modal, tasks, cmp, tracking, run, exhaustive)
+    path = write_summary(out, modal, tasks, cmp, tracking, run, exhaustive, laws)
     write_json(run, out / "run.json")
     print(cmp["verdict"])
     print(f"wrote {path} in {time.time() - t0:.0f} s")

@@ -159,12 +159,74 @@ def test_optimize_trajectory_small(tmp_path):
     assert "gen   2/2" in r.stdout
 
 
+@pytest.mark.slow
+def test_optimize_trajectory_other_families_and_objectives(tmp_path):
+    """--law and --vibration: the synchronised dual-S on the cruise vibration, the quintic (one
+    variable, its duration) on the residual; the guard's settings in fidelity.json.  Slow (about
+    two minutes): the guard halves the step to 1.25 ms for these families on their own."""
+    r = run("optimize_trajectory.py", "--pop", "6", "--gen", "2", "--workers", "1", "--law", "synced_double_s",
+            "--vibration", "cruise", "--lower", "0.05", "0.1", "1", "--upper", "0.4", "4", "40", "--out", "s", cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    header = (tmp_path / "s" / "pareto.csv").read_text().splitlines()[0]
+    assert header.startswith("v_max_m_s,a_max_m_s2,j_max_m_s3,Ob1_s,Ob2_J,cruise_vibration_rms_mm,g_position")
+    fid = json.loads((tmp_path / "s" / "fidelity.json").read_text())
+    assert fid["objectives"][2] == "cruise_vibration_rms_mm"
+    assert f"{fid['settings']['flex_step'] * 1e3:g} ms step" in r.stdout
+    B = json.loads((tmp_path / "s" / "schemes.json").read_text())["B"]
+    assert B["synchronised_jerk_phases"]["whole_periods"] and B["cruise_window"]["definition"] == "the constant-speed phase"
+    r = run("optimize_trajectory.py", "--pop", "6", "--gen", "2", "--workers", "1", "--law", "quintic",
+            "--vibration", "residual", "--lower", "0.05", "0.1", "1", "--upper", "0.4", "4", "40", "--out", "q",
+            cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    header = (tmp_path / "q" / "pareto.csv").read_text().splitlines()[0]
+    assert header.startswith("duration_s,Ob1_s,Ob2_J,residual_rms_mm,g_position")
+    r = run("optimize_trajectory.py", "--vibration", "loud", "--out", "x", cwd=tmp_path)
+    assert r.returncode == 2 and "argument --vibration: invalid choice: 'loud'" in r.stderr
+    assert not (tmp_path / "x").exists()
+
+
+def test_compare_laws_small(tmp_path):
+    r = run("compare_laws.py", "--pop", "6", "--gen", "2", "--workers", "1", "--regimes", "fast",
+            "--families", "double_s", "synced_double_s", "quintic", "--out", "l", cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    laws = json.loads((tmp_path / "l" / "laws.json").read_text())
+    reg = laws["regimes"]["fast"]
+    assert reg["bounds"] == [[0.05, 0.1, 1.0], [0.4, 4.0, 40.0]]
+    for vib in ("cruise", "residual"):
+        o = reg["objectives"][vib]
+        assert set(o["families"]) == {"double_s", "synced_double_s", "quintic"}
+        ideal, nadir = np.array(o["frame"]["ideal"]), np.array(o["frame"]["nadir"])
+        for fam in o["families"].values():
+            F = np.array(fam["front"]["F"]).reshape(-1, 3)
+            # one frame for every family: the hypervolume recomputed from the front in it
+            from weld_robot.optimisation.run import ObjectiveFrame
+            assert fam["hypervolume"] == pytest.approx(ObjectiveFrame(tuple(ideal), tuple(nadir)).hypervolume(F))
+            best = fam["best_at_scheme_B_duration"]
+            if best is not None:
+                assert abs(best["Ob1_s"] / reg["scheme_B"]["duration_s"] - 1) <= 0.01
+    at = reg["at_scheme_B"]
+    assert at["synced_double_s"]["Ob1_s"] >= at["double_s"]["Ob1_s"]
+    assert at["quintic"]["Ob1_s"] == pytest.approx(at["double_s"]["Ob1_s"])
+    assert f"x{at['synced_double_s']['vs_double_s']['residual_rms_mm']:.3f}" in reg["verdict"]
+    assert (tmp_path / "l" / "laws.png").stat().st_size > 10_000
+    r = run("compare_laws.py", "--families", "synced_double_s", "--out", "bad", cwd=tmp_path)
+    assert r.returncode == 2 and "double_s is needed" in r.stderr
+
+
 def test_compare_quintic(tmp_path):
     r = run("compare_quintic.py", "--out", "q", cwd=tmp_path)
     assert r.returncode == 0, r.stderr
     c = json.loads((tmp_path / "q" / "compare.json").read_text())
-    assert set(c["laws"]) == {"dual_s_B", "quintic", "dual_s_B_zv", "dual_s_B_zvd", "time_optimal_upper_bounds"}
+    assert set(c["laws"]) == {"dual_s_B", "quintic", "dual_s_B_zv", "dual_s_B_zvd", "time_optimal_upper_bounds",
+                              "synced_B_limits", "synced_at_B_duration", "zvd_at_B_duration"}
     d, q = c["laws"]["dual_s_B"], c["laws"]["quintic"]
+    # the structure-aware laws: at B's duration to 1e-6, never faster at B's limits, their numbers in the verdict
+    for k in ("synced_at_B_duration", "zvd_at_B_duration"):
+        assert c["laws"][k]["duration_s"] == pytest.approx(d["duration_s"], rel=1e-6)
+    s = c["laws"]["synced_B_limits"]
+    assert s["duration_s"] >= d["duration_s"]
+    assert f"x{s['residual_rms_mm'] / d['residual_rms_mm']:.3f}" in c["structure_aware_verdict"]
+    assert f"{c['laws']['synced_at_B_duration']['cruise_vibration_rms_mm'] * 1e3:.3g} um" in c["structure_aware_verdict"]
     assert q["duration_s"] == pytest.approx(d["duration_s"])
     change = d["Ob3_mm"] / q["Ob3_mm"] - 1
     assert c["Ob3_change_dual_s_vs_quintic"] == pytest.approx(change)
@@ -244,7 +306,7 @@ def test_reproduce_paper_shrunken(tmp_path):
     for name in schemes:
         row = f"| {name} | Ob1 (s) | " + str(__import__("weld_robot.paper").paper.TABLE6[name]["Ob1_s"])
         assert f"{row} | {schemes[name]['Ob1_s']:.3f} | {longer[name]['Ob1_s']:.3f} |" in s   # both tasks side by side
-    assert compare["verdict"] in s
+    assert compare["verdict"] in s and compare["structure_aware_verdict"] in s
     assert f"{run_info['evaluations']} evaluations" in s and run_info["evaluations"] == 2 * 12
     held = json.loads((out / "optimize" / "exhaustive.json").read_text())
     grid = json.loads((out / "exhaustive" / "grid.json").read_text())

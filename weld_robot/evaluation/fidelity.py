@@ -2,14 +2,18 @@
 reduced-versus-full check, on the objectives the problem scores, at the bounds' corners.
 
 The guard accepts a step when halving it changes every objective by at most ``tol`` (default
-0.5 %: for an error of first order in the step, the error of the accepted step is about twice
-that, so within 1 %); likewise it accepts stepping ``stepped`` Ritz coordinates (the rest
+0.5 % of each candidate's value; for a metric that a law can drive to zero, the cruise and the
+residual vibration, 0.5 % of its largest value over the corners, the scale of the front.  For an
+error of first order in the step, the error of the accepted step is about twice that, so within
+1 %); likewise it accepts stepping ``stepped`` Ritz coordinates (the rest
 condensed statically) when stepping all of them changes every objective by at most ``tol``.
 """
 from __future__ import annotations
 
 import dataclasses as dc
 import itertools
+
+import numpy as np
 
 from weld_robot.evaluation.evaluator import CandidateEvaluator, EvaluatorSettings
 
@@ -24,11 +28,22 @@ def corner_laws(ev: CandidateEvaluator, lower, upper, law: str = "double_s") -> 
     return [family_law(ev, law, x) for x in itertools.product(*zip(lower, upper))]
 
 
+# metrics that a structure-aware law can drive to (nearly) zero: their change is measured against
+# their largest value over the laws (the scale of the front), not each candidate's own value
+VANISHING = ("cruise_vibration_rms_mm", "residual_rms_mm")
+
+
 def worst_change(ev_a: CandidateEvaluator, ev_b: CandidateEvaluator, laws: list, keys) -> float:
-    """The largest relative change of any of ``keys`` between two evaluators over ``laws``."""
+    """The largest relative change of any of ``keys`` between two evaluators over ``laws``
+    (for a ``VANISHING`` key: relative to its largest value over the laws)."""
     a = [m for m, _ in ev_a.evaluate_batch(laws)]
     b = [m for m, _ in ev_b.evaluate_batch(laws)]
-    return max(abs(x[k] / y[k] - 1) for x, y in zip(a, b) for k in keys)
+    worst = 0.0
+    for k in keys:
+        x, y = np.array([m[k] for m in a]), np.array([m[k] for m in b])
+        scale = np.abs(y).max() if k in VANISHING else np.abs(y)
+        worst = max(worst, float(np.max(np.abs(x - y) / scale)))
+    return worst
 
 
 def choose_settings(ev: CandidateEvaluator, laws: list, keys=("Ob1_s", "Ob2_J", "Ob3_mm"),

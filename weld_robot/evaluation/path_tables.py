@@ -268,6 +268,11 @@ class FlexTables:
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "grid", Grid(self.s))
+        # the step as one table [Phi | R] (k, 2m, 3m) and its differences along s: one gather
+        # and one product per step (what the optimiser's time goes to)
+        step = np.concatenate([self.phi, self.ramp], axis=2)
+        object.__setattr__(self, "_step", step)
+        object.__setattr__(self, "_dstep", np.diff(step, axis=0))
 
     @property
     def r(self) -> int:
@@ -303,10 +308,12 @@ class FlexTables:
         """One step of every candidate to its path state 1 (N,): the new state (N, 3m)."""
         m = self.r
         at = self.grid.locate(s1)
-        e, ys0 = state[:, :2 * m], state[:, 2 * m:]
         ys1 = self.static_response(s1, sd1, sdd1, at)
-        e1 = (np.matmul(self._lerp(self.phi, at), e[:, :, None])
-              + np.matmul(self._lerp(self.ramp, at), (ys0 - ys1)[:, :, None]))[:, :, 0]
+        z = state.copy()
+        z[:, 2 * m:] -= ys1                                               # [e_0; y_s0 - y_s1]
+        i, w = at
+        z = z[:, :, None]
+        e1 = (np.matmul(self._step[i], z) + w[:, None, None] * np.matmul(self._dstep[i], z))[:, :, 0]
         return np.concatenate([e1, ys1], axis=1)
 
     def coordinates(self, state: np.ndarray) -> np.ndarray:

@@ -50,16 +50,23 @@ def compare(ev: CandidateEvaluator, scheme_b: dict, upper: list[float], out_dir:
         "dual_s_B_zv": Shaped(b, *zv_shaper(f1, zeta)),
         "dual_s_B_zvd": Shaped(b, *zv_shaper(f1, zeta, derivative=True)),
         "time_optimal_upper_bounds": DoubleS(0.0, ev.length, *upper),
+        "synced_B_limits": ev.law("synced_double_s", *x),
+        "synced_at_B_duration": at_duration(lambda k: ev.law("synced_double_s", *(k * np.array(x))), b.duration),
+        "zvd_at_B_duration": at_duration(lambda k: ev.law("zvd_double_s", *(k * np.array(x))), b.duration),
     }
     results = dict(zip(laws, ev.evaluate_batch(list(laws.values()))))
     rows = {}
     for name, (m, _) in results.items():
         rows[name] = {"duration_s": laws[name].duration, "energy_J": m["Ob2_J"], "Ob3_mm": m["Ob3_mm"],
                       "residual_rms_mm": m["residual_rms_mm"], "residual_peak_mm": m["residual_peak_mm"],
+                      "cruise_vibration_rms_mm": m["cruise_vibration_rms_mm"],
+                      "cruise_vibration_peak_mm": m["cruise_vibration_peak_mm"],
+                      "settling_time_s": m["settling_time_s"],
                       "peak_motor_torque_Nm": m["peak_motor_torque_Nm"], "feasible": m["feasible"]}
     base = rows["dual_s_B"]
     for row in rows.values():
-        row["change_vs_dual_s_B"] = {k: row[k] / base[k] - 1 for k in ("energy_J", "Ob3_mm", "residual_rms_mm")}
+        row["change_vs_dual_s_B"] = {k: row[k] / base[k] - 1 for k in ("duration_s", "energy_J", "Ob3_mm",
+                                                                       "residual_rms_mm", "cruise_vibration_rms_mm")}
     q, d = rows["quintic"], rows["dual_s_B"]
     change = d["Ob3_mm"] / q["Ob3_mm"] - 1
     residual_change = d["residual_rms_mm"] / q["residual_rms_mm"] - 1
@@ -73,7 +80,7 @@ def compare(ev: CandidateEvaluator, scheme_b: dict, upper: list[float], out_dir:
            "Ob3_change_dual_s_vs_quintic": change, "residual_change_dual_s_vs_quintic": residual_change,
            "claim_reproduced": bool(change <= claim), "claim_reproduced_on_residual": bool(residual_change <= claim),
            "first_mode_sweep": sweep, "rms_path_acceleration_m_s2": rms_acc, "paper": paper.QUINTIC,
-           "verdict": verdict}
+           "verdict": verdict, "structure_aware_verdict": structure_verdict(rows)}
     write_json(out, out_dir / "compare.json")
     fig, axs = plt.subplots(1, 4, figsize=(18, 4))
     names = list(rows)
@@ -97,6 +104,45 @@ def compare(ev: CandidateEvaluator, scheme_b: dict, upper: list[float], out_dir:
     fig.tight_layout()
     save(fig, out_dir / "fig18_compare.png")
     return out
+
+
+def at_duration(make, duration: float, lo: float = 0.25, hi: float = 8.0):
+    """make(k) (a law at the limits scaled by k) with its duration nearest ``duration`` (bisection
+    on k: a larger k is faster)."""
+    for _ in range(60):
+        mid = np.sqrt(lo * hi)
+        if make(mid).duration > duration:
+            lo = mid
+        else:
+            hi = mid
+    return make(hi)
+
+
+def structure_verdict(rows: dict) -> str:
+    """The synchronised dual-S at scheme B's duration against the dual-S B, ZVD and the quintic."""
+    d, s, same = rows["dual_s_B"], rows["synced_at_B_duration"], rows["synced_B_limits"]
+    um = lambda r, k: f"{r[k] * 1e3:.3g} um"
+    text = (f"At scheme B's duration ({d['duration_s']:.3f} s; the synchronised law's limits scaled to reach it, "
+            f"{s['duration_s']:.3f} s) the synchronised dual-S rings {um(s, 'cruise_vibration_rms_mm')} RMS through "
+            f"the cruise and {um(s, 'residual_rms_mm')} RMS after the stop, against the dual-S B's "
+            f"{um(d, 'cruise_vibration_rms_mm')} and {um(d, 'residual_rms_mm')}")
+    for name, label in (("zvd_at_B_duration", "the ZVD-shaped dual-S of the same duration"),
+                        ("quintic", "the quintic")):
+        r = rows[name]
+        text += f", {label}'s {um(r, 'cruise_vibration_rms_mm')} and {um(r, 'residual_rms_mm')}"
+    text += (f"; energy {s['change_vs_dual_s_B']['energy_J']:+.1%} against the dual-S B.  At B's own limits it "
+             f"takes {same['change_vs_dual_s_B']['duration_s']:+.1%} longer (each jerk phase rounded up to whole "
+             f"periods), for cruise x{same['cruise_vibration_rms_mm'] / d['cruise_vibration_rms_mm']:.3f} and "
+             f"residual x{same['residual_rms_mm'] / d['residual_rms_mm']:.3f}.")
+    timed = {"dual-S B": d, "synchronised dual-S": s, "ZVD": rows["zvd_at_B_duration"], "quintic": rows["quintic"]}
+    for key, what in (("cruise_vibration_rms_mm", "cruise"), ("residual_rms_mm", "residual")):
+        best = min(timed, key=lambda n: timed[n][key])
+        text += f"  Least {what} vibration at B's duration: {best}."
+    if d["Ob3_mm"] < 0.05:
+        text += (f"  In this regime the torch stays within about {d['Ob3_mm'] * 1e3:.0f} um (Eq 57) and the "
+                 "oscillatory part is nanometres: no weld would see the difference (compare_laws.py's fast "
+                 "regime is where vibration limits the cycle).")
+    return text
 
 
 def _verdict(change: float, residual_change: float, claim: float, f1: float, rms_acc: dict, b, length: float,

@@ -1,0 +1,42 @@
+"""Which family of timing laws wins (beyond the paper; the issue of structure-aware timing).
+
+NSGA-II for the dual-S, the mode-synchronised dual-S, the ZV- and ZVD-shaped dual-S and the
+quintic (a duration-only family), on the cruise vibration and on the residual vibration after the
+stop, in two regimes: the scenario's bounds (the paper's) and a fast one reaching the arm's limits
+(0.05-0.4 m/s, 0.1-4 m/s^2, 1-40 m/s^3).  Writes OUT/laws.json (each family's front, hypervolume in
+one fixed frame per problem, the best vibration at scheme B's duration +- 1 %, every family at
+scheme B and the verdict) and laws.png (time against cruise and against residual vibration, all
+families).  Each run checkpoints under OUT/runs: run again with the same --out to resume.
+Quick by default (population 20, 10 generations); the paper's 50 x 50 with --pop 50 --gen 50.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+from weld_robot.studies.cli import OneLineParser, add_task_arguments, fail, positive_int, scenario_file
+from weld_robot.studies.compare_laws import FAMILIES, CompareSettings, compare_laws
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = OneLineParser(prog="compare_laws", description=__doc__)
+    ap.add_argument("--pop", type=positive_int, default=20)
+    ap.add_argument("--gen", type=positive_int, default=10)
+    ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--workers", type=positive_int, default=2)
+    ap.add_argument("--families", nargs="+", default=list(FAMILIES), choices=FAMILIES)
+    ap.add_argument("--regimes", nargs="+", default=["paper", "fast"], choices=["paper", "fast"])
+    add_task_arguments(ap)
+    ap.add_argument("--out", type=Path, default=Path("results/laws"))
+    args = ap.parse_args(argv)
+    try:
+        cs = CompareSettings(scenario=str(scenario_file(args)), pop=args.pop, gen=args.gen, seed=args.seed,
+                             workers=args.workers, families=tuple(args.families), regimes=tuple(args.regimes))
+        compare_laws(cs, args.out)
+    except (ValueError, RuntimeError) as err:
+        return fail("compare_laws", err)
+    print(f"wrote {args.out / 'laws.json'} and laws.png")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
