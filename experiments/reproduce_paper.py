@@ -6,8 +6,8 @@ population 50 and 50 generations, the exhaustive grid front that the reconstruct
 held to (--grid points per variable, 30 by default; 0 to skip), scheme B's tracking and
 candidate figures (Fig 12-17), the quintic comparison (Fig 18) with the structure-aware laws at
 scheme B, and with --laws the families' comparison of compare_laws.py (its quick settings, both
-regimes).  About two minutes on two cores (without --laws).  Every stage writes under --out; the optimisations and the grid resume from their
-checkpoints when run again.
+regimes).  About three minutes on two cores (without --laws).  Every stage writes under --out;
+the optimisations and the grid resume from their checkpoints when run again.
 """
 from __future__ import annotations
 

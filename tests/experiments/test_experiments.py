@@ -201,6 +201,9 @@ def test_compare_laws_small(tmp_path):
             # one frame for every family: the hypervolume recomputed from the front in it
             from weld_robot.optimisation.run import ObjectiveFrame
             assert fam["hypervolume"] == pytest.approx(ObjectiveFrame(tuple(ideal), tuple(nadir)).hypervolume(F))
+            log = lambda v: np.log10(np.maximum(v, 1e-9))
+            on_log = ObjectiveFrame((ideal[0], log(ideal[2])), (nadir[0], log(nadir[2])))
+            assert fam["hypervolume_time_log_vibration"] == pytest.approx(on_log.hypervolume(np.c_[F[:, 0], log(F[:, 2])]))
             best = fam["best_at_scheme_B_duration"]
             if best is not None:
                 assert abs(best["Ob1_s"] / reg["scheme_B"]["duration_s"] - 1) <= 0.01

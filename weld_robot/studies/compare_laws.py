@@ -5,7 +5,9 @@ For each regime (the scenario's bounds; a fast one reaching the arm's limits, wh
 torque constraint is active) and each vibration objective (the cruise oscillation, the residual
 after the stop), every family's NSGA-II front is scored on the same frame (each objective's range
 over all the families' corners, so that their hypervolumes compare), in 3-D (time, energy,
-vibration) and in 2-D (time, vibration).  Scheme B of each regime is the least-Eq 57 feasible
+vibration), in 2-D (time, vibration) and in 2-D on a log vibration axis (time, log10 vibration,
+floored at 1 pm): the vibrations span decades, and on a linear axis whose range the dual-S's
+millimetres set, every micrometre front sits at the bottom and the hypervolume ranks time alone.  Scheme B of each regime is the least-Eq 57 feasible
 point of the dual-S's own Eq 57 front (the paper's rule); at its duration +- 1 % every family's
 best vibration among its feasible evaluations is reported, and the families are evaluated
 directly at B (the same limits; the quintic at B's duration) for the verdict.
@@ -74,6 +76,14 @@ def regime_settings(cs: CompareSettings, regime: str, vibration: str, log=print)
     return chosen, measured
 
 
+FLOOR_MM = 1e-9          # 1 pm: the log axis's floor (a synchronised or shaped law can reach ~0)
+
+
+def _log(v):
+    """log10 of a vibration (mm), floored at FLOOR_MM."""
+    return np.log10(np.maximum(v, FLOOR_MM))
+
+
 def _front(res: dict) -> tuple[np.ndarray, np.ndarray]:
     feas = np.all(res["G"] <= 0, axis=1)
     return res["X"][feas], res["F"][feas]
@@ -138,6 +148,7 @@ def compare_laws(cs: CompareSettings, out_dir: str | Path, log=print) -> dict:
                 frames.append(runs_v[fam]["frame"])
             frame = common_frame(frames)
             frame2 = ObjectiveFrame((frame.ideal[0], frame.ideal[2]), (frame.nadir[0], frame.nadir[2]))
+            frame_log = ObjectiveFrame((frame.ideal[0], _log(frame.ideal[2])), (frame.nadir[0], _log(frame.nadir[2])))
             ev = CandidateEvaluator(cs.scenario, settings=settings)
             T_B = family_law(ev, "double_s", x_B).duration
             fams = {}
@@ -146,6 +157,8 @@ def compare_laws(cs: CompareSettings, out_dir: str | Path, log=print) -> dict:
                 fams[fam] = {"front": {"x": X.tolist(), "F": F.tolist()}, "evaluations": r["n_eval"],
                              "hypervolume": frame.hypervolume(F),
                              "hypervolume_time_vibration": frame2.hypervolume(F[:, [0, 2]]) if len(F) else 0.0,
+                             "hypervolume_time_log_vibration": (frame_log.hypervolume(np.c_[F[:, 0], _log(F[:, 2])])
+                                                                if len(F) else 0.0),
                              "best_at_scheme_B_duration": _best_in_window(r, T_B)}
             reg["objectives"][vib] = {"objectives": objective_names(vib), "evaluator": dc.asdict(settings),
                                       "guard_measured": measured,
@@ -184,7 +197,10 @@ def verdict(regime: str, reg: dict) -> str:
         if ranked:
             text.append(f"On the {vib} objective, within +-1 % of B's duration the best found is "
                         + ", ".join(f"{f} {v * 1e3:.3g} um" for v, f in ranked)
-                        + "; hypervolume (one frame) " + ", ".join(f"{f} {fams[f]['hypervolume']:.3f}" for f in fams) + ".")
+                        + "; hypervolume (one frame) of (time, energy, vibration) "
+                        + ", ".join(f"{f} {fams[f]['hypervolume']:.3f}" for f in fams)
+                        + ", of (time, log vibration) "
+                        + ", ".join(f"{f} {fams[f]['hypervolume_time_log_vibration']:.3f}" for f in fams) + ".")
     return " ".join(text)
 
 
