@@ -75,14 +75,19 @@ def choose_settings(ev: CandidateEvaluator, laws: list, keys=("Ob1_s", "Ob2_J", 
     return chosen, measured
 
 
-def settings_for(spec) -> tuple[EvaluatorSettings, dict]:
-    """The fast diagram's settings for an optimisation problem (a ProblemSpec): the guard and the
-    reduced-versus-full check at its bounds' corners, on its own objectives (with the hold
-    after the stop only where its vibration objective reads it)."""
+def settings_for(*specs) -> tuple[EvaluatorSettings, dict]:
+    """The fast diagram's settings for an optimisation problem (a ProblemSpec), or one setting
+    for several that share a scenario and a vibration objective (the families compared on one
+    problem): the guard and the reduced-versus-full check at all their bounds' corners, on their
+    objectives (with the hold after the stop only where the vibration objective reads it)."""
     from weld_robot.optimisation.problem import NEEDS_HOLD, VIBRATION
-    ev = CandidateEvaluator(spec.scenario, settings=dc.replace(spec.settings, log_every=1, stepped=None))
-    if not NEEDS_HOLD[spec.vibration]:
+    first = specs[0]
+    other = [s for s in specs if (s.scenario, s.vibration) != (first.scenario, first.vibration)]
+    if other:
+        raise ValueError(f"settings_for: problems of scenario {first.scenario} and vibration {first.vibration} "
+                         f"cannot share settings with scenario {other[0].scenario}, vibration {other[0].vibration}")
+    ev = CandidateEvaluator(first.scenario, settings=dc.replace(first.settings, log_every=1, stepped=None))
+    if not NEEDS_HOLD[first.vibration]:
         ev.config = dc.replace(ev.config, hold=0.0)
-    lo, hi = spec.bounds()
-    laws = corner_laws(ev, lo, hi, spec.law)
-    return choose_settings(ev, laws, keys=("Ob1_s", "Ob2_J", VIBRATION[spec.vibration]))
+    laws = [law for s in specs for law in corner_laws(ev, *s.bounds(), s.law)]
+    return choose_settings(ev, laws, keys=("Ob1_s", "Ob2_J", VIBRATION[first.vibration]))

@@ -42,14 +42,9 @@ def position_constraint(q: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> 
     return float(np.max(np.where(around, g, g_off)))
 
 
-def trapezoid(y: np.ndarray, t: np.ndarray) -> np.ndarray:
-    """int y dt over samples t (m,) of y (m, ...), trapezoidal."""
-    return np.sum(0.5 * (y[1:] + y[:-1]) * np.diff(t).reshape((-1,) + (1,) * (y.ndim - 1)), axis=0)
-
-
 def eq57_rms(eps: np.ndarray, t: np.ndarray, duration: float) -> np.ndarray:
     """sqrt(1/T int_0^T (eps - mean eps)^2 dt) per component, eps (m, k) on t (m,) in [0, T]."""
-    return np.sqrt(trapezoid((eps - trapezoid(eps, t) / duration) ** 2, t) / duration)
+    return np.sqrt(np.trapezoid((eps - np.trapezoid(eps, t, axis=0) / duration) ** 2, t, axis=0) / duration)
 
 
 def score(record: CandidateRecord, limits: JointLimits) -> dict:
@@ -57,13 +52,12 @@ def score(record: CandidateRecord, limits: JointLimits) -> dict:
     T = record.duration
     t = record.t
     during = t <= T + 1e-9
-    after = ~during
     td = t[during]
     eps = record.torch_vibration * UNIT
     total = record.torch_total * UNIT
     rms = eq57_rms(eps[during], td, T)
     rms_total = eq57_rms(total[during], td, T)
-    energy = trapezoid(np.abs(record.motor_power[during]), td)
+    energy = np.trapezoid(np.abs(record.motor_power[during]), td, axis=0)
     g = {
         "position": position_constraint(record.q[during], limits.lower, limits.upper),
         "speed": float(np.max(np.abs(record.v[during]) / limits.velocity) - 1),

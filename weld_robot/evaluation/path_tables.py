@@ -284,19 +284,11 @@ class FlexTables:
         w = w.reshape(w.shape + (1,) * (table.ndim - 1))
         return (1 - w) * table[i] + w * table[i + 1]
 
-    def _per_unit(self, table: np.ndarray, s, sd, sdd, at=None) -> np.ndarray:
-        """table (k, 3, m) at path states (N,), times [sddot, sdot^2, sdot]: (N, m)."""
-        L = self._lerp(table, self.grid.locate(s) if at is None else at)
-        return L[:, 0] * sdd[:, None] + L[:, 1] * (sd * sd)[:, None] + L[:, 2] * sd[:, None]
-
-    def load(self, s, sd, sdd, at=None) -> np.ndarray:
-        """Load on y (N, m) at path states (N,): f_1 sddot + f_2 sdot^2 + f_3 sdot (``at``: the
-        states' location in the grid, when known)."""
-        return self._per_unit(self.loads, s, sd, sdd, at)
-
     def static_response(self, s, sd, sdd, at=None) -> np.ndarray:
-        """The quasi-static y_s (N, m) at path states (N,)."""
-        return self._per_unit(self.static, s, sd, sdd, at)
+        """The quasi-static y_s (N, m) at path states (N,) (``at``: their location in the grid,
+        when known)."""
+        L = self._lerp(self.static, self.grid.locate(s) if at is None else at)
+        return L[:, 0] * sdd[:, None] + L[:, 1] * (sd * sd)[:, None] + L[:, 2] * sd[:, None]
 
     def initial_state(self, s, sd, sdd) -> np.ndarray:
         """At rest relative to the quasi-static response of path states (N,): (N, 3m)."""

@@ -26,10 +26,6 @@ import numpy as np
 SETTLING_TOLERANCE_MM = 1e-3        # 1 um
 
 
-def _trapezoid(y: np.ndarray, t: np.ndarray) -> float:
-    return float(np.sum(0.5 * (y[1:] + y[:-1]) * np.diff(t)))
-
-
 def window_rms_peak(t: np.ndarray, d: np.ndarray, t0: float, t1: float) -> tuple[float, float]:
     """RMS (trapezoidal, over [t0, t1]) and peak of d (m,) sampled at t (m,), the window's ends
     interpolated; (nan, nan) for an empty window."""
@@ -38,7 +34,7 @@ def window_rms_peak(t: np.ndarray, d: np.ndarray, t0: float, t1: float) -> tuple
     inside = (t > t0) & (t < t1)
     tw = np.r_[t0, t[inside], t1]
     dw = np.r_[np.interp(t0, t, d), d[inside], np.interp(t1, t, d)]
-    return float(np.sqrt(_trapezoid(dw**2, tw) / (t1 - t0))), float(dw.max())
+    return float(np.sqrt(np.trapezoid(dw**2, tw) / (t1 - t0))), float(dw.max())
 
 
 def cruise_window(cruise: tuple[float, float] | None, duration: float) -> dict:

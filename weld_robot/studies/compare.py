@@ -11,7 +11,7 @@ from weld_robot import paper
 from weld_robot.evaluation.evaluator import CandidateEvaluator
 from weld_robot.studies.files import write_json
 from weld_robot.studies.plotting import plt, save
-from weld_robot.trajectory.profiles import DoubleS, Quintic, Shaped, zv_shaper
+from weld_robot.trajectory.profiles import DoubleS, Quintic
 
 
 SWEEP_HZ = tuple(np.round(np.arange(3.0, 12.01, 0.25), 2))   # first modes of the stiffness sweep: the
@@ -47,8 +47,8 @@ def compare(ev: CandidateEvaluator, scheme_b: dict, upper: list[float], out_dir:
     laws = {
         "dual_s_B": b,
         "quintic": Quintic(0.0, ev.length, b.duration),
-        "dual_s_B_zv": Shaped(b, *zv_shaper(f1, zeta)),
-        "dual_s_B_zvd": Shaped(b, *zv_shaper(f1, zeta, derivative=True)),
+        "dual_s_B_zv": ev.law("zv_double_s", *x),
+        "dual_s_B_zvd": ev.law("zvd_double_s", *x),
         "time_optimal_upper_bounds": DoubleS(0.0, ev.length, *upper),
         "synced_B_limits": ev.law("synced_double_s", *x),
         "synced_at_B_duration": at_duration(lambda k: ev.law("synced_double_s", *(k * np.array(x))), b.duration),

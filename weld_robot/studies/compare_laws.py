@@ -23,8 +23,8 @@ from pathlib import Path
 import numpy as np
 
 from weld_robot.evaluation.evaluator import CandidateEvaluator
-from weld_robot.evaluation.fidelity import choose_settings, corner_laws, settings_for
-from weld_robot.optimisation.problem import DURATION_FAMILIES, VIBRATION, ProblemSpec, family_law
+from weld_robot.evaluation.fidelity import settings_for
+from weld_robot.optimisation.problem import DURATION_FAMILIES, ProblemSpec, family_law
 from weld_robot.optimisation.run import ObjectiveFrame, RunSettings
 from weld_robot.studies.files import write_json
 from weld_robot.studies.optimisation_report import objective_names, optimise, pick_schemes
@@ -65,13 +65,8 @@ class CompareSettings:
 def regime_settings(cs: CompareSettings, regime: str, vibration: str, log=print):
     """The fast diagram's settings for every family of a regime and vibration objective: the
     guard at all their corners; returns (settings, what it measured)."""
-    ev = CandidateEvaluator(cs.scenario)
-    ev = ev.with_settings(dc.replace(ev.settings, log_every=1, stepped=None))
-    laws = []
-    for fam in cs.families:
-        lo, hi = ProblemSpec(scenario=cs.scenario, law=fam, **cs.bounds(regime)).bounds()
-        laws += corner_laws(ev, lo, hi, fam)
-    chosen, measured = choose_settings(ev, laws, keys=("Ob1_s", "Ob2_J", VIBRATION[vibration]))
+    chosen, measured = settings_for(*(ProblemSpec(scenario=cs.scenario, law=fam, vibration=vibration,
+                                                  **cs.bounds(regime)) for fam in cs.families))
     log(f"{regime} / {vibration}: {chosen.flex_step * 1e3:g} ms step, {chosen.stepped or 'all'} coordinates stepped")
     return chosen, measured
 
@@ -126,6 +121,7 @@ def compare_laws(cs: CompareSettings, out_dir: str | Path, log=print) -> dict:
     and laws.png; return laws.json's content."""
     out_dir = Path(out_dir)
     result = {"settings": dc.asdict(cs), "window": WINDOW, "regimes": {}}
+    base = CandidateEvaluator(cs.scenario)           # the path tables, once; each setting re-tabulates
     for regime in cs.regimes:
         bounds = cs.bounds(regime)
         # scheme B: the paper's rule on the dual-S's Eq 57 front
@@ -136,7 +132,9 @@ def compare_laws(cs: CompareSettings, out_dir: str | Path, log=print) -> dict:
         res = optimise(RunSettings(pop=cs.pop, gen=cs.gen, seed=cs.seed, workers=cs.workers, spec=spec),
                        runs / "double_s-eq57", log=log)
         x_B = res["X"][pick_schemes(res)["B"]].tolist()
-        reg = {"bounds": [b.tolist() for b in spec.bounds()], "scheme_B": {"x": x_B}, "objectives": {}}
+        T_B = family_law(base, "double_s", x_B).duration
+        reg = {"bounds": [b.tolist() for b in spec.bounds()], "scheme_B": {"x": x_B, "duration_s": T_B},
+               "objectives": {}}
         for vib in METRICS:
             settings, measured = regime_settings(cs, regime, vib, log)
             runs_v, frames = {}, []
@@ -149,8 +147,6 @@ def compare_laws(cs: CompareSettings, out_dir: str | Path, log=print) -> dict:
             frame = common_frame(frames)
             frame2 = ObjectiveFrame((frame.ideal[0], frame.ideal[2]), (frame.nadir[0], frame.nadir[2]))
             frame_log = ObjectiveFrame((frame.ideal[0], _log(frame.ideal[2])), (frame.nadir[0], _log(frame.nadir[2])))
-            ev = CandidateEvaluator(cs.scenario, settings=settings)
-            T_B = family_law(ev, "double_s", x_B).duration
             fams = {}
             for fam, r in runs_v.items():
                 X, F = _front(r)
@@ -164,8 +160,9 @@ def compare_laws(cs: CompareSettings, out_dir: str | Path, log=print) -> dict:
                                       "guard_measured": measured,
                                       "frame": {"ideal": frame.ideal, "nadir": frame.nadir},
                                       "families": fams}
-            reg["scheme_B"] |= {"duration_s": T_B, "evaluator": dc.asdict(settings)}
-        reg["at_scheme_B"] = at_scheme_b(ev, cs.families, x_B)
+        # every family at B, on the last objective's evaluator (the residual's: it simulates the hold)
+        reg["scheme_B"]["evaluator"] = dc.asdict(settings)
+        reg["at_scheme_B"] = at_scheme_b(base.with_settings(settings), cs.families, x_B)
         reg["verdict"] = verdict(regime, reg)
         result["regimes"][regime] = reg
         log(reg["verdict"])

@@ -319,6 +319,12 @@ def _taylor(self: PiecewiseProfile, t: float, probe: float) -> np.ndarray:
 PiecewiseProfile.taylor = _taylor
 
 
+def _integral(coeffs: np.ndarray, tau: float) -> float:
+    """int_0^tau of the polynomial with ascending coefficients ``coeffs``."""
+    powers = np.arange(1, len(coeffs) + 1)
+    return float(np.sum(coeffs / powers * tau ** powers))
+
+
 class Averaged(PiecewiseProfile):
     """A law averaged over a sliding window: q(t) = 1/W int_{t-W}^{t} base(tau) dtau.
 
@@ -334,9 +340,7 @@ class Averaged(PiecewiseProfile):
         self.base, self.width = base, float(width)
         self.q0, self.q1, self.v0, self.v1 = base.q0, base.q1, 0.0, 0.0
         b, c = base.breaks, base.coeffs
-        n = c.shape[1]
-        powers = np.arange(1, n + 1)
-        seg_int = np.array([np.sum(ck / powers * (b1 - b0) ** powers) for ck, b0, b1 in zip(c, b[:-1], b[1:])])
+        seg_int = [_integral(ck, b1 - b0) for ck, b0, b1 in zip(c, b[:-1], b[1:])]
         self._Q = np.r_[0.0, np.cumsum(seg_int)]                      # int_{b0}^{b_k} base
         W = self.width
         breaks = np.unique(np.concatenate([b, b + W]))
@@ -356,9 +360,7 @@ class Averaged(PiecewiseProfile):
             Qt, q_taylor = self._Q[-1] + base.q1 * (t - b[-1]), np.r_[base.q1, np.zeros(base.coeffs.shape[1] - 1)]
         else:
             k = int(np.clip(np.searchsorted(b, probe, side="right") - 1, 0, len(base.coeffs) - 1))
-            ck = base.coeffs[k]
-            powers = np.arange(1, len(ck) + 1)
-            Qt = self._Q[k] + float(np.sum(ck / powers * (t - b[k]) ** powers))
+            Qt = self._Q[k] + _integral(base.coeffs[k], t - b[k])
             q_taylor = base.taylor(t, probe)
         return np.r_[Qt, q_taylor / np.arange(1, len(q_taylor) + 1)]
 
