@@ -3,7 +3,9 @@
 Measures, on this machine: the experiments' candidate diagram one at a time and as a batch, the
 reference diagram (unless --skip-reference), the optimiser's throughput (its settings, its
 process pool), the exhaustive grid over the bounds, and the paper's full run (population 50,
-50 generations, seed 1) held to the grid's front.  Prints, last and in this order:
+50 generations, seed 1) held to the grid's front, and the scale that holding has: the fraction
+of the grid front's hypervolume that as many points of it as the run's final front reach
+(chosen greedily).  Prints, last and in this order:
 
     batched: K candidates/s
     exhaustive 30^3 grid: N s
@@ -94,9 +96,11 @@ def main() -> None:
         if args.out is None:
             shutil.rmtree(out)
     print(f"full run: {res['n_eval']} evaluations on {args.workers} workers, settings {spec.settings}")
+    sub = held["grid_subset_of_final_size"]
     print(f"exhaustive front: {held['grid_front_size']} points; the run's final front {held['final_front']['points']} "
           f"points; every evaluation's front {held['every_evaluation']['points']} points, "
-          f"hypervolume fraction {held['every_evaluation']['fraction']:.3f}")
+          f"hypervolume fraction {held['every_evaluation']['fraction']:.3f}; the best {sub['points']} points "
+          f"of the exhaustive front (greedy) reach {sub['fraction']:.3f}")
     print(f"batched: {rate:.0f} candidates/s")
     print(f"exhaustive {args.grid}^3 grid: {grid_s:.1f} s")
     print(f"hypervolume vs exhaustive front: {held['final_front']['fraction']:.3f}")

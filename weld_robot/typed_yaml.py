@@ -20,6 +20,9 @@ from pathlib import Path
 import yaml
 from pydrake.common.yaml import yaml_load_typed
 
+# libyaml's safe loader where PyYAML was built with it (ten times faster), else PyYAML's own
+_SAFE_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+
 
 def _optional_inner(hint):
     """X for Optional[X] (or X | None), else None."""
@@ -126,7 +129,7 @@ def load_typed(schema: type, path: str | Path, what: str = "file"):
     if not path.is_file():
         raise ValueError(f"{what} {path} does not exist")
     try:
-        raw = yaml.safe_load(path.read_text())
+        raw = yaml.load(path.read_text(), Loader=_SAFE_LOADER)
     except yaml.YAMLError as err:
         raise ValueError(f"{path}: not valid YAML ({str(err).splitlines()[0]})") from None
     try:

@@ -37,3 +37,13 @@ def test_fast_diagrams_match_the_reference_diagram(evaluator):
         np.testing.assert_allclose(fast["peak_motor_torque_Nm"], ref["peak_motor_torque_Nm"], rtol=1e-3)
         assert quick["Ob2_J"] == pytest.approx(ref["Ob2_J"], rel=0.01)
         assert quick["Ob3_mm"] == pytest.approx(ref["Ob3_mm"], rel=0.01)
+
+
+def test_the_guard_chooses_the_optimisers_settings_for_the_papers_problem():
+    """OPTIMISATION is what the step-halving guard and the reduced-versus-full check choose for
+    the paper's problem (Eq 57 at the bounds' corners), and what they measured is within 0.5 %."""
+    from weld_robot.evaluation.fidelity import OPTIMISATION, settings_for
+    from weld_robot.optimisation.problem import ProblemSpec
+    chosen, measured = settings_for(ProblemSpec())
+    assert chosen == OPTIMISATION
+    assert measured and all(0 <= change <= 0.005 for change in measured.values())

@@ -286,6 +286,8 @@ def test_exhaustive_front_and_the_optimisation_held_to_it(tmp_path):
     assert json.loads((tmp_path / "o" / "frame.json").read_text()) == frame     # one frame
     assert held["hypervolume_exhaustive"] == pytest.approx(json.loads((g / "grid.json").read_text())["hypervolume"])
     assert 0 < held["final_front"]["fraction"] <= held["every_evaluation"]["fraction"]
+    sub = held["grid_subset_of_final_size"]         # as many points of the grid front, chosen greedily
+    assert sub["points"] == held["final_front"]["points"] and 0 < sub["fraction"] <= 1 + 1e-12
     # a grid of another problem is refused in one line, before the run
     r = run("optimize_trajectory.py", "--pop", "6", "--gen", "2", "--workers", "1", "--exhaustive", "g",
             "--upper", "0.05", "0.04", "0.05", "--out", "o2", cwd=tmp_path)

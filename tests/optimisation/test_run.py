@@ -34,6 +34,21 @@ def test_tiny_nsga2_end_to_end_and_deterministic(tmp_path):
     assert len(a["history"]) == 3 and len(a["evaluations"]) == 24
 
 
+def test_the_evaluations_are_what_each_generation_evaluated(tmp_path):
+    """One row per evaluation, with the generation that evaluated it: generation 1 the initial
+    population, then each generation's offspring (never the survivors again); every individual of
+    the final population is among them, with its objectives."""
+    r = run_nsga2(tiny(gen=4), tmp_path, log=quiet)
+    rows = r["evaluations"]
+    assert len(rows) == r["n_eval"] == 32
+    assert [sum(e["generation"] == g for e in rows) for g in (1, 2, 3, 4)] == [8, 8, 8, 8]
+    X = np.array([e["X"] for e in rows])
+    assert len(np.unique(X, axis=0)) == len(X)
+    for x, f in zip(r["X"], r["F"]):
+        k = int(np.flatnonzero(np.all(X == x, axis=1))[0])
+        np.testing.assert_array_equal(rows[k]["F"], f)
+
+
 @pytest.mark.parametrize("workers, batch", [(2, None), (1, 3), (2, 5)])
 def test_same_front_whatever_the_workers_or_the_batch_size(tmp_path, workers, batch):
     ref = run_nsga2(tiny(), tmp_path / "ref", log=quiet)

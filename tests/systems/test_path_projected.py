@@ -7,7 +7,8 @@ from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource, LogVectorOutput
 
 from weld_robot.flex.modal import natural_modes
-from weld_robot.systems.path_projected import PathProjectedRobot, ReducedFlexibleStructure
+from weld_robot.systems.diagrams import add_parts
+from weld_robot.systems.path_projected import RIGID_PARTS, TORCH_PARTS, PathProjectedRobot, ReducedFlexibleStructure
 from weld_robot.systems.path_timing import add_path_timing
 from weld_robot.trajectory.profiles import DoubleS
 
@@ -18,11 +19,11 @@ def test_path_projected_robot_is_the_robot_on_the_path(evaluator):
     ev = evaluator
     law = DoubleS(0.0, ev.length, 0.044, 0.037, 0.045)
     b = DiagramBuilder()
-    path = add_path_timing(b, [law], law.duration)
+    path = add_path_timing(b, [law])
     robot = b.AddSystem(PathProjectedRobot(ev.tables.rigid, 1))
-    for name, port in path.items():
-        b.Connect(port, robot.GetInputPort(name))
-    logs = {n: LogVectorOutput(robot.GetOutputPort(n), b, 0.25) for n in PathProjectedRobot.QUANTITIES}
+    b.Connect(path["path_state"], robot.GetInputPort("path_state"))
+    parts = add_parts(b, "rigid_motion_parts", robot.GetOutputPort("rigid_motion"), RIGID_PARTS)
+    logs = {n: LogVectorOutput(port, b, 0.25) for n, port in parts.items()}
     logs["s"] = LogVectorOutput(path["s"], b, 0.25)
     logs["sdot"] = LogVectorOutput(path["sdot"], b, 0.25)
     sim = Simulator(b.Build())
@@ -54,9 +55,9 @@ def test_reduced_structure_rings_at_the_full_models_first_mode(evaluator):
     y0 = np.linalg.lstsq(V, phi[:, 0] * 1e-3, rcond=None)[0]         # 1e-3 of the mass-normalised mode
     b = DiagramBuilder()
     flex = b.AddSystem(ReducedFlexibleStructure(ft, 1))
-    for name, value in (("s", L), ("sdot", 0.0), ("sddot", 0.0)):
-        b.Connect(b.AddSystem(ConstantVectorSource([value])).get_output_port(), flex.GetInputPort(name))
-    log = LogVectorOutput(flex.GetOutputPort("torch_vibration"), b, ft.step)
+    b.Connect(b.AddSystem(ConstantVectorSource([L, 0.0, 0.0])).get_output_port(), flex.GetInputPort("path_state"))
+    parts = add_parts(b, "torch_parts", flex.GetOutputPort("torch"), TORCH_PARTS)
+    log = LogVectorOutput(parts["torch_vibration"], b, ft.step)
     sim = Simulator(b.Build())
     sim.Initialize()
     ctx = flex.GetMyMutableContextFromRoot(sim.get_mutable_context())

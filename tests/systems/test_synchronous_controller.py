@@ -16,11 +16,10 @@ from conftest import P0, PF
 
 def run_controller(dyn, law, path, q0, config, t_end, log_period=None):
     b = DiagramBuilder()
-    timing = add_path_timing(b, [law], t_end)
+    timing = add_path_timing(b, [law])
     pp = b.AddSystem(PosePath(path))
     ctl = b.AddSystem(SynchronousController(dyn.arm, config, q0))
-    for name, port in timing.items():
-        b.Connect(port, pp.GetInputPort(name))
+    b.Connect(timing["path_state"], pp.GetInputPort("path_state"))
     for name in ("X_WE_desired", "V_WE_desired", "A_WE_desired"):
         b.Connect(pp.GetOutputPort(name), ctl.GetInputPort(name))
     period = log_period or config.period

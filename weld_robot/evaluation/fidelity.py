@@ -19,7 +19,7 @@ from weld_robot.evaluation.evaluator import CandidateEvaluator, EvaluatorSetting
 
 # what the optimiser uses on the paper's task (Eq 57): chosen by choose_settings and held by
 # tests/evaluation/test_fidelity.py
-OPTIMISATION = EvaluatorSettings(flex_step=0.04, log_every=1, stepped=16)
+OPTIMISATION = EvaluatorSettings(flex_step=0.04, log_every=1, stepped=8)
 
 
 def corner_laws(ev: CandidateEvaluator, lower, upper, law: str = "double_s") -> list:

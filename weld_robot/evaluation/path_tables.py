@@ -87,21 +87,32 @@ class RigidTables:
     motor_rate: np.ndarray   # (k, n) motor rad/s per m/s
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "_rows", np.stack([self.q, self.q1, self.q2, self.tau_a, self.tau_b,
-                                                    self.tau_d, self.tau_g, self.motor_rate], axis=1))
         object.__setattr__(self, "grid", Grid(self.s))
+        # the motion as one product per step: [q, v, a, tau, omega] (5n) = [1, sdot, sddot, sdot^2]
+        # (4) times these coefficients, linear in s between grid points: a table (k - 1, 8, 5n)
+        # of each segment's start values and their change over it, weighted by [u, w u]
+        z = np.zeros_like(self.q)
+        coef = np.stack([np.concatenate(c, axis=1) for c in (
+            (self.q, z, z, self.tau_g, z),                       # times 1
+            (z, self.q1, z, self.tau_d, self.motor_rate),        # times sdot
+            (z, z, self.q1, self.tau_a, z),                      # times sddot
+            (z, z, self.q2, self.tau_b, z))], axis=1)            # times sdot^2
+        object.__setattr__(self, "_coef", np.concatenate([coef[:-1], np.diff(coef, axis=0)], axis=1))
+
+    def motion_array(self, s, sd, sdd) -> np.ndarray:
+        """[q, v, a, motor_torque, motor_power] (N, 5, n) at path states s, sd, sdd (N,) (see
+        :class:`RigidMotion` for the units)."""
+        s, sd, sdd = (np.atleast_1d(np.asarray(x, float)) for x in (s, sd, sdd))
+        i, w = self.grid.locate(s)
+        u = np.stack([np.ones_like(sd), sd, sdd, sd * sd], axis=1)
+        U = np.concatenate([u, w[:, None] * u], axis=1)[:, None, :]          # (N, 1, 8)
+        out = np.matmul(U, self._coef[i])[:, 0].reshape(len(s), 5, -1)
+        out[:, 4] = motor_power(out[:, 3], out[:, 4])                       # omega -> power
+        return out
 
     def motion(self, s, sd, sdd) -> RigidMotion:
         """The rigid motion at path states s, sd, sdd (N,) m, m/s, m/s^2 (or scalars)."""
-        s, sd, sdd = (np.atleast_1d(np.asarray(x, float)) for x in (s, sd, sdd))
-        i, w = self.grid.locate(s)
-        w = w[:, None, None]
-        rows = (1 - w) * self._rows[i] + w * self._rows[i + 1]
-        q, q1, q2, ta, tb, td, tg, mr = (rows[:, k] for k in range(8))
-        sd_, sdd_ = sd[:, None], sdd[:, None]
-        sd2 = sd_ * sd_
-        tau = ta * sdd_ + tb * sd2 + td * sd_ + tg
-        return RigidMotion(q, q1 * sd_, q1 * sdd_ + q2 * sd2, tau, motor_power(tau, mr * sd_))
+        return RigidMotion(*np.moveaxis(self.motion_array(s, sd, sdd), 1, 0))
 
 
 # quintic Hermite basis on u in [0, 1] (rows: p0, h m0, h^2 a0, p1, h m1, h^2 a1; columns: u^0..u^5)
@@ -158,9 +169,8 @@ def rigid_tables(dyn: RobotDynamics, path, q_start: np.ndarray, grid: int = 401)
     to_motor = lambda tau: motor_torque(tau, dyn.G_inv_T, dyn.ratio)
     a, b, d, g = [], [], [], []
     for qk, dq, ddq in zip(q, q1, q2):
-        dyn.set_state(ctx, qk)
-        tau0 = dyn.joint_torques(ctx, z, gravity=False, damping=False)   # zero at rest
-        a.append(to_motor(dyn.joint_torques(ctx, dq, gravity=False, damping=False) - tau0))
+        dyn.set_state(ctx, qk)                                           # at rest: the torques are
+        a.append(to_motor(dyn.joint_torques(ctx, dq, gravity=False, damping=False)))   # M q' exactly
         d.append(to_motor(dyn.damping @ dq))
         g.append(to_motor(dyn.joint_torques(ctx, z, gravity=True, damping=False)))
         dyn.set_state(ctx, qk, dq)
@@ -268,27 +278,40 @@ class FlexTables:
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "grid", Grid(self.s))
-        # the step as one table [Phi | R] (k, 2m, 3m) and its differences along s: one gather
-        # and one product per step (what the optimiser's time goes to)
-        step = np.concatenate([self.phi, self.ramp], axis=2)
-        object.__setattr__(self, "_step", step)
-        object.__setattr__(self, "_dstep", np.diff(step, axis=0))
+        # every per-step table as its segments' start values and their change over the segment
+        # (k - 1, ...), so that one gather and one product per table do a step (what the
+        # optimiser's time goes to): the step [Phi | R] stacked over its change (4m, 3m); the
+        # quasi-static y_s per [u, w u] (6, m), u = [sddot, sdot^2, sdot]; the torch's
+        # [quasi-static per u | per y | static gravity] over [v, w v], v = [u, e_y, 1] (6, 2(m + 4))
+        seg = lambda t: np.concatenate([t[:-1], np.diff(t, axis=0)], axis=1)
+        object.__setattr__(self, "_step", seg(np.concatenate([self.phi, self.ramp], axis=2)))
+        object.__setattr__(self, "_static", seg(self.static))
+        torch = np.concatenate([self.quasi_static, self.torch, self.torch_static[:, :, None]], axis=2)
+        object.__setattr__(self, "_torch", np.concatenate([torch[:-1], np.diff(torch, axis=0)], axis=2))
+        # which of v's parts each torch output sums: quasi-static (u), vibration (u, e_y), total (all)
+        m = self.r
+        parts = np.array([[1, 1, 1]] * 3 + [[0, 1, 1]] * m + [[0, 0, 1]], float)
+        object.__setattr__(self, "_parts", np.tile(parts, (2, 1)))
 
     @property
     def r(self) -> int:
         """Stepped coordinates m."""
         return self.loads.shape[2]
 
-    def _lerp(self, table: np.ndarray, at) -> np.ndarray:
-        i, w = at
-        w = w.reshape(w.shape + (1,) * (table.ndim - 1))
-        return (1 - w) * table[i] + w * table[i + 1]
+    def locate(self, s) -> tuple[np.ndarray, np.ndarray]:
+        """Segment indices and weights (N,) of path positions s (N,) in the tables' grid."""
+        return self.grid.locate(s)
+
+    @staticmethod
+    def _weighted(u: np.ndarray, w: np.ndarray) -> np.ndarray:
+        return np.concatenate([u, w[:, None] * u], axis=1)
 
     def static_response(self, s, sd, sdd, at=None) -> np.ndarray:
         """The quasi-static y_s (N, m) at path states (N,) (``at``: their location in the grid,
         when known)."""
-        L = self._lerp(self.static, self.grid.locate(s) if at is None else at)
-        return L[:, 0] * sdd[:, None] + L[:, 1] * (sd * sd)[:, None] + L[:, 2] * sd[:, None]
+        i, w = self.locate(s) if at is None else at
+        U = self._weighted(np.stack([sdd, sd * sd, sd], axis=1), w)
+        return np.matmul(U[:, None, :], self._static[i])[:, 0]
 
     def initial_state(self, s, sd, sdd) -> np.ndarray:
         """At rest relative to the quasi-static response of path states (N,): (N, 3m)."""
@@ -296,31 +319,36 @@ class FlexTables:
         ys = self.static_response(s, sd, sdd)
         return np.concatenate([np.zeros((len(s), 2 * self.r)), ys], axis=1)
 
-    def advance(self, state: np.ndarray, s1, sd1, sdd1) -> np.ndarray:
-        """One step of every candidate to its path state 1 (N,): the new state (N, 3m)."""
+    def advance(self, state: np.ndarray, s1, sd1, sdd1, at=None) -> np.ndarray:
+        """One step of every candidate to its path state 1 (N,): the new state (N, 3m)
+        (``at``: the path positions' location in the grid, when known)."""
         m = self.r
-        at = self.grid.locate(s1)
-        ys1 = self.static_response(s1, sd1, sdd1, at)
+        i, w = self.locate(s1) if at is None else at
+        ys1 = self.static_response(s1, sd1, sdd1, (i, w))
         z = state.copy()
         z[:, 2 * m:] -= ys1                                               # [e_0; y_s0 - y_s1]
-        i, w = at
-        z = z[:, :, None]
-        e1 = (np.matmul(self._step[i], z) + w[:, None, None] * np.matmul(self._dstep[i], z))[:, :, 0]
-        return np.concatenate([e1, ys1], axis=1)
+        P = np.matmul(self._step[i], z[:, :, None])[:, :, 0]               # (N, 4m): [Phi|R] z, its change
+        return np.concatenate([P[:, :2 * m] + w[:, None] * P[:, 2 * m:], ys1], axis=1)
 
     def coordinates(self, state: np.ndarray) -> np.ndarray:
         """The motion-induced Ritz coordinates y (N, m) of states (N, 3m)."""
         m = self.r
         return state[:, :m] + state[:, 2 * m:]
 
+    def torch_array(self, state: np.ndarray, s, sd, sdd, at=None) -> np.ndarray:
+        """[total, motion-induced, quasi-static motion-induced] torch elastic displacement
+        (N, 3, 6) [m; rad] of states (N, 3m) at path states (N,)."""
+        i, w = self.locate(s) if at is None else at
+        v = np.concatenate([np.stack([sdd, sd * sd, sd], axis=1), state[:, :self.r],
+                            np.ones((len(w), 1))], axis=1)
+        Z = self._weighted(v, w)[:, :, None] * self._parts                 # (N, 2(m + 4), 3)
+        return np.matmul(self._torch[i], Z)[:, :, ::-1].transpose(0, 2, 1)
+
     def torch_parts(self, state: np.ndarray, s, sd, sdd, at=None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(total, motion-induced, quasi-static motion-induced) torch elastic displacement
-        (N, 6) [m; rad] of states (N, 3m) at path states (N,)."""
-        at = self.grid.locate(s) if at is None else at
-        u = np.stack([sdd, sd * sd, sd], axis=1)[:, :, None]
-        quasi = np.matmul(self._lerp(self.quasi_static, at), u)[:, :, 0]
-        vib = quasi + np.matmul(self._lerp(self.torch, at), state[:, :self.r, None])[:, :, 0]
-        return vib + self._lerp(self.torch_static, at), vib, quasi
+        (N, 6) each [m; rad] of states (N, 3m) at path states (N,)."""
+        out = self.torch_array(state, s, sd, sdd, at)
+        return out[:, 0], out[:, 1], out[:, 2]
 
     def static_torch(self, s: np.ndarray, reduced: bool = True) -> np.ndarray:
         """Torch static deflection under gravity (m, 6) at path positions s (m,)."""

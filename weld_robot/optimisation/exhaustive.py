@@ -37,6 +37,25 @@ def front_indices(F: np.ndarray, G: np.ndarray) -> np.ndarray:
     return feas[find_non_dominated(F[feas])] if feas.size else feas
 
 
+def greedy_subset(F: np.ndarray, frame: ObjectiveFrame, k: int) -> tuple[np.ndarray, float]:
+    """k rows of F (m, 3) chosen one at a time, each the one that adds the most hypervolume in
+    ``frame``: their indices (k,) and hypervolume.  What a front of k points can reach of F's
+    hypervolume is at least this (hypervolume is submodular, so greedy is within 1 - 1/e of the
+    best k-subset, and in practice close to it)."""
+    F = np.atleast_2d(np.asarray(F, float))
+    if not 1 <= k <= len(F):
+        raise ValueError(f"subset of k = {k} points from a front of {len(F)}: 1 <= k <= {len(F)}")
+    chosen: list[int] = []
+    rest = list(range(len(F)))
+    hv = 0.0
+    for _ in range(k):
+        gains = [frame.hypervolume(F[chosen + [j]]) for j in rest]
+        best = int(np.argmax(gains))
+        hv = gains[best]
+        chosen.append(rest.pop(best))
+    return np.array(chosen), hv
+
+
 def exhaustive_front(spec: ProblemSpec, n: int, out_dir: str | Path, workers: int = 2,
                      scheduler: str | None = None, batch: int = 25,
                      log: Callable[[str], None] = print) -> dict:

@@ -165,13 +165,19 @@ def feasible_front(F: np.ndarray, G: np.ndarray) -> np.ndarray:
     return F[np.all(G <= 0, axis=1)]
 
 
+def evaluation_rows(block: dict) -> list[dict]:
+    """One dict per individual (generation, X, F, G, status) of a generation's block of arrays."""
+    return [{"generation": block["generation"], "X": x, "F": f, "G": g, "status": st}
+            for x, f, g, st in zip(block["X"], block["F"], block["G"], block["status"])]
+
+
 def run_nsga2(run: RunSettings, out_dir: str | Path, log: Callable[[str], None] = print,
               on_generation: Callable[[dict], None] | None = None) -> dict:
     """Run (or resume) the optimisation in ``out_dir`` (``checkpoint.pkl``).
 
     ``on_generation(state)`` is called after each generation's checkpoint, with ``history``
-    (one row per generation), ``evaluations`` (every individual of every generation), ``frame``
-    and ``pop``.  Returns the final front's arrays, the history, the evaluations and the frame.
+    (one row per generation), ``evaluations`` (every individual evaluated, with the generation
+    that evaluated it), ``frame`` and ``pop`` (the surviving population).  Returns the final front's arrays, the history, the evaluations and the frame.
     """
     run.spec.bounds()                               # a bad scenario or bounds: refused before any file
     out_dir = Path(out_dir)
@@ -182,13 +188,16 @@ def run_nsga2(run: RunSettings, out_dir: str | Path, log: Callable[[str], None] 
         problem = WeldTrajectoryProblem(run.spec, runner)
         if ckpt.exists():
             state = pickle.loads(ckpt.read_bytes())
+            if "blocks" not in state:
+                raise ValueError(f"{ckpt} was written by an older version of weld_robot (it keeps no "
+                                 "evaluation blocks); use another --out or delete it")
             if state["key"] != key:
                 k = state["key"]
                 raise ValueError(f"{ckpt} is a run with pop={k['pop']}, seed={k['seed']}, gen={k['gen']} "
                                  f"(law {k['spec'].law}, vibration {k['spec'].vibration}); use another "
                                  "--out or the same settings")
-            algorithm, history, evaluations, frame = (state[k] for k in ("algorithm", "history",
-                                                                         "evaluations", "frame"))
+            algorithm, history, blocks, frame = (state[k] for k in ("algorithm", "history", "blocks", "frame"))
+            evaluations = [row for block in blocks for row in evaluation_rows(block)]
             algorithm.problem = problem
             algorithm.evaluator.n_eval = state["n_eval"]
             log(f"resuming after generation {algorithm.n_gen - 1} ({state['n_eval']} evaluations) in {out_dir}")
@@ -197,7 +206,7 @@ def run_nsga2(run: RunSettings, out_dir: str | Path, log: Callable[[str], None] 
             algorithm = make_algorithm(run.pop)
             algorithm.setup(problem, termination=get_termination("n_gen", run.gen), seed=run.seed,
                             verbose=False)
-            history, evaluations = [], []
+            history, blocks, evaluations = [], [], []
             log(f"hypervolume frame (from the bounds' corners): ideal {np.round(frame.ideal, 6).tolist()}, "
                 f"nadir {np.round(frame.nadir, 6).tolist()}, reference {HV_REFERENCE}")
         t_start = time.time()
@@ -217,9 +226,13 @@ def run_nsga2(run: RunSettings, out_dir: str | Path, log: Callable[[str], None] 
             history.append({"generation": done, "evaluations": algorithm.evaluator.n_eval,
                             "feasible": int(feas.sum()), "front_size": len(front),
                             "hypervolume": hv, "elapsed_s": elapsed})
-            evaluations += [{"generation": done, "X": ind.X, "F": ind.F, "G": ind.G,
-                             "status": ind.get("status") or "ok"} for ind in pop]
-            blob = pickle.dumps({"algorithm": algorithm, "history": history, "evaluations": evaluations,
+            # what this generation evaluated (its offspring; at generation 1 the initial population),
+            # kept as one block of arrays so that the checkpoint stays quick to write
+            off = algorithm.off
+            blocks.append({"generation": done, "X": off.get("X"), "F": off.get("F"), "G": off.get("G"),
+                           "status": [st or "ok" for st in off.get("status")]})
+            evaluations += evaluation_rows(blocks[-1])
+            blob = pickle.dumps({"algorithm": algorithm, "history": history, "blocks": blocks,
                                  "frame": frame, "key": key, "n_eval": algorithm.evaluator.n_eval})
             write_atomic(ckpt, blob)
             if on_generation is not None:

@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 
 from weld_robot.evaluation.objectives import CONSTRAINTS
-from weld_robot.optimisation.exhaustive import front_indices
+from weld_robot.optimisation.exhaustive import front_indices, greedy_subset
 from weld_robot.optimisation.problem import ProblemSpec
 from weld_robot.optimisation.run import ObjectiveFrame
 from weld_robot.studies.files import write_csv, write_json
@@ -70,7 +70,9 @@ def against_exhaustive(res: dict, grid_dir: str | Path, vibration: str = "eq57")
     """The NSGA-II run held to the exhaustive grid front, in the optimisation's frame (which must
     be the grid's: the same problem): the hypervolume of its final front (the final population's
     non-dominated feasible points) and of every evaluation's non-dominated feasible points, each
-    also as a fraction of the grid front's.  ``front`` holds the grid front's objectives."""
+    also as a fraction of the grid front's; and, as the scale a front of the final front's size
+    is held to, the fraction that as many points of the grid front reach (greedy subset).
+    ``front`` holds the grid front's objectives."""
     F_grid, frame, objectives = read_front(grid_dir)
     mine = res["frame"]
     if objectives != objective_names(vibration) or not (
@@ -87,6 +89,10 @@ def against_exhaustive(res: dict, grid_dir: str | Path, vibration: str = "eq57")
     for name, F in (("final_front", final), ("every_evaluation", archive)):
         hv = mine.hypervolume(F)
         out[name] = {"points": len(F), "hypervolume": hv, "fraction": hv / hv_grid if hv_grid > 0 else float("nan")}
+    k = min(len(final), len(F_grid))
+    if k and hv_grid > 0:
+        hv = greedy_subset(F_grid, mine, k)[1]
+        out["grid_subset_of_final_size"] = {"points": k, "hypervolume": hv, "fraction": hv / hv_grid}
     return out | {"front": F_grid}
 
 

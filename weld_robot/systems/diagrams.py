@@ -2,9 +2,10 @@
 reference candidate diagram (every stage simulated), and the tracking diagram they share with
 ``track_arc``.  Loggers are added by one helper and named after the ports they log.
 
-    fast:       path_timing -> path_state -> path_projected_robot
-                                           -> flexible_structure (reduced)        -> loggers
-    reference:  path_timing -> path_state -> pose_path -> synchronous_controller
+    fast:       path_timing -> path_projected_robot       -> rigid_motion_parts  -> loggers
+                            -> flexible_structure (reduced) -> torch_parts       -> loggers
+                            -> path_state_parts                                  -> loggers
+    reference:  path_timing -> pose_path -> synchronous_controller
                 -> inverse_dynamics_controller -> plant -> plant_state
                 -> drive_torques, flexible_structure (132 DOF)                   -> loggers
 """
@@ -24,8 +25,9 @@ from weld_robot.robot.kinematics import Arm, load_arm_plant
 from weld_robot.systems.config import SimulationConfig
 from weld_robot.systems.drive_torques import DriveTorques
 from weld_robot.systems.flexible_structure import FlexibleStructure
-from weld_robot.systems.path_projected import PathProjectedRobot, ReducedFlexibleStructure
-from weld_robot.systems.path_timing import add_path_timing
+from weld_robot.systems.path_projected import (RIGID_PARTS, TORCH_PARTS, PathProjectedRobot,
+                                               ReducedFlexibleStructure)
+from weld_robot.systems.path_timing import PATH_PARTS, add_path_timing
 from weld_robot.systems.pose_path import PosePath
 from weld_robot.systems.synchronous_controller import SynchronousController
 
@@ -38,6 +40,14 @@ def add_loggers(builder: DiagramBuilder, ports: dict[str, OutputPort], period: f
         loggers[name] = LogVectorOutput(port, builder, period)
         loggers[name].set_name(f"log_{name}")
     return loggers
+
+
+def add_parts(builder: DiagramBuilder, name: str, port: OutputPort, parts: tuple[str, ...]
+              ) -> dict[str, OutputPort]:
+    """A Demultiplexer (named ``name``) splitting ``port`` into equal ``parts``; their ports by name."""
+    demux = builder.AddNamedSystem(name, Demultiplexer([port.size() // len(parts)] * len(parts)))
+    builder.Connect(port, demux.get_input_port())
+    return {part: demux.get_output_port(k) for k, part in enumerate(parts)}
 
 
 @dc.dataclass
@@ -75,25 +85,25 @@ def log_end_time(duration: float, hold: float, period: float) -> float:
 # -- the fast candidate diagram ------------------------------------------------------------------
 def build_candidate_diagram(*, laws: list, tables, hold: float, log_every: int = 2) -> LoggedDiagram:
     """Wire N candidates (``laws``) over the path tables: ``path_timing`` -> ``path_projected_robot``
-    and ``flexible_structure`` (the reduced structure, stepped every ``tables.flex.step`` s) ->
-    loggers every ``log_every`` steps.  Runs to the longest law plus ``hold``.  Every logged
-    quantity, and ``elastic_coordinates``, is also an output port of the diagram."""
+    and ``flexible_structure`` (the reduced structure, stepped every ``tables.flex.step`` s), their
+    outputs split into one port per quantity (Demultiplexers ``path_state_parts``,
+    ``rigid_motion_parts``, ``torch_parts``) -> loggers every ``log_every`` steps.  Runs to the
+    longest law plus ``hold``.  Every logged quantity, and ``elastic_coordinates``, is also an
+    output port of the diagram."""
     if tables.flex is None:
         raise ValueError("the fast candidate diagram needs path tables with the structure (model given)")
     count = len(laws)
     period = tables.flex.step * log_every
     t_end = max(log_end_time(law.duration, hold, period) for law in laws)
     builder = DiagramBuilder()
-    path = add_path_timing(builder, laws, t_end)
+    path = add_path_timing(builder, laws)
     robot = builder.AddNamedSystem("path_projected_robot", PathProjectedRobot(tables.rigid, count))
     flex = builder.AddNamedSystem("flexible_structure", ReducedFlexibleStructure(tables.flex, count))
-    for name, port in path.items():
-        builder.Connect(port, robot.GetInputPort(name))
-        builder.Connect(port, flex.GetInputPort(name))
-    ports = dict(path)
-    ports.update({name: robot.GetOutputPort(name) for name in PathProjectedRobot.QUANTITIES})
-    ports.update({name: flex.GetOutputPort(name)
-                  for name in ("torch_total", "torch_vibration", "torch_quasi_static")})
+    builder.Connect(path["path_state"], robot.GetInputPort("path_state"))
+    builder.Connect(path["path_state"], flex.GetInputPort("path_state"))
+    ports = {name: path[name] for name in PATH_PARTS}
+    ports |= add_parts(builder, "rigid_motion_parts", robot.GetOutputPort("rigid_motion"), RIGID_PARTS)
+    ports |= add_parts(builder, "torch_parts", flex.GetOutputPort("torch"), TORCH_PARTS)
     loggers = add_loggers(builder, ports, period)
     ports["elastic_coordinates"] = flex.GetOutputPort("elastic_coordinates")
     for name, port in ports.items():            # the diagram's own ports, for diagrams that embed it
@@ -123,7 +133,7 @@ def _add_tracking_loop(builder: DiagramBuilder, *, model_file, frame: str, gravi
     plant.set_name("plant")
     arm = Arm(model_file, frame, gravity=gravity)            # the controller's own model
     n = arm.n
-    path_ports = add_path_timing(builder, [law], t_end)
+    path_ports = add_path_timing(builder, [law])
     pose_path = builder.AddNamedSystem("pose_path", PosePath(path))
     sync = builder.AddNamedSystem("synchronous_controller",
                                   SynchronousController(arm, config.controller, q_start))
@@ -132,8 +142,7 @@ def _add_tracking_loop(builder: DiagramBuilder, *, model_file, frame: str, gravi
         load_arm_plant(model_file, gravity=gravity), kp=np.full(n, tr.kp), ki=np.zeros(n),
         kd=np.full(n, tr.kd), has_reference_acceleration=True))
     demux = builder.AddNamedSystem("plant_state", Demultiplexer([n, n]))
-    for name, port in path_ports.items():
-        builder.Connect(port, pose_path.GetInputPort(name))
+    builder.Connect(path_ports["path_state"], pose_path.GetInputPort("path_state"))
     for name in ("X_WE_desired", "V_WE_desired", "A_WE_desired"):
         builder.Connect(pose_path.GetOutputPort(name), sync.GetInputPort(name))
     builder.Connect(sync.GetOutputPort("state_command"), idc.get_input_port_desired_state())
@@ -183,7 +192,7 @@ def build_reference_diagram(*, law, dyn: RobotDynamics, path, q_start: np.ndarra
     for name, port in motion.items():
         builder.Connect(port, drives.GetInputPort(name))
         builder.Connect(port, flex.GetInputPort(name))
-    ports = dict(loop.path_ports) | motion
+    ports = {name: loop.path_ports[name] for name in PATH_PARTS} | motion
     ports.update({name: drives.GetOutputPort(name) for name in ("motor_torque", "motor_power")})
     ports.update({name: flex.GetOutputPort(name)
                   for name in ("torch_total", "torch_vibration", "torch_quasi_static")})

@@ -1,10 +1,14 @@
 """The timing of a batch of candidates as a Drake system."""
 from __future__ import annotations
 
-from pydrake.common.value import AbstractValue
-from pydrake.systems.framework import DiagramBuilder, LeafSystem, OutputPort, ValueProducer
+import numpy as np
+from pydrake.systems.framework import DiagramBuilder, LeafSystem, OutputPort
+from pydrake.systems.primitives import Demultiplexer
 
 from weld_robot.trajectory.profiles import LawBatch, PiecewiseProfile
+
+#: the parts of ``path_state``, in order, each (N,)
+PATH_PARTS = ("s", "sdot", "sddot")
 
 
 class PathTiming(LeafSystem):
@@ -12,29 +16,26 @@ class PathTiming(LeafSystem):
     after its duration (:class:`weld_robot.trajectory.profiles.LawBatch`: each law's own exact
     polynomial, so what a candidate sees does not depend on the batch it runs in).
 
-    Output ports (N,) each: s (m), sdot (m/s), sddot (m/s^2).  The three come from one declared
-    cache entry of the time.
+    Output port path_state (3N,): [s (N) m; sdot (N) m/s; sddot (N) m/s^2], computed from the
+    time alone (one port, so that a consumer of the three reads them in one evaluation).
     """
 
     def __init__(self, laws: list[PiecewiseProfile]) -> None:
         super().__init__()
         self.batch = LawBatch(laws)
-        n = len(laws)
-        self._state = self.DeclareCacheEntry(
-            "path_state", ValueProducer(allocate=AbstractValue.Make(None).Clone,
-                                        calc=lambda c, v: v.set_value(self.batch.evaluate(c.get_time()))),
-            {self.time_ticket()})
-        for k, name in enumerate(("s", "sdot", "sddot")):
-            self.DeclareVectorOutputPort(name, n, self._output(k), prerequisites_of_calc={self._state.ticket()})
+        self.count = len(laws)
+        self.DeclareVectorOutputPort("path_state", 3 * self.count, self.CalcPathState,
+                                     prerequisites_of_calc={self.time_ticket()})
 
-    def _output(self, k: int):
-        def calc(context, output) -> None:
-            output.SetFromVector(self._state.Eval(context)[k])
-        return calc
+    def CalcPathState(self, context, output) -> None:
+        output.SetFromVector(np.concatenate(self.batch.evaluate(context.get_time())))
 
 
-def add_path_timing(builder: DiagramBuilder, laws: list[PiecewiseProfile], t_end: float | None = None
-                    ) -> dict[str, OutputPort]:
-    """Add the laws' :class:`PathTiming` (named ``path_timing``); its ports ``s``, ``sdot``, ``sddot``."""
+def add_path_timing(builder: DiagramBuilder, laws: list[PiecewiseProfile]) -> dict[str, OutputPort]:
+    """Add the laws' :class:`PathTiming` (named ``path_timing``) and a Demultiplexer of its
+    path_state (``path_state_parts``); returns the ports ``path_state``, ``s``, ``sdot``, ``sddot``."""
     timing = builder.AddNamedSystem("path_timing", PathTiming(laws))
-    return {name: timing.GetOutputPort(name) for name in ("s", "sdot", "sddot")}
+    parts = builder.AddNamedSystem("path_state_parts", Demultiplexer([len(laws)] * 3))
+    builder.Connect(timing.get_output_port(), parts.get_input_port())
+    return {"path_state": timing.get_output_port()} | {name: parts.get_output_port(k)
+                                                         for k, name in enumerate(PATH_PARTS)}

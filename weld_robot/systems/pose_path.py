@@ -10,7 +10,7 @@ class PosePath(LeafSystem):
     """The desired torch motion along a path (an :class:`~weld_robot.trajectory.path.ArcPath`
     or any object with its ``evaluate(s, sdot, sddot)``).
 
-    Input ports (1,) each: s (m), sdot (m/s), sddot (m/s^2).
+    Input port path_state (3,): [s (m), sdot (m/s), sddot (m/s^2)].
     Output ports:
         X_WE_desired: RigidTransform of the torch in the world.
         V_WE_desired: twist [w; v] (6,) rad/s, m/s, world frame.
@@ -21,10 +21,10 @@ class PosePath(LeafSystem):
     def __init__(self, path) -> None:
         super().__init__()
         self.path = path
-        self._s = [self.DeclareVectorInputPort(name, 1) for name in ("s", "sdot", "sddot")]
+        self._path_state = self.DeclareVectorInputPort("path_state", 3)
         self._desired = self.DeclareCacheEntry(
             "desired", ValueProducer(allocate=AbstractValue.Make(None).Clone, calc=self.CalcDesired),
-            {self.input_port_ticket(p.get_index()) for p in self._s})
+            {self._path_state.ticket()})
         ticket = {self._desired.ticket()}
         self.DeclareAbstractOutputPort("X_WE_desired", lambda: AbstractValue.Make(RigidTransform()),
                                        self.CalcPose, prerequisites_of_calc=ticket)
@@ -33,7 +33,7 @@ class PosePath(LeafSystem):
         self.DeclareVectorOutputPort("p_WE_desired", 3, self.CalcPosition, prerequisites_of_calc=ticket)
 
     def CalcDesired(self, context, value) -> None:
-        value.set_value(self.path.evaluate(*(p.Eval(context)[0] for p in self._s)))
+        value.set_value(self.path.evaluate(*self._path_state.Eval(context)))
 
     def CalcPose(self, context, output) -> None:
         p, R, _, _ = self._desired.Eval(context)
