@@ -76,8 +76,11 @@ def main(argv: list[str] | None = None) -> int:
              else f"duration {s['duration_s']:.3f} s")
         print(f"scheme {name}: {x} -> T {s['Ob1_s']:.3f} s, {s['Ob2_J']:.2f} J, {vib} {s[vib]:.3g}")
     if quality is not None:
+        sub = quality.get("grid_subset_of_final_size")
         print(f"hypervolume vs the exhaustive front: final front {quality['final_front']['fraction']:.3f}, "
-              f"every evaluation {quality['every_evaluation']['fraction']:.3f} (exhaustive.json)")
+              f"every evaluation {quality['every_evaluation']['fraction']:.3f}"
+              + (f"; the best {sub['points']} points of the exhaustive front (greedy) {sub['fraction']:.3f}" if sub else "")
+              + " (exhaustive.json)")
     print(f"wrote {args.out / 'pareto.csv'}, schemes.json, history.csv, fig11_pareto.png")
     return 0
 

@@ -22,6 +22,7 @@ from __future__ import annotations
 import dataclasses as dc
 
 import numpy as np
+from threadpoolctl import threadpool_limits
 
 from weld_robot.flex.modal import natural_modes
 from weld_robot.flex.model import FlexModel
@@ -427,7 +428,12 @@ class PathTables:
 def path_tables(dyn: RobotDynamics, path, q_start: np.ndarray, model: FlexModel | None = None,
                 grid: int = 401, flex_grid: int = 41, flex_step: float = 0.01,
                 modes: int = 10, stepped: int | None = None) -> PathTables:
-    """Tabulate ``path`` for the robot ``dyn`` and, when ``model`` is given, its structure."""
-    rigid = rigid_tables(dyn, path, q_start, grid)
-    flex = None if model is None else flex_tables(model, rigid, flex_grid, flex_step, modes, stepped=stepped)
+    """Tabulate ``path`` for the robot ``dyn`` and, when ``model`` is given, its structure.
+
+    BLAS runs single-threaded here: the structure's 132 x 132 solves and eigenproblems took three
+    times as long with OpenBLAS's threads on a 2-core machine (0.96 s against 0.28 s for the
+    paper's task)."""
+    with threadpool_limits(limits=1, user_api="blas"):
+        rigid = rigid_tables(dyn, path, q_start, grid)
+        flex = None if model is None else flex_tables(model, rigid, flex_grid, flex_step, modes, stepped=stepped)
     return PathTables(path, rigid, flex)

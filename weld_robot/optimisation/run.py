@@ -230,7 +230,7 @@ def run_nsga2(run: RunSettings, out_dir: str | Path, log: Callable[[str], None] 
             # kept as one block of arrays so that the checkpoint stays quick to write
             off = algorithm.off
             blocks.append({"generation": done, "X": off.get("X"), "F": off.get("F"), "G": off.get("G"),
-                           "status": [st or "ok" for st in off.get("status")]})
+                           "status": [str(st) if st else "ok" for st in off.get("status")]})
             evaluations += evaluation_rows(blocks[-1])
             blob = pickle.dumps({"algorithm": algorithm, "history": history, "blocks": blocks,
                                  "frame": frame, "key": key, "n_eval": algorithm.evaluator.n_eval})

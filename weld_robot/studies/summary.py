@@ -74,9 +74,11 @@ def _exhaustive(ex: dict | None, run: dict) -> list[str]:
             f"{ex['hypervolume_exhaustive']:.4f} in the frame of the bounds' corners.  The run's final front "
             f"({fin['points']} points, population {run['pop']}) reaches {fin['fraction']:.3f} of it; the "
             f"non-dominated points of all its {ex['evaluations']} evaluations "
-            f"({every['points']} points) reach {every['fraction']:.3f}.  A front of at most {run['pop']} points "
-            "cannot cover a dense three-objective front: its hypervolume is bounded below the grid's by the "
-            "population size, not only by the search.", "",
+            f"({every['points']} points) reach {every['fraction']:.3f}."
+            + (f"  A front of {ex['grid_subset_of_final_size']['points']} points cannot cover a dense "
+               f"three-objective front: as many points of the grid front, chosen greedily for hypervolume, reach "
+               f"{ex['grid_subset_of_final_size']['fraction']:.3f} of it."
+               if "grid_subset_of_final_size" in ex else ""), "",
             "![fronts](optimize/fig11_pareto.png)", ""]
 
 
