@@ -106,6 +106,21 @@ def test_resume_refuses_other_settings(tmp_path):
         run_nsga2(RunSettings(pop=8, gen=1, seed=1, workers=1), tmp_path, log=quiet)
 
 
+def test_resume_refuses_a_checkpoint_of_an_older_version(tmp_path):
+    """A checkpoint that keeps its evaluations the old way (a list of the survivors, no blocks)
+    is refused in one line, and left as it was."""
+    import pickle
+    run_nsga2(RunSettings(pop=6, gen=1, seed=1, workers=1), tmp_path, log=quiet)
+    ckpt = tmp_path / "checkpoint.pkl"
+    state = pickle.loads(ckpt.read_bytes())
+    state["evaluations"] = state.pop("blocks")
+    ckpt.write_bytes(pickle.dumps(state))
+    before = ckpt.read_bytes()
+    with pytest.raises(ValueError, match="older version of weld_robot"):
+        run_nsga2(RunSettings(pop=6, gen=2, seed=1, workers=1), tmp_path, log=quiet)
+    assert ckpt.read_bytes() == before
+
+
 def test_dask_runner_against_a_local_cluster(tmp_path):
     distributed = pytest.importorskip("distributed")
     with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=True,
