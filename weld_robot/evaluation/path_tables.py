@@ -64,6 +64,19 @@ def lerp(grid: np.ndarray, table: np.ndarray, x: np.ndarray) -> np.ndarray:
     return (1 - w) * table[i] + w * table[i + 1]
 
 
+def _segments(table: np.ndarray, axis: int) -> np.ndarray:
+    """A table (k, ...) along a grid as its k - 1 segments' start values and their change over
+    the segment, side by side along ``axis``: the value at weight w in segment i is the start
+    part plus w times the change part."""
+    return np.concatenate([table[:-1], np.diff(table, axis=0)], axis=axis)
+
+
+def _weighted(u: np.ndarray, w: np.ndarray) -> np.ndarray:
+    """[u, w u] (N, 2p) of rows u (N, p) and segment weights w (N,): what a :func:`_segments`
+    table is multiplied by."""
+    return np.concatenate([u, w[:, None] * u], axis=1)
+
+
 @dc.dataclass(frozen=True)
 class RigidMotion:
     """The rigid robot at path states: arrays (N, n) rad, rad/s, rad/s^2, N m (motor side), W."""
@@ -98,7 +111,7 @@ class RigidTables:
             (z, self.q1, z, self.tau_d, self.motor_rate),        # times sdot
             (z, z, self.q1, self.tau_a, z),                      # times sddot
             (z, z, self.q2, self.tau_b, z))], axis=1)            # times sdot^2
-        object.__setattr__(self, "_coef", np.concatenate([coef[:-1], np.diff(coef, axis=0)], axis=1))
+        object.__setattr__(self, "_coef", _segments(coef, axis=1))
 
     def motion_array(self, s, sd, sdd) -> np.ndarray:
         """[q, v, a, motor_torque, motor_power] (N, 5, n) at path states s, sd, sdd (N,) (see
@@ -106,8 +119,7 @@ class RigidTables:
         s, sd, sdd = (np.atleast_1d(np.asarray(x, float)) for x in (s, sd, sdd))
         i, w = self.grid.locate(s)
         u = np.stack([np.ones_like(sd), sd, sdd, sd * sd], axis=1)
-        U = np.concatenate([u, w[:, None] * u], axis=1)[:, None, :]          # (N, 1, 8)
-        out = np.matmul(U, self._coef[i])[:, 0].reshape(len(s), 5, -1)
+        out = np.matmul(_weighted(u, w)[:, None, :], self._coef[i])[:, 0].reshape(len(s), 5, -1)
         out[:, 4] = motor_power(out[:, 3], out[:, 4])                       # omega -> power
         return out
 
@@ -284,11 +296,10 @@ class FlexTables:
         # optimiser's time goes to): the step [Phi | R] stacked over its change (4m, 3m); the
         # quasi-static y_s per [u, w u] (6, m), u = [sddot, sdot^2, sdot]; the torch's
         # [quasi-static per u | per y | static gravity] over [v, w v], v = [u, e_y, 1] (6, 2(m + 4))
-        seg = lambda t: np.concatenate([t[:-1], np.diff(t, axis=0)], axis=1)
-        object.__setattr__(self, "_step", seg(np.concatenate([self.phi, self.ramp], axis=2)))
-        object.__setattr__(self, "_static", seg(self.static))
+        object.__setattr__(self, "_step", _segments(np.concatenate([self.phi, self.ramp], axis=2), axis=1))
+        object.__setattr__(self, "_static", _segments(self.static, axis=1))
         torch = np.concatenate([self.quasi_static, self.torch, self.torch_static[:, :, None]], axis=2)
-        object.__setattr__(self, "_torch", np.concatenate([torch[:-1], np.diff(torch, axis=0)], axis=2))
+        object.__setattr__(self, "_torch", _segments(torch, axis=2))
         # which of v's parts each torch output sums: quasi-static (u), vibration (u, e_y), total (all)
         m = self.r
         parts = np.array([[1, 1, 1]] * 3 + [[0, 1, 1]] * m + [[0, 0, 1]], float)
@@ -303,15 +314,11 @@ class FlexTables:
         """Segment indices and weights (N,) of path positions s (N,) in the tables' grid."""
         return self.grid.locate(s)
 
-    @staticmethod
-    def _weighted(u: np.ndarray, w: np.ndarray) -> np.ndarray:
-        return np.concatenate([u, w[:, None] * u], axis=1)
-
     def static_response(self, s, sd, sdd, at=None) -> np.ndarray:
         """The quasi-static y_s (N, m) at path states (N,) (``at``: their location in the grid,
         when known)."""
         i, w = self.locate(s) if at is None else at
-        U = self._weighted(np.stack([sdd, sd * sd, sd], axis=1), w)
+        U = _weighted(np.stack([sdd, sd * sd, sd], axis=1), w)
         return np.matmul(U[:, None, :], self._static[i])[:, 0]
 
     def initial_state(self, s, sd, sdd) -> np.ndarray:
@@ -342,7 +349,7 @@ class FlexTables:
         i, w = self.locate(s) if at is None else at
         v = np.concatenate([np.stack([sdd, sd * sd, sd], axis=1), state[:, :self.r],
                             np.ones((len(w), 1))], axis=1)
-        Z = self._weighted(v, w)[:, :, None] * self._parts                 # (N, 2(m + 4), 3)
+        Z = _weighted(v, w)[:, :, None] * self._parts                 # (N, 2(m + 4), 3)
         return np.matmul(self._torch[i], Z)[:, :, ::-1].transpose(0, 2, 1)
 
     def torch_parts(self, state: np.ndarray, s, sd, sdd, at=None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

@@ -177,7 +177,8 @@ def run_nsga2(run: RunSettings, out_dir: str | Path, log: Callable[[str], None] 
 
     ``on_generation(state)`` is called after each generation's checkpoint, with ``history``
     (one row per generation), ``evaluations`` (every individual evaluated, with the generation
-    that evaluated it), ``frame`` and ``pop`` (the surviving population).  Returns the final front's arrays, the history, the evaluations and the frame.
+    that evaluated it), ``frame`` and ``pop`` (the surviving population).  Returns the final
+    front's arrays, the history, the evaluations and the frame.
     """
     run.spec.bounds()                               # a bad scenario or bounds: refused before any file
     out_dir = Path(out_dir)

@@ -194,8 +194,7 @@ def build_reference_diagram(*, law, dyn: RobotDynamics, path, q_start: np.ndarra
         builder.Connect(port, flex.GetInputPort(name))
     ports = {name: loop.path_ports[name] for name in PATH_PARTS} | motion
     ports.update({name: drives.GetOutputPort(name) for name in ("motor_torque", "motor_power")})
-    ports.update({name: flex.GetOutputPort(name)
-                  for name in ("torch_total", "torch_vibration", "torch_quasi_static")})
+    ports.update({name: flex.GetOutputPort(name) for name in TORCH_PARTS})
     loggers = add_loggers(builder, ports, flex_dt)
     diagram = builder.Build()
     diagram.set_name("candidate_reference")
