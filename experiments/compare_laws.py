@@ -13,16 +13,13 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from weld_robot.studies.cli import OneLineParser, add_task_arguments, fail, positive_int, scenario_file
+from weld_robot.studies.cli import OneLineParser, add_run_arguments, add_task_arguments, fail, scenario_file
 from weld_robot.studies.compare_laws import FAMILIES, CompareSettings, compare_laws
 
 
 def main(argv: list[str] | None = None) -> int:
     ap = OneLineParser(prog="compare_laws", description=__doc__)
-    ap.add_argument("--pop", type=positive_int, default=20)
-    ap.add_argument("--gen", type=positive_int, default=10)
-    ap.add_argument("--seed", type=int, default=1)
-    ap.add_argument("--workers", type=positive_int, default=2)
+    add_run_arguments(ap, pop=20, gen=10)
     ap.add_argument("--families", nargs="+", default=list(FAMILIES), choices=FAMILIES)
     ap.add_argument("--regimes", nargs="+", default=["paper", "fast"], choices=["paper", "fast"])
     add_task_arguments(ap)

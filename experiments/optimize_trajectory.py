@@ -21,8 +21,8 @@ from weld_robot.evaluation.evaluator import CandidateEvaluator
 from weld_robot.evaluation.fidelity import settings_for
 from weld_robot.optimisation.problem import LAW_FAMILIES, VIBRATION, ProblemSpec
 from weld_robot.optimisation.run import RunSettings
-from weld_robot.studies.cli import (OneLineParser, add_bounds_arguments, add_task_arguments, bounds_of, fail,
-                                    positive_int, scenario_file)
+from weld_robot.studies.cli import (OneLineParser, add_bounds_arguments, add_run_arguments, add_task_arguments,
+                                    bounds_of, fail, positive_int, scenario_file)
 from weld_robot.studies.exhaustive_report import check_same_problem, write_front_quality
 from weld_robot.studies.files import write_json
 from weld_robot.studies.optimisation_report import optimisation_outputs, optimise
@@ -30,10 +30,7 @@ from weld_robot.studies.optimisation_report import optimisation_outputs, optimis
 
 def main(argv: list[str] | None = None) -> int:
     ap = OneLineParser(prog="optimize_trajectory", description=__doc__)
-    ap.add_argument("--pop", type=positive_int, default=50)
-    ap.add_argument("--gen", type=positive_int, default=50)
-    ap.add_argument("--seed", type=int, default=1)
-    ap.add_argument("--workers", type=positive_int, default=2)
+    add_run_arguments(ap)
     ap.add_argument("--batch", type=positive_int, default=None,
                     help="candidates per batch (default: the population split over the workers)")
     ap.add_argument("--scheduler", default=None, help="Dask scheduler address")

@@ -21,7 +21,7 @@ from weld_robot.optimisation.problem import ProblemSpec
 from weld_robot.optimisation.run import RunSettings
 from weld_robot.scenario import TASKS
 from weld_robot.studies.candidate_report import evaluate_and_report
-from weld_robot.studies.cli import OneLineParser, positive_int
+from weld_robot.studies.cli import OneLineParser, add_run_arguments
 from weld_robot.studies.compare import compare
 from weld_robot.studies.compare_laws import CompareSettings, compare_laws
 from weld_robot.studies.exhaustive_report import write_exhaustive, write_front_quality
@@ -36,11 +36,8 @@ from weld_robot.studies.tracking import track_path
 def main(argv: list[str] | None = None) -> int:
     ap = OneLineParser(prog="reproduce_paper", description=__doc__)
     ap.add_argument("--out", type=Path, default=Path("results/paper"))
-    ap.add_argument("--pop", type=positive_int, default=50)
-    ap.add_argument("--gen", type=positive_int, default=50)
+    add_run_arguments(ap)
     ap.add_argument("--grid", type=int, default=30, help="exhaustive grid points per variable (0: none)")
-    ap.add_argument("--seed", type=int, default=1)
-    ap.add_argument("--workers", type=positive_int, default=2)
     ap.add_argument("--laws", action="store_true", help="also compare the families of laws (compare_laws.py)")
     args = ap.parse_args(argv)
     pop, gen, out = args.pop, args.gen, args.out

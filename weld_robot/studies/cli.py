@@ -47,6 +47,14 @@ def fail(prog: str, err: Exception) -> int:
     return 2
 
 
+def add_run_arguments(ap, pop: int = 50, gen: int = 50) -> None:
+    """--pop, --gen, --seed, --workers: the NSGA-II run (default the paper's 50 x 50, seed 1, 2 workers)."""
+    ap.add_argument("--pop", type=positive_int, default=pop, help=f"population size (default {pop})")
+    ap.add_argument("--gen", type=positive_int, default=gen, help=f"generations (default {gen})")
+    ap.add_argument("--seed", type=int, default=1, help="random seed (default 1)")
+    ap.add_argument("--workers", type=positive_int, default=2, help="worker processes (default 2)")
+
+
 def add_task_arguments(ap) -> None:
     """--task NAME | --scenario FILE: which weld task (default: the paper's, reconstructed)."""
     from weld_robot.scenario import TASKS
