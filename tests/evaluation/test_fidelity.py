@@ -47,3 +47,19 @@ def test_the_guard_chooses_the_optimisers_settings_for_the_papers_problem():
     chosen, measured = settings_for(ProblemSpec())
     assert chosen == OPTIMISATION
     assert measured and all(0 <= change <= 0.005 for change in measured.values())
+
+
+def test_the_guard_never_tries_a_step_that_would_alias_the_first_mode(evaluator):
+    """Whatever step it starts from, the guard first halves it to sample the structure's first
+    mode above its Nyquist rate all along the path (two samples per shortest period): for the
+    paper's structure (f_1 up to 6.1 Hz) from 80 ms; for one four times as stiff (f_1 times 2)
+    from 40 ms (at 80 ms it would sample that mode once per period or less)."""
+    from weld_robot.evaluation.fidelity import choose_settings, nyquist_step
+    laws = [evaluator.law("double_s", *x) for x in CORNERS[1:]]
+    f1 = evaluator.tables.flex.frequencies_hz[:, 0].max()
+    assert 5 < f1 < 7                                       # README: f_1 6.1 -> 5.2 Hz along the arc
+    assert nyquist_step(evaluator) == pytest.approx(1 / (2 * f1), rel=1e-12)
+    for ev, first in ((evaluator, "halving 80 ms"), (evaluator.with_stiffness_scaled(4.0), "halving 40 ms")):
+        chosen, measured = choose_settings(ev, laws, start=0.32)
+        assert next(iter(measured)) == first
+        assert chosen.flex_step <= nyquist_step(ev)

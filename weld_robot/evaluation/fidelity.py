@@ -7,6 +7,12 @@ residual vibration, 0.5 % of its largest value over the corners, the scale of th
 error of first order in the step, the error of the accepted step is about twice that, so within
 1 %); likewise it accepts stepping ``stepped`` Ritz coordinates (the rest
 condensed statically) when stepping all of them changes every objective by at most ``tol``.
+
+The steps tried start at ``start`` (80 ms), halved first until the step samples the structure's
+first mode above its Nyquist rate wherever it is along the path (h <= 1 / (2 f_1), f_1 its
+highest value along the path): the loggers sample at the step, and a coarser sampling would
+alias the mode that the vibration objectives measure, whatever the objectives at the corners
+said.  (Paper's task: f_1 is 5.2-6.1 Hz along the arc, so at most 81.8 ms.)
 """
 from __future__ import annotations
 
@@ -19,7 +25,7 @@ from weld_robot.evaluation.evaluator import CandidateEvaluator, EvaluatorSetting
 
 # what the optimiser uses on the paper's task (Eq 57): chosen by choose_settings and held by
 # tests/evaluation/test_fidelity.py
-OPTIMISATION = EvaluatorSettings(flex_step=0.04, log_every=1, stepped=8)
+OPTIMISATION = EvaluatorSettings(flex_step=0.08, log_every=1, stepped=8)
 
 
 def corner_laws(ev: CandidateEvaluator, lower, upper, law: str = "double_s") -> list:
@@ -47,13 +53,16 @@ def worst_change(ev_a: CandidateEvaluator, ev_b: CandidateEvaluator, laws: list,
 
 
 def choose_settings(ev: CandidateEvaluator, laws: list, keys=("Ob1_s", "Ob2_J", "Ob3_mm"),
-                    tol: float = 0.005, start: float = 0.04, smallest: float = 0.625e-3,
+                    tol: float = 0.005, start: float = 0.08, smallest: float = 0.625e-3,
                     stepped=(8, 12, 16, 20, 24)) -> tuple[EvaluatorSettings, dict]:
     """The largest step (start, start/2, ...) that the guard accepts for ``laws`` on ``keys``,
     and the fewest ``stepped`` coordinates that the reduced-versus-full check accepts at it (else
-    all).  Returns the settings and what was measured."""
+    all).  Steps above :func:`nyquist_step` are not tried.  Returns the settings and what was
+    measured."""
     base = dc.replace(ev.settings, log_every=1, stepped=None)
     h = start
+    while h > nyquist_step(ev):
+        h /= 2
     measured = {}
     while True:
         coarse = ev.with_settings(dc.replace(base, flex_step=h))
@@ -73,6 +82,12 @@ def choose_settings(ev: CandidateEvaluator, laws: list, keys=("Ob1_s", "Ob2_J", 
             chosen = dc.replace(chosen, stepped=m)
             break
     return chosen, measured
+
+
+def nyquist_step(ev: CandidateEvaluator) -> float:
+    """The longest sampling step (s) that resolves the structure's first mode everywhere along
+    the path: half its shortest period, 1 / (2 max f_1)."""
+    return 0.5 / float(np.max(ev.tables.flex.frequencies_hz[:, 0]))
 
 
 def settings_for(*specs) -> tuple[EvaluatorSettings, dict]:
