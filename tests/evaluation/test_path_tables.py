@@ -140,9 +140,11 @@ def test_a_held_load_is_held_at_the_full_static_response_anywhere(tables, steppe
 
 def test_cruising_leaves_only_the_physical_lag_whatever_the_step(tables):
     """Cruising at a constant speed through the grid, the oscillatory deviation (vibration minus
-    quasi-static) that a 40 ms step leaves, stepping all coordinates or 16, is the 2.5 ms step's:
-    the physics (the lag behind a slowly changing quasi-static response), not the interpolation
-    of the step along s."""
+    quasi-static) that a 40 ms step leaves, stepping all coordinates or 16, and the optimiser's
+    step (80 ms, 8 coordinates) leaves, is the 2.5 ms step's over the last 0.4 s: the physics (the
+    lag behind a slowly changing quasi-static response, to a quarter of it: 6 % at 40 ms, 14 % at
+    80 ms), not the interpolation of the step along s."""
+    from weld_robot.evaluation.fidelity import OPTIMISATION
     from weld_robot.evaluation.path_tables import tabulate
     full = tables.flex
     v = np.array([0.035])
@@ -159,9 +161,11 @@ def test_cruising_leaves_only_the_physical_lag_whatever_the_step(tables):
         return np.array(osc), np.linalg.norm(quasi[0, :3])
 
     fine, quasi = cruise(tabulate(full.reduced, 0.0025))
-    for ft in (tabulate(full.reduced, 0.04), tabulate(full.reduced, 0.04, 16)):
-        coarse, _ = cruise(ft)
-        assert abs(coarse[-10:].mean() - fine[-160:].mean()) <= 0.01 * quasi
+    lag = fine[-160:].mean()
+    assert 1e-5 * quasi < lag < 1e-3 * quasi              # a lag, small beside the deflection
+    for h, stepped in ((0.04, None), (0.04, 16), (OPTIMISATION.flex_step, OPTIMISATION.stepped)):
+        coarse, _ = cruise(tabulate(full.reduced, h, stepped))
+        assert abs(coarse[-int(round(0.4 / h)):].mean() - lag) <= 0.25 * lag, (h, stepped)
 
 
 def test_the_exported_joint_motion_is_one_function_and_its_derivatives(tables):
