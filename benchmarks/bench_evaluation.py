@@ -5,14 +5,17 @@ reference diagram (unless --skip-reference), the optimiser's throughput (its set
 process pool), the exhaustive grid over the bounds, and the paper's full run (population 50,
 50 generations, seed 1) held to the grid's front, and the scale that holding has: the fraction
 of the grid front's hypervolume that as many points of it as the run's final front reach
-(chosen greedily).  Prints, last and in this order:
+(chosen greedily).  With --seeds N the full run is repeated with seeds 2..N (untimed) and their
+fractions printed too: one seed's fraction is one draw of NSGA-II's search.  Prints, last and in
+this order:
 
     batched: K candidates/s
     exhaustive 30^3 grid: N s
     hypervolume vs exhaustive front: X
     full 50x50 run: N s
 
-Usage: python benchmarks/bench_evaluation.py [--skip-reference] [--grid 30] [--workers 2] [--out DIR]
+Usage: python benchmarks/bench_evaluation.py [--skip-reference] [--grid 30] [--workers 2] [--seeds 1]
+       [--out DIR]
 """
 from __future__ import annotations
 
@@ -68,8 +71,11 @@ def main() -> None:
     ap.add_argument("--skip-reference", action="store_true")
     ap.add_argument("--grid", type=int, default=30)
     ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--seeds", type=int, default=1, help="also run seeds 2..SEEDS and print their fractions")
     ap.add_argument("--out", type=Path, default=None, help="keep the grid's and the full run's files here")
     args = ap.parse_args()
+    if args.seeds < 1:
+        ap.error(f"--seeds {args.seeds}: give 1 (seed 1 alone) or more")
     if args.out is not None and args.out.exists() and any(args.out.iterdir()):
         ap.error(f"--out {args.out} is not empty: the runs would resume from its checkpoints, not be timed")
     print(f"machine: {machine()}")
@@ -92,6 +98,11 @@ def main() -> None:
                         log=lambda s: None)
         full_s = time.perf_counter() - t
         held = against_exhaustive(res, out / "exhaustive")
+        others = {}
+        for seed in range(2, args.seeds + 1):
+            r = run_nsga2(RunSettings(pop=50, gen=50, seed=seed, workers=args.workers, spec=spec),
+                          out / f"optimize_seed{seed}", log=lambda s: None)
+            others[seed] = against_exhaustive(r, out / "exhaustive")["final_front"]["fraction"]
     finally:
         if args.out is None:
             shutil.rmtree(out)
@@ -101,6 +112,10 @@ def main() -> None:
           f"points; every evaluation's front {held['every_evaluation']['points']} points, "
           f"hypervolume fraction {held['every_evaluation']['fraction']:.3f}; the best {sub['points']} points "
           f"of the exhaustive front (greedy) reach {sub['fraction']:.3f}")
+    if others:
+        fr = [held["final_front"]["fraction"], *others.values()]
+        print(f"hypervolume vs exhaustive front, seeds 1..{args.seeds}: {', '.join(f'{f:.3f}' for f in fr)} "
+              f"(mean {np.mean(fr):.3f}, range {min(fr):.3f}-{max(fr):.3f})")
     print(f"batched: {rate:.0f} candidates/s")
     print(f"exhaustive {args.grid}^3 grid: {grid_s:.1f} s")
     print(f"hypervolume vs exhaustive front: {held['final_front']['fraction']:.3f}")
