@@ -9,10 +9,10 @@ error of first order in the step, the error of the accepted step is about twice 
 condensed statically) when stepping all of them changes every objective by at most ``tol``.
 
 The steps tried start at ``start`` (80 ms), halved first until the step samples the structure's
-first mode above its Nyquist rate wherever it is along the path (h <= 1 / (2 f_1), f_1 its
-highest value along the path): the loggers sample at the step, and a coarser sampling would
-alias the mode that the vibration objectives measure, whatever the objectives at the corners
-said.  (Paper's task: f_1 is 5.2-6.1 Hz along the arc, so at most 81.8 ms.)
+first mode at least twice a period wherever it is along the path (its Nyquist rate: h <= 1 / (2
+f_1), f_1 its highest value along the path): the loggers sample at the step, and a coarser
+sampling would alias the mode that the vibration objectives measure, whatever the objectives at
+the corners said.  (Paper's task: f_1 is 5.2-6.1 Hz along the arc, so at most 81.8 ms.)
 """
 from __future__ import annotations
 
