@@ -6,7 +6,8 @@ process pool), the exhaustive grid over the bounds, and the paper's full run (po
 50 generations, seed 1) held to the grid's front, and the scale that holding has: the fraction
 of the grid front's hypervolume that as many points of it as the run's final front reach
 (chosen greedily).  With --seeds N the full run is repeated with seeds 2..N (untimed) and their
-fractions printed too: one seed's fraction is one draw of NSGA-II's search.  Prints, last and in
+fractions printed too: one seed's fraction is one draw of NSGA-II's search.  --algorithm sms-emoa
+runs SMS-EMOA (beyond the paper) instead of NSGA-II, at the same budget.  Prints, last and in
 this order:
 
     batched: K candidates/s
@@ -15,7 +16,7 @@ this order:
     full 50x50 run: N s
 
 Usage: python benchmarks/bench_evaluation.py [--skip-reference] [--grid 30] [--workers 2] [--seeds 1]
-       [--out DIR]
+       [--algorithm nsga2|sms-emoa] [--out DIR]
 """
 from __future__ import annotations
 
@@ -32,7 +33,7 @@ import numpy as np
 from weld_robot.evaluation.evaluator import CandidateEvaluator
 from weld_robot.optimisation.exhaustive import exhaustive_front
 from weld_robot.optimisation.problem import ProblemSpec
-from weld_robot.optimisation.run import BatchRunner, RunSettings, run_nsga2
+from weld_robot.optimisation.run import ALGORITHMS, BatchRunner, RunSettings, run_nsga2
 from weld_robot.studies.exhaustive_report import against_exhaustive, write_exhaustive
 
 
@@ -72,6 +73,7 @@ def main() -> None:
     ap.add_argument("--grid", type=int, default=30)
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--seeds", type=int, default=1, help="also run seeds 2..SEEDS and print their fractions")
+    ap.add_argument("--algorithm", default="nsga2", choices=ALGORITHMS)
     ap.add_argument("--out", type=Path, default=None, help="keep the grid's and the full run's files here")
     args = ap.parse_args()
     if args.seeds < 1:
@@ -94,19 +96,20 @@ def main() -> None:
         grid_s = time.perf_counter() - t
         write_exhaustive(grid, out / "exhaustive", args.grid, spec)
         t = time.perf_counter()
-        res = run_nsga2(RunSettings(pop=50, gen=50, seed=1, workers=args.workers, spec=spec), out / "optimize",
+        res = run_nsga2(RunSettings(pop=50, gen=50, seed=1, workers=args.workers, spec=spec, algorithm=args.algorithm), out / "optimize",
                         log=lambda s: None)
         full_s = time.perf_counter() - t
         held = against_exhaustive(res, out / "exhaustive")
         others = {}
         for seed in range(2, args.seeds + 1):
-            r = run_nsga2(RunSettings(pop=50, gen=50, seed=seed, workers=args.workers, spec=spec),
+            r = run_nsga2(RunSettings(pop=50, gen=50, seed=seed, workers=args.workers, spec=spec,
+                                      algorithm=args.algorithm),
                           out / f"optimize_seed{seed}", log=lambda s: None)
             others[seed] = against_exhaustive(r, out / "exhaustive")["final_front"]["fraction"]
     finally:
         if args.out is None:
             shutil.rmtree(out)
-    print(f"full run: {res['n_eval']} evaluations on {args.workers} workers, settings {spec.settings}")
+    print(f"full run ({args.algorithm}): {res['n_eval']} evaluations on {args.workers} workers, settings {spec.settings}")
     sub = held["grid_subset_of_final_size"]
     print(f"exhaustive front: {held['grid_front_size']} points; the run's final front {held['final_front']['points']} "
           f"points; every evaluation's front {held['every_evaluation']['points']} points, "

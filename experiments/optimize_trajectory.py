@@ -4,7 +4,9 @@ Paper settings by default: population 50, 50 generations, SBX and PM with eta = 
 Eq 57.  --law picks another family (synced_double_s, synced2_double_s, zv_double_s, zvd_double_s:
 the same three limits; quintic: its duration, bounded by the dual-S's durations at the bounds'
 corners) and --vibration another vibration objective (cruise: the oscillation through the
-constant-speed phase; residual: after the stop).  The fast diagram's step and reduction are
+constant-speed phase; residual: after the stop).  --algorithm sms-emoa keeps, beyond the paper,
+the population that adds the most hypervolume (SMS-EMOA, the same operators) instead of NSGA-II's
+crowding distance.  The fast diagram's step and reduction are
 chosen for the problem by the step-halving guard at its bounds' corners (printed, fidelity.json).  The population
 is simulated in batches, in a local process pool (--workers) or on a Dask cluster (--scheduler
 tcp://host:port).  A checkpoint is written after every generation: run again with the same --out to
@@ -20,7 +22,7 @@ from pathlib import Path
 from weld_robot.evaluation.evaluator import CandidateEvaluator
 from weld_robot.evaluation.fidelity import settings_for
 from weld_robot.optimisation.problem import LAW_FAMILIES, VIBRATION, ProblemSpec
-from weld_robot.optimisation.run import RunSettings
+from weld_robot.optimisation.run import ALGORITHMS, RunSettings
 from weld_robot.studies.cli import (OneLineParser, add_bounds_arguments, add_run_arguments, add_task_arguments,
                                     bounds_of, fail, positive_int, scenario_file)
 from weld_robot.studies.exhaustive_report import check_same_problem, write_front_quality
@@ -34,6 +36,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--batch", type=positive_int, default=None,
                     help="candidates per batch (default: the population split over the workers)")
     ap.add_argument("--scheduler", default=None, help="Dask scheduler address")
+    ap.add_argument("--algorithm", default="nsga2", choices=ALGORITHMS,
+                    help="nsga2 (the paper's) or sms-emoa (keeps the most hypervolume)")
     ap.add_argument("--law", default="double_s", choices=LAW_FAMILIES, help="the family of timing laws")
     ap.add_argument("--vibration", default="eq57", choices=list(VIBRATION), help="the vibration objective")
     add_task_arguments(ap)
@@ -55,7 +59,7 @@ def main(argv: list[str] | None = None) -> int:
               f"{settings.stepped or 'all'} Ritz coordinates stepped; the guard measured "
               + ", ".join(f"{k}: {v:.2%}" for k, v in measured.items()))
         run = RunSettings(pop=args.pop, gen=args.gen, seed=args.seed, workers=args.workers,
-                          scheduler=args.scheduler, batch=args.batch, spec=spec)
+                          scheduler=args.scheduler, batch=args.batch, spec=spec, algorithm=args.algorithm)
         if args.exhaustive is not None:
             check_same_problem(args.exhaustive, spec)   # refused before the run
         res = optimise(run, args.out)

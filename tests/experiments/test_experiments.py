@@ -143,9 +143,10 @@ def test_simulate_candidate_bad_input(tmp_path, args, message):
     assert "Traceback" not in r.stderr
 
 
-def test_optimize_trajectory_small(tmp_path):
+@pytest.mark.parametrize("algorithm", ["nsga2", "sms-emoa"])
+def test_optimize_trajectory_small(tmp_path, algorithm):
     r = run("optimize_trajectory.py", "--pop", "6", "--gen", "2", "--seed", "3", "--workers", "1",
-            "--out", "o", cwd=tmp_path)
+            "--algorithm", algorithm, "--out", "o", cwd=tmp_path)
     assert r.returncode == 0, r.stderr
     o = tmp_path / "o"
     header = (o / "pareto.csv").read_text().splitlines()[0]

@@ -180,3 +180,36 @@ def test_bad_law_or_vibration_name_is_refused():
         ProblemSpec(law="cubic")
     with pytest.raises(ValueError, match="vibration objective 'rms' does not exist"):
         ProblemSpec(vibration="rms")
+
+
+def test_an_unknown_algorithm_is_refused_by_name():
+    with pytest.raises(ValueError, match=r"algorithm 'moead' does not exist; choose one of nsga2, sms-emoa"):
+        tiny(algorithm="moead")
+
+
+def test_sms_emoa_runs_records_and_resumes_like_nsga2(tmp_path):
+    """SMS-EMOA (beyond the paper) with the paper's operators: a population of offspring per
+    generation, recorded like NSGA-II's; deterministic; not NSGA-II's front; interrupted after a
+    generation it resumes from its checkpoint to the uninterrupted run's front; and a checkpoint
+    of NSGA-II is not resumed by it."""
+    a = run_nsga2(tiny(algorithm="sms-emoa", gen=4), tmp_path / "a", log=quiet)
+    assert a["algorithm"] == "sms-emoa" and a["n_eval"] == 32
+    assert [sum(e["generation"] == g for e in a["evaluations"]) for g in (1, 2, 3, 4)] == [8, 8, 8, 8]
+
+    class Interrupted(Exception):
+        pass
+
+    def stop_after_two(state):
+        if len(state["history"]) == 2:
+            raise Interrupted
+    with pytest.raises(Interrupted):
+        run_nsga2(tiny(algorithm="sms-emoa", gen=4), tmp_path / "b", log=quiet, on_generation=stop_after_two)
+    lines = []
+    b = run_nsga2(tiny(algorithm="sms-emoa", gen=4), tmp_path / "b", log=lines.append)
+    assert lines[0].startswith("resuming after generation 2")
+    np.testing.assert_array_equal(a["X"], b["X"])
+    np.testing.assert_array_equal(a["F"], b["F"])
+    nsga = run_nsga2(tiny(gen=4), tmp_path / "n", log=quiet)
+    assert not np.array_equal(np.sort(nsga["X"], axis=0), np.sort(a["X"], axis=0))
+    with pytest.raises(ValueError, match="algorithm nsga2"):
+        run_nsga2(tiny(algorithm="sms-emoa", gen=4), tmp_path / "n", log=quiet)

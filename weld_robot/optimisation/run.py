@@ -1,6 +1,8 @@
 """The NSGA-II run (paper Sec 4.5, 5.1): algorithm, seed, runner, hypervolume frame, checkpoints.
 
-* Algorithm: NSGA-II with SBX and polynomial mutation, distribution index 20 (as the paper).
+* Algorithm: NSGA-II with SBX and polynomial mutation, distribution index 20 (as the paper); or,
+  beyond the paper, SMS-EMOA with the same operators, which keeps the population that adds the
+  most hypervolume instead of NSGA-II's crowding distance (``algorithm="sms-emoa"``).
 * Runner (:class:`BatchRunner`): the population is split into batches that are simulated in a
   local process pool (default 2 workers, each building its evaluator once), on a Dask cluster
   (``scheduler``), or in this process (``workers=1``).  A candidate's result does not depend on
@@ -25,15 +27,20 @@ from typing import Callable
 
 import numpy as np
 from pymoo.algorithms.moo.nsga2 import NSGA2
+from pymoo.algorithms.moo.sms import SMSEMOA, cv_and_dom_tournament
+from pymoo.core.algorithm import Algorithm
 from pymoo.indicators.hv import HV
 from pymoo.operators.crossover.sbx import SBX
 from pymoo.operators.mutation.pm import PM
+from pymoo.operators.selection.tournament import TournamentSelection
 from pymoo.termination import get_termination
 
 from weld_robot.atomic import write_atomic
 from weld_robot.optimisation.problem import ProblemSpec, WeldTrajectoryProblem, evaluate_rows, worker_evaluator
 
 HV_REFERENCE = 1.1        # reference point, in objectives scaled to [0, 1] by the frame
+ALGORITHMS = ("nsga2", "sms-emoa")
+ALGORITHM_NAMES = {"nsga2": "NSGA-II", "sms-emoa": "SMS-EMOA"}
 
 
 @dc.dataclass
@@ -45,12 +52,33 @@ class RunSettings:
     scheduler: str | None = None
     batch: int | None = None         # candidates per batch; None: the population split over the workers
     spec: ProblemSpec = dc.field(default_factory=ProblemSpec)
+    algorithm: str = "nsga2"         # one of ALGORITHMS
+
+    def __post_init__(self) -> None:
+        check_algorithm(self.algorithm)
 
 
-def make_algorithm(pop: int) -> NSGA2:
-    """NSGA-II with the paper's operators: SBX and polynomial mutation, distribution index 20."""
-    return NSGA2(pop_size=pop, crossover=SBX(eta=20, prob=0.9), mutation=PM(eta=20),
-                 eliminate_duplicates=True)
+def check_algorithm(algorithm: str) -> None:
+    """ValueError unless ``algorithm`` is one of ALGORITHMS."""
+    if algorithm not in ALGORITHMS:
+        raise ValueError(f"algorithm {algorithm!r} does not exist; choose one of {', '.join(ALGORITHMS)}")
+
+
+def make_algorithm(pop: int, algorithm: str = "nsga2") -> Algorithm:
+    """The paper's operators (SBX and polynomial mutation, distribution index 20) in NSGA-II, or
+    in SMS-EMOA (as many offspring per generation as the population, like NSGA-II)."""
+    check_algorithm(algorithm)
+    operators = {"crossover": SBX(eta=20, prob=0.9), "mutation": PM(eta=20), "eliminate_duplicates": True}
+    if algorithm == "sms-emoa":
+        return SMSEMOA(pop_size=pop, n_offsprings=pop, selection=TournamentSelection(func_comp=_sms_tournament),
+                       **operators)
+    return NSGA2(pop_size=pop, **operators)
+
+
+def _sms_tournament(pop, P, *args, **kwargs):
+    """SMS-EMOA's own binary tournament (feasibility, then dominance), through a module-level
+    function: pymoo's is wrapped in a local closure, which the checkpoint could not pickle."""
+    return cv_and_dom_tournament(pop, P, *args, **kwargs)
 
 
 _THREAD_VARS = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")
@@ -173,7 +201,8 @@ def evaluation_rows(block: dict) -> list[dict]:
 
 def run_nsga2(run: RunSettings, out_dir: str | Path, log: Callable[[str], None] = print,
               on_generation: Callable[[dict], None] | None = None) -> dict:
-    """Run (or resume) the optimisation in ``out_dir`` (``checkpoint.pkl``).
+    """Run (or resume) the optimisation in ``out_dir`` (``checkpoint.pkl``): NSGA-II, or the
+    run's ``algorithm``.
 
     ``on_generation(state)`` is called after each generation's checkpoint, with ``history``
     (one row per generation), ``evaluations`` (every individual evaluated, with the generation
@@ -184,7 +213,7 @@ def run_nsga2(run: RunSettings, out_dir: str | Path, log: Callable[[str], None] 
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     ckpt = out_dir / "checkpoint.pkl"
-    key = {"pop": run.pop, "seed": run.seed, "gen": run.gen, "spec": run.spec}
+    key = {"pop": run.pop, "seed": run.seed, "gen": run.gen, "spec": run.spec, "algorithm": run.algorithm}
     with BatchRunner(run.spec, run.workers, run.scheduler, run.batch) as runner:
         problem = WeldTrajectoryProblem(run.spec, runner)
         if ckpt.exists():
@@ -195,8 +224,8 @@ def run_nsga2(run: RunSettings, out_dir: str | Path, log: Callable[[str], None] 
             if state["key"] != key:
                 k = state["key"]
                 raise ValueError(f"{ckpt} is a run with pop={k['pop']}, seed={k['seed']}, gen={k['gen']} "
-                                 f"(law {k['spec'].law}, vibration {k['spec'].vibration}); use another "
-                                 "--out or the same settings")
+                                 f"(law {k['spec'].law}, vibration {k['spec'].vibration}, algorithm "
+                                 f"{k.get('algorithm', 'nsga2')}); use another --out or the same settings")
             algorithm, history, blocks, frame = (state[k] for k in ("algorithm", "history", "blocks", "frame"))
             evaluations = [row for block in blocks for row in evaluation_rows(block)]
             algorithm.problem = problem
@@ -204,7 +233,7 @@ def run_nsga2(run: RunSettings, out_dir: str | Path, log: Callable[[str], None] 
             log(f"resuming after generation {algorithm.n_gen - 1} ({state['n_eval']} evaluations) in {out_dir}")
         else:
             frame = objective_frame(runner, run.spec)
-            algorithm = make_algorithm(run.pop)
+            algorithm = make_algorithm(run.pop, run.algorithm)
             algorithm.setup(problem, termination=get_termination("n_gen", run.gen), seed=run.seed,
                             verbose=False)
             history, blocks, evaluations = [], [], []
@@ -245,4 +274,4 @@ def run_nsga2(run: RunSettings, out_dir: str | Path, log: Callable[[str], None] 
     return {"X": opt.get("X"), "F": opt.get("F"), "G": opt.get("G"),
             "status": [s if s is not None else "ok" for s in opt.get("status")],
             "history": history, "evaluations": evaluations, "frame": frame,
-            "n_eval": algorithm.evaluator.n_eval}
+            "n_eval": algorithm.evaluator.n_eval, "algorithm": run.algorithm}

@@ -10,7 +10,7 @@ from weld_robot import paper
 from weld_robot.evaluation.evaluator import CandidateEvaluator
 from weld_robot.evaluation.objectives import CONSTRAINTS
 from weld_robot.optimisation.problem import DURATION_FAMILIES, VIBRATION, family_law
-from weld_robot.optimisation.run import HV_REFERENCE, ObjectiveFrame, RunSettings, run_nsga2
+from weld_robot.optimisation.run import ALGORITHM_NAMES, HV_REFERENCE, ObjectiveFrame, RunSettings, run_nsga2
 from weld_robot.studies.candidate_report import candidate_summary
 from weld_robot.studies.files import write_csv, write_json
 from weld_robot.studies.plotting import plt, save
@@ -35,7 +35,8 @@ def write_generation(out_dir: Path, state: dict, variables: list[str], objective
 
 
 def optimise(run: RunSettings, out_dir: str | Path, log=print) -> dict:
-    """Run (or resume) NSGA-II writing history.csv and evaluations.csv after every generation."""
+    """Run (or resume) the optimisation (NSGA-II, or the run's algorithm) writing history.csv and
+    evaluations.csv after every generation."""
     out_dir = Path(out_dir)
     variables = variable_names(run.spec.law)
     objectives = objective_names(run.spec.vibration)
@@ -91,7 +92,7 @@ def plot_front(res: dict, schemes: dict[str, int], path: Path, objectives: list[
         a = fig.add_subplot(1, 4, k + 2)
         if overlay is not None:
             a.scatter(overlay[:, i], overlay[:, j], s=4, color="0.7", label=overlay_label)
-        a.scatter(F[:, i], F[:, j], s=12, label="NSGA-II front")
+        a.scatter(F[:, i], F[:, j], s=12, label=f"{ALGORITHM_NAMES[res.get('algorithm', 'nsga2')]} front")
         for name, idx in schemes.items():
             a.scatter(res["F"][idx, i], res["F"][idx, j], s=60, marker="*")
             a.annotate(name, (res["F"][idx, i], res["F"][idx, j]))
