@@ -3,7 +3,8 @@
 Runs the robot model summary, the modal validation (Table 4), the NSGA-II optimisation (Fig 11,
 Table 6) on both tasks (our reconstructed arc and the paper's arc length) with the paper's
 population 50 and 50 generations, the exhaustive grid front that the reconstructed task's run is
-held to (--grid points per variable, 30 by default; 0 to skip), scheme B's tracking and
+held to (--grid points per variable, 30 by default; 0 to skip) and, beyond the paper, SMS-EMOA's
+run with the same operators and budget held to it too (optimize_sms_emoa/), scheme B's tracking and
 candidate figures (Fig 12-17), the quintic comparison (Fig 18) with the structure-aware laws at
 scheme B, and with --laws the families' comparison of compare_laws.py (its quick settings, both
 regimes).  About three minutes on two cores (without --laws).  Every stage writes under --out;
@@ -67,6 +68,11 @@ def main(argv: list[str] | None = None) -> int:
             quality = write_front_quality(res, out / "exhaustive", out / where)
             exhaustive |= {k: v for k, v in quality.items() if k != "front"} | {"evaluations": res["n_eval"]}
             overlay = quality["front"]
+            print(f"[3/6] SMS-EMOA on the {name} task (beyond the paper): the same operators and budget")
+            sms = optimise(RunSettings(pop=pop, gen=gen, seed=args.seed, workers=args.workers, spec=spec,
+                                       algorithm="sms-emoa"), out / "optimize_sms_emoa")
+            sms_quality = write_front_quality(sms, out / "exhaustive", out / "optimize_sms_emoa")
+            exhaustive["sms_emoa"] = {k: v for k, v in sms_quality.items() if k != "front"}
         schemes = optimisation_outputs(res, e, out / where, overlay=overlay)
         limits = {s: e.evaluate(e.law("double_s", p["v_max"], p["a_max"], p["j_max"]))[0] for s, p in paper.TABLE6.items()}
         tasks[name] = {"model": models[name], "schemes": schemes, "table6_limits": limits,

@@ -317,6 +317,8 @@ def test_reproduce_paper_shrunken(tmp_path):
     held = json.loads((out / "optimize" / "exhaustive.json").read_text())
     grid = json.loads((out / "exhaustive" / "grid.json").read_text())
     assert grid["points"] == 27 and f"reaches {held['final_front']['fraction']:.3f} of it" in s
+    sms = json.loads((out / "optimize_sms_emoa" / "exhaustive.json").read_text())     # beyond the paper
+    assert f"reaches {sms['final_front']['fraction']:.3f} with its final front" in s
     for fig in ("arm_poses.png", "modal/mode_shapes.png", "optimize/fig11_pareto.png",
                 "scheme_B/joints.png", "scheme_B/torch_vibration.png", "track_B/torch_pose.png",
                 "compare/fig18_compare.png"):

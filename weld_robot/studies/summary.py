@@ -78,7 +78,12 @@ def _exhaustive(ex: dict | None, run: dict) -> list[str]:
             + (f"  A front of {ex['grid_subset_of_final_size']['points']} points cannot cover a dense "
                f"three-objective front: as many points of the grid front, chosen greedily for hypervolume, reach "
                f"{ex['grid_subset_of_final_size']['fraction']:.3f} of it."
-               if "grid_subset_of_final_size" in ex else ""), "",
+               if "grid_subset_of_final_size" in ex else "")
+            + (f"  Beyond the paper, SMS-EMOA with the same operators and budget (it keeps the points that "
+               f"add the most hypervolume, not NSGA-II's crowding distance; `optimize_sms_emoa/`) reaches "
+               f"{ex['sms_emoa']['final_front']['fraction']:.3f} with its final front, "
+               f"{ex['sms_emoa']['every_evaluation']['fraction']:.3f} with all its evaluations."
+               if "sms_emoa" in ex else ""), "",
             "![fronts](optimize/fig11_pareto.png)", ""]
 
 
