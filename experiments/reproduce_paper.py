@@ -22,7 +22,7 @@ from weld_robot.optimisation.problem import ProblemSpec
 from weld_robot.optimisation.run import RunSettings
 from weld_robot.scenario import TASKS
 from weld_robot.studies.candidate_report import evaluate_and_report
-from weld_robot.studies.cli import OneLineParser, add_run_arguments
+from weld_robot.studies.cli import OneLineParser, add_run_arguments, fail
 from weld_robot.studies.compare import compare
 from weld_robot.studies.compare_laws import CompareSettings, compare_laws
 from weld_robot.studies.exhaustive_report import write_exhaustive, write_front_quality
@@ -41,9 +41,17 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--grid", type=int, default=30, help="exhaustive grid points per variable (0: none)")
     ap.add_argument("--laws", action="store_true", help="also compare the families of laws (compare_laws.py)")
     args = ap.parse_args(argv)
-    pop, gen, out = args.pop, args.gen, args.out
     if args.grid == 1 or args.grid < 0:
         ap.error(f"--grid {args.grid}: give 0 (no grid) or at least 2 points per variable")
+    try:
+        return reproduce(args)
+    except (ValueError, RuntimeError) as err:        # e.g. a checkpoint of other settings in --out
+        return fail("reproduce_paper", err)
+
+
+def reproduce(args) -> int:
+    """Every stage of the main job (see the module docstring), into ``args.out``."""
+    pop, gen, out = args.pop, args.gen, args.out
     t0 = time.time()
     evs = {name: CandidateEvaluator(path) for name, path in TASKS.items()}
     ev = evs["reconstructed"]

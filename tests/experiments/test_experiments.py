@@ -296,6 +296,22 @@ def test_exhaustive_front_and_the_optimisation_held_to_it(tmp_path):
     assert not (tmp_path / "o2").exists()
 
 
+def test_reproduce_paper_refuses_a_foreign_checkpoint_in_one_line(tmp_path):
+    """A checkpoint in --out that is not this version's is refused in one line (exit status 2),
+    not with a traceback, and left as it was."""
+    import pickle
+    ckpt = tmp_path / "p" / "optimize" / "checkpoint.pkl"
+    ckpt.parent.mkdir(parents=True)
+    ckpt.write_bytes(pickle.dumps({"key": None}))
+    before = ckpt.read_bytes()
+    r = run("reproduce_paper.py", "--pop", "6", "--gen", "2", "--grid", "0", "--workers", "1", "--out", "p",
+            cwd=tmp_path)
+    assert r.returncode == 2
+    assert r.stderr.strip() == (f"reproduce_paper: {ckpt.relative_to(tmp_path)} was written by an older version "
+                                "of weld_robot (it keeps no evaluation blocks); use another --out or delete it")
+    assert ckpt.read_bytes() == before
+
+
 def test_reproduce_paper_shrunken(tmp_path):
     r = run("reproduce_paper.py", "--pop", "6", "--gen", "2", "--grid", "3", "--workers", "1", "--out", "p",
             cwd=tmp_path)
