@@ -96,8 +96,8 @@ def main() -> None:
         grid_s = time.perf_counter() - t
         write_exhaustive(grid, out / "exhaustive", args.grid, spec)
         t = time.perf_counter()
-        res = run_nsga2(RunSettings(pop=50, gen=50, seed=1, workers=args.workers, spec=spec, algorithm=args.algorithm), out / "optimize",
-                        log=lambda s: None)
+        res = run_nsga2(RunSettings(pop=50, gen=50, seed=1, workers=args.workers, spec=spec,
+                                    algorithm=args.algorithm), out / "optimize", log=lambda s: None)
         full_s = time.perf_counter() - t
         held = against_exhaustive(res, out / "exhaustive")
         others = {}
@@ -109,7 +109,8 @@ def main() -> None:
     finally:
         if args.out is None:
             shutil.rmtree(out)
-    print(f"full run ({args.algorithm}): {res['n_eval']} evaluations on {args.workers} workers, settings {spec.settings}")
+    print(f"full run ({args.algorithm}): {res['n_eval']} evaluations on {args.workers} workers, "
+          f"settings {spec.settings}")
     sub = held["grid_subset_of_final_size"]
     print(f"exhaustive front: {held['grid_front_size']} points; the run's final front {held['final_front']['points']} "
           f"points; every evaluation's front {held['every_evaluation']['points']} points, "
