@@ -213,3 +213,25 @@ def test_sms_emoa_runs_records_and_resumes_like_nsga2(tmp_path):
     assert not np.array_equal(np.sort(nsga["X"], axis=0), np.sort(a["X"], axis=0))
     with pytest.raises(ValueError, match="algorithm nsga2"):
         run_nsga2(tiny(algorithm="sms-emoa", gen=4), tmp_path / "n", log=quiet)
+
+
+def test_sms_emoas_survival_drops_the_least_hypervolume_in_the_runs_frame(rng):
+    """From 12 mutually non-dominated points (on a sphere's octant, some beyond the reference
+    point), keeping k drops, one at a time, the point whose loss costs the least hypervolume in
+    the run's frame (ObjectiveFrame.hypervolume with and without it): the same survivors as that
+    greedy removal computed independently."""
+    from pymoo.core.population import Population
+    from pymoo.core.problem import Problem
+    from weld_robot.optimisation.run import FrameHypervolumeSurvival, ObjectiveFrame
+    d = np.abs(rng.normal(size=(12, 3)))
+    F = 2.0 + 3.0 * d / np.linalg.norm(d, axis=1, keepdims=True)        # in [2, 5]^3, non-dominated
+    frame = ObjectiveFrame(ideal=(2.0, 2.0, 2.0), nadir=(4.0, 4.5, 5.0))
+    problem = Problem(n_var=1, n_obj=3)
+    for k in (11, 6):
+        survivors = FrameHypervolumeSurvival(frame).do(problem, Population.new("F", F), n_survive=k)
+        keep = list(range(len(F)))
+        while len(keep) > k:
+            whole = frame.hypervolume(F[keep])
+            loss = [whole - frame.hypervolume(F[[j for j in keep if j != i]]) for i in keep]
+            keep.pop(int(np.argmin(loss)))
+        assert sorted(map(tuple, survivors.get("F"))) == sorted(map(tuple, F[keep])), k

@@ -2,7 +2,8 @@
 
 * Algorithm: NSGA-II with SBX and polynomial mutation, distribution index 20 (as the paper); or,
   beyond the paper, SMS-EMOA with the same operators, which keeps the population that adds the
-  most hypervolume instead of NSGA-II's crowding distance (``algorithm="sms-emoa"``).
+  most hypervolume, measured in the run's fixed frame and reference point, instead of NSGA-II's
+  crowding distance (``algorithm="sms-emoa"``).
 * Runner (:class:`BatchRunner`): the population is split into batches that are simulated in a
   local process pool (default 2 workers, each building its evaluator once), on a Dask cluster
   (``scheduler``), or in this process (``workers=1``).  A candidate's result does not depend on
@@ -27,7 +28,7 @@ from typing import Callable
 
 import numpy as np
 from pymoo.algorithms.moo.nsga2 import NSGA2
-from pymoo.algorithms.moo.sms import SMSEMOA, cv_and_dom_tournament
+from pymoo.algorithms.moo.sms import SMSEMOA, LeastHypervolumeContributionSurvival, cv_and_dom_tournament
 from pymoo.core.algorithm import Algorithm
 from pymoo.indicators.hv import HV
 from pymoo.operators.crossover.sbx import SBX
@@ -64,15 +65,34 @@ def check_algorithm(algorithm: str) -> None:
         raise ValueError(f"algorithm {algorithm!r} does not exist; choose one of {', '.join(ALGORITHMS)}")
 
 
-def make_algorithm(pop: int, algorithm: str = "nsga2") -> Algorithm:
+def make_algorithm(pop: int, algorithm: str = "nsga2", frame: "ObjectiveFrame | None" = None) -> Algorithm:
     """The paper's operators (SBX and polynomial mutation, distribution index 20) in NSGA-II, or
-    in SMS-EMOA (as many offspring per generation as the population, like NSGA-II)."""
+    in SMS-EMOA (as many offspring per generation as the population, like NSGA-II; its survival
+    measures the hypervolume in ``frame``, which it needs)."""
     check_algorithm(algorithm)
     operators = {"crossover": SBX(eta=20, prob=0.9), "mutation": PM(eta=20), "eliminate_duplicates": True}
     if algorithm == "sms-emoa":
+        if frame is None:
+            raise ValueError("SMS-EMOA needs the run's objective frame (its survival measures hypervolume in it)")
         return SMSEMOA(pop_size=pop, n_offsprings=pop, selection=TournamentSelection(func_comp=_sms_tournament),
-                       **operators)
+                       survival=FrameHypervolumeSurvival(frame), normalize=False, **operators)
     return NSGA2(pop_size=pop, **operators)
+
+
+class FrameHypervolumeSurvival(LeastHypervolumeContributionSurvival):
+    """SMS-EMOA's survival (non-dominated sorting, then from the last front that does not fit, the
+    point of least hypervolume contribution dropped one at a time) with the contributions taken
+    in a fixed :class:`ObjectiveFrame` and its reference point ``HV_REFERENCE``: the indicator the
+    run reports, rather than pymoo's default (the population's own range, reference 11)."""
+
+    def __init__(self, frame: "ObjectiveFrame") -> None:
+        super().__init__(eps=HV_REFERENCE - 1.0)
+        self.frame = frame
+
+    def _do(self, problem, pop, *args, n_survive=None, ideal=None, nadir=None, **kwargs):
+        lo, hi = np.array(self.frame.ideal, float), np.array(self.frame.nadir, float)
+        return super()._do(problem, pop, *args, n_survive=n_survive, ideal=lo,
+                           nadir=np.where(hi > lo, hi, lo + 1.0), **kwargs)
 
 
 def _sms_tournament(pop, P, *args, **kwargs):
@@ -233,7 +253,7 @@ def run_nsga2(run: RunSettings, out_dir: str | Path, log: Callable[[str], None] 
             log(f"resuming after generation {algorithm.n_gen - 1} ({state['n_eval']} evaluations) in {out_dir}")
         else:
             frame = objective_frame(runner, run.spec)
-            algorithm = make_algorithm(run.pop, run.algorithm)
+            algorithm = make_algorithm(run.pop, run.algorithm, frame)
             algorithm.setup(problem, termination=get_termination("n_gen", run.gen), seed=run.seed,
                             verbose=False)
             history, blocks, evaluations = [], [], []
