@@ -80,8 +80,8 @@ def _exhaustive(ex: dict | None, run: dict) -> list[str]:
                f"{ex['grid_subset_of_final_size']['fraction']:.3f} of it."
                if "grid_subset_of_final_size" in ex else "")
             + (f"  Beyond the paper, SMS-EMOA with the same operators and budget (it keeps the points that "
-               f"add the most hypervolume in this frame, not NSGA-II's crowding distance; `optimize_sms_emoa/`) reaches "
-               f"{ex['sms_emoa']['final_front']['fraction']:.3f} with its final front, "
+               f"add the most hypervolume in this frame, not NSGA-II's crowding distance; "
+               f"`optimize_sms_emoa/`) reaches {ex['sms_emoa']['final_front']['fraction']:.3f} with its final front, "
                f"{ex['sms_emoa']['every_evaluation']['fraction']:.3f} with all its evaluations."
                if "sms_emoa" in ex else ""), "",
             "![fronts](optimize/fig11_pareto.png)", ""]
