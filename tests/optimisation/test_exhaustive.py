@@ -33,3 +33,19 @@ def test_greedy_subset_is_near_the_best_subset_found_by_brute_force(seed):
 def test_greedy_subset_refuses_a_bad_size():
     with pytest.raises(ValueError, match="k = 0"):
         greedy_subset(np.ones((3, 3)), ObjectiveFrame((0, 0, 0), (2, 2, 2)), 0)
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_the_lazy_greedy_chooses_what_the_plain_greedy_chooses(seed):
+    """On a random 40-point front, every k: the same points in the same order, and the same
+    hypervolume, as re-evaluating every remaining point's gain at every choice."""
+    rng = np.random.default_rng(seed)
+    X = rng.uniform(0.05, 1.0, size=(40, 2))
+    F = np.column_stack([X[:, 0], X[:, 1], 1.5 - X.sum(axis=1)])
+    frame = ObjectiveFrame((0.0, 0.0, -0.5), (1.0, 1.0, 1.4))
+    chosen, rest = [], list(range(len(F)))
+    for k in range(1, 13):
+        hv_with = [frame.hypervolume(F[chosen + [j]]) for j in rest]
+        chosen.append(rest.pop(int(np.argmax(hv_with))))
+        idx, hv = greedy_subset(F, frame, k)
+        assert idx.tolist() == chosen and hv == max(hv_with)
