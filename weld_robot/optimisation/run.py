@@ -40,8 +40,8 @@ from weld_robot.atomic import write_atomic
 from weld_robot.optimisation.problem import ProblemSpec, WeldTrajectoryProblem, evaluate_rows, worker_evaluator
 
 HV_REFERENCE = 1.1        # reference point, in objectives scaled to [0, 1] by the frame
-ALGORITHMS = ("nsga2", "sms-emoa")
-ALGORITHM_NAMES = {"nsga2": "NSGA-II", "sms-emoa": "SMS-EMOA"}
+ALGORITHM_NAMES = {"nsga2": "NSGA-II", "sms-emoa": "SMS-EMOA"}    # what --algorithm takes, and its name
+ALGORITHMS = tuple(ALGORITHM_NAMES)
 
 
 @dc.dataclass
@@ -90,9 +90,8 @@ class FrameHypervolumeSurvival(LeastHypervolumeContributionSurvival):
         self.frame = frame
 
     def _do(self, problem, pop, *args, n_survive=None, ideal=None, nadir=None, **kwargs):
-        lo, hi = np.array(self.frame.ideal, float), np.array(self.frame.nadir, float)
-        return super()._do(problem, pop, *args, n_survive=n_survive, ideal=lo,
-                           nadir=np.where(hi > lo, hi, lo + 1.0), **kwargs)
+        lo, hi = self.frame.bounds()
+        return super()._do(problem, pop, *args, n_survive=n_survive, ideal=lo, nadir=hi, **kwargs)
 
 
 def _sms_tournament(pop, P, *args, **kwargs):
@@ -181,14 +180,19 @@ class ObjectiveFrame:
     ideal: tuple
     nadir: tuple
 
+    def bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        """(ideal, upper) that the objectives are scaled to [0, 1] between: the nadir, or ideal + 1
+        for an objective of no range."""
+        lo, hi = np.array(self.ideal, float), np.array(self.nadir, float)
+        return lo, np.where(hi > lo, hi, lo + 1.0)
+
     def hypervolume(self, F: np.ndarray) -> float:
         """Hypervolume of the points F (m, k) in this frame (0 for none)."""
         F = np.atleast_2d(np.asarray(F, float))
         if F.size == 0:
             return 0.0
-        lo, hi = np.array(self.ideal), np.array(self.nadir)
-        Fn = (F - lo) / np.where(hi > lo, hi - lo, 1.0)
-        return float(HV(ref_point=np.full(F.shape[1], HV_REFERENCE))(Fn))
+        lo, hi = self.bounds()
+        return float(HV(ref_point=np.full(F.shape[1], HV_REFERENCE))((F - lo) / (hi - lo)))
 
 
 def corners(lower: np.ndarray, upper: np.ndarray) -> np.ndarray:
