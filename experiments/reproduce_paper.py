@@ -25,7 +25,7 @@ from weld_robot.studies.candidate_report import evaluate_and_report
 from weld_robot.studies.cli import OneLineParser, add_run_arguments, fail
 from weld_robot.studies.compare import compare
 from weld_robot.studies.compare_laws import CompareSettings, compare_laws
-from weld_robot.studies.exhaustive_report import write_exhaustive, write_front_quality
+from weld_robot.studies.exhaustive_report import without_front, write_exhaustive, write_front_quality
 from weld_robot.studies.files import write_json
 from weld_robot.studies.modal_report import modal_validation
 from weld_robot.studies.model_report import model_summary
@@ -74,13 +74,13 @@ def reproduce(args) -> int:
             grid = exhaustive_front(spec, args.grid, out / "exhaustive", workers=args.workers)
             exhaustive = write_exhaustive(grid, out / "exhaustive", args.grid, spec)
             quality = write_front_quality(res, out / "exhaustive", out / where)
-            exhaustive |= {k: v for k, v in quality.items() if k != "front"} | {"evaluations": res["n_eval"]}
+            exhaustive |= without_front(quality) | {"evaluations": res["n_eval"]}
             overlay = quality["front"]
             print(f"[3/6] SMS-EMOA on the {name} task (beyond the paper): the same operators and budget")
             sms = optimise(RunSettings(pop=pop, gen=gen, seed=args.seed, workers=args.workers, spec=spec,
                                        algorithm="sms-emoa"), out / "optimize_sms_emoa")
             sms_quality = write_front_quality(sms, out / "exhaustive", out / "optimize_sms_emoa")
-            exhaustive["sms_emoa"] = {k: v for k, v in sms_quality.items() if k != "front"}
+            exhaustive["sms_emoa"] = without_front(sms_quality)
         schemes = optimisation_outputs(res, e, out / where, overlay=overlay)
         limits = {s: e.evaluate(e.law("double_s", p["v_max"], p["a_max"], p["j_max"]))[0] for s, p in paper.TABLE6.items()}
         tasks[name] = {"model": models[name], "schemes": schemes, "table6_limits": limits,

@@ -96,8 +96,14 @@ def against_exhaustive(res: dict, grid_dir: str | Path, vibration: str = "eq57")
     return out | {"front": F_grid}
 
 
+def without_front(quality: dict) -> dict:
+    """An :func:`against_exhaustive` result without the grid front's objectives: what
+    exhaustive.json and summaries keep."""
+    return {k: v for k, v in quality.items() if k != "front"}
+
+
 def write_front_quality(res: dict, grid_dir: str | Path, out_dir: str | Path, vibration: str = "eq57") -> dict:
     """:func:`against_exhaustive` written to OUT/exhaustive.json (without the grid front)."""
     q = against_exhaustive(res, grid_dir, vibration)
-    write_json({k: v for k, v in q.items() if k != "front"}, Path(out_dir) / "exhaustive.json")
+    write_json(without_front(q), Path(out_dir) / "exhaustive.json")
     return q
