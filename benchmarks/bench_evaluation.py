@@ -95,17 +95,15 @@ def main() -> None:
         grid = exhaustive_front(spec, args.grid, out / "exhaustive", workers=args.workers, log=lambda s: None)
         grid_s = time.perf_counter() - t
         write_exhaustive(grid, out / "exhaustive", args.grid, spec)
+        def full_run(seed: int, where: str) -> dict:
+            return run_nsga2(RunSettings(pop=50, gen=50, seed=seed, workers=args.workers, spec=spec,
+                                         algorithm=args.algorithm), out / where, log=lambda s: None)
         t = time.perf_counter()
-        res = run_nsga2(RunSettings(pop=50, gen=50, seed=1, workers=args.workers, spec=spec,
-                                    algorithm=args.algorithm), out / "optimize", log=lambda s: None)
+        res = full_run(1, "optimize")
         full_s = time.perf_counter() - t
         held = against_exhaustive(res, out / "exhaustive")
-        others = {}
-        for seed in range(2, args.seeds + 1):
-            r = run_nsga2(RunSettings(pop=50, gen=50, seed=seed, workers=args.workers, spec=spec,
-                                      algorithm=args.algorithm),
-                          out / f"optimize_seed{seed}", log=lambda s: None)
-            others[seed] = against_exhaustive(r, out / "exhaustive")["final_front"]["fraction"]
+        others = {seed: against_exhaustive(full_run(seed, f"optimize_seed{seed}"), out / "exhaustive")
+                  ["final_front"]["fraction"] for seed in range(2, args.seeds + 1)}
     finally:
         if args.out is None:
             shutil.rmtree(out)
