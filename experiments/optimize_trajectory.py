@@ -20,7 +20,7 @@ import dataclasses as dc
 from pathlib import Path
 
 from weld_robot.evaluation.evaluator import CandidateEvaluator
-from weld_robot.evaluation.fidelity import settings_for
+from weld_robot.evaluation.fidelity import nyquist_step, settings_for
 from weld_robot.optimisation.problem import LAW_FAMILIES, VIBRATION, ProblemSpec
 from weld_robot.optimisation.run import ALGORITHMS, RunSettings
 from weld_robot.studies.cli import (OneLineParser, add_bounds_arguments, add_run_arguments, add_task_arguments,
@@ -55,15 +55,17 @@ def main(argv: list[str] | None = None) -> int:
         ev = CandidateEvaluator(spec.scenario)          # a bad scenario is refused before the run
         settings, measured = settings_for(spec)
         spec = dc.replace(spec, settings=settings)
+        nyquist = nyquist_step(ev)                      # the longest step the guard may try
         print(f"fast diagram: {settings.flex_step * 1e3:g} ms step, "
               f"{settings.stepped or 'all'} Ritz coordinates stepped; the guard measured "
-              + ", ".join(f"{k}: {v:.2%}" for k, v in measured.items()))
+              + ", ".join(f"{k}: {v:.2%}" for k, v in measured.items())
+              + f" (no step above {nyquist * 1e3:.1f} ms, the first mode's Nyquist limit)")
         run = RunSettings(pop=args.pop, gen=args.gen, seed=args.seed, workers=args.workers,
                           scheduler=args.scheduler, batch=args.batch, spec=spec, algorithm=args.algorithm)
         if args.exhaustive is not None:
             check_same_problem(args.exhaustive, spec)   # refused before the run
         res = optimise(run, args.out)
-        write_json({"settings": dc.asdict(settings), "measured_worst_change": measured,
+        write_json({"settings": dc.asdict(settings), "measured_worst_change": measured, "nyquist_step_s": nyquist,
                     "objectives": ["Ob1_s", "Ob2_J", VIBRATION[spec.vibration]]}, args.out / "fidelity.json")
         quality = (None if args.exhaustive is None
                    else write_front_quality(res, args.exhaustive, args.out, spec.vibration))

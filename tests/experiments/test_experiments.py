@@ -158,6 +158,10 @@ def test_optimize_trajectory_small(tmp_path, algorithm):
     assert len((o / "history.csv").read_text().splitlines()) == 3
     assert (o / "fig11_pareto.png").stat().st_size > 10_000
     assert "gen   2/2" in r.stdout
+    # the guard's step (80 ms on the paper's task) within the first mode's Nyquist limit (f1 up to 6.1 Hz)
+    fid = json.loads((o / "fidelity.json").read_text())
+    assert fid["settings"]["flex_step"] <= fid["nyquist_step_s"] < 1 / (2 * 5.5)
+    assert f"no step above {fid['nyquist_step_s'] * 1e3:.1f} ms, the first mode's Nyquist limit" in r.stdout
 
 
 @pytest.mark.slow
