@@ -19,6 +19,7 @@ reproduce: $(STAMP)
 	$(VENV)/bin/python experiments/reproduce_paper.py --out $(OUT) $(ARGS)
 
 test: $(STAMP)
+	$(VENV)/bin/lint-imports --no-cache
 	$(VENV)/bin/python -m pytest -m "not slow"
 
 test-slow: $(STAMP)

@@ -31,10 +31,12 @@ from pathlib import Path
 import numpy as np
 
 from weld_robot.evaluation.evaluator import CandidateEvaluator
+from weld_robot.optimisation.algorithms import ALGORITHMS
+from weld_robot.optimisation.config import prepare_problem
 from weld_robot.optimisation.exhaustive import exhaustive_front
-from weld_robot.optimisation.problem import ProblemSpec
-from weld_robot.optimisation.run import ALGORITHMS, BatchRunner, RunSettings, run_nsga2
-from weld_robot.studies.exhaustive_report import against_exhaustive, write_exhaustive
+from weld_robot.optimisation.run import RunSettings, run_optimisation
+from weld_robot.optimisation.runner import BatchRunner
+from weld_robot.reports.exhaustive import against_exhaustive, write_exhaustive
 
 
 def machine() -> str:
@@ -82,22 +84,25 @@ def main() -> None:
         ap.error(f"--out {args.out} is not empty: the runs would resume from its checkpoints, not be timed")
     print(f"machine: {machine()}")
     experiments_diagram(args.skip_reference)
-    spec = ProblemSpec()
+    t = time.perf_counter()
+    problem = prepare_problem()                      # the paper's problem, the guard's settings
+    print(f"problem prepared (path tables, step guard): {time.perf_counter() - t:.1f} s; "
+          f"{problem.settings.flex_step * 1e3:g} ms step, {problem.settings.stepped or 'all'} coordinates stepped")
     out = Path(tempfile.mkdtemp()) if args.out is None else args.out
     try:
-        with BatchRunner(spec, args.workers, batch=25) as runner:
-            X = np.random.default_rng(1).uniform(*spec.bounds(), size=(1000, 3))
+        with BatchRunner(problem, args.workers, batch=25) as runner:
+            X = np.random.default_rng(1).uniform(*problem.bounds(), size=(1000, 3))
             runner(X[:50])                                         # the workers are up
             t = time.perf_counter()
             runner(X)
             rate = len(X) / (time.perf_counter() - t)
         t = time.perf_counter()
-        grid = exhaustive_front(spec, args.grid, out / "exhaustive", workers=args.workers, log=lambda s: None)
+        grid = exhaustive_front(problem, args.grid, out / "exhaustive", workers=args.workers, log=lambda s: None)
         grid_s = time.perf_counter() - t
-        write_exhaustive(grid, out / "exhaustive", args.grid, spec)
+        write_exhaustive(grid, out / "exhaustive", args.grid, problem)
         def full_run(seed: int, where: str) -> dict:
-            return run_nsga2(RunSettings(pop=50, gen=50, seed=seed, workers=args.workers, spec=spec,
-                                         algorithm=args.algorithm), out / where, log=lambda s: None)
+            return run_optimisation(RunSettings(problem, pop=50, gen=50, seed=seed, workers=args.workers,
+                                                algorithm=args.algorithm), out / where, log=lambda s: None)
         t = time.perf_counter()
         res = full_run(1, "optimize")
         full_s = time.perf_counter() - t
@@ -108,7 +113,7 @@ def main() -> None:
         if args.out is None:
             shutil.rmtree(out)
     print(f"full run ({args.algorithm}): {res['n_eval']} evaluations on {args.workers} workers, "
-          f"settings {spec.settings}")
+          f"settings {problem.settings}")
     sub = held["grid_subset_of_final_size"]
     print(f"exhaustive front: {held['grid_front_size']} points; the run's final front {held['final_front']['points']} "
           f"points; every evaluation's front {held['every_evaluation']['points']} points, "

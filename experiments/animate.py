@@ -14,8 +14,8 @@ from pathlib import Path
 
 from weld_robot import paper
 from weld_robot.evaluation.evaluator import CandidateEvaluator
-from weld_robot.studies.animation import default_magnification, plot_side_by_side, record_weld
-from weld_robot.studies.cli import OneLineParser, add_task_arguments, fail, positive_float, scenario_file
+from weld_robot.reports.animation import default_magnification, plot_side_by_side, record_weld
+from weld_robot.cli.args import OneLineParser, add_task_arguments, fail, positive_float, scenario_of
 from weld_robot.trajectory.families import LAWS
 from weld_robot.trajectory.profiles import Quintic
 
@@ -53,7 +53,7 @@ def main(argv: list[str] | None = None) -> int:
     elif None in limits:
         ap.error("--vmax, --amax and --jmax go together")
     try:
-        ev = CandidateEvaluator(scenario_file(args))
+        ev = CandidateEvaluator(scenario_of(args))
         law = ev.law(args.law, *limits)
         k = args.magnify or default_magnification(ev, law)
         r = record_weld(ev, law, k, args.out / "weld.html", title=f"{name}, {args.law}")

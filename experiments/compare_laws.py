@@ -13,22 +13,24 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from weld_robot.studies.cli import OneLineParser, add_run_arguments, add_task_arguments, fail, scenario_file
-from weld_robot.studies.compare_laws import FAMILIES, CompareSettings, compare_laws
+from weld_robot.cli.args import OneLineParser, add_run_arguments, add_task_arguments, fail, scenario_of
+from weld_robot.optimisation.compare_laws import COMPARED, CompareSettings, compare_laws
+from weld_robot.reports.laws import write_laws
+from weld_robot.reports.optimisation import optimise
 
 
 def main(argv: list[str] | None = None) -> int:
     ap = OneLineParser(prog="compare_laws", description=__doc__)
     add_run_arguments(ap, pop=20, gen=10)
-    ap.add_argument("--families", nargs="+", default=list(FAMILIES), choices=FAMILIES)
+    ap.add_argument("--families", nargs="+", default=list(COMPARED), choices=COMPARED)
     ap.add_argument("--regimes", nargs="+", default=["paper", "fast"], choices=["paper", "fast"])
     add_task_arguments(ap)
     ap.add_argument("--out", type=Path, default=Path("results/laws"))
     args = ap.parse_args(argv)
     try:
-        cs = CompareSettings(scenario=str(scenario_file(args)), pop=args.pop, gen=args.gen, seed=args.seed,
+        cs = CompareSettings(scenario=scenario_of(args), pop=args.pop, gen=args.gen, seed=args.seed,
                              workers=args.workers, families=tuple(args.families), regimes=tuple(args.regimes))
-        compare_laws(cs, args.out)
+        write_laws(compare_laws(cs, args.out, optimise=optimise), args.out)
     except (ValueError, RuntimeError) as err:
         return fail("compare_laws", err)
     print(f"wrote {args.out / 'laws.json'} and laws.png")

@@ -10,8 +10,8 @@ from pathlib import Path
 
 from weld_robot import paper
 from weld_robot.evaluation.evaluator import CandidateEvaluator
-from weld_robot.studies.cli import OneLineParser, add_task_arguments, fail, scenario_file
-from weld_robot.studies.compare import compare
+from weld_robot.cli.args import OneLineParser, add_task_arguments, fail, scenario_of
+from weld_robot.reports.compare import write_compare
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -28,8 +28,8 @@ def main(argv: list[str] | None = None) -> int:
         p = paper.TABLE6["B"]
         b = {"v_max_m_s": p["v_max"], "a_max_m_s2": p["a_max"], "j_max_m_s3": p["j_max"]}
     try:
-        ev = CandidateEvaluator(scenario_file(args))
-        out = compare(ev, b, ev.task.upper, args.out)
+        ev = CandidateEvaluator(scenario_of(args))
+        out = write_compare(ev, b, ev.task.upper, args.out)
     except (ValueError, RuntimeError) as err:
         return fail("compare_quintic", err)
     for name, row in out["laws"].items():

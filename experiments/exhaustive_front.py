@@ -11,19 +11,16 @@ of this front's and overlay the two in Fig 11.
 """
 from __future__ import annotations
 
-import dataclasses as dc
 from pathlib import Path
 
 import numpy as np
 
-from weld_robot.evaluation.evaluator import CandidateEvaluator
-from weld_robot.evaluation.fidelity import settings_for
+from weld_robot.cli.args import (OneLineParser, add_bounds_arguments, add_task_arguments, bounds_of, fail,
+                                positive_int, scenario_of)
+from weld_robot.optimisation.config import prepare_problem
 from weld_robot.optimisation.exhaustive import exhaustive_front
-from weld_robot.optimisation.problem import ProblemSpec
-from weld_robot.studies.cli import (OneLineParser, add_bounds_arguments, add_task_arguments, bounds_of, fail,
-                                    positive_int, scenario_file)
-from weld_robot.studies.exhaustive_report import write_exhaustive
-from weld_robot.studies.optimisation_report import objective_names, plot_front
+from weld_robot.reports.exhaustive import write_exhaustive
+from weld_robot.reports.optimisation import plot_front
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -36,15 +33,13 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--out", type=Path, default=Path("results/exhaustive"))
     args = ap.parse_args(argv)
     try:
-        spec = ProblemSpec(scenario=str(scenario_file(args)), **bounds_of(args))
-        CandidateEvaluator(spec.scenario)               # a bad scenario or seam is refused before any file
-        spec = dc.replace(spec, settings=settings_for(spec)[0])    # as optimize_trajectory.py chooses them
-        res = exhaustive_front(spec, args.grid, args.out, workers=args.workers, scheduler=args.scheduler)
-        summary = write_exhaustive(res, args.out, args.grid, spec)
+        problem = prepare_problem(scenario_of(args), **bounds_of(args), log=print)   # as optimize_trajectory.py
+        res = exhaustive_front(problem, args.grid, args.out, workers=args.workers, scheduler=args.scheduler)
+        summary = write_exhaustive(res, args.out, args.grid, problem)
     except (ValueError, RuntimeError) as err:
         return fail("exhaustive_front", err)
     front = {"F": res["F"][res["front"]], "G": np.zeros((len(res["front"]), 1))}
-    plot_front(front, {}, args.out / "front.png", objective_names(spec.vibration),
+    plot_front(front, {}, args.out / "front.png", problem.objectives,
                title=f"Exhaustive {args.grid}^3 grid: the non-dominated feasible points")
     print(f"{summary['points']} points ({summary['feasible']} feasible, {summary['failed']} failed) in "
           f"{summary['seconds']:.1f} s; front of {summary['front_size']}, hypervolume "

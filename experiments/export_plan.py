@@ -13,8 +13,8 @@ from pathlib import Path
 
 from weld_robot import paper
 from weld_robot.scenario import TASKS
-from weld_robot.studies.cli import OneLineParser, add_task_arguments, fail, positive_float, scenario_file
-from weld_robot.studies.export import export_plan
+from weld_robot.cli.args import OneLineParser, add_task_arguments, fail, positive_float, scenario_file, scenario_of
+from weld_robot.reports.export import export_plan
 from weld_robot.trajectory.families import LAWS
 
 
@@ -50,7 +50,7 @@ def main(argv: list[str] | None = None) -> int:
         else:
             ap.error("argument --scheme: this scenario's schemes come from its optimisation: give --schemes FILE")
     try:
-        plan = export_plan(scenario, args.law, explicit, args.rate, args.out)
+        plan = export_plan(scenario_of(args), args.law, explicit, args.rate, args.out)
     except (ValueError, RuntimeError) as err:
         return fail("export_plan", err)
     m = plan["objectives"]

@@ -14,16 +14,16 @@ from pathlib import Path
 
 import numpy as np
 
-from weld_robot.evaluation.path_tables import path_tables
+from weld_robot.along_path.tables import path_tables
 from weld_robot.flex.calibration import calibrate
 from weld_robot.flex.layout import weld_robot_structure
 from weld_robot.flex.model import FlexModel
 from weld_robot.robot.dynamics import weld_robot_dynamics
 from weld_robot.robot.params import DEFAULT_PARAMS, load_params
-from weld_robot.studies.cli import OneLineParser, add_task_arguments, fail, scenario_file
-from weld_robot.studies.modal_report import modal_validation
-from weld_robot.studies.model_files import write_model_files
-from weld_robot.studies.params_file import write_values
+from weld_robot.cli.args import OneLineParser, add_task_arguments, fail, scenario_of
+from weld_robot.reports.modal import write_modal
+from weld_robot.reports.model_files import write_model_files
+from weld_robot.reports.params_file import write_values
 from weld_robot.task import build_task
 
 
@@ -36,7 +36,7 @@ def main(argv: list[str] | None = None) -> int:
     add_task_arguments(ap)
     args = ap.parse_args(argv)
     try:
-        task = build_task(scenario_file(args))
+        task = build_task(scenario_of(args))
         welding = task.dyn.params is not None
         if not welding and (args.params or args.calibrate):
             ap.error("--params and --calibrate are for the welding robot's scenarios")
@@ -56,7 +56,7 @@ def main(argv: list[str] | None = None) -> int:
             q = None
         else:
             dyn, model, q = task.dyn, FlexModel(task.dyn, task.structure), task.q_start
-        r = modal_validation(model, path_tables(dyn, task.path, task.q_start, model), args.out, q=q)
+        r = write_modal(model, path_tables(dyn, task.path, task.q_start, model), args.out, q=q)
     except (ValueError, RuntimeError) as err:
         return fail("modal_validation", err)
     print("f (Hz):", np.round(r["frequencies_hz"][:6], 3), " seen at the torch:",

@@ -19,15 +19,16 @@ from __future__ import annotations
 import dataclasses as dc
 from pathlib import Path
 
-from weld_robot.evaluation.evaluator import CandidateEvaluator
-from weld_robot.evaluation.fidelity import nyquist_step, settings_for
-from weld_robot.optimisation.problem import LAW_FAMILIES, VIBRATION, ProblemSpec
-from weld_robot.optimisation.run import ALGORITHMS, RunSettings
-from weld_robot.studies.cli import (OneLineParser, add_bounds_arguments, add_run_arguments, add_task_arguments,
-                                    bounds_of, fail, positive_int, scenario_file)
-from weld_robot.studies.exhaustive_report import check_same_problem, write_front_quality
-from weld_robot.studies.files import write_json
-from weld_robot.studies.optimisation_report import optimisation_outputs, optimise
+from weld_robot.cli.args import (OneLineParser, add_bounds_arguments, add_run_arguments, add_task_arguments,
+                                bounds_of, fail, positive_int, scenario_of)
+from weld_robot.evaluation.metrics import VIBRATION
+from weld_robot.optimisation.algorithms import ALGORITHMS
+from weld_robot.optimisation.config import prepare_problem
+from weld_robot.optimisation.run import RunSettings
+from weld_robot.reports.exhaustive import check_same_problem, write_front_quality
+from weld_robot.reports.files import write_json
+from weld_robot.reports.optimisation import optimisation_outputs, optimise
+from weld_robot.trajectory.families import OPTIMISABLE
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -38,7 +39,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--scheduler", default=None, help="Dask scheduler address")
     ap.add_argument("--algorithm", default="nsga2", choices=ALGORITHMS,
                     help="nsga2 (the paper's) or sms-emoa (keeps the most hypervolume)")
-    ap.add_argument("--law", default="double_s", choices=LAW_FAMILIES, help="the family of timing laws")
+    ap.add_argument("--law", default="double_s", choices=OPTIMISABLE, help="the family of timing laws")
     ap.add_argument("--vibration", default="eq57", choices=list(VIBRATION), help="the vibration objective")
     add_task_arguments(ap)
     add_bounds_arguments(ap)
@@ -49,31 +50,22 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--out", type=Path, default=Path("results/optimize"))
     args = ap.parse_args(argv)
     try:
-        spec = ProblemSpec(scenario=str(scenario_file(args)), law=args.law, vibration=args.vibration,
-                           **bounds_of(args))
-        spec.bounds()
-        ev = CandidateEvaluator(spec.scenario)          # a bad scenario is refused before the run
-        settings, measured = settings_for(spec)
-        spec = dc.replace(spec, settings=settings)
-        nyquist = nyquist_step(ev)                      # the longest step the guard may try
-        print(f"fast diagram: {settings.flex_step * 1e3:g} ms step, "
-              f"{settings.stepped or 'all'} Ritz coordinates stepped; the guard measured "
-              + ", ".join(f"{k}: {v:.2%}" for k, v in measured.items())
-              + f" (no step above {nyquist * 1e3:.1f} ms, the first mode's Nyquist limit)")
-        run = RunSettings(pop=args.pop, gen=args.gen, seed=args.seed, workers=args.workers,
-                          scheduler=args.scheduler, batch=args.batch, spec=spec, algorithm=args.algorithm)
+        problem = prepare_problem(scenario_of(args), law=args.law, vibration=args.vibration, **bounds_of(args),
+                                  log=print)                    # a bad scenario is refused before the run
         if args.exhaustive is not None:
-            check_same_problem(args.exhaustive, spec)   # refused before the run
+            check_same_problem(args.exhaustive, problem)       # refused before the run
+        run = RunSettings(problem, pop=args.pop, gen=args.gen, seed=args.seed, workers=args.workers,
+                          scheduler=args.scheduler, batch=args.batch, algorithm=args.algorithm)
         res = optimise(run, args.out)
-        write_json({"settings": dc.asdict(settings), "measured_worst_change": measured, "nyquist_step_s": nyquist,
-                    "objectives": ["Ob1_s", "Ob2_J", VIBRATION[spec.vibration]]}, args.out / "fidelity.json")
+        write_json({"settings": dc.asdict(problem.settings), **problem.guard, "objectives": problem.objectives},
+                   args.out / "fidelity.json")
         quality = (None if args.exhaustive is None
-                   else write_front_quality(res, args.exhaustive, args.out, spec.vibration))
-        schemes = optimisation_outputs(res, ev, args.out, spec.law, spec.vibration,
+                   else write_front_quality(res, args.exhaustive, args.out, problem.vibration))
+        schemes = optimisation_outputs(res, problem.evaluator(), args.out, problem.law, problem.vibration,
                                        overlay=None if quality is None else quality["front"])
     except (ValueError, RuntimeError) as err:
         return fail("optimize_trajectory", err)
-    vib = VIBRATION[spec.vibration]
+    vib = VIBRATION[problem.vibration].metric
     for name, s in schemes.items():
         x = (f"v {s['v_max_m_s']:.4f} a {s['a_max_m_s2']:.4f} j {s['j_max_m_s3']:.4f}" if "v_max_m_s" in s
              else f"duration {s['duration_s']:.3f} s")

@@ -7,8 +7,8 @@ from __future__ import annotations
 from pathlib import Path
 
 from weld_robot.evaluation.evaluator import CandidateEvaluator
-from weld_robot.studies.cli import OneLineParser
-from weld_robot.studies.diagrams import render_candidate_diagrams
+from weld_robot.cli.args import OneLineParser
+from weld_robot.reports.graphviz import render_candidate_diagrams
 
 
 def main(argv: list[str] | None = None) -> int:

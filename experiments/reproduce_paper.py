@@ -16,22 +16,24 @@ import time
 from pathlib import Path
 
 from weld_robot import paper
+from weld_robot.cli.args import OneLineParser, add_run_arguments, fail
 from weld_robot.evaluation.evaluator import CandidateEvaluator
+from weld_robot.evaluation.tracking import track_path
+from weld_robot.optimisation.compare_laws import CompareSettings, compare_laws
+from weld_robot.optimisation.config import prepare_problem
 from weld_robot.optimisation.exhaustive import exhaustive_front
-from weld_robot.optimisation.problem import ProblemSpec
 from weld_robot.optimisation.run import RunSettings
+from weld_robot.reports.candidate import evaluate_and_report
+from weld_robot.reports.compare import write_compare
+from weld_robot.reports.exhaustive import without_front, write_exhaustive, write_front_quality
+from weld_robot.reports.files import write_json
+from weld_robot.reports.laws import write_laws
+from weld_robot.reports.modal import write_modal
+from weld_robot.reports.model import model_summary
+from weld_robot.reports.optimisation import optimisation_outputs, optimise
+from weld_robot.reports.summary import write_summary
+from weld_robot.reports.tracking import write_tracking
 from weld_robot.scenario import TASKS
-from weld_robot.studies.candidate_report import evaluate_and_report
-from weld_robot.studies.cli import OneLineParser, add_run_arguments, fail
-from weld_robot.studies.compare import compare
-from weld_robot.studies.compare_laws import CompareSettings, compare_laws
-from weld_robot.studies.exhaustive_report import without_front, write_exhaustive, write_front_quality
-from weld_robot.studies.files import write_json
-from weld_robot.studies.modal_report import modal_validation
-from weld_robot.studies.model_report import model_summary
-from weld_robot.studies.optimisation_report import optimisation_outputs, optimise
-from weld_robot.studies.summary import write_summary
-from weld_robot.studies.tracking import track_path
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -53,36 +55,38 @@ def reproduce(args) -> int:
     """Every stage of the main job (see the module docstring), into ``args.out``."""
     pop, gen, out = args.pop, args.gen, args.out
     t0 = time.time()
-    evs = {name: CandidateEvaluator(path) for name, path in TASKS.items()}
+    problems = {name: prepare_problem(path, log=lambda s, n=name: print(f"[{n}] {s}")) for name, path in TASKS.items()}
+    evs = {name: CandidateEvaluator(p.scenario) for name, p in problems.items()}   # the experiments' diagram
     ev = evs["reconstructed"]
     print("[1/6] robot model")
     models = {name: model_summary(e.task, out if name == "reconstructed" else out / name) for name, e in evs.items()}
     print("[2/6] modal validation")
-    modal = modal_validation(ev.flex_model, ev.tables, out / "modal")
+    modal = write_modal(ev.flex_model, ev.tables, out / "modal")
     tasks, seconds, evaluations, exhaustive = {}, 0.0, 0, None
     for k, (name, e) in enumerate(evs.items()):
         where = "optimize" if name == "reconstructed" else f"{name}/optimize"
-        spec = ProblemSpec(scenario=str(TASKS[name]))
+        problem = problems[name]
         print(f"[3/6] NSGA-II on the {name} task: population {pop}, {gen} generations, {args.workers} workers")
         t_opt = time.time()
-        res = optimise(RunSettings(pop=pop, gen=gen, seed=args.seed, workers=args.workers, spec=spec), out / where)
+        res = optimise(RunSettings(problem, pop=pop, gen=gen, seed=args.seed, workers=args.workers), out / where)
         seconds += time.time() - t_opt
         evaluations += res["n_eval"]
         overlay = None
         if name == "reconstructed" and args.grid:
             print(f"[3/6] exhaustive {args.grid}^3 grid on the {name} task")
-            grid = exhaustive_front(spec, args.grid, out / "exhaustive", workers=args.workers)
-            exhaustive = write_exhaustive(grid, out / "exhaustive", args.grid, spec)
+            grid = exhaustive_front(problem, args.grid, out / "exhaustive", workers=args.workers)
+            exhaustive = write_exhaustive(grid, out / "exhaustive", args.grid, problem)
             quality = write_front_quality(res, out / "exhaustive", out / where)
             exhaustive |= without_front(quality) | {"evaluations": res["n_eval"]}
             overlay = quality["front"]
             print(f"[3/6] SMS-EMOA on the {name} task (beyond the paper): the same operators and budget")
-            sms = optimise(RunSettings(pop=pop, gen=gen, seed=args.seed, workers=args.workers, spec=spec,
+            sms = optimise(RunSettings(problem, pop=pop, gen=gen, seed=args.seed, workers=args.workers,
                                        algorithm="sms-emoa"), out / "optimize_sms_emoa")
             sms_quality = write_front_quality(sms, out / "exhaustive", out / "optimize_sms_emoa")
             exhaustive["sms_emoa"] = without_front(sms_quality)
         schemes = optimisation_outputs(res, e, out / where, overlay=overlay)
-        limits = {s: e.evaluate(e.law("double_s", p["v_max"], p["a_max"], p["j_max"]))[0] for s, p in paper.TABLE6.items()}
+        limits = {s: e.evaluate(e.law("double_s", p["v_max"], p["a_max"], p["j_max"]))[0].as_dict()
+                  for s, p in paper.TABLE6.items()}
         tasks[name] = {"model": models[name], "schemes": schemes, "table6_limits": limits,
                        "dir": "." if name == "reconstructed" else name}
     b = tasks["reconstructed"]["schemes"]["B"]
@@ -90,16 +94,18 @@ def reproduce(args) -> int:
     evaluate_and_report(ev, ev.law("double_s", b["v_max_m_s"], b["a_max_m_s2"], b["j_max_m_s3"]),
                         out / "scheme_B", "scheme B")
     dyn = ev.dyn
-    tracking = track_path(model_file=dyn.model_file, frame=dyn.frame_name, path=ev.path, q_start=ev.q_start,
-                          v_max=b["v_max_m_s"], a_max=b["a_max_m_s2"], j_max=b["j_max_m_s3"],
-                          config=ev.config, gravity=dyn.gravity, out_dir=out / "track_B")
+    tracking = write_tracking(track_path(model_file=dyn.model_file, frame=dyn.frame_name, path=ev.path,
+                                         q_start=ev.q_start, v_max=b["v_max_m_s"], a_max=b["a_max_m_s2"],
+                                         j_max=b["j_max_m_s3"], config=ev.simulation, gravity=dyn.gravity),
+                              out / "track_B")
     print("[5/6] quintic comparison")
-    cmp = compare(ev, b, ev.task.upper, out / "compare")
+    cmp = write_compare(ev, b, ev.task.upper, out / "compare")
     laws = None
     if args.laws:
         print("[5/6] the families of laws (compare_laws)")
-        laws = compare_laws(CompareSettings(scenario=str(TASKS["reconstructed"]), seed=args.seed,
-                                            workers=args.workers), out / "laws")
+        laws = write_laws(compare_laws(CompareSettings(scenario=problems["reconstructed"].scenario, seed=args.seed,
+                                                       workers=args.workers), out / "laws", optimise=optimise),
+                          out / "laws")
     print("[6/6] summary")
     run = {"pop": pop, "gen": gen, "seed": args.seed, "evaluations": evaluations, "seconds": seconds,
            "workers": args.workers}

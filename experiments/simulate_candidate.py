@@ -11,8 +11,8 @@ from __future__ import annotations
 from pathlib import Path
 
 from weld_robot.evaluation.evaluator import CandidateEvaluator
-from weld_robot.studies.candidate_report import evaluate_and_report
-from weld_robot.studies.cli import OneLineParser, add_task_arguments, fail, positive_float, scenario_file
+from weld_robot.reports.candidate import evaluate_and_report
+from weld_robot.cli.args import OneLineParser, add_task_arguments, fail, positive_float, scenario_of
 from weld_robot.trajectory.families import LAWS
 
 
@@ -31,7 +31,7 @@ def main(argv: list[str] | None = None) -> int:
     if args.law not in LAWS:
         ap.error(f"argument --law: {args.law!r} does not exist; choose one of {', '.join(LAWS)}")
     try:
-        ev = CandidateEvaluator(scenario_file(args))
+        ev = CandidateEvaluator(scenario_of(args))
         law = ev.law(args.law, args.vmax, args.amax, args.jmax, args.duration)
         r, _ = evaluate_and_report(ev, law, args.out, args.law, reference=args.reference,
                                    extra={"limits": {"v_max": args.vmax, "a_max": args.amax, "j_max": args.jmax}})

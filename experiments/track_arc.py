@@ -12,8 +12,9 @@ from pathlib import Path
 import numpy as np
 
 from weld_robot.scenario import PAPER_TASK, load_scenario
-from weld_robot.studies.cli import OneLineParser, add_task_arguments, fail, scenario_file
-from weld_robot.studies.tracking import track_arc, track_path
+from weld_robot.cli.args import OneLineParser, add_task_arguments, fail, scenario_of
+from weld_robot.evaluation.tracking import track_arc, track_path
+from weld_robot.reports.tracking import write_tracking
 from weld_robot.systems.config import load_simulation_config
 from weld_robot.task import build_task
 
@@ -38,25 +39,26 @@ def main(argv: list[str] | None = None) -> int:
     args = ap.parse_args(argv)
     arc_flags = [a for a in ("model", "frame", "q_start", "q_end", "radius", "centre", "gravity")
                  if getattr(args, a) is not None]
-    if (args.task or args.scenario) and arc_flags:
+    if (args.task or args.scenario or args.set) and arc_flags:
         ap.error(f"give either --task/--scenario or --{arc_flags[0].replace('_', '-')} (an arc on a model)")
     limits = dict(v_max=args.vmax, a_max=args.amax, j_max=args.jmax)
     try:
-        if args.task or args.scenario:
-            task = build_task(scenario_file(args))
-            s = track_path(model_file=task.dyn.model_file, frame=task.dyn.frame_name, path=task.path,
-                           q_start=task.q_start, config=load_simulation_config(),
-                           gravity=task.dyn.gravity, out_dir=args.out, **limits)
+        if args.task or args.scenario or args.set:
+            task = build_task(scenario_of(args))
+            result = track_path(model_file=task.dyn.model_file, frame=task.dyn.frame_name, path=task.path,
+                                q_start=task.q_start, config=load_simulation_config(),
+                                gravity=task.dyn.gravity, **limits)
         else:
-            s = track_arc(model_file=args.model or paper.file(paper.robot.model),
-                          frame=args.frame or paper.robot.frame,
-                          q_start=np.array(args.q_start if args.q_start is not None else paper.robot.q_start),
-                          q_end=np.array(args.q_end if args.q_end is not None else arc.to_joints),
-                          radius=args.radius if args.radius is not None else arc.radius,
-                          centre=np.array(args.centre if args.centre is not None else arc.centre_hint),
-                          config=load_simulation_config(),
-                          gravity=args.gravity if args.gravity is not None else paper.robot.gravity,
-                          out_dir=args.out, **limits)
+            result = track_arc(model_file=args.model or paper.file(paper.robot.model),
+                               frame=args.frame or paper.robot.frame,
+                               q_start=np.array(args.q_start if args.q_start is not None else paper.robot.q_start),
+                               q_end=np.array(args.q_end if args.q_end is not None else arc.to_joints),
+                               radius=args.radius if args.radius is not None else arc.radius,
+                               centre=np.array(args.centre if args.centre is not None else arc.centre_hint),
+                               config=load_simulation_config(),
+                               gravity=args.gravity if args.gravity is not None else paper.robot.gravity,
+                               **limits)
+        s = write_tracking(result, args.out)
     except ValueError as err:
         return fail("track_arc", err)
     print(f"T = {s['duration_s']:.3f} s over L = {s['arc_length_m']:.4f} m; max torch error "

@@ -7,6 +7,7 @@ import pytest
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))   # `from conftest import ...` in subfolders
 
+from weld_robot.evaluation.evaluator import EvaluatorSettings  # noqa: E402
 from weld_robot.robot.dynamics import RobotDynamics, weld_robot_dynamics  # noqa: E402
 from weld_robot.robot.params import load_params  # noqa: E402
 
@@ -15,20 +16,10 @@ P0 = np.radians([0.0, 60.0, 0.0, 0.0, -60.0, 0.0])        # Sec 5.1's start pose
 PF = np.radians([5.0, 45.0, 12.0, 15.0, -67.0, 0.0])       # and end pose
 
 
-def scenario_copy(tmp_path: Path, *replacements: tuple[str, str], source: Path | None = None) -> Path:
-    """A copy of a scenario file (default the paper's task) in tmp_path, the files it names made
-    absolute, with text replacements (each must apply)."""
-    from weld_robot.scenario import PAPER_TASK
-    source = PAPER_TASK if source is None else source
-    text = source.read_text()
-    for name in ("weld_robot.sdf", "params.yaml", "weld_robot_structure.yaml"):
-        text = text.replace(f": {name}", f": {source.parent / name}")
-    for old, new in replacements:
-        assert old in text, old
-        text = text.replace(old, new)
-    out = tmp_path / source.name
-    out.write_text(text)
-    return out
+#: the fast diagram's fidelity that the step guard chooses for the paper's problem (80 ms, 8 Ritz
+#: coordinates stepped; tests/evaluation/test_fidelity.py holds the guard to it): tests that run
+#: the optimiser on the paper's problem take it rather than running the guard each time
+QUICK = EvaluatorSettings(flex_step=0.08, log_every=1, stepped=8)
 
 
 @pytest.fixture(scope="session")

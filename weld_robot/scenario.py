@@ -21,6 +21,7 @@ and why.
 
 import dataclasses as dc
 import hashlib
+import json
 import math
 import typing
 from pathlib import Path
@@ -122,6 +123,8 @@ class BoundsSpec:
 
 @dc.dataclass
 class Scenario:
+    """A scenario file's content (see the module docstring), with the file it came from and the
+    overrides applied to it (neither is read from the file)."""
     robot: RobotSpec = dc.field(default_factory=RobotSpec)
     structure: str = "auto"
     material: typing.Optional[Material] = None
@@ -130,24 +133,28 @@ class Scenario:
     seam: SeamSpec = dc.field(default_factory=SeamSpec)
     limits: LimitsSpec = dc.field(default_factory=LimitsSpec)
     bounds: BoundsSpec = dc.field(default_factory=BoundsSpec)
+    source: str = dc.field(default=".", metadata={"yaml": False})        # the file, absolute
+    overrides: str = dc.field(default="", metadata={"yaml": False})      # JSON of the overrides applied
 
     @property
-    def source(self) -> Path:
-        """The file the scenario was loaded from (set by :func:`load_scenario`)."""
-        return Path(self.__dict__.get("_source", "."))
+    def path(self) -> Path:
+        """The file the scenario was loaded from."""
+        return Path(self.source)
 
     def file(self, name: str) -> Path:
         """A file the scenario names, relative to the scenario's folder."""
         p = Path(name)
-        return p if p.is_absolute() else self.source.parent / p
+        return p if p.is_absolute() else self.path.parent / p
 
     @property
     def q_start(self) -> np.ndarray:
         return np.array(self.robot.q_start, float)
 
     def digest(self) -> str:
-        """sha256 of the scenario file and every file it names (model, parameters, structure)."""
-        h = hashlib.sha256(self.source.read_bytes())
+        """sha256 of the scenario file, its overrides and every file it names (model, parameters,
+        structure)."""
+        h = hashlib.sha256(self.path.read_bytes())
+        h.update(self.overrides.encode())
         for name in [self.robot.model, self.robot.params,
                      None if self.structure == "auto" else self.structure]:
             if name:
@@ -235,15 +242,18 @@ def _validate(s: Scenario) -> Scenario:
     return s
 
 
-def load_scenario(path: str | Path = PAPER_TASK) -> Scenario:
-    """Load and check a scenario file (see the module docstring).
+def load_scenario(path: str | Path = PAPER_TASK, overrides: dict | None = None) -> Scenario:
+    """Load and check a scenario file (see the module docstring).  ``overrides``: dotted fields
+    set before the check, e.g. ``{"limits.torque": [...], "bounds.lower": [...]}`` (the one way
+    to change a scenario without a new file; they count in its digest).
 
     Raises:
         ValueError: one line, ``"<file>: <field> ..."``, naming what is wrong.
     """
     path = Path(path)
-    s = load_typed(Scenario, path, what="scenario file")
-    s.__dict__["_source"] = str(path.resolve())
+    s = load_typed(Scenario, path, what="scenario file", overrides=overrides)
+    s = dc.replace(s, source=str(path.resolve()),
+                   overrides=json.dumps(overrides, sort_keys=True) if overrides else "")
     try:
         return _validate(s)
     except ValueError as err:

@@ -97,7 +97,7 @@ def seam_path(s: Scenario, dyn: RobotDynamics, q_start: np.ndarray) -> PosePath:
 
 def build_task(scenario: Scenario | str) -> Task:
     """Everything a scenario describes, built and checked (IK along the seam is the path
-    tables' job: :func:`weld_robot.evaluation.path_tables.rigid_tables`).
+    tables' job: :func:`weld_robot.along_path.rigid.rigid_tables`).
 
     Raises:
         ValueError: one line naming the scenario's field, the value and why.

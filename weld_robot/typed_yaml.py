@@ -5,6 +5,12 @@
 the dataclass schema and raises ``ValueError`` naming the dotted field, the value and the reason,
 then lets Drake build the dataclasses.
 
+Fields whose metadata says ``{"yaml": False}`` are not read from a file (the file they came
+from, say): a file that names one is refused like an unknown field.
+
+:func:`load_typed` also takes overrides, ``{"dotted.key[0]": value}``, applied to the raw YAML
+before it is checked, so that an override is held to the same schema as the file.
+
 Which fields must be present: a field whose type is ``Optional[...]`` may be absent (None), and so
 may a field with a real default; a field whose default is NaN, "" or an empty list must be given,
 and so must a nested dataclass with such a field.
@@ -104,12 +110,14 @@ def check_mapping(schema: type, raw: object, prefix: str = "") -> None:
     if not isinstance(raw, dict):
         raise ValueError(f"{where} must be a mapping of fields, got {raw!r}")
     hints = typing.get_type_hints(schema)
-    known = [f.name for f in dc.fields(schema)]
+    known = [f.name for f in dc.fields(schema) if f.metadata.get("yaml", True)]
     extra = sorted(set(raw) - set(known), key=str)
     if extra:
         name = f"{prefix}.{extra[0]}" if prefix else str(extra[0])
         raise ValueError(f"{name} is not a known field (known: {', '.join(known)})")
     for f in dc.fields(schema):
+        if not f.metadata.get("yaml", True):
+            continue
         name = f"{prefix}.{f.name}" if prefix else f.name
         if f.name not in raw:
             if _required(f, hints[f.name]):
@@ -118,22 +126,80 @@ def check_mapping(schema: type, raw: object, prefix: str = "") -> None:
         _check(hints[f.name], raw[f.name], name)
 
 
-def load_typed(schema: type, path: str | Path, what: str = "file"):
-    """Load the YAML file ``path`` into the dataclass ``schema``.
+def _key_parts(key: str) -> list[str | int]:
+    """``"a.b[2].c"`` -> ["a", "b", 2, "c"]."""
+    parts: list[str | int] = []
+    for piece in key.split("."):
+        name, *idx = piece.replace("]", "").split("[")
+        if name:
+            parts.append(name)
+        parts += [int(i) for i in idx]
+    return parts
+
+
+def apply_overrides(raw: dict, overrides: dict) -> dict:
+    """A copy of the raw mapping with each ``"dotted.key[i]": value`` set (the parents must
+    exist, the last key may be new).  ValueError names a key that cannot be set."""
+    import copy
+    out = copy.deepcopy(raw)
+    for key, value in overrides.items():
+        try:
+            parts = _key_parts(key)
+        except ValueError:
+            raise ValueError(f"override {key!r}: not a dotted key (like limits.torque or seam.segments[0].arc.radius)") from None
+        node = out
+        for k, part in enumerate(parts[:-1]):
+            try:
+                node = node[part]
+            except (KeyError, IndexError, TypeError):
+                where = key if k == 0 else ".".join(map(str, parts[:k + 1]))
+                raise ValueError(f"override {key!r}: {where} is not in the file") from None
+        try:
+            node[parts[-1]] = copy.deepcopy(value)
+        except (IndexError, TypeError):
+            raise ValueError(f"override {key!r}: {parts[-1]} cannot be set there") from None
+    return out
+
+
+def read_yaml(path: str | Path, what: str = "file") -> object:
+    """The raw YAML of ``path``; ValueError (one line, naming the file) for a missing, unreadable,
+    binary or ill-formed file, with the line and column of a syntax error."""
+    path = Path(path)
+    if not path.is_file():
+        raise ValueError(f"{what} {path} does not exist")
+    try:
+        text = path.read_text(encoding="utf-8")
+    except UnicodeDecodeError:
+        raise ValueError(f"{path}: not a YAML {what} (it is not UTF-8 text; a binary file?)") from None
+    except OSError as err:
+        raise ValueError(f"{path}: cannot be read ({err.strerror})") from None
+    try:
+        return yaml.load(text, Loader=_SAFE_LOADER)
+    except yaml.YAMLError as err:
+        mark = getattr(err, "problem_mark", None)
+        where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark is not None else ""
+        problem = getattr(err, "problem", None) or str(err).splitlines()[0]
+        raise ValueError(f"{path}: not valid YAML{where}: {problem}") from None
+
+
+def load_typed(schema: type, path: str | Path, what: str = "file", overrides: dict | None = None):
+    """Load the YAML file ``path`` into the dataclass ``schema``, with ``overrides`` (see
+    :func:`apply_overrides`) applied first.
 
     Raises:
         ValueError: ``"<path>: <field> ..."`` for a missing file, bad YAML, or a missing,
             unknown or ill-typed field.
     """
     path = Path(path)
-    if not path.is_file():
-        raise ValueError(f"{what} {path} does not exist")
+    raw = read_yaml(path, what)
     try:
-        raw = yaml.load(path.read_text(), Loader=_SAFE_LOADER)
-    except yaml.YAMLError as err:
-        raise ValueError(f"{path}: not valid YAML ({str(err).splitlines()[0]})") from None
-    try:
+        if overrides:
+            if not isinstance(raw, dict):
+                raise ValueError(f"the file must be a mapping of fields, got {raw!r}")
+            raw = apply_overrides(raw, overrides)
         check_mapping(schema, raw)
     except ValueError as err:
         raise ValueError(f"{path}: {err}") from None
-    return yaml_load_typed(schema=schema, filename=str(path), allow_schema_with_no_yaml=True)
+    if not overrides:
+        return yaml_load_typed(schema=schema, filename=str(path), allow_schema_with_no_yaml=True)
+    return yaml_load_typed(schema=schema, data=yaml.safe_dump(raw), allow_schema_with_no_yaml=True)

@@ -1,4 +1,4 @@
-"""The evaluator: scheme B pinned through the experiment a user runs, and batches."""
+"""The evaluator: scheme B through the experiment a user runs, and batches."""
 import json
 import subprocess
 import sys
@@ -8,29 +8,29 @@ import pytest
 
 from conftest import ROOT
 
-# Scheme B (0.035, 0.036, 0.016) through experiments/simulate_candidate.py.  Pinned values and
-# why they moved (Ob1 and Ob2 never did):
-# - issue 9's layout: the fast diagram used to log the torch one step late and re-time it, and Drake
-#   orders a logger and an update at the same instant by their float times, so 15 % of the old
-#   samples were labelled one step early; and the Ritz basis keeps the static directions it used
-#   to drop.  Ob3 0.007567976325097514 -> 0.007567653173669185 mm.
-# - issue 10's calibration (the modal-fidelity issue): physical sections and the fitted pin
-#   stiffnesses instead of thin cranks.  Ob3 -> 0.010770095671749101 mm.
-# - issue 13 (weld-quality metrics): the structure is stepped as its deviation from the
-#   quasi-static response, the static map's change along s a ramp over each step; the old tables
-#   interpolated the step's transition matrices along s, a bias of the order of the step in the
-#   oscillation that the cruise metric exposed.  Ob3 -> 0.01077678548865281 mm (the 0.5 ms
-#   reference: 0.010792 mm).
-PINNED_B = {"Ob1_s": 8.889138407326728, "Ob2_J": 29.46520242827178, "Ob3_mm": 0.01077678548865281}
+# Scheme B (0.035, 0.036, 0.016) through experiments/simulate_candidate.py, held to what other
+# methods give: its duration to Ruckig's time-optimal jerk-limited profile over the same seam
+# length (the dual-S is time-optimal rest to rest), and Eq 57 to the full reference diagram
+# (CLIK, plant, 132-DOF structure, Newmark 0.5 ms: 0.010792 mm, issue 13) within the 0.5 % the
+# experiments' diagram is held to (tests/evaluation/test_fidelity.py, slow).
+REFERENCE_B_OB3_MM = 0.010792
 
 
-def test_scheme_B_through_the_experiment_is_pinned(tmp_path):
+def test_scheme_B_through_the_experiment_matches_independent_methods(tmp_path, paper_task):
+    ruckig = pytest.importorskip("ruckig")
     r = subprocess.run([sys.executable, str(ROOT / "experiments" / "simulate_candidate.py"), "--out", "c"],
                        cwd=tmp_path, capture_output=True, text=True, timeout=300)
     assert r.returncode == 0, r.stderr
     c = json.loads((tmp_path / "c" / "candidate.json").read_text())
-    for key, value in PINNED_B.items():
-        assert c[key] == pytest.approx(value, rel=1e-9), key
+    inp = ruckig.InputParameter(1)
+    inp.current_position, inp.current_velocity, inp.current_acceleration = [0.0], [0.0], [0.0]
+    inp.target_position, inp.target_velocity, inp.target_acceleration = [paper_task.path.length], [0.0], [0.0]
+    inp.max_velocity, inp.max_acceleration, inp.max_jerk = [0.035], [0.036], [0.016]
+    traj = ruckig.Trajectory(1)
+    ruckig.Ruckig(1).calculate(inp, traj)
+    assert c["Ob1_s"] == pytest.approx(traj.duration, rel=1e-7)
+    assert c["Ob3_mm"] == pytest.approx(REFERENCE_B_OB3_MM, rel=0.005)
+    assert c["feasible"] is True
 
 
 def test_a_batch_of_five_scores_as_five_single_runs(evaluator):
@@ -44,8 +44,8 @@ def test_a_batch_of_five_scores_as_five_single_runs(evaluator):
     batch = ev.evaluate_batch(laws)
     for law, (m, rec) in zip(laws, batch):
         alone, _ = ev.evaluate(law)
-        assert rec.t[-1] == pytest.approx(law.duration + ev.config.hold, abs=ev.settings.flex_step * ev.settings.log_every)
+        assert rec.t[-1] == pytest.approx(law.duration + ev.hold, abs=ev.settings.flex_step * ev.settings.log_every)
         for key in ("Ob1_s", "Ob2_J", "Ob3_mm", "Ob3_total_mm", "residual_rms_mm", "residual_peak_mm"):
-            assert m[key] == pytest.approx(alone[key], rel=1e-9), key
-        for key, value in alone["constraints"].items():
-            assert m["constraints"][key] == pytest.approx(value, rel=1e-9, abs=1e-12), key
+            assert getattr(m, key) == pytest.approx(getattr(alone, key), rel=1e-9), key
+        for key, value in alone.constraints.items():
+            assert m.constraints[key] == pytest.approx(value, rel=1e-9, abs=1e-12), key

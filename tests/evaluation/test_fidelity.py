@@ -15,7 +15,7 @@ def test_halving_the_step_changes_every_objective_by_less_than_1_percent(evaluat
     b = fine.evaluate_batch([fine.law("double_s", *x) for x in CORNERS])
     for (ma, _), (mb, _) in zip(a, b):
         for key in ("Ob1_s", "Ob2_J", "Ob3_mm"):
-            assert ma[key] == pytest.approx(mb[key], rel=0.01), key
+            assert getattr(ma, key) == pytest.approx(getattr(mb, key), rel=0.01), key
 
 
 @pytest.mark.slow
@@ -24,42 +24,56 @@ def test_fast_diagrams_match_the_reference_diagram(evaluator):
     structure re-assembled every step, Newmark 0.5 ms), at schemes B and A.  The experiments'
     diagram holds the tolerances README.md states (energy 1e-4, Eq 57 0.5 %, residual 15 %, peak
     motor torque 1e-3); the optimiser's, the guard's 1 % on the objectives."""
-    from weld_robot.evaluation.fidelity import OPTIMISATION
-    ev, opt = evaluator, evaluator.with_settings(OPTIMISATION)
+    from conftest import QUICK
+    ev, opt = evaluator, evaluator.with_settings(QUICK)
     for x in CORNERS[:2]:
         law = ev.law("double_s", *x)
         ref, _ = ev.evaluate(law, reference=True)
         (fast, _), (quick, _) = ev.evaluate_batch([law]) + opt.evaluate_batch([law])
-        assert fast["Ob1_s"] == ref["Ob1_s"] == quick["Ob1_s"]
-        assert fast["Ob2_J"] == pytest.approx(ref["Ob2_J"], rel=1e-4)
-        assert fast["Ob3_mm"] == pytest.approx(ref["Ob3_mm"], rel=0.005)
-        assert fast["residual_rms_mm"] == pytest.approx(ref["residual_rms_mm"], rel=0.15)
-        np.testing.assert_allclose(fast["peak_motor_torque_Nm"], ref["peak_motor_torque_Nm"], rtol=1e-3)
-        assert quick["Ob2_J"] == pytest.approx(ref["Ob2_J"], rel=0.01)
-        assert quick["Ob3_mm"] == pytest.approx(ref["Ob3_mm"], rel=0.01)
+        assert fast.Ob1_s == ref.Ob1_s == quick.Ob1_s
+        assert fast.Ob2_J == pytest.approx(ref.Ob2_J, rel=1e-4)
+        assert fast.Ob3_mm == pytest.approx(ref.Ob3_mm, rel=0.005)
+        assert fast.residual_rms_mm == pytest.approx(ref.residual_rms_mm, rel=0.15)
+        np.testing.assert_allclose(fast.peak_motor_torque_Nm, ref.peak_motor_torque_Nm, rtol=1e-3)
+        assert quick.Ob2_J == pytest.approx(ref.Ob2_J, rel=0.01)
+        assert quick.Ob3_mm == pytest.approx(ref.Ob3_mm, rel=0.01)
 
 
 def test_the_guard_chooses_the_optimisers_settings_for_the_papers_problem():
-    """OPTIMISATION is what the step-halving guard and the reduced-versus-full check choose for
-    the paper's problem (Eq 57 at the bounds' corners), and what they measured is within 0.5 %."""
-    from weld_robot.evaluation.fidelity import OPTIMISATION, settings_for
-    from weld_robot.optimisation.problem import ProblemSpec
-    chosen, measured = settings_for(ProblemSpec())
-    assert chosen == OPTIMISATION
+    """The step guard and the reduced-versus-full check choose QUICK (what the tests that run the
+    optimiser on the paper's problem take) for it, and what they measured is within 0.5 %."""
+    from conftest import QUICK
+    from weld_robot.optimisation.config import prepare_problem
+    problem = prepare_problem()
+    assert problem.settings == QUICK
+    measured = problem.guard["measured_worst_change"]
     assert measured and all(0 <= change <= 0.005 for change in measured.values())
+
+
+def first_mode_hz(ev, s: float) -> float:
+    """The full model's first natural frequency at path position s, from the eigenvalues of its
+    first-order state matrix (scipy's general eigensolver; the tables use the symmetric one)."""
+    from scipy.linalg import eig
+    q = np.array([np.interp(s, ev.tables.rigid.s, ev.tables.rigid.q[:, j]) for j in range(ev.dyn.n)])
+    S = ev.flex_model.matrices(q)
+    N = S.M.shape[0]
+    A = np.block([[np.zeros((N, N)), np.eye(N)], [-np.linalg.solve(S.M, S.K), np.zeros((N, N))]])
+    w = np.abs(eig(A, right=False).imag)
+    return float(np.min(w[w > 1.0]) / (2 * np.pi))
 
 
 def test_the_guard_never_tries_a_step_that_would_alias_the_first_mode(evaluator):
     """Whatever step it starts from, the guard first halves it to sample the structure's first
-    mode above its Nyquist rate all along the path (two samples per shortest period): for the
-    paper's structure (f_1 up to 6.1 Hz) from 80 ms; for one four times as stiff (f_1 times 2)
-    from 40 ms (at 80 ms it would sample that mode once per period or less)."""
-    from weld_robot.evaluation.fidelity import choose_settings, nyquist_step
+    mode at least twice a period all along the path: every step it measured samples the first
+    mode (from an independent eigensolution at the seam's ends and middle) at 2 or more points
+    per period, for the paper's structure and for one four times as stiff (f_1 doubled)."""
+    from weld_robot.evaluation.fidelity import choose_settings
     laws = [evaluator.law("double_s", *x) for x in CORNERS[1:]]
-    f1 = evaluator.tables.flex.frequencies_hz[:, 0].max()
+    L = evaluator.length
+    f1 = max(first_mode_hz(evaluator, s) for s in (0.0, L / 2, L))
     assert 5 < f1 < 7                                       # README: f_1 6.1 -> 5.2 Hz along the arc
-    assert nyquist_step(evaluator) == pytest.approx(1 / (2 * f1), rel=1e-12)
-    for ev, first in ((evaluator, "halving 80 ms"), (evaluator.with_stiffness_scaled(4.0), "halving 40 ms")):
-        chosen, measured = choose_settings(ev, laws, start=0.32)
-        assert next(iter(measured)) == first
-        assert chosen.flex_step <= nyquist_step(ev)
+    for ev, scale in ((evaluator, 1.0), (evaluator.with_stiffness_scaled(4.0), 2.0)):
+        _, measured = choose_settings(ev, laws, start=0.32)
+        tried = [float(k.split()[1]) * 1e-3 for k in measured if k.startswith("halving")]
+        assert tried and all(h * f1 * scale <= 0.5 for h in tried)
+        assert 2 * tried[0] * f1 * scale > 0.5            # and it does not halve further than it must

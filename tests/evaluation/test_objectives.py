@@ -29,19 +29,19 @@ LIMITS = JointLimits(lower=np.full(6, -0.7), upper=np.full(6, 0.7), velocity=np.
 
 def test_eq57_energy_constraints_and_residual():
     m = score(synthetic(), LIMITS)
-    assert m["Ob1_s"] == 2.0
-    assert m["Ob2_J"] == pytest.approx(3.0 * 2.0, rel=1e-12)                 # |P| T
-    assert m["rms_components"]["dx_mm"] == pytest.approx(2e-3 / np.sqrt(2), rel=1e-5)   # A / sqrt 2, mm
-    assert m["Ob3_mm"] == pytest.approx(2e-3 / np.sqrt(2), rel=1e-5)
-    assert m["Ob3_total_mm"] == pytest.approx(m["Ob3_mm"], rel=1e-9)        # a constant offset has no RMS
-    assert m["constraints"]["position"] == pytest.approx(0.35 / 0.7 - 1, rel=1e-9)
-    assert m["constraints"]["speed"] == pytest.approx(0.1 / 0.5 - 1)
-    assert m["constraints"]["torque"] == pytest.approx(6.0 / 12 - 1)
-    assert m["feasible"]
-    assert m["residual_rms_mm"] == pytest.approx(3e-4 / np.sqrt(2), rel=2e-3)  # B / sqrt 2 over the hold
-    assert m["residual_peak_mm"] == pytest.approx(3e-4, rel=1e-6)
+    assert m.Ob1_s == 2.0
+    assert m.Ob2_J == pytest.approx(3.0 * 2.0, rel=1e-12)                 # |P| T
+    assert m.rms_components["dx_mm"] == pytest.approx(2e-3 / np.sqrt(2), rel=1e-5)   # A / sqrt 2, mm
+    assert m.Ob3_mm == pytest.approx(2e-3 / np.sqrt(2), rel=1e-5)
+    assert m.Ob3_total_mm == pytest.approx(m.Ob3_mm, rel=1e-9)        # a constant offset has no RMS
+    assert m.constraints["position"] == pytest.approx(0.35 / 0.7 - 1, rel=1e-9)
+    assert m.constraints["speed"] == pytest.approx(0.1 / 0.5 - 1)
+    assert m.constraints["torque"] == pytest.approx(6.0 / 12 - 1)
+    assert m.feasible
+    assert m.residual_rms_mm == pytest.approx(3e-4 / np.sqrt(2), rel=2e-3)  # B / sqrt 2 over the hold
+    assert m.residual_peak_mm == pytest.approx(3e-4, rel=1e-6)
 
 
 def test_a_limit_crossed_is_infeasible():
     m = score(synthetic(), JointLimits(LIMITS.lower, LIMITS.upper, np.full(6, 0.05), LIMITS.acceleration, LIMITS.torque))
-    assert m["constraints"]["speed"] == pytest.approx(1.0) and not m["feasible"]
+    assert m.constraints["speed"] == pytest.approx(1.0) and not m.feasible

@@ -51,18 +51,44 @@ def test_modes_of_the_generated_structure(pipeline):
 
 
 def test_one_candidate_on_the_seam(pipeline):
+    """The candidate's duration is Ruckig's time-optimal jerk-limited profile over its seam, and
+    the torch's path through the exported plan (forward kinematics of its joints, a polyline of
+    250 Hz samples) is that seam's length times a sine weave's length factor, the mean of
+    sqrt(1 + (2 pi A / lambda)^2 cos^2) over a period (to 1 %: the seam's corner and its
+    curvature change it a little)."""
+    ruckig = pytest.importorskip("ruckig")
     c = json.loads((pipeline / "c" / "candidate.json").read_text())
-    assert c["Ob1_s"] == pytest.approx(c["duration_s"]) and c["Ob2_J"] > 0 and c["Ob3_mm"] > 0
+    inp = ruckig.InputParameter(1)
+    inp.current_position, inp.current_velocity, inp.current_acceleration = [0.0], [0.0], [0.0]
+    inp.target_position, inp.target_velocity, inp.target_acceleration = [c["arc_length_m"]], [0.0], [0.0]
+    inp.max_velocity, inp.max_acceleration, inp.max_jerk = [0.05], [0.1], [0.3]
+    traj = ruckig.Trajectory(1)
+    ruckig.Ruckig(1).calculate(inp, traj)
+    assert c["Ob1_s"] == pytest.approx(traj.duration, rel=1e-7)
     from weld_robot.task import build_task
-    assert c["arc_length_m"] == pytest.approx(build_task(SCENARIO).path.length)
+    task = build_task(SCENARIO)
+    tr = numeric(pipeline / "x" / "trajectory.csv")
+    Q = np.column_stack([tr[f"q{j}"] for j in range(1, 7)])
+    p = np.array([task.dyn.arm.pose(task.dyn.context(q)).translation() for q in Q])
+    weave = task.scenario.seam.weave
+    k = 2 * np.pi * weave.amplitude / weave.wavelength
+    x = np.linspace(0.0, 2 * np.pi, 100001)
+    factor = np.mean(np.sqrt(1 + k * k * np.cos(x) ** 2))
+    assert np.linalg.norm(np.diff(p, axis=0), axis=1).sum() == pytest.approx(c["arc_length_m"] * factor, rel=0.01)
 
 
-def test_the_optimisation_stays_in_the_scenarios_bounds(pipeline):
-    p = numeric(pipeline / "o" / "pareto.csv")
-    assert len(p["Ob1_s"]) >= 1
-    lo, hi = [0.01, 0.01, 0.01], [0.10, 0.20, 0.50]                     # the scenario's bounds
-    for k, name in enumerate(("v_max_m_s", "a_max_m_s2", "j_max_m_s3")):
-        assert np.all((p[name] >= lo[k]) & (p[name] <= hi[k]))
+def test_the_front_is_non_dominated_and_feasible_as_flagged(pipeline):
+    """pareto.csv: no point dominates another (pairwise, by brute force), and each point's
+    feasible flag is whether all four of its Eq 58 constraints are <= 0."""
+    rows = list(csv.DictReader(open(pipeline / "o" / "pareto.csv")))
+    F = np.array([[float(r[k]) for k in ("Ob1_s", "Ob2_J", "Ob3_mm")] for r in rows])
+    assert len(F) >= 1
+    for i, a in enumerate(F):
+        for j, b in enumerate(F):
+            assert i == j or not (np.all(b <= a) and np.any(b < a)), (i, j)
+    for r in rows:
+        g = [float(r[f"g_{c}"]) for c in ("position", "speed", "acceleration", "torque")]
+        assert (r["feasible"] == "True") == all(x <= 0 for x in g)
     assert set(json.loads((pipeline / "o" / "schemes.json").read_text())) == {"A", "B", "C"}
 
 

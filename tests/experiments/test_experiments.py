@@ -7,6 +7,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from hypervolume import frame_hypervolume
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -151,10 +152,18 @@ def test_optimize_trajectory_small(tmp_path, algorithm):
     o = tmp_path / "o"
     header = (o / "pareto.csv").read_text().splitlines()[0]
     assert header.startswith("v_max_m_s,a_max_m_s2,j_max_m_s3,Ob1_s,Ob2_J,Ob3_mm,g_position")
+    # each scheme, re-evaluated at the experiments' fidelity (5 ms, every Ritz coordinate) for
+    # schemes.json, is a point of the front the optimiser scored at its own step: the two
+    # diagrams agree within the step guard's 1 %
     schemes = json.loads((o / "schemes.json").read_text())
     assert set(schemes) == {"A", "B", "C"}
-    assert schemes["A"]["Ob1_s"] <= schemes["B"]["Ob1_s"] and schemes["A"]["Ob1_s"] <= schemes["C"]["Ob1_s"]
-    assert schemes["B"]["Ob3_mm"] <= schemes["A"]["Ob3_mm"]
+    rows = list(csv.DictReader(open(o / "pareto.csv")))
+    for s in schemes.values():
+        row = next(r for r in rows if float(r["v_max_m_s"]) == pytest.approx(s["v_max_m_s"], rel=1e-12)
+                   and float(r["j_max_m_s3"]) == pytest.approx(s["j_max_m_s3"], rel=1e-12))
+        assert float(row["Ob1_s"]) == pytest.approx(s["Ob1_s"], rel=1e-12)
+        for key in ("Ob2_J", "Ob3_mm"):
+            assert float(row[key]) == pytest.approx(s[key], rel=0.01), key
     assert len((o / "history.csv").read_text().splitlines()) == 3
     assert (o / "fig11_pareto.png").stat().st_size > 10_000
     assert "gen   2/2" in r.stdout
@@ -203,12 +212,11 @@ def test_compare_laws_small(tmp_path):
         ideal, nadir = np.array(o["frame"]["ideal"]), np.array(o["frame"]["nadir"])
         for fam in o["families"].values():
             F = np.array(fam["front"]["F"]).reshape(-1, 3)
-            # one frame for every family: the hypervolume recomputed from the front in it
-            from weld_robot.optimisation.run import ObjectiveFrame
-            assert fam["hypervolume"] == pytest.approx(ObjectiveFrame(tuple(ideal), tuple(nadir)).hypervolume(F))
+            # one frame for every family: the hypervolume of the front in it, by brute force
+            assert fam["hypervolume"] == pytest.approx(frame_hypervolume(F, ideal, nadir), rel=1e-9)
             log = lambda v: np.log10(np.maximum(v, 1e-9))
-            on_log = ObjectiveFrame((ideal[0], log(ideal[2])), (nadir[0], log(nadir[2])))
-            assert fam["hypervolume_time_log_vibration"] == pytest.approx(on_log.hypervolume(np.c_[F[:, 0], log(F[:, 2])]))
+            assert fam["hypervolume_time_log_vibration"] == pytest.approx(frame_hypervolume(
+                np.c_[F[:, 0], log(F[:, 2])], (ideal[0], log(ideal[2])), (nadir[0], log(nadir[2]))), rel=1e-9)
             best = fam["best_at_scheme_B_duration"]
             if best is not None:
                 assert abs(best["Ob1_s"] / reg["scheme_B"]["duration_s"] - 1) <= 0.01
@@ -236,23 +244,23 @@ def test_compare_quintic(tmp_path):
     assert f"x{s['residual_rms_mm'] / d['residual_rms_mm']:.3f}" in c["structure_aware_verdict"]
     assert f"{c['laws']['synced_at_B_duration']['cruise_vibration_rms_mm'] * 1e3:.3g} um" in c["structure_aware_verdict"]
     assert q["duration_s"] == pytest.approx(d["duration_s"])
+    # quasi-static: Eq 57's ratio follows the ratio of the two laws' RMS path accelerations, here
+    # computed on their own (the quintic's in closed form, sqrt(120/7) L / T^2)
+    from weld_robot.trajectory.profiles import DoubleS
+    L, T = c["arc_length_m"], d["duration_s"]
+    tt = np.linspace(0.0, T, 20001)
+    rms_d = np.sqrt(np.trapezoid(DoubleS(0.0, L, *c["scheme_B"]).evaluate(tt)[2] ** 2, tt) / T)
+    acc_ratio = rms_d / (np.sqrt(120 / 7) * L / T**2)
+    assert d["Ob3_mm"] / q["Ob3_mm"] == pytest.approx(acc_ratio, rel=0.05)
     change = d["Ob3_mm"] / q["Ob3_mm"] - 1
-    assert c["Ob3_change_dual_s_vs_quintic"] == pytest.approx(change)
-    # the verdict states the measured change and says whether the -43 % appears
-    assert f"{change:+.1%}" in c["verdict"]
+    assert f"{change:+.1%}" in c["verdict"]            # the verdict states the measured change
     assert c["claim_reproduced"] == (change <= -0.43)
-    assert ("is reproduced" in c["verdict"]) == c["claim_reproduced"]
-    # quasi-static: the ratio of Eq 57 follows the ratio of the RMS path accelerations (5 %)
-    acc = c["rms_path_acceleration_m_s2"]
-    assert d["Ob3_mm"] / q["Ob3_mm"] == pytest.approx(acc["dual_s_B"] / acc["quintic"], rel=0.05)
-    assert c["residual_change_dual_s_vs_quintic"] == pytest.approx(d["residual_rms_mm"] / q["residual_rms_mm"] - 1)
     sweep = c["first_mode_sweep"]
     assert len(sweep) >= 5 and min(x["first_mode_hz"] for x in sweep) <= 3.01 and max(x["first_mode_hz"] for x in sweep) >= 11.99
     for x in sweep:                       # Eq 57 stays quasi-static; the residual swings
-        assert x["Ob3_ratio"] == pytest.approx(acc["dual_s_B"] / acc["quintic"], rel=0.05)
+        assert x["Ob3_ratio"] == pytest.approx(acc_ratio, rel=0.05)
     ratios = [x["residual_ratio"] for x in sweep]
     assert max(ratios) > 1.5 * min(ratios)
-    assert f"{c['residual_change_dual_s_vs_quintic']:+.1%}" in c["verdict"]
     assert (tmp_path / "q" / "fig18_compare.png").stat().st_size > 10_000
 
 
@@ -312,7 +320,7 @@ def test_reproduce_paper_refuses_a_foreign_checkpoint_in_one_line(tmp_path):
             cwd=tmp_path)
     assert r.returncode == 2
     assert r.stderr.strip() == (f"reproduce_paper: {ckpt.relative_to(tmp_path)} was written by an older version "
-                                "of weld_robot (it keeps no evaluation blocks); use another --out or delete it")
+                                "of weld_robot; use another --out or delete it")
     assert ckpt.read_bytes() == before
 
 

@@ -31,8 +31,15 @@ def test_the_generated_structure_carries_the_arms_moving_mass():
     np.testing.assert_allclose(total, moving, rtol=1e-12)
     assert len(s.beams) == 6 and len(s.joints) == 6 and all(j.drive is not None for j in s.joints)
     assert np.linalg.eigvalsh(S.M).min() > 0 and np.linalg.eigvalsh(S.K).min() > 0
+    # the first natural frequency between two bounds that need no eigensolver: the Rayleigh
+    # quotient of the static gravity deflection above it, and 1 / sqrt(trace(K^-1 M)) (the sum of
+    # 1 / w_i^2 over all modes) below it; the gravity shape is close to the first mode here
     f, _ = natural_modes(S.M, S.K, 3)
-    assert 1 < f[0] < f[1] < f[2] < 1e3
+    u = np.linalg.solve(S.K, S.M @ model.gravity_field())
+    upper = np.sqrt(u @ S.K @ u / (u @ S.M @ u)) / (2 * np.pi)
+    lower = 1 / np.sqrt(np.trace(np.linalg.solve(S.K, S.M))) / (2 * np.pi)
+    assert lower <= f[0] <= upper * (1 + 1e-9) and f[0] >= 0.98 * upper
+    assert f[0] < f[1] < f[2]
 
 
 def test_a_beam_has_the_links_mass_for_the_material():

@@ -9,7 +9,7 @@ from weld_robot.flex.model import FlexModel
 from weld_robot.flex.structure import load_structure, validate_structure
 from weld_robot.robot.dynamics import weld_robot_dynamics
 from weld_robot.robot.params import load_params
-from weld_robot.studies.model_files import DEFAULT_STRUCTURE, structure_text, write_structure
+from weld_robot.reports.model_files import DEFAULT_STRUCTURE, structure_text, write_structure
 
 from conftest import ROOT
 
@@ -35,7 +35,7 @@ def test_the_file_built_model_equals_the_hand_written_one(tmp_path):
 def test_the_committed_structure_file_is_up_to_date(params):
     """models/weld_robot_structure.yaml is generated from models/params.yaml."""
     assert DEFAULT_STRUCTURE.read_text() == structure_text(weld_robot_structure(params)), \
-        "run: python -m weld_robot.studies.model_files"
+        "run: python -m weld_robot.reports.model_files"
 
 
 def test_a_structure_file_round_trips(params, tmp_path):

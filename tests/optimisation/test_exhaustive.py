@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from weld_robot.optimisation.exhaustive import greedy_subset
-from weld_robot.optimisation.run import ObjectiveFrame
+from weld_robot.optimisation.frame import ObjectiveFrame
 
 
 @pytest.mark.parametrize("seed", [0, 1, 2])

@@ -8,15 +8,21 @@ import numpy as np
 import pytest
 
 from weld_robot.optimisation import problem as problem_module
-from weld_robot.optimisation.problem import ProblemSpec, WeldTrajectoryProblem
-from weld_robot.optimisation.run import BatchRunner, RunSettings, objective_frame, run_nsga2
-from weld_robot.studies.optimisation_report import optimise
+from weld_robot.optimisation.config import prepare_problem
+from weld_robot.optimisation.frame import objective_frame
+from weld_robot.optimisation.problem import WeldTrajectoryProblem
+from weld_robot.optimisation.run import RunSettings, run_optimisation
+from weld_robot.optimisation.runner import BatchRunner
+from weld_robot.reports.optimisation import optimise
 
-from conftest import scenario_copy
+from conftest import QUICK
+from hypervolume import frame_hypervolume
+
+PAPER = prepare_problem(settings=QUICK)       # the paper's problem at the optimiser's fidelity
 
 
 def tiny(**kw) -> RunSettings:
-    return RunSettings(**({"pop": 8, "gen": 3, "seed": 7, "workers": 1} | kw))
+    return RunSettings(**({"problem": PAPER, "pop": 8, "gen": 3, "seed": 7, "workers": 1} | kw))
 
 
 def quiet(s):
@@ -24,8 +30,8 @@ def quiet(s):
 
 
 def test_tiny_nsga2_end_to_end_and_deterministic(tmp_path):
-    a = run_nsga2(tiny(), tmp_path / "a", log=quiet)
-    b = run_nsga2(tiny(), tmp_path / "b", log=quiet)
+    a = run_optimisation(tiny(), tmp_path / "a", log=quiet)
+    b = run_optimisation(tiny(), tmp_path / "b", log=quiet)
     assert a["n_eval"] == b["n_eval"] == 24
     np.testing.assert_array_equal(a["F"], b["F"])
     np.testing.assert_array_equal(a["X"], b["X"])
@@ -38,7 +44,7 @@ def test_the_evaluations_are_what_each_generation_evaluated(tmp_path):
     """One row per evaluation, with the generation that evaluated it: generation 1 the initial
     population, then each generation's offspring (never the survivors again); every individual of
     the final population is among them, with its objectives."""
-    r = run_nsga2(tiny(gen=4), tmp_path, log=quiet)
+    r = run_optimisation(tiny(gen=4), tmp_path, log=quiet)
     rows = r["evaluations"]
     assert len(rows) == r["n_eval"] == 32
     assert [sum(e["generation"] == g for e in rows) for g in (1, 2, 3, 4)] == [8, 8, 8, 8]
@@ -51,8 +57,8 @@ def test_the_evaluations_are_what_each_generation_evaluated(tmp_path):
 
 @pytest.mark.parametrize("workers, batch", [(2, None), (1, 3), (2, 5)])
 def test_same_front_whatever_the_workers_or_the_batch_size(tmp_path, workers, batch):
-    ref = run_nsga2(tiny(), tmp_path / "ref", log=quiet)
-    other = run_nsga2(tiny(workers=workers, batch=batch), tmp_path / "other", log=quiet)
+    ref = run_optimisation(tiny(), tmp_path / "ref", log=quiet)
+    other = run_optimisation(tiny(workers=workers, batch=batch), tmp_path / "other", log=quiet)
     np.testing.assert_array_equal(ref["X"], other["X"])
     # the pool's workers run single-threaded BLAS, and batches round differently: equal to rounding
     np.testing.assert_allclose(ref["F"], other["F"], rtol=1e-9)
@@ -61,24 +67,30 @@ def test_same_front_whatever_the_workers_or_the_batch_size(tmp_path, workers, ba
 def test_the_hypervolume_frame_comes_from_the_bounds_corners(tmp_path):
     """The frame is the objectives' range over the 8 corners (fastest and slowest dual-S among
     them), the same for every run of the problem; the front's hypervolume never falls."""
-    spec = ProblemSpec()
-    with BatchRunner(spec, workers=1) as runner:
-        frame = objective_frame(runner, spec)
-        lo, hi = spec.bounds()
+    with BatchRunner(PAPER, workers=1) as runner:
+        frame = objective_frame(runner, PAPER)
+        lo, hi = PAPER.bounds()
         slowest, fastest = runner(np.array([lo, hi]))
     assert frame.ideal[0] == pytest.approx(fastest["F"][0]) and frame.nadir[0] == pytest.approx(slowest["F"][0])
-    r = run_nsga2(tiny(gen=4), tmp_path, log=quiet)
+    r = run_optimisation(tiny(gen=4), tmp_path, log=quiet)
     assert r["frame"] == frame
     hv = [h["hypervolume"] for h in r["history"]]
-    assert np.all(np.diff(hv) >= -1e-12) and 0 < hv[-1] < 1.1**3
+    assert np.all(np.diff(hv) >= -1e-12)
+    # the last generation's hypervolume is the volume its feasible front dominates in the frame,
+    # measured by brute force
+    feasible = r["F"][np.all(r["G"] <= 0, axis=1)]
+    assert hv[-1] == pytest.approx(frame_hypervolume(feasible, frame.ideal, frame.nadir), rel=1e-9)
 
 
 def test_resume_after_a_kill(tmp_path):
     out = tmp_path / "run"
     script = ("import sys\nfrom weld_robot.optimisation.run import RunSettings\n"
-              "from weld_robot.studies.optimisation_report import optimise\n"
+              "from weld_robot.optimisation.config import prepare_problem\n"
+              "from weld_robot.evaluation.evaluator import EvaluatorSettings\n"
+              "from weld_robot.reports.optimisation import optimise\n"
               "if __name__ == '__main__':\n"
-              "    optimise(RunSettings(pop=8, gen=4, seed=3, workers=1), sys.argv[1])\n")
+              f"    problem = prepare_problem(settings=EvaluatorSettings(**{dc.asdict(QUICK)!r}))\n"
+              "    optimise(RunSettings(problem, pop=8, gen=4, seed=3, workers=1), sys.argv[1])\n")
     (tmp_path / "go.py").write_text(script)
     p = subprocess.Popen([sys.executable, str(tmp_path / "go.py"), str(out)], cwd=tmp_path,
                          stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
@@ -92,32 +104,41 @@ def test_resume_after_a_kill(tmp_path):
     done_before = len((out / "history.csv").read_text().splitlines()) - 1
     assert 2 <= done_before < 4, "the run was not interrupted mid-way"
     lines = []
-    resumed = optimise(RunSettings(pop=8, gen=4, seed=3, workers=1), out, log=lines.append)
+    resumed = optimise(RunSettings(PAPER, pop=8, gen=4, seed=3, workers=1), out, log=lines.append)
     assert lines[0].startswith(f"resuming after generation {done_before}")
-    fresh = optimise(RunSettings(pop=8, gen=4, seed=3, workers=1), tmp_path / "fresh", log=quiet)
+    fresh = optimise(RunSettings(PAPER, pop=8, gen=4, seed=3, workers=1), tmp_path / "fresh", log=quiet)
     np.testing.assert_array_equal(resumed["F"], fresh["F"])
     assert resumed["n_eval"] == fresh["n_eval"]
     assert (out / "evaluations.csv").read_text() == (tmp_path / "fresh" / "evaluations.csv").read_text()
 
 
 def test_resume_refuses_other_settings(tmp_path):
-    run_nsga2(RunSettings(pop=6, gen=1, seed=1, workers=1), tmp_path, log=quiet)
-    with pytest.raises(ValueError, match="is a run with pop=6, seed=1, gen=1"):
-        run_nsga2(RunSettings(pop=8, gen=1, seed=1, workers=1), tmp_path, log=quiet)
+    run_optimisation(RunSettings(PAPER, pop=6, gen=1, seed=1, workers=1), tmp_path, log=quiet)
+    with pytest.raises(ValueError, match="is another run: pop = 6 there, 8 here"):
+        run_optimisation(RunSettings(PAPER, pop=8, gen=1, seed=1, workers=1), tmp_path, log=quiet)
+
+
+def test_resume_refuses_a_checkpoint_of_another_scenario_and_says_so(tmp_path):
+    """The same settings on a changed scenario (here: an override of its torque limits) is
+    another problem: refused, naming the scenario as what differs."""
+    run_optimisation(RunSettings(PAPER, pop=6, gen=1, seed=1, workers=1), tmp_path, log=quiet)
+    other = prepare_problem(settings=QUICK, overrides={"limits.torque": [25.0, 12.0, 7.1, 16.0, 3.0, 6.0]})
+    with pytest.raises(ValueError, match="is another run: the scenario differs"):
+        run_optimisation(RunSettings(other, pop=6, gen=1, seed=1, workers=1), tmp_path, log=quiet)
 
 
 def test_resume_refuses_a_checkpoint_of_an_older_version(tmp_path):
     """A checkpoint that keeps its evaluations the old way (a list of the survivors, no blocks)
     is refused in one line, and left as it was."""
     import pickle
-    run_nsga2(RunSettings(pop=6, gen=1, seed=1, workers=1), tmp_path, log=quiet)
+    run_optimisation(RunSettings(PAPER, pop=6, gen=1, seed=1, workers=1), tmp_path, log=quiet)
     ckpt = tmp_path / "checkpoint.pkl"
     state = pickle.loads(ckpt.read_bytes())
     state["evaluations"] = state.pop("blocks")
     ckpt.write_bytes(pickle.dumps(state))
     before = ckpt.read_bytes()
     with pytest.raises(ValueError, match="older version of weld_robot"):
-        run_nsga2(RunSettings(pop=6, gen=2, seed=1, workers=1), tmp_path, log=quiet)
+        run_optimisation(RunSettings(PAPER, pop=6, gen=2, seed=1, workers=1), tmp_path, log=quiet)
     assert ckpt.read_bytes() == before
 
 
@@ -125,16 +146,16 @@ def test_dask_runner_against_a_local_cluster(tmp_path):
     distributed = pytest.importorskip("distributed")
     with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=True,
                                   dashboard_address=None) as cluster:
-        r = run_nsga2(tiny(gen=2, scheduler=cluster.scheduler_address), tmp_path, log=quiet)
-    local = run_nsga2(tiny(gen=2), tmp_path / "local", log=quiet)
+        r = run_optimisation(tiny(gen=2, scheduler=cluster.scheduler_address), tmp_path, log=quiet)
+    local = run_optimisation(tiny(gen=2), tmp_path / "local", log=quiet)
     np.testing.assert_array_equal(r["X"], local["X"])
     # a Dask worker's BLAS may thread differently: equal to rounding
     np.testing.assert_allclose(r["F"], local["F"], rtol=1e-9)
 
 
 def test_infeasible_candidates_keep_their_constraint_values(tmp_path):
-    tight = scenario_copy(tmp_path, ("torque: [25.0, 12.0, 7.1", "torque: [25.0, 1.0, 7.1"))
-    problem = WeldTrajectoryProblem(ProblemSpec(scenario=str(tight)))
+    tight = prepare_problem(settings=QUICK, overrides={"limits.torque": [25.0, 1.0, 7.1, 16.0, 3.0, 5.0]})
+    problem = WeldTrajectoryProblem(tight)
     out = problem.evaluate(np.array([[0.035, 0.036, 0.016]]), return_as_dictionary=True)
     g = out["G"][0]
     assert g[3] > 0                       # motor 2 needs ~2 N m > 1 N m
@@ -151,8 +172,8 @@ def test_a_failing_candidate_is_marked_and_its_batch_goes_on(tmp_path, monkeypat
         def __init__(self, ev):
             self.ev = ev
 
-        def law(self, *a):
-            return self.ev.law(*a)
+        def law_at(self, *a):
+            return self.ev.law_at(*a)
 
         def score(self, rec):
             return self.ev.score(rec)
@@ -164,9 +185,9 @@ def test_a_failing_candidate_is_marked_and_its_batch_goes_on(tmp_path, monkeypat
 
     monkeypatch.setattr(problem_module, "worker_evaluator", lambda spec: Broken(real(spec)))
     X = np.array([[0.030, 0.02, 0.02], [0.040, 0.02, 0.02], [0.032, 0.03, 0.03]])
-    res = problem_module.evaluate_rows(ProblemSpec(), X)
+    res = problem_module.evaluate_rows(PAPER, X)
     assert [r["status"] for r in res] == ["ok", "failed: simulation produced non-finite torch_vibration", "ok"]
-    alone = problem_module.evaluate_rows(ProblemSpec(), X[[0]])[0]
+    alone = problem_module.evaluate_rows(PAPER, X[[0]])[0]
     np.testing.assert_allclose(res[0]["F"], alone["F"], rtol=1e-9)
     r = optimise(tiny(gen=2), tmp_path, log=quiet)
     rows = list(csv.DictReader(open(tmp_path / "evaluations.csv")))
@@ -177,9 +198,9 @@ def test_a_failing_candidate_is_marked_and_its_batch_goes_on(tmp_path, monkeypat
 
 def test_bad_law_or_vibration_name_is_refused():
     with pytest.raises(ValueError, match="law 'cubic' does not exist; choose one of double_s"):
-        ProblemSpec(law="cubic")
+        prepare_problem(law="cubic", settings=QUICK)
     with pytest.raises(ValueError, match="vibration objective 'rms' does not exist"):
-        ProblemSpec(vibration="rms")
+        prepare_problem(vibration="rms", settings=QUICK)
 
 
 def test_an_unknown_algorithm_is_refused_by_name():
@@ -192,7 +213,7 @@ def test_sms_emoa_runs_records_and_resumes_like_nsga2(tmp_path):
     generation, recorded like NSGA-II's; deterministic; not NSGA-II's front; interrupted after a
     generation it resumes from its checkpoint to the uninterrupted run's front; and a checkpoint
     of NSGA-II is not resumed by it."""
-    a = run_nsga2(tiny(algorithm="sms-emoa", gen=4), tmp_path / "a", log=quiet)
+    a = run_optimisation(tiny(algorithm="sms-emoa", gen=4), tmp_path / "a", log=quiet)
     assert a["algorithm"] == "sms-emoa" and a["n_eval"] == 32
     assert [sum(e["generation"] == g for e in a["evaluations"]) for g in (1, 2, 3, 4)] == [8, 8, 8, 8]
 
@@ -203,16 +224,16 @@ def test_sms_emoa_runs_records_and_resumes_like_nsga2(tmp_path):
         if len(state["history"]) == 2:
             raise Interrupted
     with pytest.raises(Interrupted):
-        run_nsga2(tiny(algorithm="sms-emoa", gen=4), tmp_path / "b", log=quiet, on_generation=stop_after_two)
+        run_optimisation(tiny(algorithm="sms-emoa", gen=4), tmp_path / "b", log=quiet, on_generation=stop_after_two)
     lines = []
-    b = run_nsga2(tiny(algorithm="sms-emoa", gen=4), tmp_path / "b", log=lines.append)
+    b = run_optimisation(tiny(algorithm="sms-emoa", gen=4), tmp_path / "b", log=lines.append)
     assert lines[0].startswith("resuming after generation 2")
     np.testing.assert_array_equal(a["X"], b["X"])
     np.testing.assert_array_equal(a["F"], b["F"])
-    nsga = run_nsga2(tiny(gen=4), tmp_path / "n", log=quiet)
+    nsga = run_optimisation(tiny(gen=4), tmp_path / "n", log=quiet)
     assert not np.array_equal(np.sort(nsga["X"], axis=0), np.sort(a["X"], axis=0))
-    with pytest.raises(ValueError, match="algorithm nsga2"):
-        run_nsga2(tiny(algorithm="sms-emoa", gen=4), tmp_path / "n", log=quiet)
+    with pytest.raises(ValueError, match="algorithm = nsga2 there, sms-emoa here"):
+        run_optimisation(tiny(algorithm="sms-emoa", gen=4), tmp_path / "n", log=quiet)
 
 
 def test_sms_emoas_survival_drops_the_least_hypervolume_in_the_runs_frame(rng):
@@ -222,7 +243,7 @@ def test_sms_emoas_survival_drops_the_least_hypervolume_in_the_runs_frame(rng):
     greedy removal computed independently."""
     from pymoo.core.population import Population
     from pymoo.core.problem import Problem
-    from weld_robot.optimisation.run import FrameHypervolumeSurvival, ObjectiveFrame
+    from weld_robot.optimisation.frame import FrameHypervolumeSurvival, ObjectiveFrame
     d = np.abs(rng.normal(size=(12, 3)))
     F = 2.0 + 3.0 * d / np.linalg.norm(d, axis=1, keepdims=True)        # in [2, 5]^3, non-dominated
     frame = ObjectiveFrame(ideal=(2.0, 2.0, 2.0), nadir=(4.0, 4.5, 5.0))

@@ -1,13 +1,16 @@
 """Evaluate candidate timings along a scenario's seam: build their diagram, simulate, score."""
 from __future__ import annotations
 
+import copy
 import dataclasses as dc
 from pathlib import Path
 
 import numpy as np
 
+from weld_robot.evaluation.metrics import Metrics
 from weld_robot.evaluation.objectives import score
-from weld_robot.evaluation.path_tables import PathTables, path_tables
+from weld_robot.along_path.stepping import tabulate
+from weld_robot.along_path.tables import PathTables, path_tables
 from weld_robot.evaluation.record import CandidateRecord, records_from_logs
 from weld_robot.flex.model import FlexModel
 from weld_robot.scenario import PAPER_TASK, Scenario
@@ -15,7 +18,7 @@ from weld_robot.systems.config import SimulationConfig, load_simulation_config
 from weld_robot.systems.diagrams import (build_candidate_diagram, build_reference_diagram,
                                          log_end_time, simulate)
 from weld_robot.task import Task, build_task
-from weld_robot.trajectory.families import ModesAlongPath, make_law
+from weld_robot.trajectory.families import ModesAlongPath, family, make_law
 from weld_robot.trajectory.profiles import PiecewiseProfile
 
 
@@ -34,22 +37,29 @@ class EvaluatorSettings:
 
 class CandidateEvaluator:
     """Holds the task (robot, structure, seam, limits) and its path tables; evaluates laws by
-    simulating their diagram.
+    simulating their diagram.  Nothing in it changes after construction: another step, another
+    stiffness or another hold is another evaluator (:meth:`with_settings`,
+    :meth:`with_stiffness_scaled`).
 
     Args:
         scenario: a scenario file or a loaded Scenario (default: the paper's task).
-        config: simulation settings (default models/simulation.yaml).
+        simulation: simulation settings (default models/simulation.yaml).
         settings: fidelity of the fast diagram.
+        hold: s simulated after the motion ends (default the simulation settings'; 0 when nothing
+            scored reads the residual after the stop).
 
     Raises:
         ValueError: a bad scenario, or a seam the arm cannot follow (one line naming why).
     """
 
-    def __init__(self, scenario: str | Path | Scenario = PAPER_TASK, config: SimulationConfig | None = None,
-                 settings: EvaluatorSettings = EvaluatorSettings()) -> None:
+    def __init__(self, scenario: str | Path | Scenario = PAPER_TASK, simulation: SimulationConfig | None = None,
+                 settings: EvaluatorSettings = EvaluatorSettings(), hold: float | None = None) -> None:
         self.task: Task = build_task(scenario)
         self.scenario = self.task.scenario
-        self.config = load_simulation_config() if config is None else config
+        self.simulation = load_simulation_config() if simulation is None else simulation
+        self.hold = float(self.simulation.hold if hold is None else hold)
+        if not self.hold >= 0:
+            raise ValueError(f"hold = {hold} s must be >= 0")
         self.settings = settings
         self.dyn = self.task.dyn
         self.params = self.dyn.params
@@ -66,30 +76,25 @@ class CandidateEvaluator:
             raise ValueError(f"{self.scenario.source}: {err}") from None
         check_followable(self.task, self.tables)
 
-    def with_settings(self, settings: EvaluatorSettings) -> "CandidateEvaluator":
-        """This evaluator with another step, logging or stepped coordinates (the structure is
-        re-tabulated from its reduced model; grids and modes must stay)."""
-        import copy
-        from weld_robot.evaluation.path_tables import PathTables, tabulate
+    def _variant(self, settings: EvaluatorSettings, reduced, hold: float) -> "CandidateEvaluator":
+        """This evaluator's task on re-tabulated structure tables (a new object)."""
+        other = copy.copy(self)
+        other.settings, other.hold = settings, hold
+        other.tables = PathTables(self.path, self.tables.rigid, tabulate(reduced, settings.flex_step, settings.stepped))
+        return other
+
+    def with_settings(self, settings: EvaluatorSettings, hold: float | None = None) -> "CandidateEvaluator":
+        """This evaluator with another step, logging or stepped coordinates, or another hold (the
+        structure is re-tabulated from its reduced model; grids and modes must stay)."""
         if (settings.grid, settings.flex_grid, settings.modes) != (self.settings.grid, self.settings.flex_grid, self.settings.modes):
             raise ValueError("with_settings changes only flex_step, log_every, stepped and reference_flex_dt")
-        other = copy.copy(self)
-        other.settings = settings
-        other.tables = PathTables(self.path, self.tables.rigid,
-                                  tabulate(self.tables.flex.reduced, settings.flex_step, settings.stepped))
-        return other
+        return self._variant(settings, self.tables.flex.reduced, self.hold if hold is None else float(hold))
 
     def with_stiffness_scaled(self, factor: float) -> "CandidateEvaluator":
         """This evaluator with every stiffness of the structure times ``factor`` and every damping
         matrix kept (frequencies times sqrt(factor)); the Ritz basis and the rigid tables are
-        reused (:meth:`weld_robot.evaluation.path_tables.ReducedPath.scaled`)."""
-        import copy
-        from weld_robot.evaluation.path_tables import PathTables, tabulate
-        other = copy.copy(self)
-        flex = self.tables.flex
-        other.tables = PathTables(self.path, self.tables.rigid,
-                                  tabulate(flex.reduced.scaled(factor), flex.step, self.settings.stepped))
-        return other
+        reused (:meth:`weld_robot.along_path.reduced.ReducedPath.scaled`)."""
+        return self._variant(self.settings, self.tables.flex.reduced.scaled(factor), self.hold)
 
     @property
     def length(self) -> float:
@@ -107,14 +112,19 @@ class CandidateEvaluator:
         structure's modes where the law needs them."""
         return make_law(name, self.path.length, v_max, a_max, j_max, duration, modes=self.modes)
 
+    def law_at(self, name: str, x) -> PiecewiseProfile:
+        """The law of family ``name`` at its optimisation variables x (v_max, a_max, j_max, or
+        a duration)."""
+        return family(name).at(x, self.path.length, modes=self.modes)
+
     def fast_diagram(self, laws: list[PiecewiseProfile]):
-        return build_candidate_diagram(laws=laws, tables=self.tables, hold=self.config.hold,
+        return build_candidate_diagram(laws=laws, tables=self.tables, hold=self.hold,
                                        log_every=self.settings.log_every)
 
     def reference_diagram(self, law: PiecewiseProfile):
         return build_reference_diagram(law=law, dyn=self.dyn, path=self.path, q_start=self.q_start,
-                                       flex_model=self.flex_model, config=self.config,
-                                       flex_dt=self.settings.reference_flex_dt)
+                                       flex_model=self.flex_model, config=self.simulation,
+                                       hold=self.hold, flex_dt=self.settings.reference_flex_dt)
 
     def simulate(self, laws: list[PiecewiseProfile], reference: bool = False) -> list[CandidateRecord]:
         """Records of the laws over their motion and the hold after it (the reference diagram
@@ -128,11 +138,11 @@ class CandidateEvaluator:
             return out
         ld = self.fast_diagram(laws)
         t, logs = simulate(ld)
-        ends = [log_end_time(law.duration, self.config.hold, ld.period) for law in laws]
+        ends = [log_end_time(law.duration, self.hold, ld.period) for law in laws]
         return records_from_logs(t, logs, laws, ends)
 
     def evaluate_batch(self, laws: list[PiecewiseProfile], reference: bool = False
-                       ) -> list[tuple[dict, CandidateRecord]]:
+                       ) -> list[tuple[Metrics, CandidateRecord]]:
         """(metrics, record) of each law; RuntimeError when a simulation gives non-finite values."""
         out = []
         for rec in self.simulate(laws, reference):
@@ -140,11 +150,11 @@ class CandidateEvaluator:
             out.append((self.score(rec), rec))
         return out
 
-    def evaluate(self, law: PiecewiseProfile, reference: bool = False) -> tuple[dict, CandidateRecord]:
+    def evaluate(self, law: PiecewiseProfile, reference: bool = False) -> tuple[Metrics, CandidateRecord]:
         """(metrics, record) of one law."""
         return self.evaluate_batch([law], reference)[0]
 
-    def score(self, record: CandidateRecord) -> dict:
+    def score(self, record: CandidateRecord) -> Metrics:
         """Objectives, constraints and vibration metrics of a record (this task's limits)."""
         return score(record, self.limits)
 

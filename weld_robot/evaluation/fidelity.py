@@ -22,16 +22,12 @@ import itertools
 import numpy as np
 
 from weld_robot.evaluation.evaluator import CandidateEvaluator, EvaluatorSettings
-
-# what the optimiser uses on the paper's task (Eq 57): chosen by choose_settings and held by
-# tests/evaluation/test_fidelity.py
-OPTIMISATION = EvaluatorSettings(flex_step=0.08, log_every=1, stepped=8)
+from weld_robot.evaluation.metrics import objective_names
 
 
 def corner_laws(ev: CandidateEvaluator, lower, upper, law: str = "double_s") -> list:
     """The law family's candidates at the 2^n corners of the bounds."""
-    from weld_robot.optimisation.problem import family_law
-    return [family_law(ev, law, x) for x in itertools.product(*zip(lower, upper))]
+    return [ev.law_at(law, x) for x in itertools.product(*zip(lower, upper))]
 
 
 # metrics that a structure-aware law can drive to (nearly) zero: their change is measured against
@@ -40,19 +36,19 @@ VANISHING = ("cruise_vibration_rms_mm", "residual_rms_mm")
 
 
 def worst_change(ev_a: CandidateEvaluator, ev_b: CandidateEvaluator, laws: list, keys) -> float:
-    """The largest relative change of any of ``keys`` between two evaluators over ``laws``
-    (for a ``VANISHING`` key: relative to its largest value over the laws)."""
+    """The largest relative change of any of ``keys`` (metric names) between two evaluators over
+    ``laws`` (for a ``VANISHING`` key: relative to its largest value over the laws)."""
     a = [m for m, _ in ev_a.evaluate_batch(laws)]
     b = [m for m, _ in ev_b.evaluate_batch(laws)]
     worst = 0.0
     for k in keys:
-        x, y = np.array([m[k] for m in a]), np.array([m[k] for m in b])
+        x, y = np.array([m.value(k) for m in a]), np.array([m.value(k) for m in b])
         scale = np.abs(y).max() if k in VANISHING else np.abs(y)
         worst = max(worst, float(np.max(np.abs(x - y) / scale)))
     return worst
 
 
-def choose_settings(ev: CandidateEvaluator, laws: list, keys=("Ob1_s", "Ob2_J", "Ob3_mm"),
+def choose_settings(ev: CandidateEvaluator, laws: list, keys=tuple(objective_names("eq57")),
                     tol: float = 0.005, start: float = 0.08, smallest: float = 0.625e-3,
                     stepped=(8, 12, 16, 20, 24)) -> tuple[EvaluatorSettings, dict]:
     """The largest step (start, start/2, ...) that the guard accepts for ``laws`` on ``keys``,
@@ -88,21 +84,3 @@ def nyquist_step(ev: CandidateEvaluator) -> float:
     """The longest sampling step (s) that resolves the structure's first mode everywhere along
     the path: half its shortest period, 1 / (2 max f_1)."""
     return 0.5 / float(np.max(ev.tables.flex.frequencies_hz[:, 0]))
-
-
-def settings_for(*specs) -> tuple[EvaluatorSettings, dict]:
-    """The fast diagram's settings for an optimisation problem (a ProblemSpec), or one setting
-    for several that share a scenario and a vibration objective (the families compared on one
-    problem): the guard and the reduced-versus-full check at all their bounds' corners, on their
-    objectives (with the hold after the stop only where the vibration objective reads it)."""
-    from weld_robot.optimisation.problem import NEEDS_HOLD, VIBRATION
-    first = specs[0]
-    other = [s for s in specs if (s.scenario, s.vibration) != (first.scenario, first.vibration)]
-    if other:
-        raise ValueError(f"settings_for: problems of scenario {first.scenario} and vibration {first.vibration} "
-                         f"cannot share settings with scenario {other[0].scenario}, vibration {other[0].vibration}")
-    ev = CandidateEvaluator(first.scenario, settings=dc.replace(first.settings, log_every=1, stepped=None))
-    if not NEEDS_HOLD[first.vibration]:
-        ev.config = dc.replace(ev.config, hold=0.0)
-    laws = [law for s in specs for law in corner_laws(ev, *s.bounds(), s.law)]
-    return choose_settings(ev, laws, keys=("Ob1_s", "Ob2_J", VIBRATION[first.vibration]))

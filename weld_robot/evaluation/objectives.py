@@ -23,12 +23,11 @@ from __future__ import annotations
 
 import numpy as np
 
+from weld_robot.evaluation.metrics import COMPONENTS, CONSTRAINTS, Metrics
 from weld_robot.evaluation.record import CandidateRecord
 from weld_robot.evaluation.weld_quality import weld_quality
 from weld_robot.task import JointLimits
 
-CONSTRAINTS = ("position", "speed", "acceleration", "torque")
-COMPONENTS = ("dx_mm", "dy_mm", "dz_mm", "rx_rad", "ry_rad", "rz_rad")
 UNIT = np.r_[1e3, 1e3, 1e3, 1.0, 1.0, 1.0]          # torch components to mm, rad
 
 
@@ -47,7 +46,7 @@ def eq57_rms(eps: np.ndarray, t: np.ndarray, duration: float) -> np.ndarray:
     return np.sqrt(np.trapezoid((eps - np.trapezoid(eps, t, axis=0) / duration) ** 2, t, axis=0) / duration)
 
 
-def score(record: CandidateRecord, limits: JointLimits) -> dict:
+def score(record: CandidateRecord, limits: JointLimits) -> Metrics:
     """Objectives, constraints and vibration metrics of a candidate's record."""
     T = record.duration
     t = record.t
@@ -78,4 +77,4 @@ def score(record: CandidateRecord, limits: JointLimits) -> dict:
         "peak_motor_torque_Nm": np.max(np.abs(record.motor_torque[during]), axis=0),
     }
     out |= weld_quality(t, eps[:, :3], record.torch_quasi_static[:, :3] * 1e3, T, record.cruise)
-    return out
+    return Metrics(**out)

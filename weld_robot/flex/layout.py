@@ -16,7 +16,7 @@ current poses, and the elastic coordinates U are small motions about them.  Subs
 Every pin keeps its two sides as separate 6-DOF nodes joined by a bearing, so the model has
 21 nodes x 6 + 6 rotors = 132 coordinates, not the paper's 57 + 6 = 63 (the paper does not give
 its node layout; a bearing needs both sides).  ``models/weld_robot_structure.yaml`` is this
-structure written out (``python -m weld_robot.studies.model_files``; a test fails when stale).
+structure written out (``python -m weld_robot.reports.model_files``; a test fails when stale).
 """
 from __future__ import annotations
 

@@ -9,6 +9,7 @@ from __future__ import annotations
 import heapq
 import io
 import itertools
+import json
 import time
 from pathlib import Path
 from typing import Callable
@@ -17,8 +18,9 @@ import numpy as np
 from pymoo.util.nds.non_dominated_sorting import find_non_dominated
 
 from weld_robot.atomic import write_atomic
-from weld_robot.optimisation.problem import ProblemSpec
-from weld_robot.optimisation.run import BatchRunner, ObjectiveFrame, objective_frame
+from weld_robot.optimisation.config import ProblemConfig, same_problem
+from weld_robot.optimisation.frame import ObjectiveFrame, objective_frame
+from weld_robot.optimisation.runner import BatchRunner
 
 CHUNK = 1000            # grid points between checkpoints
 
@@ -65,31 +67,36 @@ def greedy_subset(F: np.ndarray, frame: ObjectiveFrame, k: int) -> tuple[np.ndar
     return np.array(chosen), frame.hypervolume(F[chosen])
 
 
-def exhaustive_front(spec: ProblemSpec, n: int, out_dir: str | Path, workers: int = 2,
+def exhaustive_front(problem: ProblemConfig, n: int, out_dir: str | Path, workers: int = 2,
                      scheduler: str | None = None, batch: int = 25,
                      log: Callable[[str], None] = print) -> dict:
-    """Score the n^3 grid over ``spec``'s bounds (resuming from ``out_dir``); returns ``X``,
+    """Score the n^d grid over the problem's bounds (resuming from ``out_dir``); returns ``X``,
     ``F``, ``G``, ``status`` of every point, ``front`` (indices), ``frame`` and ``elapsed_s``."""
-    lo, hi = spec.bounds()                 # a bad scenario or bounds: refused before any file
+    lo, hi = problem.bounds()
     X = grid_points(lo, hi, n)
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     ckpt = out_dir / "grid_checkpoint.npz"
     m = len(X)
     F, G, status, done = np.zeros((m, 3)), np.zeros((m, 4)), np.full(m, "", dtype=object), 0
-    key = repr((spec, n))
+    key = json.dumps({"problem": problem.identity(), "grid": n}, sort_keys=True)
     if ckpt.exists():
         saved = np.load(ckpt, allow_pickle=False)
         if str(saved["key"]) != key:
-            raise ValueError(f"{ckpt} is another grid ({saved['key']}); use another --out or the same settings")
+            theirs = json.loads(str(saved["key"])) if str(saved["key"]).startswith("{") else {}
+            diff = same_problem(theirs.get("problem", {}), problem.identity())
+            if theirs.get("grid") != n:
+                diff.append(f"grid ({theirs.get('grid')} points per variable there, {n} here)")
+            raise ValueError(f"{ckpt} is another grid: " + "; ".join(diff or ["written by an older version"])
+                             + "; use another --out, or the same settings to resume")
         done = int(saved["done"])
         F[:done], G[:done], status[:done] = saved["F"], saved["G"], saved["status"]
         frame = ObjectiveFrame(tuple(saved["ideal"]), tuple(saved["nadir"]))
         log(f"resuming the grid after {done}/{m} points in {out_dir}")
     t0, first = time.perf_counter(), done
-    with BatchRunner(spec, workers, scheduler, batch) as runner:
+    with BatchRunner(problem, workers, scheduler, batch) as runner:
         if not done:
-            frame = objective_frame(runner, spec)
+            frame = objective_frame(runner, problem)
         while done < m:
             stop = min(m, done + CHUNK)
             for k, r in enumerate(runner(X[done:stop]), start=done):

@@ -176,12 +176,13 @@ def build_tracking_diagram(*, model_file, frame: str, law, path, q_start: np.nda
 
 
 def build_reference_diagram(*, law, dyn: RobotDynamics, path, q_start: np.ndarray, flex_model,
-                            config: SimulationConfig, flex_dt: float = 1e-3) -> LoggedDiagram:
+                            config: SimulationConfig, hold: float, flex_dt: float = 1e-3) -> LoggedDiagram:
     """One candidate with every stage simulated, on the robot that ``dyn`` holds: the tracking
     loop, then ``drive_torques`` and the full ``flexible_structure`` (Newmark every ``flex_dt`` s)
-    fed by the plant's state and the commanded acceleration; logged every ``flex_dt`` s."""
+    fed by the plant's state and the commanded acceleration; logged every ``flex_dt`` s, to the
+    law's end plus ``hold`` s."""
     builder = DiagramBuilder()
-    t_end = log_end_time(law.duration, config.hold, flex_dt)
+    t_end = log_end_time(law.duration, hold, flex_dt)
     loop = _add_tracking_loop(builder, model_file=dyn.model_file, frame=dyn.frame_name,
                               gravity=dyn.gravity, law=law, path=path, q_start=q_start,
                               config=config, t_end=t_end)

@@ -12,7 +12,9 @@ import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import BasicVector, LeafSystem, ValueProducer
 
-from weld_robot.evaluation.path_tables import FlexTables, RigidTables
+from weld_robot.along_path.rigid import RigidTables
+
+from weld_robot.along_path.stepping import FlexTables
 
 #: the parts of PathProjectedRobot's ``rigid_motion``, in order, each (N n,)
 RIGID_PARTS = ("q", "v", "a", "motor_torque", "motor_power")

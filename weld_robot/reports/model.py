@@ -7,8 +7,8 @@ import numpy as np
 
 from weld_robot import paper
 from weld_robot.robot.dynamics import RobotDynamics
-from weld_robot.studies.files import write_json
-from weld_robot.studies.plotting import plot_arm_poses
+from weld_robot.reports.files import write_json
+from weld_robot.reports.plotting import plot_arm_poses
 from weld_robot.task import Task
 
 

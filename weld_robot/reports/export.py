@@ -10,8 +10,8 @@ import numpy as np
 from pydrake.math import RotationMatrix
 
 from weld_robot.evaluation.evaluator import CandidateEvaluator, EvaluatorSettings
-from weld_robot.evaluation.path_tables import joint_trajectory
-from weld_robot.studies.files import write_csv, write_json
+from weld_robot.along_path.rigid import joint_trajectory
+from weld_robot.reports.files import write_csv, write_json
 
 RATES_HZ = (100.0, 1000.0)
 
@@ -62,7 +62,7 @@ def export_plan(scenario, law_name: str, limits: tuple, rate: float, out_dir: st
         "joint_limits": {"lower_rad": task.limits.lower, "upper_rad": task.limits.upper,
                          "velocity_rad_s": task.limits.velocity, "acceleration_rad_s2": task.limits.acceleration,
                          "torque_motor_Nm": task.limits.torque},
-        "objectives": metrics,
+        "objectives": metrics.as_dict(),
         "files": {"trajectory.csv": "t s; q rad, qd rad/s, qdd rad/s^2 per joint",
                   "torch.csv": "t s; planned torch position x, y, z m and attitude quaternion (w, x, y, z), "
                                "world frame; predicted elastic deviation dx, dy, dz m (static sag and vibration)"},

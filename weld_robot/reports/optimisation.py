@@ -8,18 +8,17 @@ import numpy as np
 
 from weld_robot import paper
 from weld_robot.evaluation.evaluator import CandidateEvaluator
-from weld_robot.evaluation.objectives import CONSTRAINTS
-from weld_robot.optimisation.problem import DURATION_FAMILIES, VIBRATION, family_law
-from weld_robot.optimisation.run import ALGORITHM_NAMES, HV_REFERENCE, ObjectiveFrame, RunSettings, run_nsga2
-from weld_robot.studies.candidate_report import candidate_summary
-from weld_robot.studies.files import write_csv, write_json
-from weld_robot.studies.plotting import plt, save
+from weld_robot.evaluation.metrics import CONSTRAINTS, VIBRATION, objective_names
+from weld_robot.optimisation.algorithms import ALGORITHM_NAMES
+from weld_robot.optimisation.frame import HV_REFERENCE, ObjectiveFrame
+from weld_robot.optimisation.run import RunSettings, run_optimisation
+from weld_robot.optimisation.schemes import pick_schemes
+from weld_robot.reports.candidate import candidate_summary
+from weld_robot.trajectory.families import DURATION, family
+from weld_robot.reports.files import write_csv, write_json
+from weld_robot.reports.plotting import plt, save
 
 HISTORY_COLUMNS = ["generation", "evaluations", "feasible", "front_size", "hypervolume", "elapsed_s"]
-
-
-def objective_names(vibration: str = "eq57") -> list[str]:
-    return ["Ob1_s", "Ob2_J", VIBRATION[vibration]]
 
 
 def write_generation(out_dir: Path, state: dict, variables: list[str], objectives: list[str]) -> None:
@@ -38,9 +37,9 @@ def optimise(run: RunSettings, out_dir: str | Path, log=print) -> dict:
     """Run (or resume) the optimisation (NSGA-II, or the run's algorithm) writing history.csv and
     evaluations.csv after every generation."""
     out_dir = Path(out_dir)
-    variables = variable_names(run.spec.law)
-    objectives = objective_names(run.spec.vibration)
-    res = run_nsga2(run, out_dir, log=log,
+    variables = variable_names(run.problem.law)
+    objectives = run.problem.objectives
+    res = run_optimisation(run, out_dir, log=log,
                     on_generation=lambda st: write_generation(out_dir, st, variables, objectives))
     write_json(frame_record(res["frame"], objectives), out_dir / "frame.json")
     return res
@@ -54,7 +53,8 @@ def frame_record(frame: ObjectiveFrame, objectives: list[str]) -> dict:
 
 
 def variable_names(law: str) -> list[str]:
-    return ["duration_s"] if law in DURATION_FAMILIES else ["v_max", "a_max", "j_max"]
+    """The optimisation variables' column names of a law family."""
+    return ["duration_s"] if family(law).variables == DURATION else list(family(law).variables)
 
 
 def write_pareto(res: dict, path: Path, variables: list[str], objectives: list[str]) -> None:
@@ -65,23 +65,14 @@ def write_pareto(res: dict, path: Path, variables: list[str], objectives: list[s
                for x, f, g, s in zip(res["X"], res["F"], res["G"], res["status"])))
 
 
-def pick_schemes(res: dict) -> dict[str, int]:
-    """Sec 5.2: A least time, B least vibration, C least energy, among the feasible front."""
-    feas = np.flatnonzero(np.all(res["G"] <= 0, axis=1))
-    if feas.size == 0:
-        raise RuntimeError("no feasible candidate on the front")
-    F = res["F"][feas]
-    return {"A": int(feas[np.argmin(F[:, 0])]), "B": int(feas[np.argmin(F[:, 2])]),
-            "C": int(feas[np.argmin(F[:, 1])])}
-
-
 def plot_front(res: dict, schemes: dict[str, int], path: Path, objectives: list[str],
                overlay: np.ndarray | None = None, overlay_label: str = "",
                title: str = "Pareto front (Fig 11 style): 3D and 2D projections; stars: schemes A, B, C") -> None:
     """Fig 11: the feasible front in 3D and its three 2D projections (stars: schemes); with
     ``overlay`` another front (e.g. the exhaustive grid's) drawn behind it."""
     F = res["F"][np.all(res["G"] <= 0, axis=1)]
-    labels = ["Ob1 (s)", "Ob2 (J)", objectives[2].replace("_mm", " (mm)")]
+    labels = ["Ob1 (s)", "Ob2 (J)", next((o.label for o in VIBRATION.values() if o.metric == objectives[2]),
+                                         objectives[2])]
     fig = plt.figure(figsize=(13, 4.2))
     ax = fig.add_subplot(1, 4, 1, projection="3d")
     if overlay is not None:
@@ -122,7 +113,7 @@ def optimisation_outputs(res: dict, ev: CandidateEvaluator, out_dir: Path, law: 
     schemes = {}
     for name, i in idx.items():
         x = res["X"][i]
-        the_law = family_law(ev, law, x)
+        the_law = ev.law_at(law, x)
         m, _ = ev.evaluate(the_law)
         limits = {"v_max_m_s": x[0], "a_max_m_s2": x[1], "j_max_m_s3": x[2]} if len(x) == 3 else {"duration_s": x[0]}
         schemes[name] = limits | candidate_summary(ev, the_law, m) | {"paper": paper.TABLE6[name]}

@@ -63,12 +63,38 @@ def add_task_arguments(ap) -> None:
                    help="a task of the paper: reconstructed (default; our arm's arc from P_0 to P_f) "
                         "or paper-length (the same circle for Table 6's 0.2913 m)")
     g.add_argument("--scenario", default=None, help="a scenario file (README.md: the schema)")
+    ap.add_argument("--set", action="append", default=None, metavar="KEY=VALUE",
+                    help="override a field of the scenario, e.g. --set limits.torque=[25,12,7.1,16,3,5] "
+                         "(repeatable; checked like the file)")
 
 
 def scenario_file(args):
     """The scenario file the --task / --scenario arguments name."""
     from weld_robot.scenario import scenario_for
     return scenario_for(args.task, args.scenario)
+
+
+def overrides_of(args) -> dict:
+    """The --set KEY=VALUE arguments as scenario overrides (VALUE read as YAML: a number, a list
+    [1, 2, 3], a string); ValueError naming a malformed one."""
+    import yaml
+    out = {}
+    for item in getattr(args, "set", None) or []:
+        key, eq, value = item.partition("=")
+        if not eq or not key.strip():
+            raise ValueError(f"--set {item!r}: give KEY=VALUE, e.g. --set limits.torque=[25,12,7.1,16,3,5]")
+        try:
+            out[key.strip()] = yaml.safe_load(value)
+        except yaml.YAMLError:
+            raise ValueError(f"--set {item!r}: {value!r} is not a YAML value") from None
+    return out
+
+
+def scenario_of(args):
+    """The scenario the --task / --scenario / --set arguments describe, loaded and checked
+    (ValueError in one line naming the file and the field)."""
+    from weld_robot.scenario import load_scenario
+    return load_scenario(scenario_file(args), overrides_of(args) or None)
 
 
 def add_bounds_arguments(ap) -> None:
@@ -79,6 +105,6 @@ def add_bounds_arguments(ap) -> None:
 
 
 def bounds_of(args) -> dict:
-    """ProblemSpec keyword arguments for the --lower / --upper arguments."""
+    """prepare_problem keyword arguments for the --lower / --upper arguments."""
     return {side: None if getattr(args, side) is None else tuple(getattr(args, side))
             for side in ("lower", "upper")}

@@ -1,22 +1,19 @@
-"""Modal validation (paper Sec 3.6): modal.json and figures.  For the welding robot at Table 4's
+"""Modal validation (paper Sec 3.6), what :mod:`weld_robot.reports.modal` writes as modal.json
+and figures.  For the welding robot at Table 4's
 pose: the modes a hammer test at the torch would see, paired with Table 4, what dominates each,
 the virtual hammer test's FRF, the effective mass as the paper defines it, the implied densities
 and the fitted parameters.  For any scenario: the same at its start configuration, without
 Table 4.  Frequencies along the seam in both cases."""
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 
 from weld_robot import paper
-from weld_robot.evaluation.path_tables import PathTables
+from weld_robot.along_path.tables import PathTables
 from weld_robot.flex.calibration import fitted_parameters, implied_densities
 from weld_robot.flex.modal import (VISIBLE, base_influence, dominant, effective_mass, energy_shares,
                                    hammer_test, natural_modes, pair_modes, torch_participation)
 from weld_robot.flex.model import FlexModel
-from weld_robot.studies.files import write_json
-from weld_robot.studies.plotting import plt, save
 
 EFFECTIVE_MASS_DEFINITION = (
     "For mass-normalised mode phi_i and a unit rigid translation r_d of the base along d = x, y, z "
@@ -37,38 +34,11 @@ def frequencies_along_path(tables: PathTables, samples: int = 21) -> tuple[np.nd
     return ft.s[idx], ft.frequencies_hz[idx]
 
 
-def plot_mode_shapes(model: FlexModel, q: np.ndarray, phi: np.ndarray, freqs: np.ndarray,
-                     modes: list[int], path: str | Path, pose: str) -> Path:
-    """Mode shapes over the arm: side (x-z) and top (x-y) views."""
-    pos = model.node_positions(q)
-    names = list(model.nodes)
-    P = np.array([pos[n] for n in names])
-    edges = [(a, b) for _, a, b in model.elements]
-    joints = [(j.parent, j.child) for j in model.joints if j.parent]
-    fig, axs = plt.subplots(2, len(modes), figsize=(4.4 * len(modes), 7.5), squeeze=False)
-    span = np.ptp(P, axis=0).max()
-    for col, m in enumerate(modes):
-        d = np.array([phi[model.node_index[n]:model.node_index[n] + 3, m] for n in names])
-        D = P + d * (0.15 * span / np.abs(d).max())
-        for row, (i, j, lab) in enumerate(((0, 2, "z"), (0, 1, "y"))):
-            ax = axs[row, col]
-            for A, B in edges + joints:
-                ia, ib = names.index(A), names.index(B)
-                ax.plot(P[[ia, ib], i], P[[ia, ib], j], color="0.7", lw=2)
-                ax.plot(D[[ia, ib], i], D[[ia, ib], j], color="tab:red", lw=2)
-            ax.set_aspect("equal"); ax.grid(alpha=0.3)
-            ax.set_xlabel("x (m)"); ax.set_ylabel(f"{lab} (m)")
-            ax.set_title(f"mode {m + 1}: {freqs[m]:.2f} Hz ({'side' if row == 0 else 'top'} view)")
-    fig.suptitle(f"mode shapes seen at the torch, {pose} (grey: undeformed)")
-    fig.tight_layout()
-    return save(fig, path)
-
-
-def modal_validation(model: FlexModel, tables: PathTables, out_dir: str | Path, q: np.ndarray | None = None,
-                     count: int = 10) -> dict:
-    """Write modal.json and the figures; returns what modal.json holds.  ``q``: the configuration
-    (default: Table 4's pose for the welding robot; a scenario's start otherwise)."""
-    out_dir = Path(out_dir)
+def modal_validation(model: FlexModel, tables: PathTables, q: np.ndarray | None = None,
+                     count: int = 10) -> tuple[dict, dict]:
+    """What modal.json holds, and what its figures need (q, phi, the modes shown, the hammer
+    test).  ``q``: the configuration (default: Table 4's pose for the welding robot; a
+    scenario's start otherwise)."""
     params = model.dyn.params
     welding = params is not None
     q = np.radians(paper.TEST_POSE_DEG) if q is None else np.asarray(q, float)
@@ -128,26 +98,4 @@ def modal_validation(model: FlexModel, tables: PathTables, out_dir: str | Path, 
                           "bearing_stiffness_translation_n_m": params.bearing.stiffness_translation,
                           "bearing_stiffness_tilt_nm_rad": params.bearing.stiffness_tilt},
         })
-    write_json(result, out_dir / "modal.json")
-    pose = "q = [0, 90, 0, 0, 0, 0] deg" if welding else "the scenario's start"
-    plot_mode_shapes(model, q, phi, f, shown, out_dir / "mode_shapes.png", pose)
-    s, f_path = result["frequencies_along_path"]["s_m"], result["frequencies_along_path"]["frequencies_hz"]
-    fig, ax = plt.subplots(figsize=(8, 4))
-    for i in range(f_path.shape[1]):
-        ax.plot(s * 1e3, f_path[:, i], marker=".", label=f"mode {i + 1}")
-    ax.set_xlabel("arc length along the seam (mm)"); ax.set_ylabel("natural frequency (Hz)")
-    ax.set_title("natural frequencies along the weld path"); ax.grid(alpha=0.3); ax.legend(ncol=3, fontsize=8)
-    save(fig, out_dir / "frequencies_along_path.png")
-    fig, ax = plt.subplots(figsize=(8, 4))
-    ax.semilogy(hammer["freq_hz"], hammer["frf_m_per_n"], label="virtual hammer FRF (sum of x, y, z taps)")
-    for k, i in enumerate(range(min(count, 8))):
-        style = dict(color="tab:red", ls="--") if part[i] >= VISIBLE else dict(color="0.6", ls=":")
-        ax.axvline(f[i], lw=0.8, label=("eigenvalue seen at the torch" if k == 0 else None), **style)
-    if welding:
-        for fe in paper.TABLE4_EXPERIMENT_HZ:
-            ax.axvline(fe, color="k", ls=":", lw=0.8)
-    ax.set_xlabel("frequency (Hz)"); ax.set_ylabel("|H| (m/N)"); ax.grid(alpha=0.3, which="both")
-    ax.set_title("virtual hammer test at the torch (grey dotted: modes not seen there; black: Table 4)")
-    ax.legend(fontsize=8)
-    save(fig, out_dir / "hammer_frf.png")
-    return result
+    return result, {"q": q, "phi": phi, "shown": shown, "hammer": hammer}

@@ -13,24 +13,28 @@ best vibration among its feasible evaluations is reported, and the families are 
 directly at B (the same limits; the quintic at B's duration) for the verdict.
 
 All the families of one regime and objective share one fast-diagram setting: the step-halving
-guard's choice at all their corners (:func:`weld_robot.evaluation.fidelity.choose_settings`).
+guard's choice at all their corners (:func:`weld_robot.optimisation.config.prepare_problems`).
+The runs' result files are the caller's: ``optimise`` runs one (default
+:func:`weld_robot.optimisation.run.run_optimisation`, which writes only its checkpoint).
 """
 from __future__ import annotations
 
 import dataclasses as dc
 from pathlib import Path
+from typing import Callable
 
 import numpy as np
 
 from weld_robot.evaluation.evaluator import CandidateEvaluator
-from weld_robot.evaluation.fidelity import settings_for
-from weld_robot.optimisation.problem import DURATION_FAMILIES, ProblemSpec, family_law
-from weld_robot.optimisation.run import ObjectiveFrame, RunSettings
-from weld_robot.studies.files import write_json
-from weld_robot.studies.optimisation_report import objective_names, optimise, pick_schemes
-from weld_robot.studies.plotting import plt, save
+from weld_robot.evaluation.metrics import objective_names
+from weld_robot.optimisation.config import prepare_problem, prepare_problems
+from weld_robot.optimisation.frame import ObjectiveFrame
+from weld_robot.optimisation.run import RunSettings, run_optimisation
+from weld_robot.optimisation.schemes import pick_schemes
+from weld_robot.scenario import Scenario
+from weld_robot.trajectory.families import DURATION, FAMILIES
 
-FAMILIES = ("double_s", "synced_double_s", "zv_double_s", "zvd_double_s", "quintic")
+COMPARED = ("double_s", "synced_double_s", "zv_double_s", "zvd_double_s", "quintic")
 METRICS = ("cruise", "residual")
 FAST = ((0.05, 0.1, 1.0), (0.4, 4.0, 40.0))          # m/s, m/s^2, m/s^3: reaches the arm's limits
 WINDOW = 0.01                                        # +- 1 % of scheme B's duration
@@ -41,18 +45,18 @@ REPORTED = ("Ob1_s", "Ob2_J", "Ob3_mm", "cruise_vibration_rms_mm", "cruise_vibra
 @dc.dataclass(frozen=True)
 class CompareSettings:
     """What compare_laws runs."""
-    scenario: str
+    scenario: Scenario
     pop: int = 20                  # NSGA-II population per family and objective
     gen: int = 10                  # generations
     seed: int = 1
     workers: int = 2
-    families: tuple = FAMILIES
+    families: tuple = COMPARED
     regimes: tuple = ("paper", "fast")
 
     def __post_init__(self) -> None:
-        bad = [f for f in self.families if f not in FAMILIES]
+        bad = [f for f in self.families if f not in COMPARED]
         if bad or "double_s" not in self.families:
-            raise ValueError(f"families {list(self.families)}: each must be one of {', '.join(FAMILIES)}, "
+            raise ValueError(f"families {list(self.families)}: each must be one of {', '.join(COMPARED)}, "
                              "and double_s is needed (scheme B and the verdict's baseline)")
         bad = [r for r in self.regimes if r not in ("paper", "fast")]
         if bad or not self.regimes:
@@ -60,15 +64,6 @@ class CompareSettings:
 
     def bounds(self, regime: str) -> dict:
         return {} if regime == "paper" else {"lower": FAST[0], "upper": FAST[1]}
-
-
-def regime_settings(cs: CompareSettings, regime: str, vibration: str, log=print):
-    """The fast diagram's settings for every family of a regime and vibration objective: the
-    guard at all their corners; returns (settings, what it measured)."""
-    chosen, measured = settings_for(*(ProblemSpec(scenario=cs.scenario, law=fam, vibration=vibration,
-                                                  **cs.bounds(regime)) for fam in cs.families))
-    log(f"{regime} / {vibration}: {chosen.flex_step * 1e3:g} ms step, {chosen.stepped or 'all'} coordinates stepped")
-    return chosen, measured
 
 
 FLOOR_MM = 1e-9          # 1 pm: the log axis's floor (a synchronised or shaped law can reach ~0)
@@ -103,12 +98,12 @@ def common_frame(frames: list[ObjectiveFrame]) -> ObjectiveFrame:
 
 def at_scheme_b(ev: CandidateEvaluator, families, x_B) -> dict:
     """Every family at scheme B's limits (the quintic at B's duration): their metrics."""
-    b = family_law(ev, "double_s", x_B)
-    laws = {f: (family_law(ev, f, [b.duration]) if f in DURATION_FAMILIES else family_law(ev, f, x_B))
-            for f in families}
+    b = ev.law_at("double_s", x_B)
+    laws = {f: ev.law_at(f, [b.duration] if FAMILIES[f].variables == DURATION else x_B) for f in families}
     out = {}
     for f, (m, _) in zip(laws, ev.evaluate_batch(list(laws.values()))):
-        out[f] = {k: m.get(k) for k in REPORTED}
+        d = m.as_dict()
+        out[f] = {k: d.get(k) for k in REPORTED}
     base = out["double_s"]
     for row in out.values():
         row["vs_double_s"] = {k: row[k] / base[k] for k in ("Ob1_s", "Ob2_J", "cruise_vibration_rms_mm",
@@ -116,33 +111,37 @@ def at_scheme_b(ev: CandidateEvaluator, families, x_B) -> dict:
     return out
 
 
-def compare_laws(cs: CompareSettings, out_dir: str | Path, log=print) -> dict:
-    """Run everything (each run resumes from its own checkpoint under OUT/runs); write laws.json
-    and laws.png; return laws.json's content."""
+def compare_laws(cs: CompareSettings, out_dir: str | Path, log=print,
+                 optimise: Callable[[RunSettings, Path], dict] | None = None) -> dict:
+    """Run everything (each run resumes from its own checkpoint under OUT/runs; ``optimise``
+    runs one, by default :func:`run_optimisation`); return what laws.json holds."""
     out_dir = Path(out_dir)
-    result = {"settings": dc.asdict(cs), "window": WINDOW, "regimes": {}}
+    optimise = optimise or (lambda run, where: run_optimisation(run, where, log=log))
+    settings = {f.name: getattr(cs, f.name) for f in dc.fields(cs)} | {"scenario": cs.scenario.source,
+                                                                        "scenario_overrides": cs.scenario.overrides}
+    result = {"settings": settings, "window": WINDOW, "regimes": {}}
     base = CandidateEvaluator(cs.scenario)           # the path tables, once; each setting re-tabulates
     for regime in cs.regimes:
         bounds = cs.bounds(regime)
         # scheme B: the paper's rule on the dual-S's Eq 57 front
-        spec = ProblemSpec(scenario=cs.scenario, **bounds)
-        spec = dc.replace(spec, settings=settings_for(spec)[0])
+        problem = prepare_problem(cs.scenario, **bounds)
         runs = out_dir / "runs" / regime
         log(f"{regime}: the dual-S on Eq 57 (scheme B)")
-        res = optimise(RunSettings(pop=cs.pop, gen=cs.gen, seed=cs.seed, workers=cs.workers, spec=spec),
-                       runs / "double_s-eq57", log=log)
+        res = optimise(RunSettings(problem, pop=cs.pop, gen=cs.gen, seed=cs.seed, workers=cs.workers),
+                       runs / "double_s-eq57")
         x_B = res["X"][pick_schemes(res)["B"]].tolist()
-        T_B = family_law(base, "double_s", x_B).duration
-        reg = {"bounds": [b.tolist() for b in spec.bounds()], "scheme_B": {"x": x_B, "duration_s": T_B},
+        T_B = base.law_at("double_s", x_B).duration
+        reg = {"bounds": [b.tolist() for b in problem.bounds()], "scheme_B": {"x": x_B, "duration_s": T_B},
                "objectives": {}}
         for vib in METRICS:
-            settings, measured = regime_settings(cs, regime, vib, log)
+            problems = prepare_problems(cs.scenario, laws=cs.families, vibration=vib, **bounds)
+            settings, measured = problems[0].settings, problems[0].guard["measured_worst_change"]
+            log(f"{regime} / {vib}: {settings.flex_step * 1e3:g} ms step, {settings.stepped or 'all'} coordinates stepped")
             runs_v, frames = {}, []
-            for fam in cs.families:
-                fspec = ProblemSpec(scenario=cs.scenario, law=fam, vibration=vib, settings=settings, **bounds)
+            for fam, fproblem in zip(cs.families, problems):
                 log(f"{regime} / {vib}: {fam}")
-                runs_v[fam] = optimise(RunSettings(pop=cs.pop, gen=cs.gen, seed=cs.seed, workers=cs.workers,
-                                                   spec=fspec), runs / f"{fam}-{vib}", log=log)
+                runs_v[fam] = optimise(RunSettings(fproblem, pop=cs.pop, gen=cs.gen, seed=cs.seed, workers=cs.workers),
+                                       runs / f"{fam}-{vib}")
                 frames.append(runs_v[fam]["frame"])
             frame = common_frame(frames)
             frame2 = ObjectiveFrame((frame.ideal[0], frame.ideal[2]), (frame.nadir[0], frame.nadir[2]))
@@ -166,8 +165,6 @@ def compare_laws(cs: CompareSettings, out_dir: str | Path, log=print) -> dict:
         reg["verdict"] = verdict(regime, reg)
         result["regimes"][regime] = reg
         log(reg["verdict"])
-    write_json(result, out_dir / "laws.json")
-    plot_laws(result, out_dir / "laws.png")
     return result
 
 
@@ -179,10 +176,10 @@ def verdict(regime: str, reg: dict) -> str:
     text = [f"{regime} regime, scheme B (v {x[0]:.4g} m/s, a {x[1]:.4g} m/s^2, j {x[2]:.4g} m/s^3; "
             f"T {d['Ob1_s']:.3f} s): dual-S cruise {d['cruise_vibration_rms_mm'] * 1e3:.3g} um RMS, residual "
             f"{d['residual_rms_mm'] * 1e3:.3g} um RMS."]
-    for fam, name in (("synced_double_s", "synchronised dual-S"), ("zvd_double_s", "ZVD-shaped dual-S"),
-                      ("zv_double_s", "ZV-shaped dual-S"), ("quintic", "quintic of B's duration")):
+    for fam in ("synced_double_s", "zvd_double_s", "zv_double_s", "quintic"):
         if fam not in at:
             continue
+        name = FAMILIES[fam].title + (" of B's duration" if FAMILIES[fam].variables == DURATION else "")
         r = at[fam]["vs_double_s"]
         text.append(f"{name} at the same limits: cruise x{r['cruise_vibration_rms_mm']:.3f}, residual "
                     f"x{r['residual_rms_mm']:.3f}, time {r['Ob1_s'] - 1:+.1%}, energy {r['Ob2_J'] - 1:+.1%}"
@@ -199,28 +196,3 @@ def verdict(regime: str, reg: dict) -> str:
                         + ", of (time, log vibration) "
                         + ", ".join(f"{f} {fams[f]['hypervolume_time_log_vibration']:.3f}" for f in fams) + ".")
     return " ".join(text)
-
-
-COLOURS = {"double_s": "C0", "synced_double_s": "C3", "zv_double_s": "C2", "zvd_double_s": "C1", "quintic": "C4"}
-
-
-def plot_laws(result: dict, path: Path) -> None:
-    """Time against cruise vibration and against residual vibration, every family, each regime."""
-    regimes = list(result["regimes"])
-    fig, axs = plt.subplots(len(regimes), 2, figsize=(11, 4 * len(regimes)), squeeze=False)
-    for i, regime in enumerate(regimes):
-        reg = result["regimes"][regime]
-        for j, vib in enumerate(METRICS):
-            ax = axs[i, j]
-            for fam, v in reg["objectives"][vib]["families"].items():
-                F = np.array(v["front"]["F"]).reshape(-1, 3)
-                order = np.argsort(F[:, 0])
-                ax.plot(F[order, 0], F[order, 2] * 1e3, marker=".", ls="", color=COLOURS.get(fam), label=fam)
-            ax.axvline(reg["scheme_B"]["duration_s"], color="0.5", ls="--", lw=0.8, label="scheme B's duration")
-            ax.set_yscale("log")
-            ax.set_xlabel("Ob1 time (s)"); ax.set_ylabel(f"{vib} vibration RMS (um)")
-            ax.set_title(f"{regime} regime: time against {vib} vibration (feasible fronts)", fontsize=9)
-            ax.grid(alpha=0.3, which="both")
-            ax.legend(fontsize=7)
-    fig.tight_layout()
-    save(fig, path)

@@ -2,7 +2,7 @@
 import pytest
 
 from weld_robot.robot.params import DEFAULT_PARAMS, load_params
-from weld_robot.studies.params_file import write_values
+from weld_robot.reports.params_file import write_values
 
 
 def test_values_are_written_and_the_comments_kept(tmp_path):

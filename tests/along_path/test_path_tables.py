@@ -5,9 +5,20 @@ import pytest
 from scipy.integrate import solve_ivp
 from scipy.linalg import eigh
 
-from weld_robot.evaluation.path_tables import lerp, rigid_tables
-from weld_robot.flex.modal import natural_modes
+from weld_robot.along_path.grid import lerp
+from weld_robot.along_path.rigid import rigid_tables
 from weld_robot.trajectory.profiles import DoubleS
+
+
+def frequencies_of_state_matrix(M: np.ndarray, K: np.ndarray, count: int) -> np.ndarray:
+    """The first natural frequencies (Hz) of M x'' + K x = 0 from the eigenvalues of its
+    first-order state matrix, by scipy's general (non-symmetric) eigensolver: a different route
+    from the symmetric generalised eigenproblem the tables are built with."""
+    from scipy.linalg import eig
+    N = M.shape[0]
+    A = np.block([[np.zeros((N, N)), np.eye(N)], [-np.linalg.solve(M, K), np.zeros((N, N))]])
+    w = np.sort(np.abs(eig(A, right=False).imag))
+    return w[1::2][:count] / (2 * np.pi)          # each frequency appears as +- i w
 
 
 @pytest.fixture(scope="module")
@@ -65,10 +76,10 @@ def test_reduced_frequencies_equal_the_full_models(evaluator, tables):
     for k in (0, len(ft.s) // 2, len(ft.s) - 1):
         q = lerp(tables.rigid.s, tables.rigid.q, ft.s[k])[0]
         S = model.matrices(q)
-        f_full = natural_modes(S.M, S.K, 5)[0]
+        f_full = frequencies_of_state_matrix(S.M, S.K, 5)
         w2 = eigh(V.T @ S.K @ V, V.T @ S.M @ V, eigvals_only=True)[:5]
         np.testing.assert_allclose(np.sqrt(w2) / (2 * np.pi), f_full, rtol=1e-3)
-        np.testing.assert_allclose(ft.frequencies_hz[k, :5], f_full, rtol=1e-6)   # eigensolver rounding of an ill-conditioned pencil
+        np.testing.assert_allclose(ft.frequencies_hz[k, :5], f_full, rtol=1e-6)   # two eigensolvers' rounding
 
 
 def reduced_model(evaluator, tables, k):
@@ -122,7 +133,7 @@ def test_a_held_load_is_held_at_the_full_static_response_anywhere(tables, steppe
     points too, for a long step whose stiff modes' Phi changes fast along s), a held load is held
     at its quasi-static response: no oscillation appears, the torch is where the tables of all
     coordinates say, T K_r^-1 f."""
-    from weld_robot.evaluation.path_tables import tabulate
+    from weld_robot.along_path.stepping import tabulate
     full = tables.flex
     ft = tabulate(full.reduced, 0.04, stepped)
     assert ft.r == (full.r if stepped is None else stepped)
@@ -144,8 +155,8 @@ def test_cruising_leaves_only_the_physical_lag_whatever_the_step(tables):
     step (80 ms, 8 coordinates) leaves, is the 2.5 ms step's over the last 0.4 s: the physics (the
     lag behind a slowly changing quasi-static response, to a quarter of it: 6 % at 40 ms, 14 % at
     80 ms), not the interpolation of the step along s."""
-    from weld_robot.evaluation.fidelity import OPTIMISATION
-    from weld_robot.evaluation.path_tables import tabulate
+    from conftest import QUICK as OPTIMISATION
+    from weld_robot.along_path.stepping import tabulate
     full = tables.flex
     v = np.array([0.035])
 
@@ -171,7 +182,7 @@ def test_cruising_leaves_only_the_physical_lag_whatever_the_step(tables):
 def test_the_exported_joint_motion_is_one_function_and_its_derivatives(tables):
     """joint_trajectory's qdot and qddot are the time derivatives of its q along a law (central
     differences, error O(d^2)), and q is the IK at the grid points."""
-    from weld_robot.evaluation.path_tables import joint_trajectory
+    from weld_robot.along_path.rigid import joint_trajectory
     rigid = tables.rigid
     law = DoubleS(0, rigid.s[-1], 0.04, 0.03, 0.03)
     t = np.random.default_rng(5).uniform(0.1, law.duration - 0.1, 40)

@@ -9,20 +9,20 @@ from pathlib import Path
 
 import numpy as np
 
-from weld_robot.evaluation.objectives import CONSTRAINTS
+from weld_robot.evaluation.metrics import CONSTRAINTS, objective_names
+from weld_robot.optimisation.config import ProblemConfig, same_problem
 from weld_robot.optimisation.exhaustive import front_indices, greedy_subset
-from weld_robot.optimisation.problem import ProblemSpec
-from weld_robot.optimisation.run import ObjectiveFrame
-from weld_robot.studies.files import write_csv, write_json
-from weld_robot.studies.optimisation_report import frame_record, objective_names, variable_names
+from weld_robot.optimisation.frame import ObjectiveFrame
+from weld_robot.reports.files import write_csv, write_json
+from weld_robot.reports.optimisation import frame_record, variable_names
 
 
-def write_exhaustive(res: dict, out_dir: str | Path, n: int, spec: ProblemSpec) -> dict:
+def write_exhaustive(res: dict, out_dir: str | Path, n: int, problem: ProblemConfig) -> dict:
     """grid.csv (every point: variables, objectives, constraints, status), front.csv (the
     non-dominated feasible points) and frame.json; returns the summary written to grid.json
     (with the problem's identity)."""
     out_dir = Path(out_dir)
-    variables, objectives = variable_names(spec.law), objective_names(spec.vibration)
+    variables, objectives = variable_names(problem.law), problem.objectives
     header = [*variables, *objectives, *[f"g_{c}" for c in CONSTRAINTS], "feasible", "status"]
     feasible = np.all(res["G"] <= 0, axis=1)
     rows = lambda idx: ([*res["X"][i], *res["F"][i], *res["G"][i], bool(feasible[i]), res["status"][i]]
@@ -34,21 +34,19 @@ def write_exhaustive(res: dict, out_dir: str | Path, n: int, spec: ProblemSpec) 
     summary = {"grid_per_variable": n, "points": len(res["X"]), "feasible": int(feasible.sum()),
                "failed": sum(s != "ok" for s in res["status"]), "front_size": len(front),
                "hypervolume": res["frame"].hypervolume(res["F"][front]), "seconds": res["elapsed_s"],
-               "problem": spec.identity()}
+               "problem": problem.identity()}
     write_json(summary, out_dir / "grid.json")
     return summary
 
 
-def check_same_problem(grid_dir: str | Path, spec: ProblemSpec) -> None:
+def check_same_problem(grid_dir: str | Path, problem: ProblemConfig) -> None:
     """Refuse (ValueError naming what differs) a grid folder written for another problem."""
     grid_dir = Path(grid_dir)
     read_front(grid_dir)
     theirs = json.loads((grid_dir / "grid.json").read_text())["problem"]
-    mine = json.loads(json.dumps(spec.identity()))
-    diff = [k for k in mine if theirs.get(k) != mine[k]]
+    diff = same_problem(theirs, problem.identity())
     if diff:
-        raise ValueError(f"{grid_dir} is the grid of another problem: it differs in "
-                         + "; ".join(f"{k} ({theirs.get(k)} there, {mine[k]} here)" for k in diff))
+        raise ValueError(f"{grid_dir} is the grid of another problem: " + "; ".join(diff))
 
 
 def read_front(grid_dir: str | Path) -> tuple[np.ndarray, ObjectiveFrame, list[str]]:

@@ -1,16 +1,12 @@
 """Sec 5.2 / Fig 18: the dual-S scheme B against a quintic of the same duration, plus the dual-S
 shaped by ZV/ZVD input shapers tuned to the first mode and the time-optimal dual-S at the upper
-bounds; compare.json and fig18_compare.png."""
+bounds (what :mod:`weld_robot.reports.compare` writes as compare.json and fig18_compare.png)."""
 from __future__ import annotations
-
-from pathlib import Path
 
 import numpy as np
 
 from weld_robot import paper
 from weld_robot.evaluation.evaluator import CandidateEvaluator
-from weld_robot.studies.files import write_json
-from weld_robot.studies.plotting import plt, save
 from weld_robot.trajectory.profiles import DoubleS, Quintic
 
 
@@ -30,16 +26,15 @@ def first_mode_sweep(ev: CandidateEvaluator, b: DoubleS, targets_hz=SWEEP_HZ) ->
         e = ev.with_stiffness_scaled(scale)
         (md, _), (mq, _) = e.evaluate_batch([b, Quintic(0.0, ev.length, b.duration)])
         out.append({"first_mode_hz": e.tables.flex.first_mode_hz, "stiffness_scale": scale,
-                    "Ob3_ratio": md["Ob3_mm"] / mq["Ob3_mm"],
-                    "residual_ratio": md["residual_rms_mm"] / mq["residual_rms_mm"]})
+                    "Ob3_ratio": md.Ob3_mm / mq.Ob3_mm,
+                    "residual_ratio": md.residual_rms_mm / mq.residual_rms_mm})
     return out
 
 
-def compare(ev: CandidateEvaluator, scheme_b: dict, upper: list[float], out_dir: str | Path,
-            sweep_hz=SWEEP_HZ) -> dict:
-    """Evaluate the laws; write compare.json (with the verdict on the 43 % claim, on Eq 57 and on
-    the residual vibration, and the first-mode sweep) and the figure."""
-    out_dir = Path(out_dir)
+def compare(ev: CandidateEvaluator, scheme_b: dict, upper: list[float], sweep_hz=SWEEP_HZ) -> tuple[dict, dict]:
+    """Evaluate the laws: what compare.json holds (with the verdict on the 43 % claim, on Eq 57 and
+    on the residual vibration, and the first-mode sweep), and the records of the dual-S B and the
+    quintic (for the figure)."""
     x = [scheme_b["v_max_m_s"], scheme_b["a_max_m_s2"], scheme_b["j_max_m_s3"]]
     b = DoubleS(0.0, ev.length, *x)
     flex = ev.tables.flex
@@ -57,12 +52,12 @@ def compare(ev: CandidateEvaluator, scheme_b: dict, upper: list[float], out_dir:
     results = dict(zip(laws, ev.evaluate_batch(list(laws.values()))))
     rows = {}
     for name, (m, _) in results.items():
-        rows[name] = {"duration_s": laws[name].duration, "energy_J": m["Ob2_J"], "Ob3_mm": m["Ob3_mm"],
-                      "residual_rms_mm": m["residual_rms_mm"], "residual_peak_mm": m["residual_peak_mm"],
-                      "cruise_vibration_rms_mm": m["cruise_vibration_rms_mm"],
-                      "cruise_vibration_peak_mm": m["cruise_vibration_peak_mm"],
-                      "settling_time_s": m["settling_time_s"],
-                      "peak_motor_torque_Nm": m["peak_motor_torque_Nm"], "feasible": m["feasible"]}
+        rows[name] = {"duration_s": laws[name].duration, "energy_J": m.Ob2_J, "Ob3_mm": m.Ob3_mm,
+                      "residual_rms_mm": m.residual_rms_mm, "residual_peak_mm": m.residual_peak_mm,
+                      "cruise_vibration_rms_mm": m.cruise_vibration_rms_mm,
+                      "cruise_vibration_peak_mm": m.cruise_vibration_peak_mm,
+                      "settling_time_s": m.settling_time_s,
+                      "peak_motor_torque_Nm": m.peak_motor_torque_Nm, "feasible": m.feasible}
     base = rows["dual_s_B"]
     for row in rows.values():
         row["change_vs_dual_s_B"] = {k: row[k] / base[k] - 1 for k in ("duration_s", "energy_J", "Ob3_mm",
@@ -75,35 +70,13 @@ def compare(ev: CandidateEvaluator, scheme_b: dict, upper: list[float], out_dir:
     claim = paper.QUINTIC["Ob3_change"]
     sweep = first_mode_sweep(ev, b, sweep_hz)
     verdict = _verdict(change, residual_change, claim, f1, rms_acc, b, ev.length, sweep)
-    out = {"first_mode_hz": f1, "first_mode_damping": zeta, "scheme_B": x, "laws": rows,
+    out = {"arc_length_m": ev.length, "first_mode_hz": f1, "first_mode_damping": zeta, "scheme_B": x, "laws": rows,
            "energy_change_dual_s_vs_quintic": d["energy_J"] / q["energy_J"] - 1,
            "Ob3_change_dual_s_vs_quintic": change, "residual_change_dual_s_vs_quintic": residual_change,
            "claim_reproduced": bool(change <= claim), "claim_reproduced_on_residual": bool(residual_change <= claim),
            "first_mode_sweep": sweep, "rms_path_acceleration_m_s2": rms_acc, "paper": paper.QUINTIC,
            "verdict": verdict, "structure_aware_verdict": structure_verdict(rows)}
-    write_json(out, out_dir / "compare.json")
-    fig, axs = plt.subplots(1, 4, figsize=(18, 4))
-    names = list(rows)
-    axs[0].bar(names, [rows[n]["energy_J"] for n in names]); axs[0].set_ylabel("Ob2 energy (J)")
-    axs[1].bar(names, [rows[n]["Ob3_mm"] * 1e3 for n in names]); axs[1].set_ylabel("Ob3 (um)")
-    for n in ("dual_s_B", "quintic"):
-        rec = results[n][1]
-        axs[2].plot(rec.t, np.linalg.norm(rec.torch_vibration[:, :3], axis=1) * 1e6, label=n)
-    axs[2].set_xlabel("t (s)"); axs[2].set_ylabel("|torch elastic displacement| (um)"); axs[2].legend()
-    fs = [r["first_mode_hz"] for r in sweep]
-    axs[3].plot(fs, [r["Ob3_ratio"] for r in sweep], marker="o", label="Eq 57")
-    axs[3].plot(fs, [r["residual_ratio"] for r in sweep], marker="s", label="residual after the stop")
-    axs[3].axhline(1 + claim, color="k", ls=":", lw=0.8, label="the paper's -43 %")
-    axs[3].axvline(f1, color="0.5", ls="--", lw=0.8)
-    axs[3].set_xlabel("first natural frequency (Hz)"); axs[3].set_ylabel("dual-S B / quintic"); axs[3].legend(fontsize=8)
-    for a in axs[:2]:
-        a.tick_params(axis="x", rotation=30)
-    for a in axs:
-        a.grid(alpha=0.3)
-    fig.suptitle("dual-S scheme B against the quintic and two more baselines (Fig 18 style)")
-    fig.tight_layout()
-    save(fig, out_dir / "fig18_compare.png")
-    return out
+    return out, {n: results[n][1] for n in ("dual_s_B", "quintic")}
 
 
 def at_duration(make, duration: float, lo: float = 0.25, hi: float = 8.0):

@@ -1,5 +1,5 @@
-"""Track the weld arc with the synchronous controller on the simulated plant (paper Sec 2.2, 4):
-tracking.json, torch_pose.png and joints.png."""
+"""Track the weld arc with the synchronous controller on the simulated plant (paper Sec 2.2, 4);
+:mod:`weld_robot.reports.tracking` writes tracking.json, torch_pose.png and joints.png."""
 from __future__ import annotations
 
 from pathlib import Path
@@ -8,8 +8,6 @@ import numpy as np
 from pydrake.math import RollPitchYaw
 
 from weld_robot.robot.kinematics import Arm, rotation_error
-from weld_robot.studies.files import write_json
-from weld_robot.studies.plotting import plot_joint_curves, plot_torch_motion
 from weld_robot.systems.config import SimulationConfig
 from weld_robot.systems.diagrams import build_tracking_diagram, simulate
 from weld_robot.trajectory.path import ArcPath
@@ -18,8 +16,7 @@ from weld_robot.trajectory.profiles import DoubleS
 
 def track_arc(*, model_file: str | Path, frame: str, q_start: np.ndarray, q_end: np.ndarray,
               radius: float, centre: np.ndarray, v_max: float, a_max: float, j_max: float,
-              config: SimulationConfig, gravity: float | None = None,
-              out_dir: str | Path | None = None) -> dict:
+              config: SimulationConfig, gravity: float | None = None) -> tuple[dict, dict]:
     """Track the arc from FK(q_start) to FK(q_end) (radius m, centre hint m) timed by a dual-S of
     (v_max m/s, a_max m/s^2, j_max m/s^3); see :func:`track_path`.
 
@@ -32,16 +29,15 @@ def track_arc(*, model_file: str | Path, frame: str, q_start: np.ndarray, q_end:
             raise ValueError(f"{name} has {np.size(q)} values; the arm in {model_file} has {arm.n} joints")
     path = ArcPath(arm.pose(arm.context(q_start)), arm.pose(arm.context(q_end)), radius, centre)
     return track_path(model_file=model_file, frame=frame, path=path, q_start=q_start, v_max=v_max,
-                      a_max=a_max, j_max=j_max, config=config, gravity=gravity, q_end=q_end,
-                      out_dir=out_dir)
+                      a_max=a_max, j_max=j_max, config=config, gravity=gravity, q_end=q_end)
 
 
 def track_path(*, model_file: str | Path, frame: str, path, q_start: np.ndarray, v_max: float,
                a_max: float, j_max: float, config: SimulationConfig, gravity: float | None = None,
-               q_end: np.ndarray | None = None, out_dir: str | Path | None = None) -> dict:
+               q_end: np.ndarray | None = None) -> tuple[dict, dict]:
     """Simulate the synchronous controller and the plant along any pose path, timed by a dual-S;
-    returns the tracking summary and writes it (tracking.json and figures) under ``out_dir``
-    when given."""
+    returns the tracking summary (what tracking.json holds) and the time series for its figures
+    (t, p, euler, q, v, qdd_cmd)."""
     arm = Arm(model_file, frame, gravity=gravity)
     law = DoubleS(0.0, path.length, v_max, a_max, j_max)
     t, logs = simulate(build_tracking_diagram(model_file=model_file, frame=frame, law=law, path=path,
@@ -73,12 +69,4 @@ def track_path(*, model_file: str | Path, frame: str, path, q_start: np.ndarray,
         "limits": {"v_max_m_s": v_max, "a_max_m_s2": a_max, "j_max_m_s3": j_max},
         "phases_s": {"Tj1": law.Tj1, "Ta": law.Ta, "Tv": law.Tv, "Tj2": law.Tj2, "Td": law.Td},
     }
-    if out_dir is not None:
-        out_dir = Path(out_dir)
-        write_json(summary, out_dir / "tracking.json")
-        plot_torch_motion(t, p, euler, out_dir / "torch_pose.png",
-                          title=f"torch position and attitude (T = {law.duration:.3f} s)")
-        plot_joint_curves(t, {"angle (deg)": np.degrees(q), "speed (rad/s)": v,
-                              "acceleration (rad/s$^2$)": qdd_cmd},
-                          out_dir / "joints.png", title="joint angle, speed and acceleration (Fig 13-15 style)")
-    return summary
+    return summary, {"t": t, "p": p, "euler": euler, "q": q, "v": v, "qdd_cmd": qdd_cmd}

@@ -6,10 +6,11 @@ from pathlib import Path
 import numpy as np
 
 from weld_robot.evaluation.evaluator import CandidateEvaluator
-from weld_robot.evaluation.objectives import COMPONENTS, UNIT
+from weld_robot.evaluation.metrics import COMPONENTS, Metrics
+from weld_robot.evaluation.objectives import UNIT
 from weld_robot.evaluation.record import CandidateRecord
-from weld_robot.studies.files import write_json
-from weld_robot.studies.plotting import plot_joint_curves, plt, save
+from weld_robot.reports.files import write_json
+from weld_robot.reports.plotting import plot_joint_curves, plt, save
 
 
 def plot_candidate(rec: CandidateRecord, out_dir: Path, title: str) -> None:
@@ -31,11 +32,12 @@ def plot_candidate(rec: CandidateRecord, out_dir: Path, title: str) -> None:
     save(fig, out_dir / "torch_vibration.png")
 
 
-def candidate_summary(ev: CandidateEvaluator, law, metrics: dict, reference: bool = False,
+def candidate_summary(ev: CandidateEvaluator, law, metrics: Metrics, reference: bool = False,
                       extra: dict | None = None) -> dict:
     """What candidate.json holds: the law, the path, the fidelity and the metrics."""
     return ({"law": type(law).__name__, "duration_s": law.duration, "arc_length_m": ev.length,
-             "fidelity": "reference" if reference else "fast"} | law_details(law) | (extra or {}) | metrics)
+             "fidelity": "reference" if reference else "fast"} | law_details(law) | (extra or {})
+            | metrics.as_dict())
 
 
 def law_details(law) -> dict:

@@ -1,0 +1,1 @@
+"""Command-line helpers and, beyond them, the `weld-robot` command."""

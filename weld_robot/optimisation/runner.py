@@ -1,0 +1,88 @@
+"""Scoring rows x of a problem in batches: a local process pool (default 2 workers, each building
+its evaluator once), a Dask cluster (``scheduler``), or this process (``workers=1``).  A
+candidate's result does not depend on the batch it ran in, so a front does not depend on the
+worker count or the batch size."""
+from __future__ import annotations
+
+import itertools
+import math
+import os
+from functools import partial
+
+import numpy as np
+
+from weld_robot.optimisation.config import ProblemConfig
+from weld_robot.optimisation.problem import evaluate_rows, worker_evaluator
+
+_THREAD_VARS = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")
+
+
+def _warm(problem: ProblemConfig) -> None:
+    worker_evaluator(problem)
+
+
+class BatchRunner:
+    """Scores rows x in batches: a process pool, a Dask cluster, or this process.
+
+    Use as a context manager, or call :meth:`close`.
+    """
+
+    def __init__(self, problem: ProblemConfig, workers: int = 2, scheduler: str | None = None,
+                 batch: int | None = None) -> None:
+        if workers < 1:
+            raise ValueError(f"workers = {workers} must be >= 1")
+        if batch is not None and batch < 1:
+            raise ValueError(f"batch = {batch} must be >= 1")
+        self.problem, self.batch = problem, batch
+        self._pool = self._client = None
+        if scheduler:
+            from dask.distributed import Client
+            self._client = Client(scheduler)
+            self.workers = max(1, len(self._client.scheduler_info()["workers"]))
+        else:
+            self.workers = workers
+            if workers > 1:
+                import multiprocessing as mp
+                # one BLAS thread per worker: the workers' small matrix products would otherwise
+                # oversubscribe the cores (the variables are read when a spawned worker imports numpy)
+                saved = {k: os.environ.get(k) for k in _THREAD_VARS}
+                os.environ.update({k: "1" for k in _THREAD_VARS})
+                try:
+                    self._pool = mp.get_context("spawn").Pool(workers, initializer=_warm, initargs=(problem,))
+                finally:
+                    for k, v in saved.items():
+                        if v is None:
+                            os.environ.pop(k, None)
+                        else:
+                            os.environ[k] = v
+
+    def batches(self, X: np.ndarray) -> list[np.ndarray]:
+        size = self.batch or max(1, math.ceil(len(X) / self.workers))
+        return [X[i:i + size] for i in range(0, len(X), size)]
+
+    def __call__(self, X: np.ndarray) -> list[dict]:
+        """One result dict (F, G, status) per row of X, in order."""
+        parts = self.batches(np.atleast_2d(np.asarray(X, float)))
+        fn = partial(evaluate_rows, self.problem)
+        if self._client is not None:
+            done = self._client.gather(self._client.map(fn, parts, pure=False))
+        elif self._pool is not None:
+            done = self._pool.map(fn, parts, chunksize=1)
+        else:
+            done = [fn(p) for p in parts]
+        return list(itertools.chain.from_iterable(done))
+
+    def close(self) -> None:
+        if self._pool is not None:
+            self._pool.close()
+            self._pool.join()
+            self._pool = None
+        if self._client is not None:
+            self._client.close()
+            self._client = None
+
+    def __enter__(self) -> "BatchRunner":
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()

@@ -1,0 +1,2 @@
+"""Output: result files (JSON, CSV), figures, summaries and model files: the only layer that plots
+or writes results; everything below it is physics, simulation and optimisation."""
