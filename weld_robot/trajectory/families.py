@@ -10,7 +10,11 @@ the structure need its modes along the path (:class:`ModesAlongPath`, from the p
 * ``synced2_double_s``: the same, averaged over one period of the second mode at mid-path (zeros
   at both modes' frequencies; :class:`weld_robot.trajectory.profiles.Averaged`);
 * ``zv_double_s`` / ``zvd_double_s``: the dual-S convolved with a ZV / ZVD input shaper tuned to
-  the first mode at mid-path (its frequency and damping ratio).
+  the first mode at mid-path (its frequency and damping ratio);
+* ``robust_double_s``: each ramp the fastest one under the limits that leaves the local first mode
+  at rest and keeps its ringing within 0.5 % of a velocity step's over +-10 % of its frequency
+  (:class:`weld_robot.trajectory.robust.RobustSyncedDoubleS`; a few linear programmes to build,
+  1-3 s a law).
 
 A family's optimisation variables are either the three limits along the seam
 ``(v_max m/s, a_max m/s^2, j_max m/s^3)`` (``LIMITS``) or one duration ``(T s,)`` (``DURATION``).
@@ -24,6 +28,7 @@ import numpy as np
 
 from weld_robot.trajectory.profiles import (Averaged, DoubleS, PiecewiseProfile, Quintic, Shaped, Trapezoid,
                                             zv_shaper)
+from weld_robot.trajectory.robust import RobustSyncedDoubleS
 from weld_robot.trajectory.synced import SyncedDoubleS
 
 LIMITS = ("v_max", "a_max", "j_max")          # m/s, m/s^2, m/s^3 along the seam
@@ -75,6 +80,10 @@ def _synced2(L, v, a, j, T, modes):
     return Averaged(SyncedDoubleS(0.0, L, v, a, j, frequency=modes.first), 1.0 / modes.mid()[1])
 
 
+def _robust(L, v, a, j, T, modes):
+    return RobustSyncedDoubleS(0.0, L, v, a, j, frequency=_needs(modes, "robust_double_s").first)
+
+
 def _shaped(derivative: bool):
     name = "zvd_double_s" if derivative else "zv_double_s"
 
@@ -120,6 +129,7 @@ FAMILIES: dict[str, LawFamily] = {f.name: f for f in (
     LawFamily("synced2_double_s", "synchronised dual-S averaged over f2", LIMITS, True, True, _synced2),
     LawFamily("zv_double_s", "ZV-shaped dual-S", LIMITS, True, True, _shaped(False)),
     LawFamily("zvd_double_s", "ZVD-shaped dual-S", LIMITS, True, True, _shaped(True)),
+    LawFamily("robust_double_s", "robust synchronised dual-S", LIMITS, True, True, _robust),
     LawFamily("quintic", "quintic", DURATION, False, True, _quintic),
     LawFamily("trapezoid", "trapezoid", LIMITS[:2], False, False, _trapezoid),
 )}

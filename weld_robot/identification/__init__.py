@@ -1,0 +1,1 @@
+"""Identification of the structure's modes from measurements at the torch (accelerometer tap tests)."""
