@@ -3,10 +3,11 @@ q = [0, 90 deg, 0, 0, 0, 0], paired with Table 4, what dominates each, the effec
 paper defines it, a virtual hammer test, and the natural frequencies along the weld path.  For a
 scenario of another robot: the same at its start configuration and along its seam.
 
-With --calibrate, first fits the welding robot's open parameters (weld_robot.flex.calibration)
-to Table 4 and writes them back to the parameters file (for models/params.yaml the model files
-are regenerated).  Writes OUT/modal.json, mode_shapes.png, frequencies_along_path.png and
-hammer_frf.png.
+With --calibrate, first fits the welding robot's open parameters (weld_robot.flex.calibration,
+through weld_robot.flex.fit) to the scenario's measurements, or to Table 4's
+(models/table4_measurements.yaml) when it has none, and writes them back to the parameters file
+(for models/params.yaml the model files are regenerated).  Writes OUT/modal.json,
+mode_shapes.png, frequencies_along_path.png and hammer_frf.png.
 """
 from __future__ import annotations
 
@@ -15,6 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from weld_robot.along_path.tables import path_tables
+from weld_robot.evaluation.calibration import measurements_of
 from weld_robot.flex.calibration import calibrate
 from weld_robot.flex.layout import weld_robot_structure
 from weld_robot.flex.model import FlexModel
@@ -24,6 +26,7 @@ from weld_robot.cli.args import OneLineParser, add_task_arguments, fail, scenari
 from weld_robot.reports.modal import write_modal
 from weld_robot.reports.model_files import write_model_files
 from weld_robot.reports.params_file import write_values
+from weld_robot.scenario import TABLE4_MEASUREMENTS
 from weld_robot.task import build_task
 
 
@@ -32,7 +35,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--out", type=Path, default=Path("results/modal"))
     ap.add_argument("--params", type=Path, default=None,
                     help="the welding robot's parameters file (default: the scenario's, models/params.yaml)")
-    ap.add_argument("--calibrate", action="store_true", help="fit to Table 4 and write back")
+    ap.add_argument("--calibrate", action="store_true",
+                    help="fit to the scenario's measurements (default Table 4's) and write back")
     add_task_arguments(ap)
     args = ap.parse_args(argv)
     try:
@@ -44,7 +48,9 @@ def main(argv: list[str] | None = None) -> int:
             params_path = args.params or task.scenario.file(task.scenario.robot.params)
             params = load_params(params_path)
             if args.calibrate:
-                fit = calibrate(weld_robot_dynamics(params), params)
+                source = task if task.scenario.measurements is not None else build_task(TABLE4_MEASUREMENTS)
+                fit = calibrate(weld_robot_dynamics(params), params, [m.modes for m in measurements_of(source)],
+                                source.scenario.measurements.fit)
                 write_values(params_path, fit["fitted"])
                 if Path(params_path).resolve() == DEFAULT_PARAMS.resolve():
                     write_model_files(load_params(params_path))

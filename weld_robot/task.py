@@ -95,6 +95,41 @@ def seam_path(s: Scenario, dyn: RobotDynamics, q_start: np.ndarray) -> PosePath:
     return path
 
 
+def check_measurements(s: Scenario, dyn: RobotDynamics, structure: Structure, path: PosePath) -> None:
+    """What load_scenario cannot check of the measurements section without the robot: each
+    pose's joint count and limits, each s within the seam, each fitted parameter in the
+    structure and no two on one component.  ValueError naming the field."""
+    from weld_robot.flex.fit import check_disjoint, structure_parameter
+    m = s.measurements
+    if m is None:
+        return
+    n, lo, hi = dyn.n, dyn.arm.q_lower, dyn.arm.q_upper
+    entries = [(f"measurements.modes[{i}]", t.at) for i, t in enumerate(m.modes or [])]
+    entries += [(f"measurements.recordings[{i}]", r.at) for i, r in enumerate(m.recordings or [])]
+    for where, at in entries:
+        if at.joints is not None:
+            q = np.asarray(at.joints, float)
+            if q.shape != (n,):
+                raise ValueError(f"{where}.at.joints has {q.size} values; the arm in {s.robot.model} has {n} joints")
+            bad = np.flatnonzero((q < lo) | (q > hi))
+            if bad.size:
+                k = bad[0]
+                raise ValueError(f"{where}.at.joints[{k}] = {q[k]} rad is outside joint {k + 1}'s limits "
+                                 f"[{lo[k]:.4g}, {hi[k]:.4g}] rad")
+        elif at.s > path.length:
+            raise ValueError(f"{where}.at.s = {at.s} m is beyond the seam's end (its length is {path.length:.4g} m)")
+    params = []
+    for k, name in enumerate(m.fit or []):
+        try:
+            params.append(structure_parameter(name, structure))
+        except ValueError as err:
+            raise ValueError(f"measurements.fit[{k}]: {err}") from None
+    try:
+        check_disjoint(params)
+    except ValueError as err:
+        raise ValueError(f"measurements.fit: {err}") from None
+
+
 def build_task(scenario: Scenario | str) -> Task:
     """Everything a scenario describes, built and checked (IK along the seam is the path
     tables' job: :func:`weld_robot.along_path.rigid.rigid_tables`).
@@ -125,6 +160,7 @@ def build_task(scenario: Scenario | str) -> Task:
         else:
             structure = load_structure(s.file(s.structure))
         path = seam_path(s, dyn, q0)
+        check_measurements(s, dyn, structure, path)
     except (ValueError, IKError) as err:
         raise ValueError(f"{s.source}: {err}") from None
     limits = JointLimits(lo, hi, np.array(s.limits.velocity), np.array(s.limits.acceleration),

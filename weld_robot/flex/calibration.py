@@ -14,6 +14,11 @@ separates them is each parallelogram's own load path.  So the fit takes the radi
 the pins of each parallelogram (three per side; bounds 1e5-1e9 N/m, from a pin with clearance to a
 preloaded crossed-roller bearing), two parameters for Table 4's f1 and f2; f3 is a prediction.
 models/README.md discusses the values.
+
+The fit is weld_robot.flex.fit's, the one that calibrates any structure to measured modes: the two
+parameters are the bearing translation stiffness of each parallelogram's three pins
+(``PIN_PARAMETERS``), and Table 4 is one measurement at the test pose with f3 held out
+(``models/table4_measurements.yaml`` says the same as a scenario's measurements section).
 """
 from __future__ import annotations
 
@@ -21,11 +26,11 @@ import copy
 import dataclasses as dc
 
 import numpy as np
-from scipy.optimize import least_squares
 
 from weld_robot import paper
 from weld_robot.flex.beam import tube_section
-from weld_robot.flex.layout import weld_robot_structure
+from weld_robot.flex.fit import MeasuredModes, StructureFit, fit_structure, structure_parameter
+from weld_robot.flex.layout import LEFT_PINS, RIGHT_PINS, weld_robot_structure
 from weld_robot.flex.modal import natural_modes, pair_modes, torch_participation
 from weld_robot.flex.model import FlexModel
 from weld_robot.robot.dynamics import RobotDynamics
@@ -47,6 +52,11 @@ FIT_PARAMETERS = (
     FitParameter("pins.left", 1e5, 1e9, True),
 )
 FITTED_TARGETS = (0, 1)              # Table 4's f1 and f2; f3 is predicted
+#: each parameters-file entry fitted, as the structure's parameter (weld_robot.flex.fit) it sets
+PIN_PARAMETERS = {
+    "pins.right": f"bearing {'+'.join(RIGHT_PINS)} translation",
+    "pins.left": f"bearing {'+'.join(LEFT_PINS)} translation",
+}
 
 
 def get_value(obj, path: str):
@@ -89,42 +99,42 @@ def paired_frequencies(dyn: RobotDynamics, params: RobotParams, modes: int = 12)
     return {"frequencies_hz": f, "participation": part, "paired": idx, "paired_hz": f[idx]}
 
 
-def calibrate(dyn: RobotDynamics, params: RobotParams | None = None) -> dict:
-    """Fit FIT_PARAMETERS so that the paired f1, f2 meet Table 4; f3 follows.
+def table4_measurement() -> MeasuredModes:
+    """Table 4 as a measurement: f1 and f2 fitted, f3 only predicted, at the test pose."""
+    return MeasuredModes("Table 4", np.radians(paper.TEST_POSE_DEG), paper.TABLE4_EXPERIMENT_HZ,
+                         [i in FITTED_TARGETS for i in range(len(paper.TABLE4_EXPERIMENT_HZ))])
 
-    Returns the fitted values, the paired frequencies, their relative errors, which fitted
-    values sit at a bound, and the implied densities (ValueError when one leaves DENSITY_RANGE).
+
+def calibrate(dyn: RobotDynamics, params: RobotParams | None = None,
+              measured: list[MeasuredModes] | None = None, fit: list[str] | None = None) -> dict:
+    """Fit the pins' stiffnesses (``PIN_PARAMETERS``, or the ones ``fit`` names among them) so that
+    the paired frequencies meet ``measured`` (default :func:`table4_measurement`: f1, f2 fitted,
+    f3 follows), through weld_robot.flex.fit.
+
+    Returns the fitted values (parameters-file paths), the paired frequencies of every measured
+    mode in order, their relative errors, which fitted values sit at a bound, the indices of the
+    fitted modes, the implied densities (ValueError when one leaves DENSITY_RANGE) and the fit
+    itself (``fit``: a weld_robot.flex.fit.StructureFit).
     """
     params = dyn.params if params is None else params
     bad = {k: v for k, v in implied_densities(params).items() if not DENSITY_RANGE[0] <= v <= DENSITY_RANGE[1]}
     if bad:
         raise ValueError(f"implied densities {bad} kg/m^3 are outside {DENSITY_RANGE}: fix the sections first")
-    target = np.array(paper.TABLE4_EXPERIMENT_HZ)
-    enc = lambda fp, v: np.log(v) if fp.log else v
-    dec = lambda fp, x: float(np.exp(x)) if fp.log else float(x)
-    lo = np.array([enc(fp, fp.lower) for fp in FIT_PARAMETERS])
-    hi = np.array([enc(fp, fp.upper) for fp in FIT_PARAMETERS])
-
-    def values(x):
-        return {fp.path: dec(fp, xi) for fp, xi in zip(FIT_PARAMETERS, x)}
-
-    def residual(x):
-        f = paired_frequencies(dyn, with_values(params, values(x)))["paired_hz"]
-        return (f / target - 1)[list(FITTED_TARGETS)]
-
-    starts = [lo + s * (hi - lo) for s in (np.array([0.25, 0.5]), np.array([0.5, 0.5]), np.array([0.4, 0.7]))]
-    best = None
-    for x0 in starts:
-        r = least_squares(residual, x0, bounds=(lo, hi), diff_step=1e-4, xtol=1e-12, ftol=1e-12)
-        if best is None or r.cost < best.cost:
-            best = r
-    fitted = values(best.x)
-    result = paired_frequencies(dyn, with_values(params, fitted))
-    at_bound = {fp.path: bool(np.isclose(xi, a, rtol=0, atol=1e-6 * (b - a)) or np.isclose(xi, b, rtol=0, atol=1e-6 * (b - a)))
-                for fp, xi, a, b in zip(FIT_PARAMETERS, best.x, lo, hi)}
-    return {"fitted": fitted, "frequencies_hz": result["paired_hz"], "relative_error": result["paired_hz"] / target - 1,
-            "at_bounds": [k for k, v in at_bound.items() if v], "fitted_targets": list(FITTED_TARGETS),
-            "implied_density_kg_m3": implied_densities(params)}
+    names = list(PIN_PARAMETERS.values()) if fit is None else list(fit)
+    entry = {v: k for k, v in PIN_PARAMETERS.items()}
+    for name in names:
+        if name not in entry:
+            raise ValueError(f"{name!r} has no entry in the parameters file: the welding robot's calibration "
+                             f"writes back {', '.join(f'{k} ({v!r})' for k, v in PIN_PARAMETERS.items())}")
+    measured = [table4_measurement()] if measured is None else list(measured)
+    structure = weld_robot_structure(with_values(params, {}))
+    result: StructureFit = fit_structure(dyn, structure, measured, [structure_parameter(n, structure) for n in names])
+    f = np.array([m.model_hz for m in result.modes])
+    target = np.array([m.measured_hz for m in result.modes])
+    return {"fitted": {entry[p.name]: p.value for p in result.parameters}, "frequencies_hz": f,
+            "relative_error": f / target - 1, "at_bounds": [entry[p.name] for p in result.parameters if p.at_bound],
+            "fitted_targets": [k for k, m in enumerate(result.modes) if m.role == "fitted"],
+            "implied_density_kg_m3": implied_densities(params), "fit": result}
 
 
 def fitted_parameters(params: RobotParams) -> dict:
