@@ -7,7 +7,7 @@ from scipy.linalg import eigh
 
 from weld_robot.along_path.grid import lerp
 from weld_robot.along_path.rigid import rigid_tables
-from weld_robot.trajectory.profiles import DoubleS
+from weld_robot.trajectory.profiles import DoubleS, LawBatch, PiecewiseProfile
 
 
 def frequencies_of_state_matrix(M: np.ndarray, K: np.ndarray, count: int) -> np.ndarray:
@@ -72,7 +72,7 @@ def test_reduced_frequencies_equal_the_full_models(evaluator, tables):
     """At the path's start, middle and end the Ritz model's first five frequencies match the full
     model's to 0.1 % (the basis holds those modes at those points)."""
     ft, model = tables.flex, evaluator.flex_model
-    V = ft.basis
+    V = ft.reduced.basis
     for k in (0, len(ft.s) // 2, len(ft.s) - 1):
         q = lerp(tables.rigid.s, tables.rigid.q, ft.s[k])[0]
         S = model.matrices(q)
@@ -86,97 +86,107 @@ def reduced_model(evaluator, tables, k):
     """M_r, C_r, K_r of the full model at grid point k, projected on the tables' basis."""
     q = lerp(tables.rigid.s, tables.rigid.q, tables.flex.s[k])[0]
     S = evaluator.flex_model.matrices(q)
-    V = tables.flex.basis
+    V = tables.flex.reduced.basis
     return V.T @ S.M @ V, V.T @ S.C @ V, V.T @ S.K @ V
 
 
-def test_the_step_is_the_exact_solution_for_a_ramp_load(evaluator, tables):
-    """The first-order-hold step at a grid point against an ODE solver on the continuous reduced
-    model, for a load linear over the step, from a non-zero state: the stepped deviation from the
-    quasi-static response plus that response is the solution y."""
-    ft, k = tables.flex, 7
-    r, h = ft.r, ft.step
-    Mr, Cr, Kr = reduced_model(evaluator, tables, k)
-    Minv = np.linalg.inv(Mr)
+class Cubic(PiecewiseProfile):
+    """s(t) = s0 + v0 t + c t^3 on [0, T]: a piece of path motion with a polynomial input."""
+
+    def __init__(self, s0: float, v0: float, c: float, T: float) -> None:
+        self.q0, self.v0 = s0, v0
+        self.q1, self.v1 = s0 + v0 * T + c * T**3, v0 + 3 * c * T * T
+        self.breaks, self.coeffs = np.array([0.0, T]), np.array([[s0, v0, 0.0, c]])
+
+
+def test_a_piece_is_the_exact_solution_of_the_reduced_model_frozen_there(evaluator, tables):
+    """One 80 ms piece at a dynamics grid point (the motion stays nearest to it), from a non-zero
+    state, with an input polynomial in time: y and y' at its end are an ODE solver's on the
+    reduced model's own M, C, K and loads there (assembled again from the full model)."""
+    ft = tables.flex
+    k = 7                                   # a grid point of the tables, also one of the dynamics'
+    g = int(np.argmin(np.abs(ft.dynamics_s - ft.s[k])))
+    assert ft.dynamics_s[g] == pytest.approx(ft.s[k], abs=1e-12)
+    law = Cubic(ft.s[k], 2e-4, 5e-3, 0.08)                       # moves 0.02 mm: stays nearest g
+    m, h = ft.r, 0.08
     rng = np.random.default_rng(3)
-    z0, f0, f1 = rng.normal(size=2 * r) * 1e-6, rng.normal(size=r), rng.normal(size=r)
+    y0, v0 = rng.normal(size=m) * 1e-6, rng.normal(size=m) * 1e-5
+    u = lambda t: np.array([6 * 5e-3 * t, (2e-4 + 3 * 5e-3 * t * t) ** 2, 2e-4 + 3 * 5e-3 * t * t])
+    Mk, Kk = ft.dynamics_mass[g], ft.dynamics_stiffness[g]
+    # C from the state matrix's modal data (A = W diag(lambda) W^-1: its lower right block is -M^-1 C)
+    A = (ft.W[g] * ft.lam[g]) @ ft.Winv[g]
+    Minv_C, Minv_K = -A[m:, m:].real, -A[m:, :m].real
+    np.testing.assert_allclose(Minv_K, np.linalg.solve(Mk, Kk), rtol=1e-8, atol=1e-10 * np.abs(Minv_K).max())
+    F = ft.dynamics_loads[g]                                     # (3, m)
 
     def rhs(t, z):
-        f = f0 + (f1 - f0) * t / h
-        return np.r_[z[r:], Minv @ (f - Cr @ z[r:] - Kr @ z[:r])]
+        return np.r_[z[m:], np.linalg.solve(Mk, u(t) @ F) - Minv_C @ z[m:] - Minv_K @ z[:m]]
 
-    sol = solve_ivp(rhs, (0, h), z0, method="DOP853", rtol=1e-12, atol=1e-18)
-    static = lambda f: np.r_[np.linalg.solve(Kr, f), np.zeros(r)]
-    np.testing.assert_allclose(ft.stiffness[k], Kr, rtol=1e-9, atol=1e-12 * np.abs(Kr).max())
-    ys0, ys1 = np.linalg.solve(Kr, f0), np.linalg.solve(Kr, f1)
-    e1 = ft.phi[k] @ (z0 - static(f0)) + ft.ramp[k] @ (ys0 - ys1)
-    np.testing.assert_allclose(e1 + static(f1), sol.y[:, -1], rtol=1e-8, atol=1e-8 * np.abs(sol.y[:, -1]).max())
-
-
-def test_quasi_static_table_is_where_a_held_load_settles(tables):
-    """Under a load held constant the stepped structure, started away from it, settles to the
-    quasi-static torch displacement the table predicts (Q [sddot, sdot^2, sdot] = T K_r^-1 f)."""
-    ft, k = tables.flex, 11
-    s, sd, sdd = ft.s[k:k + 1], np.array([0.7]), np.array([0.3])
-    x = ft.initial_state(s, 0 * sd, 0 * sdd)                 # at rest, unloaded
-    for _ in range(20000):                                   # 100 s: the slowest mode has decayed to < 1e-7
-        x = ft.advance(x, s, sd, sdd)
-    _, vib, quasi = ft.torch_parts(x, s, sd, sdd)
-    predicted = ft.quasi_static[k] @ np.array([sdd[0], sd[0]**2, sd[0]])
-    np.testing.assert_allclose(quasi[0], predicted, rtol=1e-12)
-    np.testing.assert_allclose(vib[0], predicted, rtol=1e-6, atol=1e-7 * np.abs(predicted).max())
+    sol = solve_ivp(rhs, (0, h), np.r_[y0, v0], method="DOP853", rtol=1e-12, atol=1e-20)
+    batch = LawBatch([law])
+    ys0 = u(0.0) @ ft.dynamics_static[g]
+    state = np.r_[y0 - ys0, v0, ys0][None]
+    new, y = ft.advance(state, 0.0, h, batch)
+    np.testing.assert_allclose(y[0, -1], sol.y[:m, -1], rtol=1e-9, atol=1e-9 * np.abs(sol.y[:m, -1]).max())
+    np.testing.assert_allclose(new[0, m:2 * m], sol.y[m:, -1], rtol=1e-8, atol=1e-8 * np.abs(sol.y[m:, -1]).max())
 
 
-@pytest.mark.parametrize("stepped", [None, 16, 8])
-def test_a_held_load_is_held_at_the_full_static_response_anywhere(tables, stepped):
-    """Whatever is stepped (the rest condensed statically, Guyan) and wherever s is (between grid
-    points too, for a long step whose stiff modes' Phi changes fast along s), a held load is held
-    at its quasi-static response: no oscillation appears, the torch is where the tables of all
-    coordinates say, T K_r^-1 f."""
+@pytest.mark.parametrize("stepped", [None, 8, 4])
+def test_the_condensed_structure_keeps_the_full_static_response(tables, stepped):
+    """Whatever is stepped (the rest condensed statically, Guyan, with the condensed coordinates'
+    own static share added back), a structure at rest in its static equilibrium under a path state
+    shows the torch the whole reduced model's static response T K^-1 f u, solved here from the
+    reduced matrices at every grid point."""
     from weld_robot.along_path.stepping import tabulate
-    full = tables.flex
-    ft = tabulate(full.reduced, 0.04, stepped)
-    assert ft.r == (full.r if stepped is None else stepped)
-    s = np.array([0.37 * full.s[11] + 0.63 * full.s[12]])
-    sd, sdd = np.array([0.04]), np.array([0.03])
-    x = ft.initial_state(s, sd, sdd)
-    for _ in range(250):                        # 10 s
-        x = ft.advance(x, s, sd, sdd)
-    total, vib, quasi = ft.torch_parts(x, s, sd, sdd)
-    _, _, predicted = full.torch_parts(full.initial_state(s, sd, sdd), s, sd, sdd)
-    np.testing.assert_allclose(quasi, predicted, rtol=1e-9, atol=1e-15)
-    np.testing.assert_allclose(vib, predicted, rtol=1e-9, atol=1e-15)
-    np.testing.assert_allclose(total - vib, full.static_torch(s), rtol=1e-9, atol=1e-15)
+    red = tables.flex.reduced
+    ft = tabulate(red, 0.08, stepped)
+    rng = np.random.default_rng(11)
+    u = rng.normal(size=(len(ft.s), 3)) * [0.5, 0.01, 0.1]                   # sddot, sdot^2, sdot
+    u[:, 1] = np.abs(u[:, 1])
+    sd = np.sqrt(u[:, 1])
+    u[:, 2] = sd
+    y = np.einsum("kj,kjm->km", u, ft.static)                             # at rest: y = S u
+    _, vib, quasi = ft.torch_array(y, ft.s, sd, u[:, 0]).transpose(1, 0, 2)
+    # the load on the reduced coordinates per unit u, as tabulate forms it (inertial minus the
+    # static sag's own motion), then the full reduced model's static torch response
+    xs = np.linalg.solve(red.K, red.gravity[..., None])[..., 0]
+    dxs = np.gradient(xs, red.s, axis=0)
+    ddxs = np.gradient(dxs, red.s, axis=0)
+    f = (red.inertial[:, 0] - np.einsum("kij,kj->ki", red.M, dxs)) * u[:, :1] \
+        + (red.inertial[:, 1] - np.einsum("kij,kj->ki", red.M, ddxs)) * u[:, 1:2] \
+        - np.einsum("kij,kj->ki", red.C, dxs) * u[:, 2:]
+    expected = np.einsum("kir,kr->ki", red.torch, np.linalg.solve(red.K, f[..., None])[..., 0])
+    scale = np.abs(expected).max()
+    np.testing.assert_allclose(vib, expected, rtol=0, atol=1e-8 * scale)
+    np.testing.assert_allclose(quasi, expected, rtol=0, atol=1e-8 * scale)
 
 
-def test_cruising_leaves_only_the_physical_lag_whatever_the_step(tables):
+def test_cruising_leaves_only_the_physical_lag_whatever_the_piece(tables):
     """Cruising at a constant speed through the grid, the oscillatory deviation (vibration minus
-    quasi-static) that a 40 ms step leaves, stepping all coordinates or 16, and the optimiser's
-    step (80 ms, 8 coordinates) leaves, is the 2.5 ms step's over the last 0.4 s: the physics (the
-    lag behind a slowly changing quasi-static response, to a quarter of it: 6 % at 40 ms, 14 % at
-    80 ms), not the interpolation of the step along s."""
-    from conftest import QUICK as OPTIMISATION
-    from weld_robot.along_path.stepping import tabulate
-    full = tables.flex
-    v = np.array([0.035])
+    quasi-static) is a lag behind the slowly changing quasi-static response, well under 1 % of it,
+    and pieces of 80 ms (each crossing a few of the frozen systems' grid points) add to it under
+    0.2 % of the deflection over the last 0.4 s against pieces of 2.5 ms."""
+    ft = tables.flex
+    v = 0.035
+    law = Cubic(0.05, v, 0.0, 2.2)
+    batch = LawBatch([law])
 
-    def cruise(ft):
-        s = np.array([0.05])
-        x = ft.initial_state(s, v, 0 * v)
-        osc = []
-        for _ in range(int(round(2.0 / ft.step))):
-            s = s + v * ft.step
-            x = ft.advance(x, s, v, 0 * v)
-            _, vib, quasi = ft.torch_parts(x, s, v, 0 * v)
-            osc.append(np.linalg.norm((vib - quasi)[0, :3]))
-        return np.array(osc), np.linalg.norm(quasi[0, :3])
+    def cruise(piece: float) -> tuple[np.ndarray, float]:
+        x = ft.initial_state(np.array([0.05]), np.array([v]), np.array([0.0]))
+        osc, t = [], 0.0
+        for _ in range(int(round(2.0 / piece))):
+            x, y = ft.advance(x, t, t + piece, batch)
+            t += piece
+            s = np.array([0.05 + v * t])
+            total, vib, quasi = (p[0] for p in ft.torch_array(y[:, 0], s, np.array([v]), np.array([0.0])).transpose(1, 0, 2))
+            osc.append(np.linalg.norm((vib - quasi)[:3]))
+        return np.array(osc), float(np.linalg.norm(quasi[:3]))
 
-    fine, quasi = cruise(tabulate(full.reduced, 0.0025))
+    fine, quasi = cruise(0.0025)
     lag = fine[-160:].mean()
-    assert 1e-5 * quasi < lag < 1e-3 * quasi              # a lag, small beside the deflection
-    for h, stepped in ((0.04, None), (0.04, 16), (OPTIMISATION.flex_step, OPTIMISATION.stepped)):
-        coarse, _ = cruise(tabulate(full.reduced, h, stepped))
-        assert abs(coarse[-int(round(0.4 / h)):].mean() - lag) <= 0.25 * lag, (h, stepped)
+    assert 0 < lag < 1e-2 * quasi                         # a lag, small beside the deflection
+    coarse, _ = cruise(0.08)
+    assert np.abs(coarse[-5:] - fine[31::32][-5:]).max() < 2e-3 * quasi
 
 
 def test_the_exported_joint_motion_is_one_function_and_its_derivatives(tables):

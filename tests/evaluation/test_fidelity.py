@@ -8,9 +8,10 @@ CORNERS = [(0.035, 0.036, 0.016), (0.0445, 0.0376, 0.0454), (0.0281, 0.0157, 0.0
 
 
 def test_halving_the_step_changes_every_objective_by_less_than_1_percent(evaluator):
-    coarse = evaluator                                                   # the default step
+    from weld_robot.evaluation.fidelity import piece_settings
+    coarse = evaluator                                                   # the default pieces
     st = coarse.settings
-    fine = CandidateEvaluator(settings=EvaluatorSettings(flex_step=st.flex_step / 2, log_every=2 * st.log_every))
+    fine = coarse.with_settings(piece_settings(st, st.flex_step / st.samples / 2))
     a = coarse.evaluate_batch([coarse.law("double_s", *x) for x in CORNERS])
     b = fine.evaluate_batch([fine.law("double_s", *x) for x in CORNERS])
     for (ma, _), (mb, _) in zip(a, b):

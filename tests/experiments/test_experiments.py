@@ -67,8 +67,12 @@ def test_modal_validation_meets_the_target(tmp_path):
     assert not any(v["at_bound"] for v in m["fitted_parameters"].values())
     em = m["effective_mass"]
     assert "Table 1" in em["definition"] and len(em["per_mode_per_direction"]) == 10
-    assert em["first3_translations_over_moving_mass"] == pytest.approx(
-        sum(map(sum, em["per_mode_per_direction"][:3])) / em["moving_mass_kg"])
+    np.testing.assert_allclose(np.square(em["participation_factors_per_mode_per_direction"]),
+                               em["per_mode_per_direction"], rtol=1e-12)
+    # per direction, the first three modes move a share of the total mass; the paper-like ratio
+    # over the moving mass exceeds 1 over all modes (README: why it is not the textbook quantity)
+    assert all(0 <= x <= 1 for x in em["first3_per_direction_over_total"])
+    assert em["all_modes_translations_over_moving_mass"] > 1
     for f in ("mode_shapes.png", "frequencies_along_path.png", "hammer_frf.png"):
         assert (tmp_path / "m" / f).stat().st_size > 10_000
 
@@ -135,7 +139,7 @@ def test_quintic_vibration_scales_as_the_inverse_square_of_its_duration(tmp_path
 @pytest.mark.parametrize("args, message", [
     (["--vmax", "fast"], "simulate_candidate: argument --vmax: 'fast' is not a number"),
     (["--amax", "0"], "simulate_candidate: argument --amax: 0 must be a finite number > 0"),
-    (["--law", "cubic"], "simulate_candidate: argument --law: 'cubic' does not exist; choose one of double_s, synced_double_s, synced2_double_s, zv_double_s, zvd_double_s, quintic, trapezoid"),
+    (["--law", "cubic"], "simulate_candidate: argument --law: 'cubic' does not exist; choose one of double_s, synced_double_s, synced2_double_s, zv_double_s, zvd_double_s, robust_double_s, quintic, trapezoid"),
 ])
 def test_simulate_candidate_bad_input(tmp_path, args, message):
     r = run("simulate_candidate.py", *args, "--out", "c", cwd=tmp_path)
@@ -169,8 +173,9 @@ def test_optimize_trajectory_small(tmp_path, algorithm):
     assert "gen   2/2" in r.stdout
     # the guard's step (80 ms on the paper's task) within the first mode's Nyquist limit (f1 up to 6.1 Hz)
     fid = json.loads((o / "fidelity.json").read_text())
-    assert fid["settings"]["flex_step"] <= fid["nyquist_step_s"] < 1 / (2 * 5.5)
-    assert f"no step above {fid['nyquist_step_s'] * 1e3:.1f} ms, the first mode's Nyquist limit" in r.stdout
+    piece = fid["settings"]["flex_step"] / fid["settings"]["samples"]
+    assert piece <= fid["nyquist_step_s"] < 1 / (2 * 5.5)
+    assert f"no piece above {fid['nyquist_step_s'] * 1e3:.1f} ms, the first mode's Nyquist limit" in r.stdout
 
 
 @pytest.mark.slow
@@ -185,7 +190,8 @@ def test_optimize_trajectory_other_families_and_objectives(tmp_path):
     assert header.startswith("v_max_m_s,a_max_m_s2,j_max_m_s3,Ob1_s,Ob2_J,cruise_vibration_rms_mm,g_position")
     fid = json.loads((tmp_path / "s" / "fidelity.json").read_text())
     assert fid["objectives"][2] == "cruise_vibration_rms_mm"
-    assert f"{fid['settings']['flex_step'] * 1e3:g} ms step" in r.stdout
+    s = fid["settings"]
+    assert f"{s['flex_step'] / s['samples'] * 1e3:g} ms pieces ({s['samples']} to a {s['flex_step'] * 1e3:g} ms step)" in r.stdout
     B = json.loads((tmp_path / "s" / "schemes.json").read_text())["B"]
     assert B["synchronised_jerk_phases"]["whole_periods"] and B["cruise_window"]["definition"] == "the constant-speed phase"
     r = run("optimize_trajectory.py", "--pop", "6", "--gen", "2", "--workers", "1", "--law", "quintic",
@@ -272,7 +278,7 @@ def test_render_diagrams(tmp_path):
                  "drive_torques", "flexible_structure", "log_torch_vibration"):
         assert name in dot
     fast = (tmp_path / "d" / "candidate.dot").read_text()
-    for name in ("path_projected_robot", "flexible_structure", "log_motor_power", "log_torch_vibration"):
+    for name in ("path_projected_robot", "flexible_structure", "log_rigid_motion", "log_torch"):
         assert name in fast
 
 

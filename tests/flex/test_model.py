@@ -77,3 +77,19 @@ def test_bad_section_data_is_refused(params):
     p.flex.youngs_modulus = -1.0
     with pytest.raises(ValueError, match="flex.youngs_modulus = -1.0 must be > 0"):
         validate(p)
+
+
+def test_the_servo_reflected_to_the_joints_stores_the_rotors_spring_energy(model):
+    """For any joint displacement dq each rotor turns by i (G dq)_k against its servo spring K_m:
+    1/2 dq^T K_j dq is the springs' energy summed rotor by rotor (the parallelogram's third drive
+    turns with q2 + q3), and the damping likewise dissipates sum C_m (i (G dq'))^2."""
+    K_j, C_j = model.joint_servo()
+    rng = np.random.default_rng(4)
+    for dq in rng.normal(size=(5, K_j.shape[0])) * 1e-3:
+        energy = dissipation = 0.0
+        for k, d in enumerate(model.drives):
+            turn = d.gear_ratio * float(model.G[k] @ dq)
+            energy += 0.5 * d.servo_stiffness * turn ** 2
+            dissipation += d.motor_damping * turn ** 2
+        assert 0.5 * dq @ K_j @ dq == pytest.approx(energy, rel=1e-12)
+        assert dq @ C_j @ dq == pytest.approx(dissipation, rel=1e-12)

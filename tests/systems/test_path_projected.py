@@ -4,13 +4,22 @@ import numpy as np
 import pytest
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import ConstantVectorSource, LogVectorOutput
+from pydrake.systems.primitives import LogVectorOutput
 
+from weld_robot.along_path.stepping import tabulate
 from weld_robot.flex.modal import natural_modes
 from weld_robot.systems.diagrams import add_parts
 from weld_robot.systems.path_projected import RIGID_PARTS, TORCH_PARTS, PathProjectedRobot, ReducedFlexibleStructure
-from weld_robot.systems.path_timing import add_path_timing
-from weld_robot.trajectory.profiles import DoubleS
+from weld_robot.systems.path_timing import add_sampled_path_timing
+from weld_robot.trajectory.profiles import DoubleS, PiecewiseProfile
+
+
+class Held(PiecewiseProfile):
+    """At rest at s0 for T s."""
+
+    def __init__(self, s0: float, T: float) -> None:
+        self.q0 = self.q1 = s0
+        self.breaks, self.coeffs = np.array([0.0, T]), np.array([[s0, 0.0, 0.0, 0.0]])
 
 
 def test_path_projected_robot_is_the_robot_on_the_path(evaluator):
@@ -19,9 +28,9 @@ def test_path_projected_robot_is_the_robot_on_the_path(evaluator):
     ev = evaluator
     law = DoubleS(0.0, ev.length, 0.044, 0.037, 0.045)
     b = DiagramBuilder()
-    path = add_path_timing(b, [law])
+    path = add_sampled_path_timing(b, [law], 0.25, 1)
     robot = b.AddSystem(PathProjectedRobot(ev.tables.rigid, 1))
-    b.Connect(path["path_state"], robot.GetInputPort("path_state"))
+    b.Connect(path["path_samples"], robot.GetInputPort("path_samples"))
     parts = add_parts(b, "rigid_motion_parts", robot.GetOutputPort("rigid_motion"), RIGID_PARTS)
     logs = {n: LogVectorOutput(port, b, 0.25) for n, port in parts.items()}
     logs["s"] = LogVectorOutput(path["s"], b, 0.25)
@@ -46,7 +55,7 @@ def test_reduced_structure_rings_at_the_full_models_first_mode(evaluator):
     structure's torch rings at the full 132-DOF model's first frequency and decays at its modal
     damping ratio (phi^T C phi / 2 omega)."""
     ev = evaluator
-    ft = ev.tables.flex
+    ft = tabulate(ev.tables.flex.reduced, 0.005)                 # logged every 5 ms
     L = ev.length
     S = ev.flex_model.matrices(ev.tables.rigid.q[-1])
     f_full, phi = natural_modes(S.M, S.K, 1)
@@ -55,7 +64,9 @@ def test_reduced_structure_rings_at_the_full_models_first_mode(evaluator):
     y0 = np.linalg.lstsq(V, phi[:, 0] * 1e-3, rcond=None)[0]         # 1e-3 of the mass-normalised mode
     b = DiagramBuilder()
     flex = b.AddSystem(ReducedFlexibleStructure(ft, 1))
-    b.Connect(b.AddSystem(ConstantVectorSource([L, 0.0, 0.0])).get_output_port(), flex.GetInputPort("path_state"))
+    path = add_sampled_path_timing(b, [Held(L, 4.0)], ft.step, 1)
+    for name in ("path_samples", "laws"):
+        b.Connect(path[name], flex.GetInputPort(name))
     parts = add_parts(b, "torch_parts", flex.GetOutputPort("torch"), TORCH_PARTS)
     log = LogVectorOutput(parts["torch_vibration"], b, ft.step)
     sim = Simulator(b.Build())

@@ -1,7 +1,41 @@
-"""Stepping the reduced structure along the path for a batch of candidates (plain numpy)."""
+"""Stepping the reduced structure along the path for a batch of candidates, exactly for the
+timing laws' piecewise-polynomial inputs (plain numpy).
+
+The motion-induced Ritz coordinates y obey M y'' + C y' + K y = f u(t), u = [sddot, sdot^2, sdot],
+with M, C, K, f depending on the path position s.  The motion is cut into **pieces**: at the
+samples (``samples`` to a Drake step of ``step`` s), at the law's breakpoints (jerk switches,
+start, end, a shaper's impulse times) and at the step's end.  On each piece
+
+* the structure is **frozen** at the dynamics grid point nearest the piece's middle position (a
+  grid ``refine`` times finer than the tables', its M, C, K, f interpolated linearly in s), and
+* the law's s(t) is one polynomial, so u(t) and u'(t) are polynomials in time.
+
+With y_s = S u the frozen system's static response (S = K^-1 f) and d = y - y_s, the state
+x = [d; y'] obeys x' = A x + B S u', A = [[0, I], [-M^-1 K, -M^-1 C]], B = [-I; 0]; in modal
+coordinates (A = W diag(lambda) W^-1) a piece of length tau with u' = sum_p g_p t^p maps x to
+W [e^(lambda tau) W^-1 x + sum_p p! tau^(p+1) phi_(p+1)(lambda tau) W^-1 B S g_p], phi_k the
+phi-functions of exponential integrators.  Where the frozen system changes from one piece to the
+next, y and y' are kept and d takes the new static map.  So each piece is stepped **exactly**, to
+rounding, for any length and any breakpoints (a single-mode oscillator matches its closed form to
+1e-13 at an 80 ms step: tests/along_path/test_stepping.py).  The pieces of the common length
+(the samples' spacing) use tables made once per length; the rest are computed.
+
+**What is not exact.** The structure's dependence on the pose: within a piece it is the nearest
+grid point's, a staircase along s of steps 1/refine of the tables' spacing (8: 0.65 mm on the
+paper's arc; at the motion's speeds the staircase's steps come at 50 Hz and more, far above the
+first mode).  That error shrinks with the pieces and the grid, and is what the step guard
+measures (:mod:`weld_robot.evaluation.fidelity`).  (Blending the two neighbouring grid points'
+solutions instead, which interpolates the transition maps, is smooth but projects coordinates
+that relax within a piece onto two different slow subspaces at every piece, a drift that grows
+as the pieces shrink: it was tried and measured.)
+
+The torch at a sample instant: T y plus the static gravity sag, and the quasi-static Q u at the
+sample's own position.  A candidate's state (3m,) is [d; y'; y_s] at its last update.
+"""
 from __future__ import annotations
 
 import dataclasses as dc
+import math
 
 import numpy as np
 
@@ -9,39 +43,94 @@ from weld_robot.along_path.grid import Grid, lerp, segments, weighted
 from weld_robot.along_path.reduced import ReducedPath, reduce_along_path
 from weld_robot.along_path.rigid import RigidTables
 from weld_robot.flex.model import FlexModel
-from weld_robot.flex.reduction import foh_discretisation
+
+_SERIES_BELOW = 1.0      # |z| below which the highest phi-function is summed as a series
+
+
+def phi_functions(z: np.ndarray, order: int) -> np.ndarray:
+    """phi_0 ... phi_order (order + 1, *z.shape) of complex z: phi_k(z) = sum_j z^j / (j + k)!.
+    Where |z| < 1: phi_order by its series (20 terms, Horner; the error is below 1 / 20!), the
+    lower ones by phi_(k-1) = 1/(k-1)! + z phi_k, which is stable there; elsewhere from
+    phi_0 = e^z by phi_k = (phi_(k-1) - 1/(k-1)!) / z, which loses at most k! / |z|^k <= k! to
+    cancellation."""
+    z = np.asarray(z, complex)
+    out = np.empty((order + 1,) + z.shape, complex)
+    small = np.abs(z) < _SERIES_BELOW
+    zs, zl = z[small], z[~small]
+    acc = np.full(zs.shape, 1.0 / math.factorial(19 + order), complex)
+    for j in range(18, -1, -1):
+        acc = acc * zs + 1.0 / math.factorial(j + order)
+    low = [acc]
+    for k in range(order, 0, -1):
+        low.append(1.0 / math.factorial(k - 1) + zs * low[-1])
+    rec = [np.exp(zl)]
+    for k in range(1, order + 1):
+        rec.append((rec[-1] - 1.0 / math.factorial(k - 1)) / zl)
+    for k in range(order + 1):
+        out[k][small] = low[order - k]
+        out[k][~small] = rec[k]
+    return out
+
+
+def modal_decomposition(M: np.ndarray, C: np.ndarray, K: np.ndarray
+                        ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Eigenvalues lambda (k, 2m), eigenvectors W (k, 2m, 2m) and W^-1 of the state matrices
+    A = [[0, I], [-M^-1 K, -M^-1 C]] of frozen systems (k, m, m)."""
+    k, m, _ = M.shape
+    Minv = np.linalg.inv(M)
+    A = np.zeros((k, 2 * m, 2 * m))
+    A[:, :m, m:] = np.eye(m)
+    A[:, m:, :m] = -Minv @ K
+    A[:, m:, m:] = -Minv @ C
+    lam, W = np.linalg.eig(A)
+    return lam, W, np.linalg.inv(W)
+
+
+def polynomial_derivative(c: np.ndarray) -> np.ndarray:
+    """Ascending coefficients (..., D - 1) of the derivative of polynomials c (..., D)."""
+    return c[..., 1:] * np.arange(1, c.shape[-1])
+
+
+def polynomial_square(c: np.ndarray) -> np.ndarray:
+    """Ascending coefficients (..., 2D - 1) of the squares of polynomials c (..., D)."""
+    D = c.shape[-1]
+    out = np.zeros(c.shape[:-1] + (2 * D - 1,))
+    for i in range(D):
+        out[..., i:i + D] += c[..., i:i + 1] * c
+    return out
+
+
+def input_rate(taylor: np.ndarray) -> np.ndarray:
+    """Ascending coefficients (..., 3, P) of u' = d/dt [sddot, sdot^2, sdot] from the Taylor
+    coefficients (..., D) of s(t) about a piece's start (P = 2D - 4 >= 1)."""
+    sd = polynomial_derivative(taylor)
+    sdd = polynomial_derivative(sd)
+    parts = [polynomial_derivative(sdd), polynomial_derivative(polynomial_square(sd)), polynomial_derivative(sd)]
+    P = max(1, 2 * taylor.shape[-1] - 4)
+    out = np.zeros(taylor.shape[:-1] + (3, P))
+    for c, p in enumerate(parts):
+        n = min(p.shape[-1], P)
+        out[..., c, :n] = p[..., :n]
+    return out
 
 
 @dc.dataclass(frozen=True)
 class FlexTables:
-    """The reduced structure along the path, for a batch of candidates stepped every ``step`` s.
-
-    The motion-induced Ritz coordinates y are stepped as their deviation from the quasi-static
-    response, e = [y - y_s; y'], y_s = K^-1(s) f the static response to the load f on y.  Over a
-    step ending at path position s the system is frozen there (M, C, K at s) and y_s is taken
-    linear in time from its value y_s0 at the step's start to y_s1 at its end (a first-order hold
-    of the equivalent load K(s) y_s).  The exact step of that system is
-
-        e_1 = Phi e_0 + R (y_s0 - y_s1),   R = [I; 0] - Gam1 K,
-
-    (from the identity Gam0 + Gam1 = (I - Phi) [K^-1; 0] of a first-order-hold step), and Phi, R
-    and the quasi-static response per unit [sddot, sdot^2, sdot] are interpolated linearly in s
-    between the grid points.  Both the load's change and the static map's change along s are
-    ramps over the step, so a held load is held exactly at its quasi-static response wherever s
-    is, and a candidate cruising at constant speed keeps only the physical lag behind its slowly
-    changing quasi-static response, whatever the step (holding the map's change at the start of
-    the step instead, or stepping y itself with interpolated transition tables, leaves a bias
-    proportional to the step).  The torch: the quasi-static Q u (u = [sddot, sdot^2, sdot]) plus
-    the oscillation T e_y.
-
-    A candidate's state (3m,) is [e (2m); y_s (m)] at its last update.
-    """
+    """The reduced structure along the path, for a batch of candidates stepped every ``step`` s
+    (see the module docstring).  Per grid point: the frozen state matrices' modal decomposition,
+    the static map S = K^-1 f per unit [sddot, sdot^2, sdot], the torch maps."""
     s: np.ndarray               # (k,) m
-    phi: np.ndarray             # (k, 2m, 2m) Phi of the FOH step
-    ramp: np.ndarray            # (k, 2m, m) R = [I; 0] - Gam1 K: e's step per unit fall of y_s
+    dynamics_s: np.ndarray      # (kf,) m: the finer grid the frozen systems are taken from
+    lam: np.ndarray             # (kf, 2m) eigenvalues of A (1/s) there
+    W: np.ndarray               # (kf, 2m, 2m) its eigenvectors
+    Winv: np.ndarray            # (kf, 2m, 2m) their inverse
+    dynamics_loads: np.ndarray  # (kf, 3, m) f there
+    dynamics_stiffness: np.ndarray  # (kf, m, m) K there
+    dynamics_mass: np.ndarray   # (kf, m, m) M there
     static: np.ndarray          # (k, 3, m) y_s per unit sddot, sdot^2, sdot (K^-1 f_1, K^-1 f_2, K^-1 f_3)
     loads: np.ndarray           # (k, 3, m): load on y per unit sddot, sdot^2, sdot
     stiffness: np.ndarray       # (k, m, m) K of the stepped coordinates
+    mass: np.ndarray            # (k, m, m) M of the stepped coordinates
     torch: np.ndarray           # (k, 6, m): torch elastic displacement per unit y
     torch_static: np.ndarray    # (k, 6): static gravity deflection of the torch, reduced model
     static_full: np.ndarray     # (k, 6): the same, full model
@@ -55,18 +144,24 @@ class FlexTables:
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "grid", Grid(self.s))
-        # every per-step table as its segments' start values and their change over the segment
-        # (k - 1, ...), so that one gather and one product per table do a step (what the
-        # optimiser's time goes to): the step [Phi | R] stacked over its change (4m, 3m); the
-        # quasi-static y_s per [u, w u] (6, m), u = [sddot, sdot^2, sdot]; the torch's
-        # [quasi-static per u | per y | static gravity] over [v, w v], v = [u, e_y, 1] (6, 2(m + 4))
-        object.__setattr__(self, "_step", segments(np.concatenate([self.phi, self.ramp], axis=2), axis=1))
-        object.__setattr__(self, "_static", segments(self.static, axis=1))
-        torch = np.concatenate([self.quasi_static, self.torch, self.torch_static[:, :, None]], axis=2)
-        object.__setattr__(self, "_torch", segments(torch, axis=2))
-        # which of v's parts each torch output sums: quasi-static (u), vibration (u, e_y), total (all)
+        object.__setattr__(self, "dynamics_grid", Grid(self.dynamics_s))
+        object.__setattr__(self, "_phi_tables", {})           # memo: phi-functions per piece length
         m = self.r
-        parts = np.array([[1, 1, 1]] * 3 + [[0, 1, 1]] * m + [[0, 0, 1]], float)
+        # the frozen systems' static maps S = K^-1 f (kf, 3, m), and S (W^-1 B)^T (kf, 3, 2m) with
+        # B = [-I; 0]: the modal forcing per unit u' (d' = v - S u')
+        static = np.swapaxes(np.linalg.solve(self.dynamics_stiffness, np.swapaxes(self.dynamics_loads, 1, 2)), 1, 2)
+        object.__setattr__(self, "dynamics_static", static)
+        object.__setattr__(self, "_Q", -static @ np.swapaxes(self.Winv[:, :, :m], 1, 2))
+        # the static map and the torch as segments' start values and changes (one product each)
+        object.__setattr__(self, "_static", segments(self.static, axis=1))
+        # the condensed coordinates' own static response to the load (mode-acceleration correction,
+        # zero when nothing is condensed): Q - T S, so that T y + (Q - T S) u is exact when static
+        correction = self.quasi_static - np.einsum("kim,kjm->kij", self.torch, self.static)
+        torch = np.concatenate([self.quasi_static, correction, self.torch, self.torch_static[:, :, None]], axis=2)
+        object.__setattr__(self, "_torch", segments(torch, axis=2))
+        # which of v's parts each torch output sums: quasi-static (u), vibration (the correction's u
+        # and y), total (those and the sag)
+        parts = np.array([[1, 0, 0]] * 3 + [[0, 1, 1]] * (3 + m) + [[0, 0, 1]], float)
         object.__setattr__(self, "_parts", np.tile(parts, (2, 1)))
 
     @property
@@ -77,6 +172,12 @@ class FlexTables:
     def locate(self, s) -> tuple[np.ndarray, np.ndarray]:
         """Segment indices and weights (N,) of path positions s (N,) in the tables' grid."""
         return self.grid.locate(s)
+
+    def static_map(self, at) -> np.ndarray:
+        """The static map S (N, 3, m) at located path positions."""
+        i, w = at
+        seg = self._static[i]                                            # (N, 6, m)
+        return seg[:, :3] + w[:, None, None] * seg[:, 3:]
 
     def static_response(self, s, sd, sdd, at=None) -> np.ndarray:
         """The quasi-static y_s (N, m) at path states (N,) (``at``: their location in the grid,
@@ -91,35 +192,131 @@ class FlexTables:
         ys = self.static_response(s, sd, sdd)
         return np.concatenate([np.zeros((len(s), 2 * self.r)), ys], axis=1)
 
-    def advance(self, state: np.ndarray, s1, sd1, sdd1, at=None) -> np.ndarray:
-        """One step of every candidate to its path state 1 (N,): the new state (N, 3m)
-        (``at``: the path positions' location in the grid, when known)."""
-        m = self.r
-        i, w = self.locate(s1) if at is None else at
-        ys1 = self.static_response(s1, sd1, sdd1, (i, w))
-        z = state.copy()
-        z[:, 2 * m:] -= ys1                                               # [e_0; y_s0 - y_s1]
-        P = np.matmul(self._step[i], z[:, :, None])[:, :, 0]               # (N, 4m): [Phi|R] z, its change
-        return np.concatenate([P[:, :2 * m] + w[:, None] * P[:, 2 * m:], ys1], axis=1)
+    def advance(self, state: np.ndarray, t_start: float, t_end: float, laws,
+                sample_times: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+        """Every candidate from t_start to t_end s along its law (a :class:`LawBatch`), exactly for
+        each frozen piece (module docstring).  Returns the state at t_end (N, 3m) and the
+        motion-induced coordinates y (N, S, m) at ``sample_times`` (N, S) in [t_start, t_end]
+        (default: t_end)."""
+        m, N = self.r, len(state)
+        ts = np.full((N, 1), t_end) if sample_times is None else np.clip(sample_times, t_start, t_end)
+        S = ts.shape[1]
+        if t_end <= t_start:
+            return state.copy(), np.repeat(self.coordinates(state)[:, None, :], S, axis=1)
+        # the pieces: split at the breakpoints inside the step, at the samples and at t_end
+        br = laws.breaks
+        br = np.where((br > t_start) & (br < t_end), br, np.inf)
+        nb = int(np.isfinite(br).sum(axis=1).max())
+        events = np.concatenate([ts, np.full((N, 1), t_end)]
+                                + ([np.minimum(np.sort(br, axis=1)[:, :nb], t_end)] if nb else []), axis=1)
+        order = np.argsort(events, axis=1, kind="stable")
+        b = np.take_along_axis(events, order, axis=1)                    # (N, E) ends of the pieces
+        a = np.concatenate([np.full((N, 1), t_start), b[:, :-1]], axis=1)
+        tau = b - a
+        E = b.shape[1]
+        where = np.argsort(order, axis=1)[:, :S + 1]                     # the piece each sample ends
+        # each piece: the frozen system of the dynamics' grid point nearest its middle, its input
+        # u(t) a polynomial from the piece's start (u = [sddot, sdot^2, sdot])
+        mid = 0.5 * (a + b)
+        taylor = laws.taylor(a, mid)                                     # (N, E, D) s about a
+        powers = (0.5 * tau)[..., None] ** np.arange(taylor.shape[-1])    # s at the middle, from the Taylor form
+        i, w = self.dynamics_grid.locate((taylor * powers).sum(axis=-1).ravel())
+        g = (i + (w >= 0.5)).reshape(N, E)
+        rate = input_rate(taylor)                                        # u' (N, E, 3, P)
+        P = rate.shape[-1]
+        u_a = np.stack([2 * taylor[..., 2], taylor[..., 1] ** 2, taylor[..., 1]], axis=-1)   # u(a) (N, E, 3)
+        Sg = self.dynamics_static[g]                                     # (N, E, 3, m)
+        ys_a = (u_a[:, :, None, :] @ Sg)[:, :, 0]                        # its static response at a
+        prev = np.concatenate([state[:, None, 2 * m:], (u_a[:, 1:, None, :] @ Sg[:, :-1])[:, :, 0]], axis=1)
+        jump = prev - ys_a                          # d's change where the frozen system changes (y kept)
+        # each piece as an affine map x -> Phi x + c of x = [d; v] (real): from tables for the
+        # pieces of the common length (the samples' spacing), computed for the others (those that
+        # end at a breakpoint)
+        Phi_c, Gam_c = self._transition((t_end - t_start) / S, P)
+        common = self._common
+        hit = np.abs(tau - common) <= 1e-12 * common
+        Phi = Phi_c[g]                                                   # (N, E, 2m, 2m)
+        c = (Gam_c[g] @ rate.reshape(N, E, -1, 1))[..., 0]               # (N, E, 2m)
+        empty = tau <= 0.0                                               # zero-length pieces: nothing happens
+        if empty.any():
+            Phi[empty], c[empty] = np.eye(2 * m), 0.0
+        miss = ~(hit | empty)
+        if miss.any():
+            Phi[miss], c[miss] = self._pieces(g[miss], tau[miss], rate[miss])
+        c = c + (Phi[..., :m] @ jump[..., None])[..., 0]                # the jump on d, then the piece
+        rows = np.arange(N)[:, None]
+        x = state[:, :2 * m, None].copy()
+        xs = np.empty((E, N, 2 * m))
+        for e in range(E):
+            x = Phi[:, e] @ x
+            x[:, :, 0] += c[:, e]
+            xs[e] = x[:, :, 0]
+        d = xs[where, rows][..., :m]                                     # (N, S + 1, m)
+        D = taylor.shape[-1]
+        ends = tau[..., None] ** np.arange(D)                          # u at each piece's end
+        sd_b = (taylor[..., 1:] * np.arange(1, D) * ends[..., :-1]).sum(axis=-1)
+        sdd_b = (taylor[..., 2:] * (np.arange(2, D) * np.arange(1, D - 1)) * ends[..., :-2]).sum(axis=-1)
+        u_t = np.stack([sdd_b, sd_b * sd_b, sd_b], axis=-1)[rows, where]    # (N, S + 1, 3) at the samples
+        ys_t = (u_t[:, :, None, :] @ self.dynamics_static[g[rows, where]])[:, :, 0]
+        y = d + ys_t
+        return np.concatenate([xs[-1], ys_t[:, S]], axis=1), y[:, :S]
+
+    def _pieces(self, g: np.ndarray, tau: np.ndarray, rate: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The affine maps (Phi (M, 2m, 2m), c per unit u' (M, 2m)) of pieces of lengths tau (M,)
+        frozen at dynamics grid points g (M,), with u' coefficients rate (M, 3, P): Phi =
+        W e^(lambda tau) W^-1 and c = W sum_p p! tau^(p+1) phi_(p+1)(lambda tau) W^-1 B S u'_p."""
+        P = rate.shape[-1]
+        phi = phi_functions(self.lam[g] * tau[:, None], P)              # (P + 1, M, 2m)
+        W, Winv = self.W[g], self.Winv[g]
+        Phi = ((W * phi[0][:, None, :]) @ Winv).real
+        beta = np.swapaxes(rate, -1, -2) @ self._Q[g]                  # (M, P, 2m)
+        scale = np.stack([math.factorial(p) * tau ** (p + 1) for p in range(P)], axis=1)   # (M, P)
+        kick = (beta * scale[..., None] * np.moveaxis(phi[1:], 0, 1)).sum(axis=1)          # (M, 2m)
+        return Phi, (W @ kick[..., None])[..., 0].real
+
+    def _transition(self, common: float, order: int) -> tuple[np.ndarray, np.ndarray]:
+        """For pieces of the common length (the samples' spacing; made once per length, a few
+        kept): Phi (kf, 2m, 2m) and Gam (kf, 2m, 3P), c = Gam u' (u' (3, P) flattened), at every
+        dynamics grid point."""
+        key = (float(f"{common:.9e}"), order)              # a step's length to 1e-9 (float rounding)
+        hit = self._phi_tables.get(key)
+        if hit is None:
+            if len(self._phi_tables) >= 8:                  # a few lengths in use: keep the memo small
+                self._phi_tables.pop(next(iter(self._phi_tables)))
+            kf, tau = len(self.lam), np.full(len(self.lam), key[0])
+            g = np.arange(kf)
+            Phi, _ = self._pieces(g, tau, np.zeros((kf, 3, order)))
+            Gam = np.empty((kf, 2 * self.r, 3, order))
+            for p in range(order):
+                for comp in range(3):
+                    unit = np.zeros((kf, 3, order))
+                    unit[:, comp, p] = 1.0
+                    Gam[:, :, comp, p] = self._pieces(g, tau, unit)[1]
+            Gam = Gam.reshape(kf, 2 * self.r, 3 * order)
+            hit = self._phi_tables[key] = (Phi, Gam)
+        object.__setattr__(self, "_common", key[0])
+        return hit
 
     def coordinates(self, state: np.ndarray) -> np.ndarray:
         """The motion-induced Ritz coordinates y (N, m) of states (N, 3m)."""
         m = self.r
         return state[:, :m] + state[:, 2 * m:]
 
-    def torch_array(self, state: np.ndarray, s, sd, sdd, at=None) -> np.ndarray:
+    def torch_array(self, y: np.ndarray, s, sd, sdd, at=None) -> np.ndarray:
         """[total, motion-induced, quasi-static motion-induced] torch elastic displacement
-        (N, 3, 6) [m; rad] of states (N, 3m) at path states (N,)."""
+        (M, 3, 6) [m; rad] of motion-induced coordinates y (M, m) at path states (M,): T y + (Q - T S) u
+        plus the static sag, T y + (Q - T S) u, and the quasi-static Q u at the path state's own
+        position (Q - T S u is the condensed coordinates' static share, zero when none are)."""
         i, w = self.locate(s) if at is None else at
-        v = np.concatenate([np.stack([sdd, sd * sd, sd], axis=1), state[:, :self.r],
-                            np.ones((len(w), 1))], axis=1)
-        Z = weighted(v, w)[:, :, None] * self._parts                 # (N, 2(m + 4), 3)
+        u = np.stack([sdd, sd * sd, sd], axis=1)
+        v = np.concatenate([u, u, y, np.ones((len(w), 1))], axis=1)
+        Z = weighted(v, w)[:, :, None] * self._parts                  # (M, 2(m + 7), 3)
         return np.matmul(self._torch[i], Z)[:, :, ::-1].transpose(0, 2, 1)
 
     def torch_parts(self, state: np.ndarray, s, sd, sdd, at=None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(total, motion-induced, quasi-static motion-induced) torch elastic displacement
-        (N, 6) each [m; rad] of states (N, 3m) at path states (N,)."""
-        out = self.torch_array(state, s, sd, sdd, at)
+        (N, 6) each [m; rad] of states (N, 3m) at their path states (N,)."""
+        out = self.torch_array(self.coordinates(state), s, sd, sdd, at)
         return out[:, 0], out[:, 1], out[:, 2]
 
     def static_torch(self, s: np.ndarray, reduced: bool = True) -> np.ndarray:
@@ -127,18 +324,37 @@ class FlexTables:
         return lerp(self.s, self.torch_static if reduced else self.static_full, s)
 
 
-def tabulate(red: ReducedPath, step: float, modes: int | None = None) -> FlexTables:
-    """The stepping tables of a reduced structure for a step of ``step`` s (see the module doc).
+DYNAMICS_REFINE = 8          # the frozen systems' grid is this many times finer than the tables'
+STEPPED_CUTOFF_HZ = 200.0   # by default, the Ritz coordinates above this (at mid-path) are condensed
+
+
+def default_stepped(red: ReducedPath, cutoff_hz: float = STEPPED_CUTOFF_HZ) -> int:
+    """How many Ritz coordinates have their mid-path frequency at most ``cutoff_hz`` (the basis is
+    M-orthonormal and diagonalises K there, so these are sqrt(K_ii) / 2 pi)."""
+    mid = len(red.s) // 2
+    f = np.sqrt(np.clip(np.diag(red.K[mid]) / np.diag(red.M[mid]), 0, None)) / (2 * np.pi)
+    return max(1, int(np.count_nonzero(f <= cutoff_hz)))
+
+
+def tabulate(red: ReducedPath, step: float, modes: int | None = None, refine: int = DYNAMICS_REFINE) -> FlexTables:
+    """The stepping tables of a reduced structure, stepped every ``step`` s (see the module doc).
 
     ``modes``: step only the first ``modes`` Ritz coordinates (the basis is ordered by frequency at
-    mid-path); the rest are condensed statically onto them (they follow the kept coordinates and
-    the load without inertia, Guyan's reduction), so that the static response stays exact: the
-    torch's quasi-static response is the full reduced model's, the oscillation the kept
-    coordinates'.  None: all of them.  (The animation, which draws U = basis @ y, needs all of them.)
+    mid-path), at most those up to ``STEPPED_CUTOFF_HZ`` (12 of the paper task's 32, up to 147 Hz;
+    None: all of those); the rest are condensed statically onto them (they follow the kept
+    coordinates and the load without inertia, Guyan's reduction), so that the static response
+    stays exact: the torch's quasi-static response is the full reduced model's, the oscillation
+    the kept coordinates'.  Why not the coordinates above: they are 0.5-1.3 kHz, many overdamped
+    rotor and bearing coordinates with time constants of microseconds, which the frozen pieces do
+    not follow faithfully while the structure changes along the path: stepping all 32 gives scheme
+    B a cruise vibration of 1.1 um and the fast point (0.18, 0.8, 8) a residual of 0.12 mm against
+    0.08 um and 0.275 mm with 8 or 12 (which agree within 0.1 % at the fast point), at any piece
+    length.  ``basis`` of condensed tables is the Ritz basis times the condensation at mid-path
+    (the animation draws U = basis @ y with it).
     """
     s_f = red.s
     r = red.K.shape[1]
-    m = r if modes is None else int(min(modes, r))
+    m = default_stepped(red) if modes is None else int(min(modes, default_stepped(red)))
     xs = np.linalg.solve(red.K, red.gravity[..., None])[..., 0]           # static gravity response
     # x = x_s(s) + y: x_s the static gravity response (smooth in s, handled exactly); y obeys
     # M y'' + C y' + K y = f_1 sddot + f_2 sdot^2 - M (x_s' sddot + x_s'' sdot^2) - C x_s' sdot
@@ -164,17 +380,15 @@ def tabulate(red: ReducedPath, step: float, modes: int | None = None) -> FlexTab
         M, C, K = (PsiT @ X @ Psi for X in (red.M, red.C, red.K))
         loads_m = np.einsum("kri,kjr->kji", Psi, loads)                    # Psi^T F per load shape
         torch_m = red.torch @ Psi
-        basis = None
+        basis = red.basis @ Psi[len(s_f) // 2]          # for drawing: the condensation at mid-path
     static = np.transpose(np.linalg.solve(K, np.transpose(loads_m, (0, 2, 1))), (0, 2, 1))   # (k, 3, m)
-    phi, ramp = [], []
-    eye = np.vstack([np.eye(m), np.zeros((m, m))])
-    for Mk, Ck, Kk in zip(M, C, K):
-        Phi, _, G1 = foh_discretisation(Mk, Ck, Kk, step)
-        phi.append(Phi)
-        ramp.append(eye - G1 @ Kk)
-    return FlexTables(s_f, np.array(phi), np.array(ramp), static, loads_m, K, torch_m, torch_static,
-                      red.static_full, quasi, red.frequencies_hz, basis, step, red.first_mode_hz,
-                      red.first_mode_damping, red)
+    # the frozen systems on a grid refine times finer, the matrices interpolated linearly in s
+    fine = np.linspace(s_f[0], s_f[-1], (len(s_f) - 1) * refine + 1)
+    Mf, Cf, Kf, Ff = (lerp(s_f, X, fine) for X in (M, C, K, loads_m))
+    lam, W, Winv = modal_decomposition(Mf, Cf, Kf)
+    return FlexTables(s_f, fine, lam, W, Winv, Ff, Kf, Mf, static, loads_m, K, M, torch_m, torch_static,
+                      red.static_full, quasi,
+                      red.frequencies_hz, basis, step, red.first_mode_hz, red.first_mode_damping, red)
 
 
 def flex_tables(model: FlexModel, rigid: RigidTables, grid: int = 41, step: float = 0.01,

@@ -31,6 +31,25 @@ def first_mode_sweep(ev: CandidateEvaluator, b: DoubleS, targets_hz=SWEEP_HZ) ->
     return out
 
 
+#: the fast regime's quoted point (m/s, m/s^2, m/s^3): the fastest dual-S found feasible there
+#: (drive 5's torque binds just above it; (0.2, 1, 10) breaks it by 9 %)
+FAST_HEADLINE = (0.18, 0.8, 8.0)
+
+
+def fast_headline(ev: CandidateEvaluator, x=FAST_HEADLINE) -> dict:
+    """The dual-S and the mode-synchronised dual-S at a fast-regime point: duration, cruise and
+    residual RMS (mm), whether Eq 58 holds and the constraint nearest its limit, and the duration
+    over the seam's time-optimal bound."""
+    bound = ev.time_optimal_bound().duration_s
+    laws = {"double_s": ev.law("double_s", *x), "synced_double_s": ev.law("synced_double_s", *x)}
+    out = {"limits": list(x), "time_optimal_bound_s": bound}
+    for name, (m, _) in zip(laws, ev.evaluate_batch(list(laws.values()))):
+        out[name] = {"duration_s": m.Ob1_s, "energy_J": m.Ob2_J, "cruise_vibration_rms_mm": m.cruise_vibration_rms_mm,
+                     "residual_rms_mm": m.residual_rms_mm, "feasible": m.feasible, "binding_constraint": m.binding(),
+                     "duration_over_time_optimal_bound": m.Ob1_s / bound}
+    return out
+
+
 def compare(ev: CandidateEvaluator, scheme_b: dict, upper: list[float], sweep_hz=SWEEP_HZ) -> tuple[dict, dict]:
     """Evaluate the laws: what compare.json holds (with the verdict on the 43 % claim, on Eq 57 and
     on the residual vibration, and the first-mode sweep), and the records of the dual-S B and the
@@ -75,7 +94,7 @@ def compare(ev: CandidateEvaluator, scheme_b: dict, upper: list[float], sweep_hz
            "Ob3_change_dual_s_vs_quintic": change, "residual_change_dual_s_vs_quintic": residual_change,
            "claim_reproduced": bool(change <= claim), "claim_reproduced_on_residual": bool(residual_change <= claim),
            "first_mode_sweep": sweep, "rms_path_acceleration_m_s2": rms_acc, "paper": paper.QUINTIC,
-           "verdict": verdict, "structure_aware_verdict": structure_verdict(rows)}
+           "verdict": verdict, "structure_aware_verdict": structure_verdict(rows), "fast_headline": fast_headline(ev)}
     return out, {n: results[n][1] for n in ("dual_s_B", "quintic")}
 
 

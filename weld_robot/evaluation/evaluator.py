@@ -15,6 +15,7 @@ from weld_robot.evaluation.record import CandidateRecord, records_from_logs
 from weld_robot.flex.model import FlexModel
 from weld_robot.scenario import PAPER_TASK, Scenario
 from weld_robot.systems.config import SimulationConfig, load_simulation_config
+from weld_robot.along_path.time_optimal import TimeOptimalBound, time_optimal_bound
 from weld_robot.systems.diagrams import (build_candidate_diagram, build_reference_diagram,
                                          log_end_time, simulate)
 from weld_robot.task import Task, build_task
@@ -25,14 +26,26 @@ from weld_robot.trajectory.profiles import PiecewiseProfile
 @dc.dataclass(frozen=True)
 class EvaluatorSettings:
     """Fidelity of the fast candidate diagram (picklable; workers build their own evaluator)."""
-    flex_step: float = 0.005     # s, step of the reduced structure
+    flex_step: float = 0.32      # s, the fast diagram's Drake step (the structure's update period)
     grid: int = 401              # rigid path-table points
     flex_grid: int = 41          # structure path-table points
     modes: int = 10              # modes per configuration in the Ritz basis
     reference_flex_dt: float = 5e-4  # s, Newmark step of the reference diagram (1 ms: Eq 57 +1.2 % from
                                      # its converged value, 0.5 ms: +0.3 %; measured at scheme B)
-    log_every: int = 2           # the fast diagram logs every log_every steps
+    log_every: int = 1           # the fast diagram logs every log_every steps
+    samples: int = 64            # pieces of each step: the structure is frozen and reported on each
+                                 # (5 ms: within 0.75 % of 1 ms on every metric, 40 random candidates)
     stepped: int | None = None   # Ritz coordinates stepped, the rest condensed statically (None: all)
+
+    @property
+    def piece(self) -> float:
+        """s, the structure's piece: it is frozen, stepped exactly and sampled every piece."""
+        return self.flex_step / self.samples
+
+    def describe(self) -> str:
+        """One phrase: the pieces, the Drake step and the stepped coordinates."""
+        return (f"{self.piece * 1e3:g} ms pieces ({self.samples} to a {self.flex_step * 1e3:g} ms step), "
+                f"{self.stepped or 'the default'} Ritz coordinates stepped")
 
 
 class CandidateEvaluator:
@@ -87,7 +100,7 @@ class CandidateEvaluator:
         """This evaluator with another step, logging or stepped coordinates, or another hold (the
         structure is re-tabulated from its reduced model; grids and modes must stay)."""
         if (settings.grid, settings.flex_grid, settings.modes) != (self.settings.grid, self.settings.flex_grid, self.settings.modes):
-            raise ValueError("with_settings changes only flex_step, log_every, stepped and reference_flex_dt")
+            raise ValueError("with_settings changes only flex_step, log_every, samples, stepped and reference_flex_dt")
         return self._variant(settings, self.tables.flex.reduced, self.hold if hold is None else float(hold))
 
     def with_stiffness_scaled(self, factor: float) -> "CandidateEvaluator":
@@ -119,12 +132,19 @@ class CandidateEvaluator:
 
     def fast_diagram(self, laws: list[PiecewiseProfile]):
         return build_candidate_diagram(laws=laws, tables=self.tables, hold=self.hold,
-                                       log_every=self.settings.log_every)
+                                       log_every=self.settings.log_every, samples=self.settings.samples)
 
     def reference_diagram(self, law: PiecewiseProfile):
         return build_reference_diagram(law=law, dyn=self.dyn, path=self.path, q_start=self.q_start,
                                        flex_model=self.flex_model, config=self.simulation,
                                        hold=self.hold, flex_dt=self.settings.reference_flex_dt)
+
+    def time_optimal_bound(self) -> TimeOptimalBound:
+        """The seam's minimum rest-to-rest time under Eq 58's joint speed, acceleration and motor
+        torque limits (no jerk limit): the bound every timing law is measured against."""
+        r, lim = self.tables.rigid, self.task.limits
+        return time_optimal_bound(r.s, r.q1, r.q2, r.tau_a, r.tau_b, r.tau_d, r.tau_g,
+                                  *(np.asarray(x, float) for x in (lim.velocity, lim.acceleration, lim.torque)))
 
     def simulate(self, laws: list[PiecewiseProfile], reference: bool = False) -> list[CandidateRecord]:
         """Records of the laws over their motion and the hold after it (the reference diagram
@@ -134,12 +154,11 @@ class CandidateEvaluator:
             for law in laws:
                 ld = self.reference_diagram(law)
                 t, logs = simulate(ld)
-                out += records_from_logs(t, logs, [law], [ld.t_end])
+                out += records_from_logs(t, logs, [law], [law.duration + self.hold])
             return out
         ld = self.fast_diagram(laws)
         t, logs = simulate(ld)
-        ends = [log_end_time(law.duration, self.hold, ld.period) for law in laws]
-        return records_from_logs(t, logs, laws, ends)
+        return records_from_logs(t, logs, laws, [law.duration + self.hold for law in laws], self.settings.samples)
 
     def evaluate_batch(self, laws: list[PiecewiseProfile], reference: bool = False
                        ) -> list[tuple[Metrics, CandidateRecord]]:

@@ -48,32 +48,45 @@ def worst_change(ev_a: CandidateEvaluator, ev_b: CandidateEvaluator, laws: list,
     return worst
 
 
+STEP = 0.32    # s: the fast diagram's Drake step, made of pieces (samples) when these are shorter
+MAX_PIECES = 64  # pieces to a step at most (the arrays of a step grow with them)
+
+
+def piece_settings(base: EvaluatorSettings, piece: float, step: float = STEP) -> EvaluatorSettings:
+    """``base`` with pieces (and samples) of ``piece`` s, as many to a Drake step as make it about
+    ``step`` s, at most MAX_PIECES (the Drake step only sets the Python calls per simulated
+    second; the physics and the sampling are the pieces')."""
+    samples = min(MAX_PIECES, max(1, int(round(step / piece))))
+    return dc.replace(base, flex_step=piece * samples, samples=samples, log_every=1)
+
+
 def choose_settings(ev: CandidateEvaluator, laws: list, keys=tuple(objective_names("eq57")),
                     tol: float = 0.005, start: float = 0.08, smallest: float = 0.625e-3,
-                    stepped=(8, 12, 16, 20, 24)) -> tuple[EvaluatorSettings, dict]:
-    """The largest step (start, start/2, ...) that the guard accepts for ``laws`` on ``keys``,
-    and the fewest ``stepped`` coordinates that the reduced-versus-full check accepts at it (else
-    all).  Steps above :func:`nyquist_step` are not tried.  Returns the settings and what was
-    measured."""
-    base = dc.replace(ev.settings, log_every=1, stepped=None)
-    h = start
-    while h > nyquist_step(ev):
-        h /= 2
+                    stepped=(8,)) -> tuple[EvaluatorSettings, dict]:
+    """The longest piece (start, start/2, ...) that the guard accepts for ``laws`` on ``keys``
+    (halving it changes no objective by more than ``tol``), and the fewest ``stepped`` Ritz
+    coordinates that the reduced-versus-default check accepts with it (else the default: those up
+    to :data:`weld_robot.along_path.stepping.STEPPED_CUTOFF_HZ`).  Pieces above
+    :func:`nyquist_step` are not tried.  Returns the settings and what was measured."""
+    base = dc.replace(ev.settings, stepped=None)
+    piece = start
+    while piece > nyquist_step(ev):
+        piece /= 2
     measured = {}
     while True:
-        coarse = ev.with_settings(dc.replace(base, flex_step=h))
-        fine = ev.with_settings(dc.replace(base, flex_step=h / 2))
+        coarse = ev.with_settings(piece_settings(base, piece))
+        fine = ev.with_settings(piece_settings(base, piece / 2))
         change = worst_change(coarse, fine, laws, keys)
-        measured[f"halving {h * 1e3:g} ms"] = change
-        if change <= tol or h / 2 < smallest:
+        measured[f"halving {piece * 1e3:g} ms"] = change
+        if change <= tol or piece / 2 < smallest:
             break
-        h /= 2
-    chosen = dc.replace(base, flex_step=h)
+        piece /= 2
+    chosen = piece_settings(base, piece)
     for m in stepped:
         if m >= coarse.tables.flex.r:
             break
         change = worst_change(ev.with_settings(dc.replace(chosen, stepped=m)), coarse, laws, keys)
-        measured[f"{m} stepped coordinates against all"] = change
+        measured[f"{m} stepped coordinates against {coarse.tables.flex.r}"] = change
         if change <= tol:
             chosen = dc.replace(chosen, stepped=m)
             break
@@ -81,6 +94,6 @@ def choose_settings(ev: CandidateEvaluator, laws: list, keys=tuple(objective_nam
 
 
 def nyquist_step(ev: CandidateEvaluator) -> float:
-    """The longest sampling step (s) that resolves the structure's first mode everywhere along
+    """The longest sampling interval (s) that resolves the structure's first mode everywhere along
     the path: half its shortest period, 1 / (2 max f_1)."""
     return 0.5 / float(np.max(ev.tables.flex.frequencies_hz[:, 0]))

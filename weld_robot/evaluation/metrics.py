@@ -13,6 +13,15 @@ import numpy as np
 
 CONSTRAINTS = ("position", "speed", "acceleration", "torque")      # Eq 58, in this order
 COMPONENTS = ("dx_mm", "dy_mm", "dz_mm", "rx_rad", "ry_rad", "rz_rad")
+_QUANTITY = {"position": "angle", "speed": "speed", "acceleration": "acceleration", "torque": "motor-side torque"}
+
+
+def describe_constraint(name: str, g: float, worst: dict) -> str:
+    """One Eq 58 constraint in words, e.g. "drive 5 motor-side torque 3.27 N m against its limit
+    3 N m at t = 0.41 s: 9.0 % over" (``g`` its normalised value, ``worst`` the place nearest it)."""
+    where = "over" if g > 0 else "under"
+    return (f"{'drive' if name == 'torque' else 'joint'} {worst['joint']} {_QUANTITY[name]} {worst['value']:.4g} {worst['unit']} against its limit "
+            f"{worst['limit']:.4g} {worst['unit']} at t = {worst['t_s']:.3g} s: {abs(g):.1%} {where}")
 
 
 @dc.dataclass(frozen=True)
@@ -28,6 +37,7 @@ class Metrics:
     energy_per_drive_J: np.ndarray        # (n,)
     peak_motor_torque_Nm: np.ndarray      # (n,) motor side
     constraints: dict                     # Eq 58's normalised g (<= 0 feasible), by CONSTRAINTS
+    constraint_worst: dict                # per constraint: the joint, value, limit, unit and time (s) nearest it
     feasible: bool
     cruise_vibration_rms_mm: float
     cruise_vibration_peak_mm: float
@@ -47,6 +57,12 @@ class Metrics:
             for name in RESIDUAL_FIELDS:
                 out.pop(name)
         return out
+
+    def binding(self) -> str:
+        """The constraint nearest its limit (or furthest over), in words: which joint, which
+        quantity, its value against the limit, and how far over or under."""
+        name = max(self.constraints, key=self.constraints.get)
+        return describe_constraint(name, self.constraints[name], self.constraint_worst[name])
 
     def constraint_vector(self) -> np.ndarray:
         """Eq 58's g (4,) in CONSTRAINTS' order."""

@@ -16,14 +16,17 @@ from weld_robot.flex.modal import (VISIBLE, base_influence, dominant, effective_
 from weld_robot.flex.model import FlexModel
 
 EFFECTIVE_MASS_DEFINITION = (
-    "For mass-normalised mode phi_i and a unit rigid translation r_d of the base along d = x, y, z "
-    "(every node's translation moves by 1, rotations and rotor angles do not), the modal effective "
-    "mass is m_id = (phi_i^T M r_d)^2.  The fraction reported beside the paper's 82.86 % is the sum "
-    "of m_id over the first three modes and the three translations, divided by the moving mass of "
-    "Table 1's links (all nine, 36.13 kg; the 10 kg waist, which sits on the ground bearing, and the "
-    "0.5 kg torch are not counted).  Summed over all modes, m_id gives the structure's total mass in "
-    "each direction, so this fraction can exceed 1 in principle; the per-direction fractions over "
-    "the total are reported too.")
+    "Textbook (base excitation, e.g. Chopra, Dynamics of Structures, Sec 13.2): for mass-normalised "
+    "mode phi_i and the influence vector r_d of a unit rigid translation of the base along d = x, y, z "
+    "(every node's translation moves by 1, rotations and rotor angles do not), the participation "
+    "factor is Gamma_id = phi_i^T M r_d (kg^0.5) and the modal effective mass m_id = Gamma_id^2 (kg); "
+    "over all modes the m_id of a direction sum to the total mass M_d = r_d^T M r_d, so "
+    "m_id / M_d is the fraction of the mass mode i moves in direction d (first3_per_direction_over_total, "
+    "the quantity to compare across structures).  The paper does not define its 82.86 %.  "
+    "first3_translations_over_moving_mass, the sum of m_id over the first three modes and all three "
+    "directions divided by the moving mass of Table 1's nine links (36.13 kg; the 10 kg waist on the "
+    "ground bearing and the 0.5 kg torch not counted), comes out near it, but it is not a standard "
+    "quantity: it mixes directions, and over all modes it exceeds 1 (all_modes_translations_over_moving_mass).")
 
 
 def frequencies_along_path(tables: PathTables, samples: int = 21) -> tuple[np.ndarray, np.ndarray]:
@@ -57,6 +60,9 @@ def modal_validation(model: FlexModel, tables: PathTables, q: np.ndarray | None 
     shown = seen[:3]
     r = base_influence(model.n_nodes, model.N - 6 * model.n_nodes)
     m_eff, m_tot = effective_mass(S.M, phi, r)
+    gamma = phi.T @ S.M @ r                                     # participation factors (count, 3)
+    _, phi_all = natural_modes(S.M, S.K, S.M.shape[0])
+    m_all, _ = effective_mass(S.M, phi_all, r)
     if welding:
         moving = float(sum(getattr(params.links, n).mass for n in params.links.__dataclass_fields__))
         included = "the nine links of Table 1"
@@ -70,8 +76,11 @@ def modal_validation(model: FlexModel, tables: PathTables, q: np.ndarray | None 
         "effective_mass": {
             "definition": EFFECTIVE_MASS_DEFINITION, "per_mode_per_direction": m_eff,
             "total_per_direction_kg": m_tot, "moving_mass_kg": moving, "included": included,
-            "first3_translations_over_moving_mass": float(m_eff[:3].sum() / moving),
+            "participation_factors_per_mode_per_direction": gamma,
             "first3_per_direction_over_total": m_eff[:3].sum(axis=0) / m_tot,
+            "computed_modes_per_direction_over_total": m_eff.sum(axis=0) / m_tot,
+            "first3_translations_over_moving_mass": float(m_eff[:3].sum() / moving),
+            "all_modes_translations_over_moving_mass": float(m_all.sum() / moving),
         },
         "frequencies_along_path": dict(zip(("s_m", "frequencies_hz"), frequencies_along_path(tables))),
     }

@@ -63,6 +63,21 @@ def score(record: CandidateRecord, limits: JointLimits) -> Metrics:
         "acceleration": float(np.max(np.abs(record.a[during]) / limits.acceleration) - 1),
         "torque": float(np.max(np.abs(record.motor_torque[during]) / limits.torque) - 1),
     }
+    worst = {}
+    for name, x, limit, unit in (("speed", record.v, limits.velocity, "rad/s"),
+                                 ("acceleration", record.a, limits.acceleration, "rad/s^2"),
+                                 ("torque", record.motor_torque, limits.torque, "N m")):
+        ratio = np.abs(x[during]) / limit
+        k, j = np.unravel_index(np.argmax(ratio), ratio.shape)
+        worst[name] = {"joint": int(j + 1), "value": float(abs(x[during][k, j])), "limit": float(limit[j]),
+                       "unit": unit, "t_s": float(td[k])}
+    qd = record.q[during]
+    span = np.where(qd >= 0, np.where((limits.lower < 0) & (limits.upper > 0), limits.upper, 1.0),
+                    np.where((limits.lower < 0) & (limits.upper > 0), limits.lower, 1.0))
+    k, j = np.unravel_index(np.argmax(qd / span), qd.shape)
+    worst["position"] = {"joint": int(j + 1), "value": float(qd[k, j]),
+                         "limit": float(limits.upper[j] if qd[k, j] >= 0 else limits.lower[j]), "unit": "rad",
+                         "t_s": float(td[k])}
     out = {
         "Ob1_s": float(T),
         "Ob2_J": float(energy.sum()),
@@ -73,8 +88,9 @@ def score(record: CandidateRecord, limits: JointLimits) -> Metrics:
         "rms_translation_mm": float(rms[:3].sum()),
         "rms_rotation_rad": float(rms[3:].sum()),
         "constraints": g,
+        "constraint_worst": {c: worst[c] for c in g},
         "feasible": bool(all(v <= 0 for v in g.values())),
         "peak_motor_torque_Nm": np.max(np.abs(record.motor_torque[during]), axis=0),
     }
-    out |= weld_quality(t, eps[:, :3], record.torch_quasi_static[:, :3] * 1e3, T, record.cruise)
+    out |= weld_quality(t, eps[:, :3], record.torch_quasi_static[:, :3] * 1e3, T, record.cruise, end=record.end)
     return Metrics(**out)

@@ -21,7 +21,8 @@ class CandidateRecord:
     torch_quasi_static, the static response to the motion's inertial load (the part of the
     vibration that follows the load without ringing).
 
-    ``duration`` is the motion's T (s); samples after it form the hold after the stop.
+    ``duration`` is the motion's T (s); samples after it form the hold after the stop, up to
+    ``end`` (s; the last sample may lie beyond it: the metrics interpolate there).
     ``cruise`` is the law's constant-speed phase (t0, t1) s, None if it has none.
     """
     t: np.ndarray
@@ -38,6 +39,7 @@ class CandidateRecord:
     torch_quasi_static: np.ndarray
     duration: float
     cruise: tuple[float, float] | None = None
+    end: float | None = None
 
     def check_finite(self) -> None:
         """RuntimeError naming the first quantity with a non-finite value."""
@@ -46,17 +48,29 @@ class CandidateRecord:
                 raise RuntimeError(f"simulation produced non-finite {name}")
 
 
-def records_from_logs(t: np.ndarray, logs: dict[str, np.ndarray], laws: list, t_ends: list[float]
-                      ) -> list[CandidateRecord]:
-    """Split a batch's logs (each (m, N k), candidate by candidate) into one record per candidate
-    (its law: duration and constant-speed phase), each kept up to its own ``t_end`` (its motion
-    plus the hold)."""
+def records_from_logs(t: np.ndarray, logs: dict[str, np.ndarray], laws: list, t_ends: list[float],
+                      samples: int = 1) -> list[CandidateRecord]:
+    """Split a batch's logs (each (m, N S k), candidate by candidate, then sample by sample) into
+    one record per candidate (its law: duration and constant-speed phase), each kept up to its own
+    ``t_end`` (its motion plus the hold).  With a ``t`` log (the fast diagram's sample instants),
+    the samples within each logged step become the record's time base: those before 0 (the
+    first step's, at rest) and repeated instants are dropped."""
     count = len(laws)
-    per = {name: logs[name].reshape(len(t), count, -1) for name in QUANTITIES}
+    if "t" in logs:
+        times = logs["t"].reshape(len(t), count, samples).transpose(1, 0, 2).reshape(count, -1)
+    else:
+        times = np.broadcast_to(t, (count, len(t)))
+        samples = 1
+    per = {name: logs[name].reshape(len(t), count, samples, -1).transpose(1, 0, 2, 3).reshape(count, len(t) * samples, -1)
+           for name in QUANTITIES}
     out = []
     for c, (law, t_end) in enumerate(zip(laws, t_ends)):
-        m = int(np.searchsorted(t, t_end + 1e-9, side="right"))
-        fields = {name: (per[name][:m, c, 0] if name in ("s", "sdot", "sddot") else per[name][:m, c])
+        tc = times[c]
+        after = np.flatnonzero(tc >= t_end - 1e-9)
+        last = tc[after[0]] if after.size else tc[-1]
+        keep = (tc >= -1e-12) & (tc <= last + 1e-12) & np.r_[True, np.diff(tc) > 1e-12]
+        fields = {name: (per[name][c, keep, 0] if name in ("s", "sdot", "sddot") else per[name][c, keep])
                   for name in QUANTITIES}
-        out.append(CandidateRecord(t=t[:m], duration=float(law.duration), cruise=law.cruise(), **fields))
+        out.append(CandidateRecord(t=np.maximum(tc[keep], 0.0), duration=float(law.duration), cruise=law.cruise(),
+                                   end=float(t_end), **fields))
     return out

@@ -61,20 +61,23 @@ def settling_time(t: np.ndarray, d: np.ndarray, stop: float, tol: float = SETTLI
 
 
 def weld_quality(t: np.ndarray, eps_mm: np.ndarray, eps_qs_mm: np.ndarray, duration: float,
-                 cruise: tuple[float, float] | None, tol: float = SETTLING_TOLERANCE_MM) -> dict:
+                 cruise: tuple[float, float] | None, tol: float = SETTLING_TOLERANCE_MM,
+                 end: float | None = None) -> dict:
     """The metrics of the module docstring from the torch's motion-induced displacement eps
     (m, 3) mm and its quasi-static part (m, 3) mm at t (m,) s; ``cruise`` the law's
-    constant-speed phase (or None)."""
+    constant-speed phase (or None); ``end`` the end of the hold (default the last sample)."""
     o = np.linalg.norm(eps_mm - eps_qs_mm, axis=1)
     win = cruise_window(cruise, duration)
     rms, peak = window_rms_peak(t, o, win["start_s"], win["end_s"])
     out = {"cruise_vibration_rms_mm": rms, "cruise_vibration_peak_mm": peak, "cruise_window": win}
     hold = t >= duration - 1e-9
-    if np.count_nonzero(hold) >= 2 and t[-1] > duration + 1e-9:      # a simulated hold after the stop
+    end = float(t[-1]) if end is None else min(float(end), float(t[-1]))
+    if np.count_nonzero(hold) >= 2 and end > duration + 1e-9:      # a simulated hold after the stop
         d = np.linalg.norm(eps_mm, axis=1)
-        rms_r, peak_r = window_rms_peak(t, d, duration, float(t[-1]))
-        settle = settling_time(t, d, duration, tol)
+        rms_r, peak_r = window_rms_peak(t, d, duration, end)
+        within = t <= end + 1e-9
+        settle = settling_time(t[within], d[within], duration, tol)
         out |= {"residual_rms_mm": rms_r, "residual_peak_mm": peak_r, "settling_time_s": settle,
                 "settled_within_hold": settle is not None, "settling_tolerance_mm": tol,
-                "hold_s": float(t[-1] - duration)}
+                "hold_s": end - duration}
     return out

@@ -113,6 +113,16 @@ class FlexModel:
         if len(drives) and self.G.shape[0] < len(drives):
             raise ValueError(f"the structure drives {len(drives)} motors; the robot has {self.G.shape[0]}")
 
+    def joint_servo(self) -> tuple[np.ndarray, np.ndarray]:
+        """The drives' servo stiffness and damping reflected to the joints (n, n) [N m/rad;
+        N m s/rad]: G^T diag(K_m i^2) G and G^T diag(C_m i^2) G (rotor angle i G q, the servo a
+        spring and damper from each rotor to its stator; joints without a drive get zero)."""
+        k = len(self.drives)
+        G = self.G[:k]
+        Km = np.array([d.servo_stiffness for d in self.drives]) * self.gear_ratios ** 2
+        Cm = np.array([d.motor_damping for d in self.drives]) * self.gear_ratios ** 2
+        return G.T @ np.diag(Km) @ G, G.T @ np.diag(Cm) @ G
+
     # -- geometry at q ---------------------------------------------------------------------------
     def node_positions(self, q: np.ndarray) -> dict[str, np.ndarray]:
         """World positions (m) of the nodes at q."""

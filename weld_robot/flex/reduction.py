@@ -1,20 +1,15 @@
-"""Ritz reduction of the assembled structure and the exact discretisation of the reduced model.
+"""Ritz reduction of the assembled structure.
 
 A candidate's structure moves along one path, so one fixed Ritz basis V (N, r) serves every
 configuration on it: the first modes and the static responses to the loads (gravity and the two
 inertial load shapes) at a few configurations, M-orthonormalised and diagonalised at a reference
-configuration.  On it the structure is M_r = V^T M V (likewise C_r, K_r), and its state-space
-model is stepped by the exact first-order-hold (FOH) discretisation for a step h:
-
-    z_{k+1} = Phi z_k + Gam0 f_k + Gam1 f_{k+1},   z = [x; x'],
-
-exact for a load that is linear in time over the step (Franklin, Powell & Workman, *Digital
-Control of Dynamic Systems*, Sec 6.3.2).
+configuration.  On it the structure is M_r = V^T M V (likewise C_r, K_r);
+:mod:`weld_robot.along_path.stepping` steps it.
 """
 from __future__ import annotations
 
 import numpy as np
-from scipy.linalg import eigh, expm
+from scipy.linalg import eigh
 
 from weld_robot.flex.modal import natural_modes
 
@@ -44,37 +39,3 @@ def ritz_basis(samples: list[tuple[np.ndarray, np.ndarray, np.ndarray]], referen
     V = V @ U[:, keep] / np.sqrt(w[keep])                      # M_ref-orthonormal
     _, P = eigh(V.T @ K_ref @ V, V.T @ M_ref @ V)              # diagonalise at the reference
     return V @ P
-
-
-def foh_discretisation(Mr: np.ndarray, Cr: np.ndarray, Kr: np.ndarray, h: float
-                       ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(Phi (2r, 2r), Gam0 (2r, r), Gam1 (2r, r)) of the reduced model M x'' + C x' + K x = f
-    for a step h s under a first-order hold of f (see the module docstring).
-
-    With the state matrix A = W diag(lambda) W^-1 the integrals are closed-form per eigenvalue:
-    Phi = W e^(lambda h) W^-1, Gam_a = W (e^(lambda h) - 1)/lambda W^-1 B (the step's integral of
-    e^(A(h - tau)) B), Gam1 = W (e^(lambda h) - 1 - lambda h)/(lambda^2 h) W^-1 B, Gam0 = Gam_a - Gam1.
-    When the eigenvectors are ill-conditioned the augmented matrix exponential is used instead.
-    """
-    r = Mr.shape[0]
-    Minv = np.linalg.inv(Mr)
-    A = np.block([[np.zeros((r, r)), np.eye(r)], [-Minv @ Kr, -Minv @ Cr]])
-    B = np.vstack([np.zeros((r, r)), Minv])
-    lam, W = np.linalg.eig(A)
-    if np.linalg.cond(W) < 1e8 and np.all(np.abs(lam) * h > 1e-6):
-        Winv = np.linalg.inv(W)
-        e = np.exp(lam * h)
-        a = (e - 1) / lam
-        b = (e - 1 - lam * h) / (lam * lam * h)
-        WB = Winv @ B
-        Phi = np.real((W * e) @ Winv)
-        Ga = np.real((W * a) @ WB)
-        G1 = np.real((W * b) @ WB)
-        return Phi, Ga - G1, G1
-    n = 2 * r
-    big = np.zeros((n + 2 * r, n + 2 * r))
-    big[:n, :n] = A * h
-    big[:n, n:n + r] = B * h
-    big[n:n + r, n + r:] = np.eye(r)
-    E = expm(big)
-    return E[:n, :n], E[:n, n:n + r] - E[:n, n + r:], E[:n, n + r:]

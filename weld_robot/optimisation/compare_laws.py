@@ -119,8 +119,12 @@ def compare_laws(cs: CompareSettings, out_dir: str | Path, log=print,
     optimise = optimise or (lambda run, where: run_optimisation(run, where, log=log))
     settings = {f.name: getattr(cs, f.name) for f in dc.fields(cs)} | {"scenario": cs.scenario.source,
                                                                         "scenario_overrides": cs.scenario.overrides}
-    result = {"settings": settings, "window": WINDOW, "regimes": {}}
     base = CandidateEvaluator(cs.scenario)           # the path tables, once; each setting re-tabulates
+    bound = base.time_optimal_bound()                # the same seam and limits in every regime
+    result = {"settings": settings, "window": WINDOW, "regimes": {},
+              "time_optimal_bound": {"duration_s": bound.duration_s, "binding": list(bound.binding),
+                                     "definition": "the seam's minimum rest-to-rest time under Eq 58's joint speed, "
+                                                   "acceleration and motor torque limits, no jerk limit (TOPP-RA)"}}
     for regime in cs.regimes:
         bounds = cs.bounds(regime)
         # scheme B: the paper's rule on the dual-S's Eq 57 front
@@ -136,7 +140,7 @@ def compare_laws(cs: CompareSettings, out_dir: str | Path, log=print,
         for vib in METRICS:
             problems = prepare_problems(cs.scenario, laws=cs.families, vibration=vib, **bounds)
             settings, measured = problems[0].settings, problems[0].guard["measured_worst_change"]
-            log(f"{regime} / {vib}: {settings.flex_step * 1e3:g} ms step, {settings.stepped or 'all'} coordinates stepped")
+            log(f"{regime} / {vib}: {settings.describe()}")
             runs_v, frames = {}, []
             for fam, fproblem in zip(cs.families, problems):
                 log(f"{regime} / {vib}: {fam}")

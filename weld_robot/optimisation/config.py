@@ -132,9 +132,8 @@ def prepare_problems(scenario: str | Path | Scenario = PAPER_TASK, *, laws=("dou
         settings, measured = choose_settings(ev, corners, keys=tuple(objective_names(vibration)))
         guard = {"measured_worst_change": measured, "nyquist_step_s": nyquist_step(ev)}
         if log is not None:
-            log(f"fast diagram: {settings.flex_step * 1e3:g} ms step, {settings.stepped or 'all'} Ritz "
-                "coordinates stepped; the guard measured " + ", ".join(f"{k}: {v:.2%}" for k, v in measured.items())
-                + f" (no step above {guard['nyquist_step_s'] * 1e3:.1f} ms, the first mode's Nyquist limit)")
+            log(f"fast diagram: {settings.describe()}; the guard measured " + ", ".join(f"{k}: {v:.2%}" for k, v in measured.items())
+                + f" (no piece above {guard['nyquist_step_s'] * 1e3:.1f} ms, the first mode's Nyquist limit)")
     digest = s.digest()
     return [ProblemConfig(s, sim, settings, law, vibration, *bounds[law], digest, guard) for law in laws]
 

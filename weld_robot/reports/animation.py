@@ -3,6 +3,8 @@ motion-induced elastic displacement magnified K times, the planned path and the 
 saved as Meshcat's standalone HTML (plays offline), and the side-by-side figure."""
 from __future__ import annotations
 
+import dataclasses as dc
+
 import math
 import re
 from pathlib import Path
@@ -10,7 +12,6 @@ from pathlib import Path
 import numpy as np
 from pydrake.geometry import MeshcatVisualizer, MeshcatVisualizerParams, Rgba, SceneGraph
 from pydrake.math import RigidTransform
-from pydrake.multibody.parsing import Parser
 from pydrake.multibody.plant import MultibodyPlant
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
@@ -18,6 +19,7 @@ from pydrake.systems.primitives import Multiplexer
 from pydrake.systems.rendering import MultibodyPositionToGeometryPose
 
 from weld_robot.atomic import write_atomic
+from weld_robot.robot.kinematics import model_parser
 from weld_robot.evaluation.evaluator import CandidateEvaluator
 from weld_robot.reports.plotting import plt, save
 from weld_robot.systems.animation import WeldOverlay
@@ -48,13 +50,15 @@ def record_weld(ev: CandidateEvaluator, law, magnify: float, out_html: str | Pat
     as standalone HTML.  Returns the path, the magnified torch trace and the title."""
     from pydrake.geometry import StartMeshcat
     meshcat = StartMeshcat() if meshcat is None else meshcat
-    candidate = ev.fast_diagram([law])
+    # the replay steps once a frame, one sample a step, so that each port holds the frame's values
+    replay = ev.with_settings(dc.replace(ev.settings, flex_step=1.0 / fps, samples=1, log_every=1))
+    candidate = replay.fast_diagram([law])
     builder = DiagramBuilder()
     cand = builder.AddNamedSystem("candidate", candidate.diagram)
     scene_graph = builder.AddSystem(SceneGraph())
     vis_plant = MultibodyPlant(0.0)
     vis_plant.RegisterAsSourceForSceneGraph(scene_graph)
-    Parser(vis_plant).AddModels(str(ev.dyn.model_file))
+    model_parser(vis_plant, ev.dyn.model_file).AddModels(str(ev.dyn.model_file))   # package:// as the arm's
     vis_plant.Finalize()
     n = ev.dyn.n
     state = builder.AddSystem(Multiplexer([n, n]))             # [q; v] for the pose converter
@@ -66,7 +70,7 @@ def record_weld(ev: CandidateEvaluator, law, magnify: float, out_html: str | Pat
     meshcat.Delete()
     vis = MeshcatVisualizer.AddToBuilder(builder, scene_graph, meshcat,
                                          MeshcatVisualizerParams(publish_period=1.0 / fps))
-    overlay = builder.AddNamedSystem("weld_overlay", WeldOverlay(meshcat, ev.flex_model, ev.tables.flex.basis,
+    overlay = builder.AddNamedSystem("weld_overlay", WeldOverlay(meshcat, ev.flex_model, replay.tables.flex.basis,
                                                                  magnify, fps))
     for name in ("q", "elastic_coordinates", "torch_vibration"):
         builder.Connect(cand.GetOutputPort(name), overlay.GetInputPort(name))

@@ -34,10 +34,15 @@ def plot_candidate(rec: CandidateRecord, out_dir: Path, title: str) -> None:
 
 def candidate_summary(ev: CandidateEvaluator, law, metrics: Metrics, reference: bool = False,
                       extra: dict | None = None) -> dict:
-    """What candidate.json holds: the law, the path, the fidelity and the metrics."""
+    """What candidate.json holds: the law, the path, the fidelity, whether Eq 58 holds and which
+    constraint binds, the duration against the seam's time-optimal bound, and the metrics."""
+    bound = ev.time_optimal_bound()
     return ({"law": type(law).__name__, "duration_s": law.duration, "arc_length_m": ev.length,
-             "fidelity": "reference" if reference else "fast"} | law_details(law) | (extra or {})
-            | metrics.as_dict())
+             "fidelity": "reference" if reference else "fast",
+             "feasible_under_eq58": metrics.feasible, "binding_constraint": metrics.binding(),
+             "time_optimal_bound_s": bound.duration_s, "duration_over_time_optimal_bound": law.duration / bound.duration_s,
+             "time_optimal_binding": list(bound.binding)}
+            | law_details(law) | (extra or {}) | metrics.as_dict())
 
 
 def law_details(law) -> dict:

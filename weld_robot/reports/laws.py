@@ -26,8 +26,11 @@ def plot_laws(result: dict, path: Path) -> None:
                 order = np.argsort(F[:, 0])
                 ax.plot(F[order, 0], F[order, 2] * 1e3, marker=".", ls="", color=COLOURS.get(fam), label=fam)
             ax.axvline(reg["scheme_B"]["duration_s"], color="0.5", ls="--", lw=0.8, label="scheme B's duration")
+            if "time_optimal_bound" in result:
+                bound = result["time_optimal_bound"]["duration_s"]
+                ax.axvline(bound, color="k", ls=":", lw=1.0, label=f"time-optimal bound {bound:.3f} s")
             ax.set_yscale("log")
-            ax.set_xlabel("Ob1 time (s)"); ax.set_ylabel(f"{vib} vibration RMS (um)")
+            ax.set_xlabel("Ob1 time (s)"); ax.set_ylabel(f"{vib} vibration RMS (µm)")
             ax.set_title(f"{regime} regime: time against {vib} vibration (feasible fronts)", fontsize=9)
             ax.grid(alpha=0.3, which="both")
             ax.legend(fontsize=7)

@@ -54,11 +54,13 @@ def write_modal(model: FlexModel, tables: PathTables, out_dir: str | Path, q: np
     pose = "q = [0, 90, 0, 0, 0, 0] deg" if welding else "the scenario's start"
     plot_mode_shapes(model, q, phi, f, shown, out_dir / "mode_shapes.png", pose)
     s, f_path = result["frequencies_along_path"]["s_m"], result["frequencies_along_path"]["frequencies_hz"]
-    fig, ax = plt.subplots(figsize=(8, 4))
+    fig, ax = plt.subplots(figsize=(9.5, 4))
     for i in range(f_path.shape[1]):
         ax.plot(s * 1e3, f_path[:, i], marker=".", label=f"mode {i + 1}")
     ax.set_xlabel("arc length along the seam (mm)"); ax.set_ylabel("natural frequency (Hz)")
-    ax.set_title("natural frequencies along the weld path"); ax.grid(alpha=0.3); ax.legend(ncol=3, fontsize=8)
+    ax.set_title("natural frequencies along the weld path"); ax.grid(alpha=0.3)
+    ax.legend(fontsize=8, loc="center left", bbox_to_anchor=(1.01, 0.5))
+    fig.tight_layout()
     save(fig, out_dir / "frequencies_along_path.png")
     fig, ax = plt.subplots(figsize=(8, 4))
     ax.semilogy(hammer["freq_hz"], hammer["frf_m_per_n"], label="virtual hammer FRF (sum of x, y, z taps)")

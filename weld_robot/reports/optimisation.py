@@ -65,11 +65,16 @@ def write_pareto(res: dict, path: Path, variables: list[str], objectives: list[s
                for x, f, g, s in zip(res["X"], res["F"], res["G"], res["status"])))
 
 
+SCHEME_MEANING = {"A": "least time", "B": "least vibration", "C": "least energy"}
+SCHEME_STYLE = {"A": ("*", "tab:red", (6, 6)), "B": ("P", "tab:green", (6, -12)), "C": ("X", "tab:purple", (-14, 6))}
+
+
 def plot_front(res: dict, schemes: dict[str, int], path: Path, objectives: list[str],
                overlay: np.ndarray | None = None, overlay_label: str = "",
-               title: str = "Pareto front (Fig 11 style): 3D and 2D projections; stars: schemes A, B, C") -> None:
-    """Fig 11: the feasible front in 3D and its three 2D projections (stars: schemes); with
-    ``overlay`` another front (e.g. the exhaustive grid's) drawn behind it."""
+               title: str = "Pareto front (Fig 11 style): 3D and 2D projections", bound_s: float | None = None) -> None:
+    """Fig 11: the feasible front in 3D and its three 2D projections (schemes marked, each its own
+    marker, in the legend); with ``overlay`` another front (e.g. the exhaustive grid's) drawn
+    behind it; with ``bound_s`` the seam's time-optimal bound as a line on the Ob1 axes."""
     F = res["F"][np.all(res["G"] <= 0, axis=1)]
     labels = ["Ob1 (s)", "Ob2 (J)", next((o.label for o in VIBRATION.values() if o.metric == objectives[2]),
                                          objectives[2])]
@@ -85,10 +90,16 @@ def plot_front(res: dict, schemes: dict[str, int], path: Path, objectives: list[
             a.scatter(overlay[:, i], overlay[:, j], s=4, color="0.7", label=overlay_label)
         a.scatter(F[:, i], F[:, j], s=12, label=f"{ALGORITHM_NAMES[res.get('algorithm', 'nsga2')]} front")
         for name, idx in schemes.items():
-            a.scatter(res["F"][idx, i], res["F"][idx, j], s=60, marker="*")
-            a.annotate(name, (res["F"][idx, i], res["F"][idx, j]))
+            marker, color, offset = SCHEME_STYLE[name]
+            a.scatter(res["F"][idx, i], res["F"][idx, j], s=70, marker=marker, color=color, zorder=3,
+                      label=f"{name}: {SCHEME_MEANING[name]}")
+            a.annotate(name, (res["F"][idx, i], res["F"][idx, j]), textcoords="offset points", xytext=offset,
+                       color=color, fontsize=8)
+        if bound_s is not None and i == 0:
+            a.axvline(bound_s, color="k", ls="--", lw=1, label=f"time-optimal bound {bound_s:.3f} s")
+            a.set_xlim(left=min(a.get_xlim()[0], bound_s - 0.05 * (a.get_xlim()[1] - bound_s)))
         a.set_xlabel(labels[i]); a.set_ylabel(labels[j]); a.grid(alpha=0.3)
-        if overlay is not None and k == 0:
+        if k == 0:
             a.legend(fontsize=7)
     fig.suptitle(title)
     fig.tight_layout()
@@ -109,6 +120,11 @@ def optimisation_outputs(res: dict, ev: CandidateEvaluator, out_dir: Path, law: 
     out_dir = Path(out_dir)
     variables, objectives = variable_names(law), objective_names(vibration)
     write_pareto(res, out_dir / "pareto.csv", variables, objectives)
+    if not np.any(np.all(res["G"] <= 0, axis=1)):
+        i = int(np.argmin(res["G"].max(axis=1)))
+        m, _ = ev.evaluate(ev.law_at(law, res["X"][i]))
+        raise RuntimeError(f"no feasible candidate among the {len(res['F'])} of the front; the least violating, "
+                           f"x = {np.round(res['X'][i], 6).tolist()}, breaks Eq 58: {m.binding()}")
     idx = pick_schemes(res)
     schemes = {}
     for name, i in idx.items():
@@ -118,6 +134,7 @@ def optimisation_outputs(res: dict, ev: CandidateEvaluator, out_dir: Path, law: 
         limits = {"v_max_m_s": x[0], "a_max_m_s2": x[1], "j_max_m_s3": x[2]} if len(x) == 3 else {"duration_s": x[0]}
         schemes[name] = limits | candidate_summary(ev, the_law, m) | {"paper": paper.TABLE6[name]}
     write_json(schemes, out_dir / "schemes.json")
-    plot_front(res, idx, out_dir / "fig11_pareto.png", objectives, overlay, "exhaustive grid front")
+    bound = next(iter(schemes.values()))["time_optimal_bound_s"]
+    plot_front(res, idx, out_dir / "fig11_pareto.png", objectives, overlay, "exhaustive grid front", bound_s=bound)
     plot_history(res["history"], out_dir / "hypervolume.png")
     return schemes

@@ -3,6 +3,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
+
 from weld_robot import paper
 from weld_robot.atomic import write_atomic
 
@@ -29,12 +31,59 @@ def _table4(modal: dict) -> list[str]:
         for k, v in fit.items()) + ".  Implied densities of the beams: " + ", ".join(
         f"{k} {v:.0f}" for k, v in modal["implied_density_kg_m3"].items()) + " kg/m³ (models/README.md).", ""]
     em = modal["effective_mass"]
-    lines += [f"Modal effective mass of the first three modes over the three translations: "
-              f"**{em['first3_translations_over_moving_mass']:.1%}** of the links' moving mass "
-              f"({em['moving_mass_kg']:.2f} kg; paper: {paper.EFFECTIVE_MASS_FIRST3:.2%}).  Definition: "
+    x, y, z = em["first3_per_direction_over_total"]
+    lines += [f"Modal effective mass of the first three modes (textbook: Γ² over the total mass, per direction): "
+              f"**x {x:.1%}, y {y:.2%}, z {z:.1%}** (total {', '.join(f'{m:.2f}' for m in em['total_per_direction_kg'])} kg).  "
+              f"The paper's {paper.EFFECTIVE_MASS_FIRST3:.2%} is not defined there and cannot be compared with these.  "
+              f"Summing the three directions over the links' moving mass ({em['moving_mass_kg']:.2f} kg) gives "
+              f"{em['first3_translations_over_moving_mass']:.1%}, close to it, but that ratio is not a standard "
+              f"quantity: over all modes it reaches {em['all_modes_translations_over_moving_mass']:.0%}.  Definition: "
               + em["definition"], "",
               "![modes](modal/mode_shapes.png)", "", "![hammer](modal/hammer_frf.png)", "",
               "![along path](modal/frequencies_along_path.png)", ""]
+    return lines
+
+
+def _feasible(s: dict) -> str:
+    return "feasible under Eq 58" if s["feasible"] else f"INFEASIBLE under Eq 58 ({s['binding_constraint']})"
+
+
+def _conclusions(modal: dict, tasks: dict, compare: dict) -> list[str]:
+    """What a welding engineer reads first: the schemes, how fast against the bound, the fast
+    regime's quoted point, and at which poses the frequencies hold."""
+    first = next(iter(tasks.values()))
+    sch = first["schemes"]
+    a, b, c = sch["A"], sch["B"], sch["C"]
+    bound = a["time_optimal_bound_s"]
+    lines = ["## Conclusions", "",
+             "- **Schemes** (paper Sec 5.2), among the front's feasible points: **A** the least time, **B** the least "
+             "vibration (Eq 57), **C** the least energy.  " + (
+                 f"Here B and C are the same candidate (T = {b['Ob1_s']:.3f} s): on this front the least Eq 57 and the "
+                 "least energy fall on the same slow motion (both shrink as the accelerations do), so the paper's two "
+                 "distinct schemes do not appear." if (b["v_max_m_s"], b["a_max_m_s2"], b["j_max_m_s3"]) ==
+                 (c["v_max_m_s"], c["a_max_m_s2"], c["j_max_m_s3"]) else
+                 f"B takes {b['Ob1_s']:.3f} s and C {c['Ob1_s']:.3f} s."),
+             f"- **How fast.** The paper's scheme A takes {paper.TABLE6['A']['Ob1_s']} s; ours {a['Ob1_s']:.3f} s "
+             f"({_feasible(a)}).  The seam's time-optimal bound under Eq 58's joint speed, acceleration and motor "
+             f"torque limits (TOPP-RA, no jerk limit) is **{bound:.3f} s**: scheme A takes "
+             f"{a['duration_over_time_optimal_bound']:.2f} times it (the paper's bounds on v_max, a_max, j_max, "
+             "not the arm, keep it slow).  Binding at the bound: " + "; ".join(a["time_optimal_binding"]) + "."]
+    fast = compare.get("fast_headline")
+    if fast is not None:
+        d, s_ = fast["double_s"], fast["synced_double_s"]
+        x = fast["limits"]
+        lines.append(f"- **Fast regime** (beyond the paper), at v_max {x[0]} m/s, a_max {x[1]} m/s², j_max {x[2]} m/s³: "
+                     f"the dual-S takes {d['duration_s']:.3f} s ({d['duration_over_time_optimal_bound']:.2f} × the bound), "
+                     f"cruise RMS {d['cruise_vibration_rms_mm'] * 1e3:.3g} µm, residual RMS {d['residual_rms_mm'] * 1e3:.3g} µm, "
+                     f"{_feasible(d)}; the mode-synchronised dual-S at the same limits takes {s_['duration_s']:.3f} s, "
+                     f"cruise {s_['cruise_vibration_rms_mm'] * 1e3:.3g} µm, residual {s_['residual_rms_mm'] * 1e3:.3g} µm, "
+                     f"{_feasible(s_)}.  Nearest limit of the dual-S: {d['binding_constraint']}.")
+    f_path = np.asarray(modal["frequencies_along_path"]["frequencies_hz"])[:, 0]
+    lines += [f"- **Frequencies and poses.** Table 4's {modal['paired_modes'][0]['model_hz']:.3f} Hz first mode holds at "
+              f"Table 4's test pose θ = [0, 90°, 0, 0, 0, 0]; along the welding arc the arm is posed differently and its "
+              f"first mode runs {f_path.max():.2f} → {f_path.min():.2f} Hz, which is what the timing sees.",
+              f"- **Eq 57** adds millimetres and radians (Table 6 does); below it is split into translation (mm) and "
+              "rotation (mrad) as well.", ""]
     return lines
 
 
@@ -49,13 +98,17 @@ def _table6(tasks: dict) -> list[str]:
     for k, p in paper.TABLE6.items():
         for key, label, fmt in (("v_max", "v_max (m/s)", ".4f"), ("a_max", "a_max (m/s²)", ".4f"),
                                 ("j_max", "j_max (m/s³)", ".4f"), ("Ob1_s", "Ob1 (s)", ".3f"), ("Ob2_J", "Ob2 (J)", ".2f"),
-                                ("Ob3_mm", "Ob3 (mm)", ".3g")):
+                                ("Ob3_mm", "Eq 57 Ob3 (mm + rad)", ".3g"), ("rms_translation_mm", "  translation (mm)", ".3g"),
+                                ("rms_rotation_mrad", "  rotation (mrad)", ".3g"), ("feasible", "feasible (Eq 58)", "")):
             ours = []
             for n in names:
                 s = tasks[n]["schemes"][k]
-                value = s[{"v_max": "v_max_m_s", "a_max": "a_max_m_s2", "j_max": "j_max_m_s3"}.get(key, key)]
-                ours.append(f"{value:{fmt}}")
-            lines.append(f"| {k} | {label} | {p[key]} | " + " | ".join(ours) + " |")
+                if key == "rms_rotation_mrad":
+                    value = s["rms_rotation_rad"] * 1e3
+                else:
+                    value = s[{"v_max": "v_max_m_s", "a_max": "a_max_m_s2", "j_max": "j_max_m_s3"}.get(key, key)]
+                ours.append("yes" if value is True else "NO" if value is False else f"{value:{fmt}}")
+            lines.append(f"| {k} | {label} | {p.get(key, '—')} | " + " | ".join(ours) + " |")
     lines += ["", "Table 6's own limits on each task (the profile and the whole pipeline): durations " + "; ".join(
         f"{TASK_TITLES.get(n, n)}: " + ", ".join(f"{k} {v['Ob1_s']:.3f} s" for k, v in t["table6_limits"].items())
         for n, t in tasks.items()) + f" (paper: " + ", ".join(f"{k} {p['Ob1_s']}" for k, p in paper.TABLE6.items()) + " s).", ""]
@@ -92,11 +145,11 @@ def _structure_aware(compare: dict, laws: dict | None) -> list[str]:
     lines = ["## Timing that knows the structure (beyond the paper)", "",
              "Weld-quality metrics: the oscillation through the constant-speed phase (motion-induced torch "
              "displacement minus its quasi-static part) and the residual after the stop, RMS.", "",
-             "| law | T (s) | energy (J) | cruise RMS (um) | residual RMS (um) | Eq 57 (mm) |", "|---|---|---|---|---|---|"]
+             "| law | T (s) | energy (J) | cruise RMS (µm) | residual RMS (µm) | Eq 57 (mm + rad) | Eq 58 |", "|---|---|---|---|---|---|---|"]
     for k in ("dual_s_B", "synced_B_limits", "synced_at_B_duration", "zvd_at_B_duration", "dual_s_B_zvd", "quintic"):
         r = compare["laws"][k]
         lines.append(f"| {k} | {r['duration_s']:.3f} | {r['energy_J']:.3f} | {r['cruise_vibration_rms_mm'] * 1e3:.3g} | "
-                     f"{r['residual_rms_mm'] * 1e3:.3g} | {r['Ob3_mm']:.4g} |")
+                     f"{r['residual_rms_mm'] * 1e3:.3g} | {r['Ob3_mm']:.4g} | {'feasible' if r['feasible'] else 'INFEASIBLE'} |")
     lines += ["", compare["structure_aware_verdict"], ""]
     if laws is not None:
         lines += [f"`compare_laws` (population {laws['settings']['pop']}, {laws['settings']['gen']} generations per "
@@ -114,7 +167,9 @@ def write_summary(out_dir: Path, modal: dict, tasks: dict, compare: dict, tracki
     lines = ["# Reproduction of Ban et al. (MSSP 2024): summary", "",
              f"Generated by `experiments/reproduce_paper.py` (population {run['pop']}, "
              f"{run['gen']} generations, seed {run['seed']}, {run['workers']} workers; {run['evaluations']} "
-             f"evaluations on both tasks in {run['seconds']:.0f} s).", "", "![arm](arm_poses.png)", ""]
+             f"evaluations on both tasks in {run['seconds']:.0f} s).", ""]
+    lines += _conclusions(modal, tasks, compare)
+    lines += ["![arm](arm_poses.png)", ""]
     lines += _table4(modal)
     lines += _table6(tasks)
     lines += _exhaustive(exhaustive, run)

@@ -17,10 +17,14 @@ class ControllerConfig:
     max_damping: float = 0.05         # -
 
 
+TRACKING_GAINS = ("drives", "fixed")
+
+
 @dc.dataclass
 class TrackingConfig:
-    kp: float = 400.0  # 1/s^2
-    kd: float = 40.0   # 1/s
+    gains: str = "drives"  # "drives": kp, kd from the structure's servo (the reference diagram); "fixed": these
+    kp: float = 400.0      # 1/s^2, fixed joint position gain (and the tracking diagram's, which has no structure)
+    kd: float = 40.0       # 1/s, fixed joint velocity gain
 
 
 @dc.dataclass
@@ -34,8 +38,12 @@ class SimulationConfig:
 def load_simulation_config(path: "str | Path" = DEFAULT_SIMULATION) -> SimulationConfig:
     """Load the settings; every number must be finite and > 0 (ValueError names the field)."""
     cfg = load_typed(SimulationConfig, path, what="simulation settings file")
+    if cfg.tracking.gains not in TRACKING_GAINS:
+        raise ValueError(f"{path}: tracking.gains = {cfg.tracking.gains!r}: choose one of {', '.join(TRACKING_GAINS)}")
     for section in (cfg.controller, cfg.tracking):
         for f in dc.fields(section):
+            if f.name == "gains":
+                continue
             v = getattr(section, f.name)
             if not v > 0:
                 raise ValueError(f"{path}: {type(section).__name__}.{f.name} = {v} must be > 0")

@@ -4,7 +4,7 @@ reference candidate diagram (every stage simulated), and the tracking diagram th
 
     fast:       path_timing -> path_projected_robot       -> rigid_motion_parts  -> loggers
                             -> flexible_structure (reduced) -> torch_parts       -> loggers
-                            -> path_state_parts                                  -> loggers
+                            -> path_samples_parts                                -> loggers
     reference:  path_timing -> pose_path -> synchronous_controller
                 -> inverse_dynamics_controller -> plant -> plant_state
                 -> drive_torques, flexible_structure (132 DOF)                   -> loggers
@@ -27,7 +27,8 @@ from weld_robot.systems.drive_torques import DriveTorques
 from weld_robot.systems.flexible_structure import FlexibleStructure
 from weld_robot.systems.path_projected import (RIGID_PARTS, TORCH_PARTS, PathProjectedRobot,
                                                ReducedFlexibleStructure)
-from weld_robot.systems.path_timing import PATH_PARTS, add_path_timing
+from weld_robot.systems.recorder import BlockRecorder
+from weld_robot.systems.path_timing import PATH_PARTS, SAMPLED_PARTS, add_path_timing, add_sampled_path_timing
 from weld_robot.systems.pose_path import PosePath
 from weld_robot.systems.synchronous_controller import SynchronousController
 
@@ -57,7 +58,7 @@ class LoggedDiagram:
     ``initial_positions``: (plant, q) to set in the plant's context before initialising, or None.
     """
     diagram: Diagram
-    loggers: dict[str, VectorLogSink]
+    loggers: dict[str, VectorLogSink | BlockRecorder]
     period: float                 # s, the loggers' sampling period (the logs' time base)
     t_end: float                  # s, simulated time
     initial_positions: tuple | None = None
@@ -72,9 +73,17 @@ def simulate(ld: LoggedDiagram) -> tuple[np.ndarray, dict[str, np.ndarray]]:
         plant.SetPositions(plant.GetMyMutableContextFromRoot(ctx), q)
     sim.Initialize()
     sim.AdvanceTo(ld.t_end)
-    logs = {name: lg.FindLog(ctx) for name, lg in ld.loggers.items()}
-    t = next(iter(logs.values())).sample_times().copy()
-    return t, {name: log.data().T.copy() for name, log in logs.items()}
+    sim.AdvancePendingEvents()          # the updates due at t_end itself (a BlockRecorder's last block)
+    t, out = None, {}
+    for name, lg in ld.loggers.items():
+        if isinstance(lg, BlockRecorder):
+            t, parts = lg.record(ctx)
+            out |= parts
+        else:
+            log = lg.FindLog(ctx)
+            t = log.sample_times().copy()
+            out[name] = log.data().T.copy()
+    return t, out
 
 
 def log_end_time(duration: float, hold: float, period: float) -> float:
@@ -83,28 +92,37 @@ def log_end_time(duration: float, hold: float, period: float) -> float:
 
 
 # -- the fast candidate diagram ------------------------------------------------------------------
-def build_candidate_diagram(*, laws: list, tables, hold: float, log_every: int = 2) -> LoggedDiagram:
-    """Wire N candidates (``laws``) over the path tables: ``path_timing`` -> ``path_projected_robot``
-    and ``flexible_structure`` (the reduced structure, stepped every ``tables.flex.step`` s), their
-    outputs split into one port per quantity (Demultiplexers ``path_state_parts``,
-    ``rigid_motion_parts``, ``torch_parts``) -> loggers every ``log_every`` steps.  Runs to the
-    longest law plus ``hold``.  Every logged quantity, and ``elastic_coordinates``, is also an
-    output port of the diagram."""
+def build_candidate_diagram(*, laws: list, tables, hold: float, log_every: int = 2, samples: int = 1) -> LoggedDiagram:
+    """Wire N candidates (``laws``) over the path tables: ``path_timing`` (``samples`` instants of
+    each step) -> ``path_projected_robot`` and ``flexible_structure`` (the reduced structure,
+    stepped every ``tables.flex.step`` s, exactly through the laws' breakpoints), their outputs
+    split into one port per quantity (Demultiplexers ``path_samples_parts``,
+    ``rigid_motion_parts``, ``torch_parts``) for the diagram's output ports; the three blocks
+    are recorded every ``log_every`` steps (:class:`BlockRecorder`, each recording the samples of
+    the step that ends there).  Runs to the longest law plus ``hold``.  Every
+    logged quantity, and ``elastic_coordinates``, is also an output port of the diagram."""
     if tables.flex is None:
         raise ValueError("the fast candidate diagram needs path tables with the structure (model given)")
     count = len(laws)
-    period = tables.flex.step * log_every
+    step = tables.flex.step
+    period = step * log_every
     t_end = max(log_end_time(law.duration, hold, period) for law in laws)
     builder = DiagramBuilder()
-    path = add_path_timing(builder, laws)
-    robot = builder.AddNamedSystem("path_projected_robot", PathProjectedRobot(tables.rigid, count))
-    flex = builder.AddNamedSystem("flexible_structure", ReducedFlexibleStructure(tables.flex, count))
-    builder.Connect(path["path_state"], robot.GetInputPort("path_state"))
-    builder.Connect(path["path_state"], flex.GetInputPort("path_state"))
-    ports = {name: path[name] for name in PATH_PARTS}
+    path = add_sampled_path_timing(builder, laws, step, samples)
+    robot = builder.AddNamedSystem("path_projected_robot", PathProjectedRobot(tables.rigid, count, samples))
+    flex = builder.AddNamedSystem("flexible_structure", ReducedFlexibleStructure(tables.flex, count, samples))
+    builder.Connect(path["path_samples"], robot.GetInputPort("path_samples"))
+    builder.Connect(path["path_samples"], flex.GetInputPort("path_samples"))
+    builder.Connect(path["laws"], flex.GetInputPort("laws"))
+    ports = {name: path[name] for name in SAMPLED_PARTS}
     ports |= add_parts(builder, "rigid_motion_parts", robot.GetOutputPort("rigid_motion"), RIGID_PARTS)
     ports |= add_parts(builder, "torch_parts", flex.GetOutputPort("torch"), TORCH_PARTS)
-    loggers = add_loggers(builder, ports, period)
+    loggers = {}
+    for name, port, parts in (("path_samples", path["path_samples"], SAMPLED_PARTS),
+                              ("rigid_motion", robot.GetOutputPort("rigid_motion"), RIGID_PARTS),
+                              ("torch", flex.GetOutputPort("torch"), TORCH_PARTS)):
+        loggers[name] = builder.AddNamedSystem(f"log_{name}", BlockRecorder(port.size(), period, parts))
+        builder.Connect(port, loggers[name].get_input_port())
     ports["elastic_coordinates"] = flex.GetOutputPort("elastic_coordinates")
     for name, port in ports.items():            # the diagram's own ports, for diagrams that embed it
         builder.ExportOutput(port, name)
@@ -126,8 +144,20 @@ class TrackingLoop:
     plant_state: Demultiplexer       # plant state [q; v] split into q and v
 
 
+def servo_gains(M: np.ndarray, stiffness: np.ndarray, damping: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Joint gains kp (n,) 1/s^2 and kd (n,) 1/s of an inverse-dynamics loop, tau = M (qdd_d + kp e
+    + kd e'), whose stiffness and damping on each joint, M_ii kp_i and M_ii kd_i, are the diagonal of
+    the drives' reflected servo ``stiffness`` and ``damping`` (n, n) at the mass matrix M (n, n)."""
+    m = np.diag(M)
+    return np.diag(stiffness) / m, np.diag(damping) / m
+
+
 def _add_tracking_loop(builder: DiagramBuilder, *, model_file, frame: str, gravity, law, path,
-                       q_start: np.ndarray, config: SimulationConfig, t_end: float) -> TrackingLoop:
+                       q_start: np.ndarray, config: SimulationConfig, t_end: float,
+                       servo: tuple[np.ndarray, np.ndarray] | None = None) -> TrackingLoop:
+    """``servo``: the drives' joint-side servo stiffness and damping (n, n); with tracking gains
+    "drives" the loop's gains are :func:`servo_gains` at q_start, so that the loop is the servo the
+    structure models (else, or without it, the fixed kp, kd)."""
     plant, _ = AddMultibodyPlantSceneGraph(builder, time_step=config.plant_time_step)
     load_arm_plant(model_file, plant=plant, gravity=gravity)
     plant.set_name("plant")
@@ -138,9 +168,14 @@ def _add_tracking_loop(builder: DiagramBuilder, *, model_file, frame: str, gravi
     sync = builder.AddNamedSystem("synchronous_controller",
                                   SynchronousController(arm, config.controller, q_start))
     tr = config.tracking
+    control_plant = load_arm_plant(model_file, gravity=gravity)
+    kp, kd = np.full(n, tr.kp), np.full(n, tr.kd)
+    if servo is not None and tr.gains == "drives":
+        ctx = control_plant.CreateDefaultContext()
+        control_plant.SetPositions(ctx, np.asarray(q_start, float))
+        kp, kd = servo_gains(control_plant.CalcMassMatrix(ctx), *servo)
     idc = builder.AddNamedSystem("inverse_dynamics_controller", InverseDynamicsController(
-        load_arm_plant(model_file, gravity=gravity), kp=np.full(n, tr.kp), ki=np.zeros(n),
-        kd=np.full(n, tr.kd), has_reference_acceleration=True))
+        control_plant, kp=kp, ki=np.zeros(n), kd=kd, has_reference_acceleration=True))
     demux = builder.AddNamedSystem("plant_state", Demultiplexer([n, n]))
     builder.Connect(path_ports["path_state"], pose_path.GetInputPort("path_state"))
     for name in ("X_WE_desired", "V_WE_desired", "A_WE_desired"):
@@ -178,14 +213,14 @@ def build_tracking_diagram(*, model_file, frame: str, law, path, q_start: np.nda
 def build_reference_diagram(*, law, dyn: RobotDynamics, path, q_start: np.ndarray, flex_model,
                             config: SimulationConfig, hold: float, flex_dt: float = 1e-3) -> LoggedDiagram:
     """One candidate with every stage simulated, on the robot that ``dyn`` holds: the tracking
-    loop, then ``drive_torques`` and the full ``flexible_structure`` (Newmark every ``flex_dt`` s)
+    loop (with tracking gains "drives", the structure's own servo: :func:`servo_gains`), then ``drive_torques`` and the full ``flexible_structure`` (Newmark every ``flex_dt`` s)
     fed by the plant's state and the commanded acceleration; logged every ``flex_dt`` s, to the
     law's end plus ``hold`` s."""
     builder = DiagramBuilder()
     t_end = log_end_time(law.duration, hold, flex_dt)
     loop = _add_tracking_loop(builder, model_file=dyn.model_file, frame=dyn.frame_name,
                               gravity=dyn.gravity, law=law, path=path, q_start=q_start,
-                              config=config, t_end=t_end)
+                              config=config, t_end=t_end, servo=flex_model.joint_servo())
     drives = builder.AddNamedSystem("drive_torques", DriveTorques(dyn))
     flex = builder.AddNamedSystem("flexible_structure", FlexibleStructure(flex_model, dt=flex_dt))
     motion = {"q": loop.plant_state.get_output_port(0), "v": loop.plant_state.get_output_port(1),

@@ -417,3 +417,36 @@ class LawBatch:
             v = v * tau + c[:, :, j]
         out = np.where((t <= self.t0)[:, None], self._first, np.where((t >= self.t1)[:, None], self._last, v))
         return out[:, 0], out[:, 1], out[:, 2]
+
+    def evaluate_many(self, t: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(s, sdot, sddot) (N, S) at times t (N, S) s, each law held at its ends."""
+        c = self.taylor(t, t)
+        return c[..., 0], c[..., 1], 2 * c[..., 2]
+
+    def taylor(self, at: np.ndarray, within: np.ndarray) -> np.ndarray:
+        """Ascending Taylor coefficients (N, E, D) of each law's s(t) about the times ``at``
+        (N, E), of the polynomial piece that holds at the times ``within`` (N, E) (that piece's
+        polynomial continued to ``at``): s(at + x) = sum_p c_p x^p on it.  Before a law's start
+        its piece is the constant start, after its end the constant end."""
+        at, within = np.asarray(at, float), np.asarray(within, float)
+        N = at.shape[0]
+        D = self.coeffs.shape[2]
+        seg = np.maximum((within[:, :, None] >= self.starts[:, None, :]).sum(axis=2) - 1, 0)   # (N, E)
+        rows = np.arange(N)[:, None]
+        c = self.coeffs[rows, seg]                                       # about the piece's start
+        delta = at - self.starts[rows, seg]
+        shifted = np.zeros_like(c)
+        for p in range(D):                                               # Taylor shift by delta
+            for m in range(p, D):
+                shifted[..., p] += c[..., m] * math.comb(m, p) * delta ** (m - p)
+        before = within <= self.t0[:, None]
+        after = within >= self.t1[:, None]
+        const = np.zeros_like(shifted)
+        const[..., 0] = np.where(before, self.first[:, None, 0], self.last[:, None, 0])
+        return np.where((before | after)[..., None], const, shifted)
+
+    @property
+    def breaks(self) -> np.ndarray:
+        """Every law's breakpoints (N, K + 1) s: its pieces' starts and its end (padding inf)."""
+        return np.concatenate([self.starts, self.t1[:, None]], axis=1)
+
