@@ -68,7 +68,7 @@ def compare_laws_seconds(workers: int) -> float:
     from weld_robot.optimisation.compare_laws import CompareSettings, compare_laws
     from weld_robot.reports.optimisation import optimise
     from weld_robot.scenario import load_scenario
-    from weld_robot.task import PAPER_TASK
+    from weld_robot.scenario import PAPER_TASK
     cs = CompareSettings(scenario=load_scenario(PAPER_TASK), pop=50, gen=50, workers=workers, regimes=("fast",))
     with tempfile.TemporaryDirectory() as d:
         t = time.perf_counter()

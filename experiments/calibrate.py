@@ -1,50 +1,8 @@
-"""Calibrate a scenario's flexible structure (auto or a file) to its measurements (issue 20, "your
-robot, measured"): the modes of each tap-test recording identified (weld_robot.identification),
-its modal tables taken as they are, a few physical parameters fitted within their bounds
-(weld_robot.flex.fit: the ones measurements.fit names, else chosen by the misfit), held-out modes
-predicted.
+"""Calibrate a scenario's flexible structure to its measurements (issue 20): calibration.json,
+structure.yaml and calibrated_scenario.yaml.
 
-Writes OUT/calibration.json (per measured mode: measured, fitted or predicted, relative error,
-which parameter at a bound it depends on; the fitted parameters with their bounds; the pose of
-each measurement), OUT/structure.yaml (the calibrated structure file) and
-OUT/calibrated_scenario.yaml (the scenario naming it, every path absolute: run any other
-experiment with --scenario OUT/calibrated_scenario.yaml).
+`weld-robot calibrate` is the same command.
 """
-from __future__ import annotations
+from weld_robot.cli.commands.calibrate import main
 
-from pathlib import Path
-
-from weld_robot.cli.args import OneLineParser, add_task_arguments, fail, positive_int, scenario_of
-from weld_robot.evaluation.calibration import calibrate_task
-from weld_robot.reports.calibration import summary_lines, write_calibration
-from weld_robot.task import build_task
-
-
-def main(argv: list[str] | None = None) -> int:
-    ap = OneLineParser(prog="calibrate", description=__doc__)
-    add_task_arguments(ap)
-    ap.add_argument("--out", type=Path, default=Path("results/calibration"))
-    ap.add_argument("--starts", type=positive_int, default=4,
-                    help="least-squares starts: the structure's values, the bounds' centre, seeded draws (default 4)")
-    ap.add_argument("--seed", type=int, default=0, help="seed of the drawn starts (default 0)")
-    args = ap.parse_args(argv)
-    try:
-        task = build_task(scenario_of(args))
-        if task.scenario.measurements is None:
-            raise ValueError(f"{task.scenario.source}: measurements is missing: a calibration needs modal "
-                             "tables or recordings (weld_robot.scenario documents the section)")
-        cal = calibrate_task(task, starts=args.starts, seed=args.seed)
-        paths = write_calibration(cal, args.out)
-    except (ValueError, RuntimeError) as err:
-        return fail("calibrate", err)
-    print(f"fitted {len(cal.fit.parameters)} parameter(s), chosen by {cal.fit.chosen_by}, best of "
-          f"{cal.fit.starts} starts:")
-    for line in summary_lines(cal):
-        print(line)
-    for p in paths:
-        print(f"wrote {p}")
-    return 0
-
-
-if __name__ == "__main__":
-    raise SystemExit(main())
+raise SystemExit(main())

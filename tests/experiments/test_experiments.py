@@ -226,6 +226,9 @@ def test_compare_laws_small(tmp_path):
             best = fam["best_at_scheme_B_duration"]
             if best is not None:
                 assert abs(best["Ob1_s"] / reg["scheme_B"]["duration_s"] - 1) <= 0.01
+    # issue 24: the seam's time-optimal bound beside every front, inside the bracket the issue
+    # measured (Toppra without torques 0.643 s; the torque-scaled profile 1.398 s)
+    assert 0.643 < laws["time_optimal_bound"]["duration_s"] < 1.398
     at = reg["at_scheme_B"]
     assert at["synced_double_s"]["Ob1_s"] >= at["double_s"]["Ob1_s"]
     assert at["quintic"]["Ob1_s"] == pytest.approx(at["double_s"]["Ob1_s"])
@@ -233,6 +236,21 @@ def test_compare_laws_small(tmp_path):
     assert (tmp_path / "l" / "laws.png").stat().st_size > 10_000
     r = run("compare_laws.py", "--families", "synced_double_s", "--out", "bad", cwd=tmp_path)
     assert r.returncode == 2 and "double_s is needed" in r.stderr
+
+
+@pytest.mark.slow
+def test_compare_laws_robust_fronts(tmp_path):
+    """--uncertainty adds each family's robust front (NSGA-II on the worst case over the band) and
+    the verdict names the family that wins when the model is off."""
+    r = run("compare_laws.py", "--pop", "6", "--gen", "2", "--workers", "1", "--regimes", "fast",
+            "--families", "double_s", "zvd_double_s", "--uncertainty", "0.1", "--out", "l", cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    reg = json.loads((tmp_path / "l" / "laws.json").read_text())["regimes"]["fast"]
+    o = reg["objectives"]["residual"]
+    assert o["robust"]["band"] == 0.1 and set(o["robust"]["families"]) == {"double_s", "zvd_double_s"}
+    for fam, v in o["robust"]["families"].items():
+        assert len(v["front"]["F"]) > 0
+    assert "wins when the model is off" in reg["verdict"]
 
 
 def test_compare_quintic(tmp_path):

@@ -193,6 +193,8 @@ def test_a_failing_candidate_is_marked_and_its_batch_goes_on(tmp_path, monkeypat
     rows = list(csv.DictReader(open(tmp_path / "evaluations.csv")))
     failed = [row for row in rows if row["status"] != "ok"]
     assert failed and all(float(row["v_max"]) > 0.036 for row in failed)
+    # every scored row keeps its torch path error: the uncompensated sag, 3.6-7.5 mm along the arc
+    assert all(3.0 < float(row["path_error_max_mm"]) < 8.0 for row in rows if row["status"] == "ok")
     assert all(float(x[0]) <= 0.036 for x, g in zip(r["X"], r["G"]) if np.all(g <= 0))
 
 

@@ -1,17 +1,34 @@
-"""Command-line helpers shared by the experiment scripts."""
+"""Command-line helpers shared by the `weld-robot` commands (and so the experiment scripts)."""
 from __future__ import annotations
 
 import argparse
+import os
+import socket
 import sys
+from pathlib import Path
 
 import numpy as np
 
 
+class HelpFormatter(argparse.RawDescriptionHelpFormatter, argparse.ArgumentDefaultsHelpFormatter):
+    """The description as written; every option's default after its help (whose text gives the
+    unit).  Defaults of None or False (the help says what happens then) are not repeated."""
+
+    def _get_help_string(self, action: argparse.Action) -> str:
+        text = action.help or ""
+        if "%(default)" in text or action.default in (None, False, argparse.SUPPRESS) or action.required:
+            return text
+        if action.option_strings or action.nargs in (argparse.OPTIONAL, argparse.ZERO_OR_MORE):
+            return text + " (default: %(default)s)"
+        return text
+
+
 class OneLineParser(argparse.ArgumentParser):
-    """argparse that reports bad input as one line naming the value, exit status 2."""
+    """argparse that reports bad input as one line naming the value, exit status 2; --help shows
+    every default (:class:`HelpFormatter`)."""
 
     def __init__(self, *args, **kwargs) -> None:
-        kwargs.setdefault("formatter_class", argparse.RawDescriptionHelpFormatter)
+        kwargs.setdefault("formatter_class", HelpFormatter)
         super().__init__(*args, **kwargs)
 
     def error(self, message: str) -> None:  # noqa: D102
@@ -49,10 +66,130 @@ def fail(prog: str, err: Exception) -> int:
 
 def add_run_arguments(ap, pop: int = 50, gen: int = 50) -> None:
     """--pop, --gen, --seed, --workers: the NSGA-II run (default the paper's 50 x 50, seed 1, 2 workers)."""
-    ap.add_argument("--pop", type=positive_int, default=pop, help=f"population size (default {pop})")
-    ap.add_argument("--gen", type=positive_int, default=gen, help=f"generations (default {gen})")
-    ap.add_argument("--seed", type=int, default=1, help="random seed (default 1)")
-    ap.add_argument("--workers", type=positive_int, default=2, help="worker processes (default 2)")
+    ap.add_argument("--pop", type=positive_int, default=pop, help="population size, candidates")
+    ap.add_argument("--gen", type=positive_int, default=gen, help="generations")
+    ap.add_argument("--seed", type=int, default=1, help="random seed")
+    add_workers_argument(ap)
+
+
+def add_workers_argument(ap) -> None:
+    """--workers N: local worker processes (default 2)."""
+    ap.add_argument("--workers", type=positive_int, default=2, help="local worker processes")
+
+
+def add_scheduler_argument(ap) -> None:
+    """--scheduler ADDRESS: a Dask scheduler instead of the local pool (checked by check_scheduler)."""
+    ap.add_argument("--scheduler", default=None, metavar="ADDRESS",
+                    help="a Dask scheduler, tcp://host:port (default: the local process pool)")
+
+
+def add_out_argument(ap, default: str | None) -> None:
+    """--out FOLDER (required when ``default`` is None)."""
+    if default is None:
+        ap.add_argument("--out", type=Path, required=True, metavar="FOLDER", help="output folder")
+    else:
+        ap.add_argument("--out", type=Path, default=Path(default), metavar="FOLDER", help="output folder")
+
+
+def add_law_argument(ap) -> None:
+    """--law NAME: a family of timing laws (checked by :func:`check_law`)."""
+    from weld_robot.trajectory.families import LAWS
+    ap.add_argument("--law", default="double_s", help=f"the family of timing laws: one of {', '.join(LAWS)}")
+
+
+def check_law(ap, law: str) -> None:
+    """ap.error unless ``law`` is a family of weld_robot.trajectory.families."""
+    from weld_robot.trajectory.families import LAWS
+    if law not in LAWS:
+        ap.error(f"argument --law: {law!r} does not exist; choose one of {', '.join(LAWS)}")
+
+
+def check_out(out: str | Path) -> None:
+    """ValueError in one line unless ``out`` is a folder this process can write or create
+    (nothing is created: the nearest existing ancestor must be a writable folder)."""
+    out = Path(out)
+    if out.exists() and not out.is_dir():
+        raise ValueError(f"--out {out}: is an existing file, not a folder; give a folder to write into")
+    probe = out
+    while not probe.exists():
+        if probe.parent == probe:
+            break
+        probe = probe.parent
+    if probe.exists() and not probe.is_dir():
+        raise ValueError(f"--out {out}: {probe} is a file, so no folder can be made under it")
+    if not _writable(probe):
+        where = "" if probe == out else f" ({probe} is where it would be made)"
+        raise ValueError(f"--out {out}: the folder {probe} is not writable{where}; give a writable folder")
+
+
+def _writable(folder: Path) -> bool:
+    """Whether a file can be made in ``folder``: os.access, then a probe file (root ignores
+    permission bits, not a read-only file system)."""
+    if not os.access(folder, os.W_OK | os.X_OK):
+        return False
+    import tempfile
+    try:
+        fd, tmp = tempfile.mkstemp(prefix=".weld_robot_probe.", dir=folder)
+    except OSError:
+        return False
+    os.close(fd)
+    os.unlink(tmp)
+    return True
+
+
+def check_scheduler(address: str | None, timeout: float = 2.0) -> None:
+    """ValueError in one line unless a TCP connection to the Dask scheduler at ``address``
+    (tcp://host:port or host:port) opens within ``timeout`` s; None (the local pool) passes."""
+    if address is None:
+        return
+    hostport = address.split("://", 1)[-1].rstrip("/")
+    host, sep, port = hostport.rpartition(":")
+    if not sep or not host or not port.isdigit():
+        raise ValueError(f"--scheduler {address}: give tcp://host:port, e.g. tcp://127.0.0.1:8786")
+    try:
+        socket.create_connection((host.strip("[]"), int(port)), timeout=timeout).close()
+    except OSError as err:
+        reason = err.strerror or type(err).__name__.lower()
+        raise ValueError(f"--scheduler {address}: no Dask scheduler answers there within {timeout:g} s "
+                         f"({reason}); start one (dask scheduler) or leave --scheduler out for the "
+                         "local pool") from None
+
+
+def check_before_work(ap, args) -> None:
+    """Every check of the common arguments (--out, --scheduler) before any work: ap.error in one
+    line, exit status 2, nothing created."""
+    try:
+        if getattr(args, "out", None) is not None:
+            check_out(args.out)
+        check_scheduler(getattr(args, "scheduler", None))
+    except ValueError as err:
+        ap.error(str(err))
+
+
+def add_scheme_arguments(ap) -> None:
+    """--scheme A|B|C, --schemes FILE and --vmax/--amax/--jmax: a plan given as a scheme of an
+    optimisation or by its limits along the seam (resolved by :func:`scheme_limits`)."""
+    ap.add_argument("--scheme", choices=["A", "B", "C"], default=None,
+                    help="A least time, B least vibration, C least energy (or give --vmax, --amax, --jmax)")
+    ap.add_argument("--schemes", type=Path, default=None, metavar="FILE",
+                    help="an optimisation's schemes.json (default: Table 6 for the paper's tasks)")
+    for name, what in (("vmax", "v_max along the seam, m/s"), ("amax", "a_max along the seam, m/s^2"),
+                       ("jmax", "j_max along the seam, m/s^3")):
+        ap.add_argument(f"--{name}", type=positive_float, default=None, help=f"{what} (instead of --scheme)")
+
+
+def read_scheme(ap, schemes: Path, name: str) -> tuple[float, float, float]:
+    """(v_max, a_max, j_max) of scheme ``name`` in an optimisation's schemes.json (ap.error in
+    one line for a missing or malformed file)."""
+    import json
+    if not schemes.is_file():
+        ap.error(f"argument --schemes: {schemes} does not exist")
+    try:
+        s = json.loads(schemes.read_text())[name]
+        return s["v_max_m_s"], s["a_max_m_s2"], s["j_max_m_s3"]
+    except (ValueError, KeyError, TypeError, UnicodeDecodeError):
+        ap.error(f"argument --schemes: {schemes} has no scheme {name} with v_max_m_s, a_max_m_s2 and "
+                 "j_max_m_s3 (an optimisation's schemes.json is expected)")
 
 
 def add_task_arguments(ap) -> None:
@@ -60,9 +197,10 @@ def add_task_arguments(ap) -> None:
     from weld_robot.scenario import TASKS
     g = ap.add_mutually_exclusive_group()
     g.add_argument("--task", choices=list(TASKS), default=None,
-                   help="a task of the paper: reconstructed (default; our arm's arc from P_0 to P_f) "
-                        "or paper-length (the same circle for Table 6's 0.2913 m)")
-    g.add_argument("--scenario", default=None, help="a scenario file (README.md: the schema)")
+                   help="a task of the paper: reconstructed (our arm's arc from P_0 to P_f) "
+                        "or paper-length (the same circle for Table 6's 0.2913 m); default reconstructed")
+    g.add_argument("--scenario", default=None, metavar="FILE",
+                   help="a scenario file (README.md: the schema); default the --task")
     ap.add_argument("--set", action="append", default=None, metavar="KEY=VALUE",
                     help="override a field of the scenario, e.g. --set limits.torque=[25,12,7.1,16,3,5] "
                          "(repeatable; checked like the file)")
@@ -97,11 +235,22 @@ def scenario_of(args):
     return load_scenario(scenario_file(args), overrides_of(args) or None)
 
 
+def add_compensation_arguments(ap) -> None:
+    """--compensate none|static and --plan-stiffness-scale K: the deflection compensation
+    (CandidateEvaluator.compensated)."""
+    ap.add_argument("--compensate", choices=["none", "static"], default="none",
+                    help="static: command the seam minus the torch's predicted gravity sag, so that it lands on the "
+                         "seam (the motion's own deflection and ringing are left: a structure-aware law reduces them)")
+    ap.add_argument("--plan-stiffness-scale", type=positive_float, default=1.0, metavar="K",
+                    help="plan the compensation on the structure's stiffness times K, evaluate on the nominal "
+                         "(what a model K times too stiff leaves), dimensionless")
+
+
 def add_bounds_arguments(ap) -> None:
     """--lower V A J / --upper V A J: the optimisation's bounds (default the scenario's)."""
     for side in ("lower", "upper"):
         ap.add_argument(f"--{side}", type=positive_float, nargs=3, default=None, metavar=("V", "A", "J"),
-                        help=f"{side} bounds of v_max (m/s), a_max (m/s^2), j_max (m/s^3); default the scenario's")
+                        help=f"{side} bounds of v_max m/s, a_max m/s^2, j_max m/s^3; default the scenario's")
 
 
 def bounds_of(args) -> dict:

@@ -19,8 +19,13 @@ from weld_robot.along_path.time_optimal import TimeOptimalBound, time_optimal_bo
 from weld_robot.systems.diagrams import (build_candidate_diagram, build_reference_diagram,
                                          log_end_time, simulate)
 from weld_robot.task import Task, build_task
+from weld_robot.trajectory.corrected import CorrectedPath
 from weld_robot.trajectory.families import ModesAlongPath, family, make_law
 from weld_robot.trajectory.profiles import PiecewiseProfile
+
+
+#: deflection compensation modes (CandidateEvaluator.compensated)
+COMPENSATION = ("none", "static")
 
 
 @dc.dataclass(frozen=True)
@@ -81,13 +86,71 @@ class CandidateEvaluator:
         self.limits = self.task.limits
         self.flex_model = FlexModel(self.dyn, self.task.structure)
         try:
-            self.tables: PathTables = path_tables(
-                self.dyn, self.path, self.q_start, self.flex_model, grid=settings.grid,
-                flex_grid=settings.flex_grid, flex_step=settings.flex_step, modes=settings.modes,
-                stepped=settings.stepped)
+            self.tables: PathTables = self._tables_on(self.path)
         except ValueError as err:
             raise ValueError(f"{self.scenario.source}: {err}") from None
         check_followable(self.task, self.tables)
+        self.compensation: dict = {"mode": "none"}
+
+    def _tables_on(self, path) -> PathTables:
+        s = self.settings
+        return path_tables(self.dyn, path, self.q_start, self.flex_model, grid=s.grid, flex_grid=s.flex_grid,
+                           flex_step=s.flex_step, modes=s.modes, stepped=s.stepped)
+
+    def compensated(self, mode: str = "static", plan_stiffness_scale: float = 1.0, iterations: int = 8,
+                    tol: float = 1e-7) -> "CandidateEvaluator":
+        """This evaluator commanding the seam corrected for the torch's predicted static gravity sag
+        (``mode`` "static"; "none": this evaluator), so that the sagging torch lands on the seam.
+
+        The sag depends on the pose, which the correction changes: the correction c is iterated to
+        the fixed point c = sag(seam - c) / plan_stiffness_scale (the sag a structure
+        ``plan_stiffness_scale`` times as stiff predicts: every stiffness scaled, the static
+        deflection divides by it) until it changes by less than ``tol`` (m or rad).  The new
+        evaluator's rigid tables, limits (Eq 58) and structure are those of the corrected path;
+        its metrics' path error is measured against the seam.  ``compensation`` reports the mode,
+        the iterations, the last change and the static error left (with the nominal model)."""
+        if mode not in COMPENSATION:
+            raise ValueError(f"compensation {mode!r}: choose one of {', '.join(COMPENSATION)}")
+        if not (np.isfinite(plan_stiffness_scale) and plan_stiffness_scale > 0):
+            raise ValueError(f"plan_stiffness_scale = {plan_stiffness_scale} must be a finite number > 0")
+        if mode == "none":
+            return self
+        seam = self.path.seam if isinstance(self.path, CorrectedPath) else self.path
+        s = self.tables.flex.s
+        c = self.tables.flex.static_full / plan_stiffness_scale
+        changes = []
+        for _ in range(iterations):
+            path = CorrectedPath(seam, s, c)
+            try:
+                tables = self._tables_on(path)
+            except ValueError as err:
+                raise ValueError(f"{self.scenario.source}: the compensated path: {err}") from None
+            sag = tables.flex.static_full
+            change = float(np.abs(sag / plan_stiffness_scale - c).max())
+            changes.append(change)
+            if change < tol:
+                break
+            c = sag / plan_stiffness_scale
+        left = sag - c                                   # the static error left on the nominal model
+        other = copy.copy(self)
+        other.path, other.tables = path, tables
+        other.q_start = tables.rigid.q[0]             # the reference diagram starts on the corrected path
+        check_followable(self.task, tables)
+        other.compensation = {
+            "mode": mode, "plan_stiffness_scale": plan_stiffness_scale, "iterations": len(changes),
+            "last_change": changes[-1], "converged": changes[-1] < tol,
+            "static_error_left_max_mm": float(np.linalg.norm(left[:, :3], axis=1).max() * 1e3),
+            "static_error_left_max_mrad": float(np.linalg.norm(left[:, 3:], axis=1).max() * 1e3),
+            "corrected_sag_mm": {"start": float(np.linalg.norm(sag[0, :3]) * 1e3), "middle": float(np.linalg.norm(sag[len(s) // 2, :3]) * 1e3),
+                       "end": float(np.linalg.norm(sag[-1, :3]) * 1e3)},
+            "definition": "the commanded torch path is the seam minus the predicted static gravity sag of the "
+                          "torch at the commanded pose (fixed point), the sag computed with the structure's stiffness "
+                          "times plan_stiffness_scale; the path error is measured on the nominal model"}
+        return other
+
+    def correction(self, s) -> np.ndarray | None:
+        """The correction (..., 6) [m; rad] commanded at arc lengths s (None: none)."""
+        return self.path.correction(s) if isinstance(self.path, CorrectedPath) else None
 
     def _variant(self, settings: EvaluatorSettings, reduced, hold: float) -> "CandidateEvaluator":
         """This evaluator's task on re-tabulated structure tables (a new object)."""
@@ -175,7 +238,7 @@ class CandidateEvaluator:
 
     def score(self, record: CandidateRecord) -> Metrics:
         """Objectives, constraints and vibration metrics of a record (this task's limits)."""
-        return score(record, self.limits)
+        return score(record, self.limits, self.correction(record.s))
 
 
 def check_followable(task: Task, tables: PathTables) -> None:

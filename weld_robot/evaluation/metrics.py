@@ -48,11 +48,12 @@ class Metrics:
     settled_within_hold: bool | None = None
     settling_tolerance_mm: float | None = None
     hold_s: float | None = None
+    path_error: dict = dc.field(default_factory=dict)   # the torch path error, weld_robot.evaluation.path_error
 
     def as_dict(self) -> dict:
-        """The metrics by name (the keys of candidate.json); fields without a value (no hold
-        simulated) are left out."""
-        out = {f.name: getattr(self, f.name) for f in dc.fields(self)}
+        """The metrics by name (the keys of candidate.json; the path error's keys at the top
+        level); fields without a value (no hold simulated) are left out."""
+        out = {f.name: getattr(self, f.name) for f in dc.fields(self) if f.name != "path_error"} | self.path_error
         if self.hold_s is None:
             for name in RESIDUAL_FIELDS:
                 out.pop(name)
@@ -71,7 +72,7 @@ class Metrics:
     def value(self, name: str) -> float:
         """The metric called ``name`` (a field of this class); ValueError for one this candidate
         does not have (the residual without a hold)."""
-        v = getattr(self, name)
+        v = self.path_error[name] if name in self.path_error else getattr(self, name)
         if v is None:
             raise ValueError(f"metric {name} needs the hold after the stop, which was not simulated")
         return v
@@ -95,6 +96,7 @@ VIBRATION: dict[str, VibrationObjective] = {o.name: o for o in (
     VibrationObjective("eq57", "Ob3_mm", False, "Ob3, Eq 57 (mm + rad)"),
     VibrationObjective("cruise", "cruise_vibration_rms_mm", False, "cruise vibration RMS (mm)"),
     VibrationObjective("residual", "residual_rms_mm", True, "residual vibration RMS (mm)"),
+    VibrationObjective("path_error", "path_error_max_mm", False, "torch path error, max over the weld (mm)"),
 )}
 
 

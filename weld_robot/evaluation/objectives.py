@@ -24,6 +24,7 @@ from __future__ import annotations
 import numpy as np
 
 from weld_robot.evaluation.metrics import COMPONENTS, CONSTRAINTS, Metrics
+from weld_robot.evaluation.path_error import path_error
 from weld_robot.evaluation.record import CandidateRecord
 from weld_robot.evaluation.weld_quality import weld_quality
 from weld_robot.task import JointLimits
@@ -46,8 +47,10 @@ def eq57_rms(eps: np.ndarray, t: np.ndarray, duration: float) -> np.ndarray:
     return np.sqrt(np.trapezoid((eps - np.trapezoid(eps, t, axis=0) / duration) ** 2, t, axis=0) / duration)
 
 
-def score(record: CandidateRecord, limits: JointLimits) -> Metrics:
-    """Objectives, constraints and vibration metrics of a candidate's record."""
+def score(record: CandidateRecord, limits: JointLimits, correction: np.ndarray | None = None) -> Metrics:
+    """Objectives, constraints, vibration metrics and the torch path error of a candidate's
+    record; ``correction`` (m, 6) [m; rad]: the deflection the plan compensated at each sample
+    (None: none)."""
     T = record.duration
     t = record.t
     during = t <= T + 1e-9
@@ -93,4 +96,7 @@ def score(record: CandidateRecord, limits: JointLimits) -> Metrics:
         "peak_motor_torque_Nm": np.max(np.abs(record.motor_torque[during]), axis=0),
     }
     out |= weld_quality(t, eps[:, :3], record.torch_quasi_static[:, :3] * 1e3, T, record.cruise, end=record.end)
+    c = np.zeros_like(record.torch_total) if correction is None else correction
+    out["path_error"] = path_error(t, record.torch_total, record.torch_vibration, record.torch_quasi_static, c,
+                                   T, record.cruise)
     return Metrics(**out)

@@ -35,6 +35,8 @@ from weld_robot.scenario import Scenario
 from weld_robot.trajectory.families import DURATION, FAMILIES
 
 COMPARED = ("double_s", "synced_double_s", "zv_double_s", "zvd_double_s", "quintic")
+#: also allowed (--families): the robust law, 1-3 s to build each, so not compared by default
+ALLOWED = COMPARED + ("synced2_double_s", "robust_double_s")
 METRICS = ("cruise", "residual")
 FAST = ((0.05, 0.1, 1.0), (0.4, 4.0, 40.0))          # m/s, m/s^2, m/s^3: reaches the arm's limits
 WINDOW = 0.01                                        # +- 1 % of scheme B's duration
@@ -52,11 +54,12 @@ class CompareSettings:
     workers: int = 2
     families: tuple = COMPARED
     regimes: tuple = ("paper", "fast")
+    uncertainty: float = 0.0       # > 0: also each family's robust front (worst case over +-this frequency error)
 
     def __post_init__(self) -> None:
-        bad = [f for f in self.families if f not in COMPARED]
+        bad = [f for f in self.families if f not in ALLOWED]
         if bad or "double_s" not in self.families:
-            raise ValueError(f"families {list(self.families)}: each must be one of {', '.join(COMPARED)}, "
+            raise ValueError(f"families {list(self.families)}: each must be one of {', '.join(ALLOWED)}, "
                              "and double_s is needed (scheme B and the verdict's baseline)")
         bad = [r for r in self.regimes if r not in ("paper", "fast")]
         if bad or not self.regimes:
@@ -163,6 +166,8 @@ def compare_laws(cs: CompareSettings, out_dir: str | Path, log=print,
                                       "guard_measured": measured,
                                       "frame": {"ideal": frame.ideal, "nadir": frame.nadir},
                                       "families": fams}
+            if cs.uncertainty:
+                reg["objectives"][vib]["robust"] = _robust_fronts(cs, vib, bounds, settings, runs, T_B, optimise, log)
         # every family at B, on the last objective's evaluator (the residual's: it simulates the hold)
         reg["scheme_B"]["evaluator"] = dc.asdict(settings)
         reg["at_scheme_B"] = at_scheme_b(base.with_settings(settings), cs.families, x_B)
@@ -170,6 +175,28 @@ def compare_laws(cs: CompareSettings, out_dir: str | Path, log=print,
         result["regimes"][regime] = reg
         log(reg["verdict"])
     return result
+
+
+def _robust_fronts(cs: CompareSettings, vib: str, bounds: dict, settings, runs: Path, T_B: float,
+                   optimise, log) -> dict:
+    """Each family's robust front: NSGA-II on the worst case of ``vib`` over +-cs.uncertainty
+    frequency error (the nominal run's fidelity), on one frame of (time, log10 worst vibration)."""
+    problems = prepare_problems(cs.scenario, laws=cs.families, vibration=vib, settings=settings,
+                                uncertainty=cs.uncertainty, **bounds)
+    out, results = {"band": cs.uncertainty, "families": {}}, {}
+    for fam, p in zip(cs.families, problems):
+        log(f"{vib}, robust over +-{cs.uncertainty:.0%}: {fam}")
+        results[fam] = optimise(RunSettings(p, pop=cs.pop, gen=cs.gen, seed=cs.seed, workers=cs.workers),
+                                runs / f"{fam}-{vib}-robust")
+    frame = common_frame([r["frame"] for r in results.values()])
+    frame_log = ObjectiveFrame((frame.ideal[0], _log(frame.ideal[2])), (frame.nadir[0], _log(frame.nadir[2])))
+    for fam, r in results.items():
+        X, F = _front(r)
+        out["families"][fam] = {"front": {"x": X.tolist(), "F": F.tolist()},
+                                "hypervolume_time_log_vibration": (frame_log.hypervolume(np.c_[F[:, 0], _log(F[:, 2])])
+                                                                   if len(F) else 0.0),
+                                "best_at_scheme_B_duration": _best_in_window(r, T_B)}
+    return out
 
 
 def verdict(regime: str, reg: dict) -> str:
@@ -199,4 +226,12 @@ def verdict(regime: str, reg: dict) -> str:
                         + ", ".join(f"{f} {fams[f]['hypervolume']:.3f}" for f in fams)
                         + ", of (time, log vibration) "
                         + ", ".join(f"{f} {fams[f]['hypervolume_time_log_vibration']:.3f}" for f in fams) + ".")
+        robust = reg["objectives"][vib].get("robust")
+        if robust:
+            rb = {f: v["best_at_scheme_B_duration"] for f, v in robust["families"].items()}
+            ranked = sorted((v["vibration_mm"], f) for f, v in rb.items() if v is not None)
+            if ranked:
+                text.append(f"With the model's frequencies off by up to +-{robust['band']:.0%}, the least worst-case "
+                            f"{vib} within +-1 % of B's duration: " + ", ".join(f"{f} {v * 1e3:.3g} um" for v, f in ranked)
+                            + f" ({ranked[0][1]} wins when the model is off).")
     return " ".join(text)

@@ -17,9 +17,10 @@ from typing import Callable
 
 import numpy as np
 
-from weld_robot.evaluation.evaluator import CandidateEvaluator, EvaluatorSettings
+from weld_robot.evaluation.evaluator import COMPENSATION, CandidateEvaluator, EvaluatorSettings
 from weld_robot.evaluation.fidelity import choose_settings, corner_laws, nyquist_step
 from weld_robot.evaluation.metrics import objective_names, vibration_objective
+from weld_robot.evaluation.robustness import frequency_errors
 from weld_robot.scenario import PAPER_TASK, Scenario, load_scenario
 from weld_robot.systems.config import SimulationConfig, load_simulation_config
 from weld_robot.trajectory.families import DURATION, family
@@ -42,6 +43,9 @@ class ProblemConfig:
     upper: tuple[float, ...]
     scenario_sha256: str
     guard: dict = dc.field(default_factory=dict, compare=False)
+    compensate: str = "none"          # deflection compensation (CandidateEvaluator.compensated)
+    plan_stiffness_scale: float = 1.0  # the compensation planned on the structure's stiffness times this
+    uncertainty: float = 0.0          # robust objective: the vibration's worst case over +-this frequency error (0: nominal)
 
     @property
     def hold(self) -> float:
@@ -63,8 +67,9 @@ class ProblemConfig:
         return np.array(self.lower), np.array(self.upper)
 
     def evaluator(self) -> CandidateEvaluator:
-        """An evaluator of this problem (its settings and hold); builds the path tables."""
-        return CandidateEvaluator(self.scenario, self.simulation, self.settings, hold=self.hold)
+        """An evaluator of this problem (its settings, hold and compensation); builds the path tables."""
+        ev = CandidateEvaluator(self.scenario, self.simulation, self.settings, hold=self.hold)
+        return ev.compensated(self.compensate, self.plan_stiffness_scale)
 
     def identity(self) -> dict:
         """What makes two problems the same, as plain values: the scenario's digest (its file, its
@@ -72,7 +77,9 @@ class ProblemConfig:
         fidelity settings and the hold."""
         return {"scenario": self.scenario.source, "scenario_sha256": self.scenario_sha256,
                 "lower": list(self.lower), "upper": list(self.upper), "law": self.law,
-                "vibration": self.vibration, "settings": dc.asdict(self.settings), "hold_s": self.hold}
+                "vibration": self.vibration, "settings": dc.asdict(self.settings), "hold_s": self.hold,
+                "compensate": self.compensate, "plan_stiffness_scale": self.plan_stiffness_scale,
+                "uncertainty": self.uncertainty}
 
     def with_settings(self, settings: EvaluatorSettings) -> "ProblemConfig":
         """The same problem on other fidelity settings (a new config)."""
@@ -106,10 +113,12 @@ def _bounds(scenario: Scenario, law: str, lower, upper) -> tuple[tuple, tuple]:
 def prepare_problems(scenario: str | Path | Scenario = PAPER_TASK, *, laws=("double_s",),
                      vibration: str = "eq57", lower=None, upper=None, overrides: dict | None = None,
                      simulation: SimulationConfig | None = None, settings: EvaluatorSettings | None = None,
-                     log: Callable[[str], None] | None = None) -> list[ProblemConfig]:
+                     log: Callable[[str], None] | None = None, compensate: str = "none",
+                     plan_stiffness_scale: float = 1.0, uncertainty: float = 0.0) -> list[ProblemConfig]:
     """The problems of several law families on one scenario, bounds and vibration objective,
     sharing one fidelity setting: the step guard's choice at all their bounds' corners
-    (:func:`weld_robot.evaluation.fidelity.choose_settings`), or ``settings`` when given.
+    (:func:`weld_robot.evaluation.fidelity.choose_settings`, on the compensated plan when
+    ``compensate`` is not "none"), or ``settings`` when given.
 
     Raises:
         ValueError: a bad scenario, law, objective or bounds (one line naming it), before any
@@ -123,11 +132,21 @@ def prepare_problems(scenario: str | Path | Scenario = PAPER_TASK, *, laws=("dou
     objective = vibration_objective(vibration)
     for law in laws:
         family(law)
+    if compensate not in COMPENSATION:
+        raise ValueError(f"compensate = {compensate!r}: choose one of {', '.join(COMPENSATION)}")
+    if not (np.isfinite(plan_stiffness_scale) and plan_stiffness_scale > 0):
+        raise ValueError(f"plan_stiffness_scale = {plan_stiffness_scale} must be a finite number > 0")
+    if uncertainty:
+        frequency_errors(uncertainty)                       # ValueError for a bad band
+        if vibration == "eq57":
+            raise ValueError("uncertainty: the robust objective is the worst case of cruise, residual or path_error; "
+                             "give --vibration cruise|residual|path_error")
     bounds = {law: _bounds(s, law, lower, upper) for law in laws}
     guard: dict = {}
     if settings is None:
         hold = sim.hold if objective.needs_hold else 0.0
-        ev = CandidateEvaluator(s, sim, EvaluatorSettings(log_every=1), hold=hold)
+        ev = CandidateEvaluator(s, sim, EvaluatorSettings(log_every=1), hold=hold).compensated(
+            compensate, plan_stiffness_scale)
         corners = [law for name in laws for law in corner_laws(ev, *bounds[name], name)]
         settings, measured = choose_settings(ev, corners, keys=tuple(objective_names(vibration)))
         guard = {"measured_worst_change": measured, "nyquist_step_s": nyquist_step(ev)}
@@ -135,7 +154,8 @@ def prepare_problems(scenario: str | Path | Scenario = PAPER_TASK, *, laws=("dou
             log(f"fast diagram: {settings.describe()}; the guard measured " + ", ".join(f"{k}: {v:.2%}" for k, v in measured.items())
                 + f" (no piece above {guard['nyquist_step_s'] * 1e3:.1f} ms, the first mode's Nyquist limit)")
     digest = s.digest()
-    return [ProblemConfig(s, sim, settings, law, vibration, *bounds[law], digest, guard) for law in laws]
+    return [ProblemConfig(s, sim, settings, law, vibration, *bounds[law], digest, guard, compensate,
+                          float(plan_stiffness_scale), float(uncertainty)) for law in laws]
 
 
 def prepare_problem(scenario: str | Path | Scenario = PAPER_TASK, *, law: str = "double_s", **kwargs

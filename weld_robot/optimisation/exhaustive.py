@@ -10,12 +10,14 @@ import heapq
 import io
 import itertools
 import json
+import sys
 import time
 from pathlib import Path
 from typing import Callable
 
 import numpy as np
 from pymoo.util.nds.non_dominated_sorting import find_non_dominated
+from tqdm import tqdm
 
 from weld_robot.atomic import write_atomic
 from weld_robot.optimisation.config import ProblemConfig, same_problem
@@ -67,6 +69,13 @@ def greedy_subset(F: np.ndarray, frame: ObjectiveFrame, k: int) -> tuple[np.ndar
     return np.array(chosen), frame.hypervolume(F[chosen])
 
 
+def progress_bar(total: int, done: int = 0) -> tqdm:
+    """A tqdm bar over the grid's points on stderr, shown only when stderr is a terminal (the
+    printed log lines stay the record)."""
+    return tqdm(total=total, initial=done, unit="point", desc="grid", file=sys.stderr,
+                disable=not sys.stderr.isatty(), leave=False, dynamic_ncols=True)
+
+
 def exhaustive_front(problem: ProblemConfig, n: int, out_dir: str | Path, workers: int = 2,
                      scheduler: str | None = None, batch: int = 25,
                      log: Callable[[str], None] = print) -> dict:
@@ -94,13 +103,14 @@ def exhaustive_front(problem: ProblemConfig, n: int, out_dir: str | Path, worker
         frame = ObjectiveFrame(tuple(saved["ideal"]), tuple(saved["nadir"]))
         log(f"resuming the grid after {done}/{m} points in {out_dir}")
     t0, first = time.perf_counter(), done
-    with BatchRunner(problem, workers, scheduler, batch) as runner:
+    with BatchRunner(problem, workers, scheduler, batch) as runner, progress_bar(m, done) as bar:
         if not done:
             frame = objective_frame(runner, problem)
         while done < m:
             stop = min(m, done + CHUNK)
             for k, r in enumerate(runner(X[done:stop]), start=done):
                 F[k], G[k], status[k] = r["F"], r["G"], r["status"]
+            bar.update(stop - done)
             done = stop
             buf = io.BytesIO()
             np.savez(buf, key=key, done=done, F=F[:done], G=G[:done], status=status[:done].astype(str),

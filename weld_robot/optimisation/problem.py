@@ -18,18 +18,22 @@ import numpy as np
 from pymoo.core.problem import Problem
 
 from weld_robot.evaluation.evaluator import CandidateEvaluator
+from weld_robot.evaluation.robustness import frequency_errors, scaled_evaluators
 from weld_robot.evaluation.metrics import CONSTRAINTS, Metrics
 from weld_robot.optimisation.config import ProblemConfig
 
 FAILED_F = 1e6           # objective value given to a failed candidate
+#: the torch path error kept with every evaluation (evaluations.csv), beside the objectives
+PATH_ERROR_COLUMNS = ("path_error_max_mm", "path_error_max_mrad")
 
 _EVALUATORS: dict = {}   # per process: (scenario digest, settings, hold) -> CandidateEvaluator
+_SCALED: dict = {}       # per process: the same and the band -> the scaled structures' evaluators
 
 
 def worker_evaluator(problem: ProblemConfig) -> CandidateEvaluator:
     """The evaluator of this process for ``problem``, built once per scenario, setting and hold
     (no Drake object crosses a process boundary: each worker builds its own path tables)."""
-    key = (problem.scenario_sha256, problem.settings, problem.hold)
+    key = (problem.scenario_sha256, problem.settings, problem.hold, problem.compensate, problem.plan_stiffness_scale)
     if key not in _EVALUATORS:
         _EVALUATORS[key] = problem.evaluator()
     return _EVALUATORS[key]
@@ -58,16 +62,42 @@ def evaluate_rows(problem: ProblemConfig, X: np.ndarray) -> list[dict]:
                 out[k] = _scored(problem, ev.score(rec))
             except (ValueError, RuntimeError, np.linalg.LinAlgError) as err:
                 out[k] = _failed(err)
+        if problem.uncertainty:
+            _worst_over_band(problem, ev, laws, rows, out)
     return out
+
+
+def _worst_over_band(problem: ProblemConfig, ev: CandidateEvaluator, laws: list, rows: list[int],
+                     out: list[dict]) -> None:
+    """The robust objective: replace each scored row's vibration objective by its worst case over
+    the structure with its frequencies off by up to +-``problem.uncertainty`` (the same batch on
+    each scaled structure; weld_robot.evaluation.robustness)."""
+    key = (problem.scenario_sha256, problem.settings, problem.hold, problem.compensate,
+           problem.plan_stiffness_scale, problem.uncertainty)
+    if key not in _SCALED:
+        _SCALED[key] = [e for e, err in zip(scaled_evaluators(ev, frequency_errors(problem.uncertainty)),
+                                            frequency_errors(problem.uncertainty)) if err != 0]
+    metric = problem.objectives[2]
+    for scaled in _SCALED[key]:
+        for k, rec in zip(rows, scaled.simulate(laws)):
+            if out[k]["status"] != "ok":
+                continue
+            try:
+                rec.check_finite()
+                out[k]["F"][2] = max(out[k]["F"][2], scaled.score(rec).value(metric))
+            except (ValueError, RuntimeError) as err:
+                out[k] = _failed(err)
 
 
 def _scored(problem: ProblemConfig, m: Metrics) -> dict:
     return {"F": np.array([m.value(name) for name in problem.objectives]),
-            "G": m.constraint_vector(), "status": "ok"}
+            "G": m.constraint_vector(), "status": "ok",
+            "path_error": np.array([m.path_error[k] for k in PATH_ERROR_COLUMNS])}
 
 
 def _failed(err: Exception) -> dict:
-    return {"F": np.full(3, FAILED_F), "G": np.ones(len(CONSTRAINTS)), "status": f"failed: {err}"}
+    return {"F": np.full(3, FAILED_F), "G": np.ones(len(CONSTRAINTS)), "status": f"failed: {err}",
+            "path_error": np.full(len(PATH_ERROR_COLUMNS), np.nan)}
 
 
 class WeldTrajectoryProblem(Problem):
@@ -86,6 +116,7 @@ class WeldTrajectoryProblem(Problem):
         out["F"] = np.array([r["F"] for r in results])
         out["G"] = np.array([r["G"] for r in results])
         out["status"] = np.array([r["status"] for r in results], dtype=object)
+        out["path_error"] = np.array([r.get("path_error", np.full(len(PATH_ERROR_COLUMNS), np.nan)) for r in results])
 
     def __getstate__(self):
         state = self.__dict__.copy()

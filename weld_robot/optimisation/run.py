@@ -61,8 +61,10 @@ def check_resumable(state: dict, run: RunSettings, ckpt: Path) -> None:
 
 def evaluation_rows(block: dict) -> list[dict]:
     """One dict per individual (generation, X, F, G, status) of a generation's block of arrays."""
-    return [{"generation": block["generation"], "X": x, "F": f, "G": g, "status": st}
-            for x, f, g, st in zip(block["X"], block["F"], block["G"], block["status"])]
+    extra = block.get("path_error")
+    extra = [None] * len(block["X"]) if extra is None else extra
+    return [{"generation": block["generation"], "X": x, "F": f, "G": g, "status": st, "path_error": e}
+            for x, f, g, st, e in zip(block["X"], block["F"], block["G"], block["status"], extra)]
 
 
 def run_optimisation(run: RunSettings, out_dir: str | Path, log: Callable[[str], None] = print,
@@ -119,7 +121,8 @@ def run_optimisation(run: RunSettings, out_dir: str | Path, log: Callable[[str],
             # kept as one block of arrays so that the checkpoint stays quick to write
             off = algorithm.off
             blocks.append({"generation": done, "X": off.get("X"), "F": off.get("F"), "G": off.get("G"),
-                           "status": [str(st) if st else "ok" for st in off.get("status")]})
+                           "status": [str(st) if st else "ok" for st in off.get("status")],
+                           "path_error": off.get("path_error")})
             evaluations += evaluation_rows(blocks[-1])
             blob = pickle.dumps({"algorithm": algorithm, "history": history, "blocks": blocks,
                                  "frame": frame, "key": key, "n_eval": algorithm.evaluator.n_eval})

@@ -10,6 +10,7 @@ import numpy as np
 from pydrake.math import RotationMatrix
 
 from weld_robot.evaluation.evaluator import CandidateEvaluator, EvaluatorSettings
+from weld_robot.evaluation.fidelity import piece_settings
 from weld_robot.along_path.rigid import joint_trajectory
 from weld_robot.reports.files import write_csv, write_json
 
@@ -17,25 +18,39 @@ RATES_HZ = (100.0, 1000.0)
 
 
 def export_plan(scenario, law_name: str, limits: tuple, rate: float, out_dir: str | Path,
-                duration: float | None = None, settings: EvaluatorSettings = EvaluatorSettings()) -> dict:
+                duration: float | None = None, settings: EvaluatorSettings = EvaluatorSettings(),
+                allow_infeasible: bool = False, compensate: str = "none", plan_stiffness_scale: float = 1.0) -> dict:
     """Evaluate the plan with the structure stepped at 1/rate, and write the three files.
+
+    A plan that breaks a limit of Eq 58 is refused before anything is written, unless
+    ``allow_infeasible``; plan.json says whether it is feasible and which constraint binds.
 
     Samples are at k / rate, k = 0 ... ceil(T rate): the last one, at or just after the duration
     T, holds the end pose at rest (the law's end values).
 
     The elastic deviation is the torch's total elastic displacement (the static sag of the pose
     and the motion's vibration) that the fast diagram predicts; the joint trajectory is the
-    seam's IK (tabulated, cubic Hermite between grid points) timed by the law.
+    IK of the commanded path (tabulated, cubic Hermite between grid points) timed by the law: the
+    seam, or with ``compensate`` "static" the seam minus the predicted sag
+    (:meth:`CandidateEvaluator.compensated`, ``plan_stiffness_scale`` as there).  plan.json gives
+    the compensation, the torch path error predicted without and with it and the sag at the seam's
+    ends; torch.csv the commanded pose, the predicted deviation and the predicted path error.
 
     Raises:
-        ValueError: a rate outside 100 Hz - 1 kHz, a bad scenario or law.
+        ValueError: a rate outside 100 Hz - 1 kHz, a bad scenario or law, an infeasible plan
+            (naming its binding constraint) without ``allow_infeasible``.
     """
     if not (RATES_HZ[0] <= rate <= RATES_HZ[1]):
         raise ValueError(f"rate = {rate} Hz is outside {RATES_HZ[0]:g}-{RATES_HZ[1]:g} Hz")
     h = 1.0 / rate
-    ev = CandidateEvaluator(scenario, settings=dc.replace(settings, flex_step=h, log_every=1))
+    plain = CandidateEvaluator(scenario, settings=piece_settings(settings, h))      # sampled at k h
+    ev = plain.compensated(compensate, plan_stiffness_scale)
     law = ev.law(law_name, *limits, duration)
     metrics, rec = ev.evaluate(law)
+    before = metrics if ev is plain else plain.evaluate(plain.law(law_name, *limits, duration))[0]
+    if not metrics.feasible and not allow_infeasible:
+        raise ValueError(f"the plan breaks Eq 58's limits: {metrics.binding()}; nothing written "
+                         "(slower limits, or --allow-infeasible to write it marked infeasible)")
     T = law.duration
     t = np.arange(int(np.ceil(T / h - 1e-9)) + 1) * h         # a constant rate; the last sample at or
     s, sd, sdd, _ = law.evaluate(t)                          # after T holds the end at rest
@@ -48,11 +63,12 @@ def export_plan(scenario, law_name: str, limits: tuple, rate: float, out_dir: st
               (np.r_[tk, a, b, c] for tk, a, b, c in zip(t, q, qd, qdd)))
     p, R, _, _ = ev.path.evaluate(s, sd, sdd)
     dev = np.array([np.interp(t, rec.t, rec.torch_total[:, k]) for k in range(3)]).T
+    err = p + dev - plain.path.position(s)                   # predicted torch position minus the seam's
     quat = np.array([RotationMatrix(Rk).ToQuaternion().wxyz() for Rk in R])
     flip = np.r_[1.0, np.sign(np.einsum("ij,ij->i", quat[1:], quat[:-1]))]   # one hemisphere, no jumps
     quat *= np.cumprod(np.where(flip == 0, 1.0, flip))[:, None]
-    write_csv(out_dir / "torch.csv", ["t", "x", "y", "z", "qw", "qx", "qy", "qz", "dx", "dy", "dz"],
-              (np.r_[tk, pk, qk, dk] for tk, pk, qk, dk in zip(t, p, quat, dev)))
+    write_csv(out_dir / "torch.csv", ["t", "x", "y", "z", "qw", "qx", "qy", "qz", "dx", "dy", "dz", "ex", "ey", "ez"],
+              (np.r_[tk, pk, qk, dk, ek] for tk, pk, qk, dk, ek in zip(t, p, quat, dev, err)))
     task = ev.task
     plan = {
         "scenario": str(ev.scenario.source), "scenario_sha256": ev.scenario.digest(),
@@ -63,9 +79,15 @@ def export_plan(scenario, law_name: str, limits: tuple, rate: float, out_dir: st
                          "velocity_rad_s": task.limits.velocity, "acceleration_rad_s2": task.limits.acceleration,
                          "torque_motor_Nm": task.limits.torque},
         "objectives": metrics.as_dict(),
+        "feasible_under_eq58": bool(metrics.feasible), "binding_constraint": metrics.binding(),
+        "compensation": ev.compensation,
+        "torch_path_error": {"without_compensation": before.path_error, "with_this_plan": metrics.path_error},
+        "sag_at_seam_ends_mm": {"start": float(np.linalg.norm(plain.tables.flex.static_full[0, :3]) * 1e3),
+                                "end": float(np.linalg.norm(plain.tables.flex.static_full[-1, :3]) * 1e3)},
         "files": {"trajectory.csv": "t s; q rad, qd rad/s, qdd rad/s^2 per joint",
-                  "torch.csv": "t s; planned torch position x, y, z m and attitude quaternion (w, x, y, z), "
-                               "world frame; predicted elastic deviation dx, dy, dz m (static sag and vibration)"},
+                  "torch.csv": "t s; commanded torch position x, y, z m and attitude quaternion (w, x, y, z), "
+                               "world frame; predicted elastic deviation dx, dy, dz m (static sag and vibration); "
+                               "predicted torch path error ex, ey, ez m (predicted position minus the seam's)"},
     }
     write_json(plan, out_dir / "plan.json")
     return plan

@@ -10,7 +10,8 @@ from weld_robot.optimisation.compare_laws import METRICS
 from weld_robot.reports.files import write_json
 from weld_robot.reports.plotting import plt, save
 
-COLOURS = {"double_s": "C0", "synced_double_s": "C3", "zv_double_s": "C2", "zvd_double_s": "C1", "quintic": "C4"}
+COLOURS = {"double_s": "C0", "synced_double_s": "C3", "zv_double_s": "C2", "zvd_double_s": "C1", "quintic": "C4",
+           "synced2_double_s": "C5", "robust_double_s": "C6"}
 
 
 def plot_laws(result: dict, path: Path) -> None:
@@ -25,6 +26,12 @@ def plot_laws(result: dict, path: Path) -> None:
                 F = np.array(v["front"]["F"]).reshape(-1, 3)
                 order = np.argsort(F[:, 0])
                 ax.plot(F[order, 0], F[order, 2] * 1e3, marker=".", ls="", color=COLOURS.get(fam), label=fam)
+            robust = reg["objectives"][vib].get("robust")
+            for fam, v in (robust or {}).get("families", {}).items():
+                F = np.array(v["front"]["F"]).reshape(-1, 3)
+                order = np.argsort(F[:, 0])
+                ax.plot(F[order, 0], F[order, 2] * 1e3, ls="--", lw=1, color=COLOURS.get(fam),
+                        label=f"{fam}, worst over +-{robust['band']:.0%}")
             ax.axvline(reg["scheme_B"]["duration_s"], color="0.5", ls="--", lw=0.8, label="scheme B's duration")
             if "time_optimal_bound" in result:
                 bound = result["time_optimal_bound"]["duration_s"]

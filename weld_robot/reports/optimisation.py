@@ -9,6 +9,7 @@ import numpy as np
 from weld_robot import paper
 from weld_robot.evaluation.evaluator import CandidateEvaluator
 from weld_robot.evaluation.metrics import CONSTRAINTS, VIBRATION, objective_names
+from weld_robot.optimisation.problem import PATH_ERROR_COLUMNS
 from weld_robot.optimisation.algorithms import ALGORITHM_NAMES
 from weld_robot.optimisation.frame import HV_REFERENCE, ObjectiveFrame
 from weld_robot.optimisation.run import RunSettings, run_optimisation
@@ -28,9 +29,11 @@ def write_generation(out_dir: Path, state: dict, variables: list[str], objective
               ([h[c] for c in HISTORY_COLUMNS] + [" ".join(f"{x:.6g}" for x in frame.ideal),
                                                   " ".join(f"{x:.6g}" for x in frame.nadir), HV_REFERENCE]
                for h in state["history"]))
+    blank = [float("nan")] * len(PATH_ERROR_COLUMNS)
     write_csv(out_dir / "evaluations.csv",
-              ["generation", *variables, *objectives, *[f"g_{c}" for c in CONSTRAINTS], "status"],
-              ([e["generation"], *e["X"], *e["F"], *e["G"], e["status"]] for e in state["evaluations"]))
+              ["generation", *variables, *objectives, *[f"g_{c}" for c in CONSTRAINTS], *PATH_ERROR_COLUMNS, "status"],
+              ([e["generation"], *e["X"], *e["F"], *e["G"],
+                *(blank if e.get("path_error") is None else e["path_error"]), e["status"]] for e in state["evaluations"]))
 
 
 def optimise(run: RunSettings, out_dir: str | Path, log=print) -> dict:

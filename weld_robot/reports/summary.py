@@ -48,7 +48,7 @@ def _feasible(s: dict) -> str:
     return "feasible under Eq 58" if s["feasible"] else f"INFEASIBLE under Eq 58 ({s['binding_constraint']})"
 
 
-def _conclusions(modal: dict, tasks: dict, compare: dict) -> list[str]:
+def _conclusions(modal: dict, tasks: dict, compare: dict, on_seam: dict | None = None) -> list[str]:
     """What a welding engineer reads first: the schemes, how fast against the bound, the fast
     regime's quoted point, and at which poses the frequencies hold."""
     first = next(iter(tasks.values()))
@@ -78,12 +78,45 @@ def _conclusions(modal: dict, tasks: dict, compare: dict) -> list[str]:
                      f"{_feasible(d)}; the mode-synchronised dual-S at the same limits takes {s_['duration_s']:.3f} s, "
                      f"cruise {s_['cruise_vibration_rms_mm'] * 1e3:.3g} µm, residual {s_['residual_rms_mm'] * 1e3:.3g} µm, "
                      f"{_feasible(s_)}.  Nearest limit of the dual-S: {d['binding_constraint']}.")
+    if on_seam is not None and "scheme B" in on_seam["errors"]:
+        rows = on_seam["errors"]["scheme B"]
+        lines.append(f"- **Is the torch on the seam?** Uncompensated, the torch hangs {rows['none']['path_error_max_mm']:.2f} mm "
+                     f"off the seam at scheme B (the structure's gravity sag, first mode ≈ 6 Hz: g/ω² ≈ 5–7 mm), while Eq 57 "
+                     f"counts micrometres.  Commanding the seam minus the predicted sag leaves "
+                     f"{rows['static']['path_error_max_mm'] * 1e3:.3g} µm; planned with a 20 % stiffness error it leaves "
+                     + " and ".join(f"{rows[m]['max_over_uncompensated']:.0%}" for m in rows if m.startswith("static, plan"))
+                     + " of the sag.")
     f_path = np.asarray(modal["frequencies_along_path"]["frequencies_hz"])[:, 0]
     lines += [f"- **Frequencies and poses.** Table 4's {modal['paired_modes'][0]['model_hz']:.3f} Hz first mode holds at "
               f"Table 4's test pose θ = [0, 90°, 0, 0, 0, 0]; along the welding arc the arm is posed differently and its "
               f"first mode runs {f_path.max():.2f} → {f_path.min():.2f} Hz, which is what the timing sees.",
               f"- **Eq 57** adds millimetres and radians (Table 6 does); below it is split into translation (mm) and "
               "rotation (mrad) as well.", ""]
+    return lines
+
+
+def _on_seam(on_seam: dict | None) -> list[str]:
+    """Is the torch on the seam: the path error table, without and with compensation."""
+    if on_seam is None:
+        return []
+    modes = list(next(iter(on_seam["errors"].values())))
+    lines = ["## Is the torch on the seam? Path error and deflection compensation (beyond the paper)", "",
+             "The torch path error is the torch's pose minus the seam's at the same arc length (the static gravity "
+             "sag, the quasi-static response to the accelerations and the ringing), its position part's maximum over "
+             "the weld (the constant-speed phase) in mm; `static` commands the seam minus the predicted sag "
+             "(iterated to a fixed point at the commanded pose); `plan stiffness ×K` plans that correction on a "
+             "structure K times as stiff and evaluates it on the nominal one (a 20 % model error).  "
+             "Definitions: `weld_robot/evaluation/path_error.py`.", "",
+             "| point | " + " | ".join(modes) + " | Eq 58 |", "|---|" + "---|" * (len(modes) + 1)]
+    for name, rows in on_seam["errors"].items():
+        cells = [f"{rows[m]['path_error_max_mm']:.3g} mm ({rows[m]['max_over_uncompensated']:.1%})" for m in modes]
+        lines.append(f"| {name} | " + " | ".join(cells) + f" | {'feasible' if rows['static']['feasible'] else 'INFEASIBLE'} |")
+    comp = on_seam["compensation"]["static"]
+    lines += ["", f"The static compensation converged in {comp['iterations']} iterations (last change "
+              f"{comp['last_change']:.1e} m); the sag it removes is {comp['corrected_sag_mm']['start']:.2f} mm at the seam's start, "
+              f"{comp['corrected_sag_mm']['middle']:.2f} mm mid-way and {comp['corrected_sag_mm']['end']:.2f} mm at its end.  What is left "
+              "where the arm moves fast is the ringing, which no static correction removes: a structure-aware law "
+              "does (below).", "", "![path error](path_error/path_error.png)", ""]
     return lines
 
 
@@ -160,7 +193,7 @@ def _structure_aware(compare: dict, laws: dict | None) -> list[str]:
 
 
 def write_summary(out_dir: Path, modal: dict, tasks: dict, compare: dict, tracking: dict, run: dict,
-                  exhaustive: dict | None = None, laws: dict | None = None) -> Path:
+                  exhaustive: dict | None = None, laws: dict | None = None, on_seam: dict | None = None) -> Path:
     """summary.md; ``tasks`` maps a task name to its model summary, schemes and Table 6 limits;
     ``exhaustive`` the grid's summary and the run held to it (None: no grid); ``laws`` the
     families' comparison (None: not run)."""
@@ -168,8 +201,9 @@ def write_summary(out_dir: Path, modal: dict, tasks: dict, compare: dict, tracki
              f"Generated by `experiments/reproduce_paper.py` (population {run['pop']}, "
              f"{run['gen']} generations, seed {run['seed']}, {run['workers']} workers; {run['evaluations']} "
              f"evaluations on both tasks in {run['seconds']:.0f} s).", ""]
-    lines += _conclusions(modal, tasks, compare)
+    lines += _conclusions(modal, tasks, compare, on_seam)
     lines += ["![arm](arm_poses.png)", ""]
+    lines += _on_seam(on_seam)
     lines += _table4(modal)
     lines += _table6(tasks)
     lines += _exhaustive(exhaustive, run)

@@ -20,17 +20,50 @@ class IKError(ValueError):
     """The requested pose is unreachable, or reachable only outside the joint limits."""
 
 
+def package_xml_of(model_file: str | Path) -> Path | None:
+    """The package.xml of the package ``model_file`` belongs to: the nearest one in its folder or
+    a parent folder, or None."""
+    for folder in Path(model_file).resolve().parents:
+        if (folder / "package.xml").is_file():
+            return folder / "package.xml"
+    return None
+
+
+def model_parser(plant: MultibodyPlant, model_file: str | Path) -> Parser:
+    """A Parser for ``plant`` that resolves the model's ``package://`` URIs through Drake's
+    PackageMap: the model's own package.xml (:func:`package_xml_of`) is added unless a package of
+    its name is known already.  Every model loader here (the arm's plant, the animation's) uses it.
+
+    Raises:
+        ValueError: a package.xml without a <name>, or not XML.
+    """
+    import xml.etree.ElementTree as ET
+    parser = Parser(plant)
+    xml = package_xml_of(model_file)
+    if xml is not None:
+        try:
+            name = (ET.parse(xml).getroot().findtext("name") or "").strip()
+        except ET.ParseError as err:
+            raise ValueError(f"{xml}: not a package.xml ({err}); it names the package of {model_file}") from None
+        if not name:
+            raise ValueError(f"{xml}: no <name>: the package of {model_file} cannot be resolved")
+        if not parser.package_map().Contains(name):
+            parser.package_map().AddPackageXml(str(xml))
+    return parser
+
+
 def load_arm_plant(model_file: str | Path, plant: MultibodyPlant | None = None,
                    gravity: float | None = None) -> MultibodyPlant:
-    """Parse ``model_file`` into ``plant`` (a new continuous plant if None), weld any free root
-    body to the world, give every unactuated 1-DOF joint an actuator (URDFs without
-    transmissions have none), set |g| if given, and finalise.
+    """Parse ``model_file`` into ``plant`` (a new continuous plant if None; ``package://`` URIs
+    resolved by :func:`model_parser`), weld any free root body to the world, give every
+    unactuated 1-DOF joint an actuator (URDFs without transmissions have none), set |g| if given,
+    and finalise.
     """
     model_file = Path(model_file)
     if not model_file.is_file():
         raise ValueError(f"model file {model_file} does not exist")
     plant = MultibodyPlant(0.0) if plant is None else plant
-    (instance,) = Parser(plant).AddModels(str(model_file))[:1]
+    (instance,) = model_parser(plant, model_file).AddModels(str(model_file))[:1]
     children = {int(plant.get_joint(j).child_body().index()) for j in plant.GetJointIndices(instance)}
     for b in plant.GetBodyIndices(instance):
         if int(b) not in children:

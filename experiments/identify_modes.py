@@ -1,0 +1,8 @@
+"""Identify the modes of a tap test at the torch (issue 20): modes.json and psd.png from a CSV
+recording t,ax,ay,az.
+
+`weld-robot identify` is the same command.
+"""
+from weld_robot.cli.commands.identify import main
+
+raise SystemExit(main())

@@ -1,0 +1,99 @@
+"""The torch path error and the static deflection compensation, against independent computations:
+forward kinematics of the commanded joints plus the full model's static deflection, a closed-form
+record, and the sag a stiffness error leaves."""
+import numpy as np
+import pytest
+
+from weld_robot.evaluation.path_error import path_error
+
+SCHEME_B = (0.0445, 0.0376, 0.0454)
+
+
+@pytest.fixture(scope="module")
+def compensated(evaluator):
+    return evaluator.compensated("static")
+
+
+def test_the_metric_on_a_record_with_known_parts():
+    """A record whose sag, quasi-static and oscillating parts are given in closed form: the max,
+    RMS and end of the position error over the cruise window are those of their sum, in mm, and
+    the orientation is reported apart in mrad."""
+    t = np.linspace(0.0, 2.0, 2001)
+    sag = np.zeros((len(t), 6)); sag[:, 2] = -5e-3; sag[:, 4] = 1e-3            # 5 mm down, 1 mrad
+    quasi = np.zeros((len(t), 6)); quasi[:, 0] = 1e-4
+    osc = np.zeros((len(t), 6)); osc[:, 0] = 3e-5 * np.sin(2 * np.pi * 6 * t)
+    vib = quasi + osc
+    out = path_error(t, sag + vib, vib, quasi, np.zeros_like(sag), 2.0, (0.5, 1.5))
+    w = (t >= 0.5) & (t <= 1.5)
+    norm = np.hypot(1e-4 + osc[w, 0], 5e-3) * 1e3
+    assert out["path_error_max_mm"] == pytest.approx(norm.max(), rel=1e-9)
+    assert out["path_error_rms_mm"] == pytest.approx(np.sqrt(np.trapezoid(norm ** 2, t[w]) / 1.0), rel=1e-9)
+    assert out["path_error_end_mm"] == pytest.approx(np.hypot(1e-4 + osc[-1, 0], 5e-3) * 1e3, rel=1e-9)
+    assert out["path_error_max_mrad"] == pytest.approx(1.0, rel=1e-12)
+    assert out["path_error_static_max_mm"] == pytest.approx(5.0, rel=1e-12)
+    assert out["path_error_oscillation_max_mm"] == pytest.approx(3e-2 * np.abs(np.sin(2 * np.pi * 6 * t[w])).max(), rel=1e-9)
+
+
+def test_the_compensated_torch_lands_on_the_seam(evaluator, compensated):
+    """At the tables' grid points: forward kinematics of the compensated joints q(s) (the plant's
+    own) plus the full 132-DOF model's static deflection there (solved again here) is the seam's
+    pose, to well under 1 % of the sag the uncompensated torch has."""
+    ev, evc = evaluator, compensated
+    rigid, flex = evc.tables.rigid, evc.tables.flex
+    sag0 = np.linalg.norm(ev.tables.flex.static_full[:, :3], axis=1)
+    ctx = evc.dyn.plant.CreateDefaultContext()
+    worst = 0.0
+    for k, s in enumerate(flex.s[::5]):
+        q = np.array([np.interp(s, rigid.s, rigid.q[:, j]) for j in range(evc.dyn.n)])
+        S = evc.flex_model.matrices(q)
+        u = np.linalg.solve(S.K, S.M @ evc.flex_model.gravity_field())
+        d = S.torch_map @ u
+        evc.dyn.set_state(ctx, q)
+        p = evc.dyn.arm.pose(ctx).translation() + d[:3]
+        worst = max(worst, float(np.linalg.norm(p - ev.path.position(np.array(s)))))
+    assert worst < 5e-3 * sag0.min()                      # < 0.5 % of the smallest sag (3.6 mm)
+    assert evc.compensation["converged"] and evc.compensation["iterations"] <= 6
+
+
+def test_static_compensation_leaves_a_small_fraction_of_the_error_at_scheme_B(evaluator, compensated):
+    """Issue 19's target on the fast diagram: the maximum torch position error over the weld with
+    static compensation is at most 2 % of the uncompensated (what is left is the motion's
+    quasi-static deflection and ringing, micrometres), and the compensated plan stays feasible."""
+    law = evaluator.law("double_s", *SCHEME_B)
+    m0, _ = evaluator.evaluate(law)
+    m1, _ = compensated.evaluate(compensated.law("double_s", *SCHEME_B))
+    assert m0.path_error["path_error_max_mm"] > 3.0                     # the sag: millimetres
+    assert m1.path_error["path_error_max_mm"] <= 0.02 * m0.path_error["path_error_max_mm"]
+    assert m1.feasible and m1.Ob1_s == m0.Ob1_s
+
+
+@pytest.mark.parametrize("scale", [0.8, 1.2])
+def test_a_wrong_stiffness_leaves_its_share_of_the_sag(evaluator, scale):
+    """Planned with the structure K times as stiff, the plan corrects sag / K: the torch is left
+    |1 - 1/K| of the sag off the seam (25 % at 0.8, 17 % at 1.2), within the pose dependence."""
+    evc = evaluator.compensated("static", scale)
+    law = evc.law("double_s", *SCHEME_B)
+    m0, _ = evaluator.evaluate(evaluator.law("double_s", *SCHEME_B))
+    m1, _ = evc.evaluate(law)
+    ratio = m1.path_error["path_error_static_max_mm"] / m0.path_error["path_error_static_max_mm"]
+    assert ratio == pytest.approx(abs(1 - 1 / scale), rel=0.05)
+
+
+def test_bad_compensation_is_refused(evaluator):
+    with pytest.raises(ValueError, match="compensation 'dynamic': choose one of none, static"):
+        evaluator.compensated("dynamic")
+    with pytest.raises(ValueError, match="plan_stiffness_scale = 0 must be a finite number > 0"):
+        evaluator.compensated("static", 0)
+
+
+@pytest.mark.slow
+def test_the_reference_diagram_confirms_the_compensation(evaluator, compensated):
+    """The full reference diagram (CLIK on the commanded path, plant, 132-DOF structure, Newmark
+    0.5 ms) at scheme-B-like limits: uncompensated, its torch path error is the fast diagram's
+    within 0.5 %; compensated, it keeps at most 2 % of it (issue 19's targets: measured 0.03 %)."""
+    law = evaluator.law("double_s", *SCHEME_B)
+    fast, _ = evaluator.evaluate(law)
+    ref, _ = evaluator.evaluate(law, reference=True)
+    assert fast.path_error["path_error_max_mm"] == pytest.approx(ref.path_error["path_error_max_mm"], rel=0.005)
+    ref_c, _ = compensated.evaluate(compensated.law("double_s", *SCHEME_B), reference=True)
+    assert ref_c.path_error["path_error_max_mm"] <= 0.02 * ref.path_error["path_error_max_mm"]

@@ -1,0 +1,71 @@
+"""Watch the weld: a Meshcat replay of a candidate with the planned arc, the torch trace and the
+motion-induced elastic displacement of every beam (parallelogram links included) magnified K times.
+
+Writes OUT/weld.html (Meshcat's standalone recording: opens offline in a browser) and
+OUT/scheme_vs_quintic.png (torch displacement of the candidate and of a quintic of the same
+duration, same axes).  Schemes come from --schemes (an optimisation's schemes.json; default
+results/paper/optimize/schemes.json when it exists) or else Table 6.
+"""
+from __future__ import annotations
+
+import time
+from pathlib import Path
+
+from weld_robot import paper
+from weld_robot.cli.args import (OneLineParser, add_compensation_arguments, add_law_argument, add_out_argument,
+                                 add_task_arguments,
+                                 check_before_work, check_law, fail, positive_float, read_scheme, scenario_of)
+
+DEFAULT_SCHEMES = Path("results/paper/optimize/schemes.json")
+
+
+def main(argv: list[str] | None = None, prog: str = "animate") -> int:
+    """Record the replay and the side-by-side figure; the exit status."""
+    ap = OneLineParser(prog=prog, description=__doc__)
+    ap.add_argument("--scheme", choices=["A", "B", "C"], default=None,
+                    help="A least time, B least vibration, C least energy; default B")
+    ap.add_argument("--vmax", type=positive_float, default=None, help="v_max along the seam, m/s")
+    ap.add_argument("--amax", type=positive_float, default=None, help="a_max along the seam, m/s^2")
+    ap.add_argument("--jmax", type=positive_float, default=None, help="j_max along the seam, m/s^3")
+    add_law_argument(ap)
+    ap.add_argument("--magnify", type=positive_float, default=None,
+                    help="magnification of the elastic displacement, times; default: ~3 cm peak on screen")
+    ap.add_argument("--schemes", type=Path, default=DEFAULT_SCHEMES,
+                    help="an optimisation's schemes.json (Table 6 when it does not exist)")
+    ap.add_argument("--live", action="store_true", help="print the live Meshcat URL and wait 10 s")
+    add_compensation_arguments(ap)
+    add_out_argument(ap, "results/animate")
+    add_task_arguments(ap)
+    args = ap.parse_args(argv)
+    check_law(ap, args.law)
+    limits = (args.vmax, args.amax, args.jmax)
+    if any(x is not None for x in limits) and args.scheme:
+        ap.error("give either --scheme or --vmax/--amax/--jmax")
+    name = args.scheme or ("custom" if any(x is not None for x in limits) else "B")
+    if name != "custom":
+        if args.schemes.is_file():
+            limits, source = read_scheme(ap, args.schemes, name), str(args.schemes)
+        else:
+            p = paper.TABLE6[name]
+            limits, source = (p["v_max"], p["a_max"], p["j_max"]), "Table 6"
+        name = f"scheme {name} ({source})"
+    elif None in limits:
+        ap.error("--vmax, --amax and --jmax go together")
+    check_before_work(ap, args)
+    from weld_robot.evaluation.evaluator import CandidateEvaluator
+    from weld_robot.reports.animation import default_magnification, plot_side_by_side, record_weld
+    from weld_robot.trajectory.profiles import Quintic
+    try:
+        ev = CandidateEvaluator(scenario_of(args)).compensated(args.compensate, args.plan_stiffness_scale)
+        law = ev.law(args.law, *limits)
+        k = args.magnify or default_magnification(ev, law)
+        r = record_weld(ev, law, k, args.out / "weld.html", title=f"{name}, {args.law}")
+        plot_side_by_side(ev, {name: law, "quintic, same duration": Quintic(0.0, ev.length, law.duration)},
+                          args.out / "scheme_vs_quintic.png")
+    except (ValueError, RuntimeError) as err:
+        return fail(prog, err)
+    if args.live:
+        print(f"live Meshcat: {r['url']} (open it now; closing in 10 s)")
+        time.sleep(10)
+    print(f"{r['title']}: wrote {r['html']} and {args.out / 'scheme_vs_quintic.png'}")
+    return 0

@@ -1,0 +1,20 @@
+"""Graphviz of the candidate diagram (fast and reference) and of their subsystems.
+
+Writes OUT/<name>.dot always and OUT/<name>.svg where Graphviz's `dot` is installed.
+"""
+from __future__ import annotations
+
+from weld_robot.cli.args import OneLineParser, add_out_argument, check_before_work
+
+
+def main(argv: list[str] | None = None, prog: str = "render_diagrams") -> int:
+    """Render the diagrams and print the files written; the exit status."""
+    ap = OneLineParser(prog=prog, description=__doc__)
+    add_out_argument(ap, "diagrams")
+    args = ap.parse_args(argv)
+    check_before_work(ap, args)
+    from weld_robot.evaluation.evaluator import CandidateEvaluator
+    from weld_robot.reports.graphviz import render_candidate_diagrams
+    for p in render_candidate_diagrams(CandidateEvaluator(), args.out):
+        print(p)
+    return 0

@@ -1,0 +1,64 @@
+"""Export a chosen plan for a controller: the trajectory at a fixed rate, the planned torch pose
+with the predicted elastic deviation, and a summary (issue: any arm, any seam).
+
+The plan is a scheme of an optimisation (--scheme A|B|C from --schemes schemes.json; for the
+paper's tasks Table 6 when no file is given) or explicit limits (--vmax --amax --jmax).  Writes
+OUT/trajectory.csv (t, q1..qn, qd1..qdn, qdd1..qddn), OUT/torch.csv
+(t, x, y, z, qw, qx, qy, qz, dx, dy, dz) and OUT/plan.json (limits, objectives, scenario hash,
+feasible_under_eq58 and the binding constraint).  A plan that breaks a limit of Eq 58 is refused,
+naming the constraint, unless --allow-infeasible.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+from weld_robot import paper
+from weld_robot.cli.args import (OneLineParser, add_compensation_arguments, add_law_argument, add_out_argument,
+                                 add_scheme_arguments, add_task_arguments, check_before_work, check_law, fail, positive_float,
+                                 read_scheme, scenario_file, scenario_of)
+from weld_robot.scenario import TASKS
+
+
+def main(argv: list[str] | None = None, prog: str = "export_plan") -> int:
+    """Evaluate the plan and write its three files; the exit status."""
+    ap = OneLineParser(prog=prog, description=__doc__)
+    add_task_arguments(ap)
+    add_scheme_arguments(ap)
+    add_law_argument(ap)
+    ap.add_argument("--rate", type=positive_float, required=True, help="sample rate, Hz, 100 to 1000")
+    ap.add_argument("--allow-infeasible", action="store_true",
+                    help="write a plan that breaks a limit of Eq 58 (plan.json marks it)")
+    add_compensation_arguments(ap)
+    add_out_argument(ap, None)
+    args = ap.parse_args(argv)
+    check_law(ap, args.law)
+    explicit = (args.vmax, args.amax, args.jmax)
+    if args.scheme is not None and any(x is not None for x in explicit):
+        ap.error("give either --scheme or --vmax/--amax/--jmax")
+    if args.scheme is None and None in explicit:
+        ap.error("give --scheme A|B|C, or all of --vmax, --amax and --jmax")
+    scenario = scenario_file(args)
+    if args.scheme is not None:
+        if args.schemes is not None:
+            explicit = read_scheme(ap, args.schemes, args.scheme)
+        elif Path(scenario).resolve() in {p.resolve() for p in TASKS.values()}:
+            p = paper.TABLE6[args.scheme]
+            explicit = (p["v_max"], p["a_max"], p["j_max"])
+        else:
+            ap.error("argument --scheme: this scenario's schemes come from its optimisation: give --schemes FILE")
+    check_before_work(ap, args)
+    from weld_robot.reports.export import export_plan
+    try:
+        plan = export_plan(scenario_of(args), args.law, explicit, args.rate, args.out,
+                           allow_infeasible=args.allow_infeasible, compensate=args.compensate,
+                           plan_stiffness_scale=args.plan_stiffness_scale)
+    except (ValueError, RuntimeError) as err:
+        return fail(prog, err)
+    m = plan["objectives"]
+    print(f"{args.law} over {plan['seam_length_m']:.4f} m: T = {plan['duration_s']:.3f} s, {plan['samples']} samples at "
+          f"{args.rate:g} Hz, energy {m['Ob2_J']:.2f} J, Ob3 {m['Ob3_mm']:.3g} mm, feasible {m['feasible']}"
+          + ("" if m["feasible"] else f" ({plan['binding_constraint']})")
+          + f"; torch path error max {plan['torch_path_error']['without_compensation']['path_error_max_mm']:.3g} mm "
+          f"without compensation, {plan['torch_path_error']['with_this_plan']['path_error_max_mm']:.3g} mm with "
+          f"{args.compensate}; wrote {args.out / 'trajectory.csv'}, torch.csv, plan.json")
+    return 0

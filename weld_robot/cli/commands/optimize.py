@@ -1,0 +1,94 @@
+"""NSGA-II over (v_max, a_max, j_max) of the dual-S timing (paper Sec 4.5, 5.1-5.2, Fig 11, Table 6).
+
+Paper settings by default: population 50, 50 generations, SBX and PM with eta = 20, the dual-S and
+Eq 57.  --law picks another family (synced_double_s, synced2_double_s, zv_double_s, zvd_double_s:
+the same three limits; quintic: its duration, bounded by the dual-S's durations at the bounds'
+corners) and --vibration another vibration objective (cruise: the oscillation through the
+constant-speed phase; residual: after the stop).  --algorithm sms-emoa keeps, beyond the paper,
+the population that adds the most hypervolume (SMS-EMOA, the same operators) instead of NSGA-II's
+crowding distance.  The fast diagram's step and reduction are
+chosen for the problem by the step-halving guard at its bounds' corners (printed, fidelity.json).  The population
+is simulated in batches, in a local process pool (--workers) or on a Dask cluster (--scheduler
+tcp://host:port).  A checkpoint is written after every generation: run again with the same --out to
+resume.  Writes OUT/pareto.csv, schemes.json, history.csv, evaluations.csv, frame.json,
+fig11_pareto.png, hypervolume.png; with --exhaustive GRID_DIR (from exhaustive_front.py) also
+exhaustive.json and the grid front overlaid in Fig 11.
+"""
+from __future__ import annotations
+
+import dataclasses as dc
+from pathlib import Path
+
+from weld_robot.cli.args import (OneLineParser, add_bounds_arguments, add_compensation_arguments, add_out_argument,
+                                 add_run_arguments,
+                                 add_scheduler_argument, add_task_arguments, bounds_of, check_before_work, fail,
+                                 positive_float, positive_int, scenario_of)
+from weld_robot.evaluation.metrics import VIBRATION
+from weld_robot.optimisation.algorithms import ALGORITHMS
+from weld_robot.trajectory.families import OPTIMISABLE
+
+
+def main(argv: list[str] | None = None, prog: str = "optimize_trajectory") -> int:
+    """Run the optimisation and write its files; the exit status."""
+    ap = OneLineParser(prog=prog, description=__doc__)
+    add_run_arguments(ap)
+    ap.add_argument("--batch", type=positive_int, default=None,
+                    help="candidates per batch (default: the population split over the workers)")
+    add_scheduler_argument(ap)
+    ap.add_argument("--algorithm", default="nsga2", choices=ALGORITHMS,
+                    help="nsga2 (the paper's) or sms-emoa (keeps the most hypervolume)")
+    ap.add_argument("--law", default="double_s", choices=OPTIMISABLE, help="the family of timing laws")
+    ap.add_argument("--vibration", default="eq57", choices=list(VIBRATION),
+                    help="the vibration objective: eq57 (mm + rad), cruise or residual (mm RMS), path_error "
+                         "(the torch's largest distance from the seam over the weld, mm)")
+    add_compensation_arguments(ap)
+    ap.add_argument("--uncertainty", type=positive_float, default=None, metavar="BAND",
+                    help="robust objective: the vibration's worst case with the model's frequencies off by up to "
+                         "+-BAND (0.1: 10 %%; 5 points, the same batch on each); cruise, residual or path_error")
+    add_task_arguments(ap)
+    add_bounds_arguments(ap)
+    ap.add_argument("--exhaustive", type=Path, default=None, metavar="GRID_DIR",
+                    help="a folder written by exhaustive_front.py for the same problem: report the "
+                         "front's hypervolume as a fraction of the grid front's (exhaustive.json) "
+                         "and overlay the two in Fig 11")
+    add_out_argument(ap, "results/optimize")
+    args = ap.parse_args(argv)
+    check_before_work(ap, args)
+    from weld_robot.optimisation.config import prepare_problem
+    from weld_robot.optimisation.run import RunSettings
+    from weld_robot.reports.exhaustive import check_same_problem, write_front_quality
+    from weld_robot.reports.files import write_json
+    from weld_robot.reports.optimisation import optimisation_outputs, optimise
+    try:
+        problem = prepare_problem(scenario_of(args), law=args.law, vibration=args.vibration, **bounds_of(args),
+                                  compensate=args.compensate, plan_stiffness_scale=args.plan_stiffness_scale,
+                                  uncertainty=args.uncertainty or 0.0,
+                                  log=print)                    # a bad scenario is refused before the run
+        if args.exhaustive is not None:
+            check_same_problem(args.exhaustive, problem)       # refused before the run
+        run = RunSettings(problem, pop=args.pop, gen=args.gen, seed=args.seed, workers=args.workers,
+                          scheduler=args.scheduler, batch=args.batch, algorithm=args.algorithm)
+        res = optimise(run, args.out)
+        write_json({"settings": dc.asdict(problem.settings), **problem.guard, "objectives": problem.objectives,
+                    "compensate": problem.compensate, "plan_stiffness_scale": problem.plan_stiffness_scale,
+                    "uncertainty": problem.uncertainty},
+                   args.out / "fidelity.json")
+        quality = (None if args.exhaustive is None
+                   else write_front_quality(res, args.exhaustive, args.out, problem.vibration))
+        schemes = optimisation_outputs(res, problem.evaluator(), args.out, problem.law, problem.vibration,
+                                       overlay=None if quality is None else quality["front"])
+    except (ValueError, RuntimeError) as err:
+        return fail(prog, err)
+    vib = VIBRATION[problem.vibration].metric
+    for name, s in schemes.items():
+        x = (f"v {s['v_max_m_s']:.4f} a {s['a_max_m_s2']:.4f} j {s['j_max_m_s3']:.4f}" if "v_max_m_s" in s
+             else f"duration {s['duration_s']:.3f} s")
+        print(f"scheme {name}: {x} -> T {s['Ob1_s']:.3f} s, {s['Ob2_J']:.2f} J, {vib} {s[vib]:.3g}")
+    if quality is not None:
+        sub = quality.get("grid_subset_of_final_size")
+        print(f"hypervolume vs the exhaustive front: final front {quality['final_front']['fraction']:.3f}, "
+              f"every evaluation {quality['every_evaluation']['fraction']:.3f}"
+              + (f"; the best {sub['points']} points of the exhaustive front (greedy) {sub['fraction']:.3f}" if sub else "")
+              + " (exhaustive.json)")
+    print(f"wrote {args.out / 'pareto.csv'}, schemes.json, history.csv, fig11_pareto.png")
+    return 0

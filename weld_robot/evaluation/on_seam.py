@@ -1,0 +1,37 @@
+"""Is the torch on the seam: the torch path error of dual-S points without and with the static
+deflection compensation, and what a stiffness error in the plan leaves (issue 19)."""
+from __future__ import annotations
+
+from weld_robot.evaluation.evaluator import CandidateEvaluator
+from weld_robot.evaluation.record import CandidateRecord
+
+KEYS = ("path_error_max_mm", "path_error_rms_mm", "path_error_end_mm", "path_error_max_mrad",
+        "path_error_static_max_mm", "path_error_quasi_static_max_mm", "path_error_oscillation_max_mm")
+WRONG_MODEL = (0.8, 1.2)      # plan stiffness scales tried: a 20 % stiffness error either way
+
+
+def torch_on_seam(ev: CandidateEvaluator, points: dict[str, tuple[float, float, float]], law: str = "double_s",
+                  scales=WRONG_MODEL) -> tuple[dict, dict[str, dict[str, CandidateRecord]]]:
+    """For each named point (v_max, a_max, j_max) of ``law``: the path error metrics and Eq 58's
+    verdict uncompensated ("none"), with the static compensation ("static") and with the
+    compensation planned on a structure ``scale`` times as stiff ("static, plan stiffness x0.8")
+    and evaluated on the nominal one; the compensation's report; and the records of "none" and
+    "static" (for the figure)."""
+    variants = {"none": ev, "static": ev.compensated("static")}
+    variants |= {f"static, plan stiffness x{k:g}": ev.compensated("static", k) for k in scales}
+    result = {"points": {name: list(x) for name, x in points.items()}, "law": law,
+              "compensation": {name: e.compensation for name, e in variants.items()}, "errors": {}}
+    records: dict[str, dict[str, CandidateRecord]] = {name: {} for name in points}
+    for mode, e in variants.items():
+        laws = [e.law(law, *x) for x in points.values()]
+        for name, (m, rec) in zip(points, e.evaluate_batch(laws)):
+            result["errors"].setdefault(name, {})[mode] = (
+                {k: m.path_error[k] for k in KEYS} | {"feasible": m.feasible, "binding_constraint": m.binding(),
+                                                      "duration_s": m.Ob1_s})
+            if mode in ("none", "static"):
+                records[name][mode] = rec
+    for rows in result["errors"].values():
+        base = rows["none"]["path_error_max_mm"]
+        for row in rows.values():
+            row["max_over_uncompensated"] = row["path_error_max_mm"] / base
+    return result, records

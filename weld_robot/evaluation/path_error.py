@@ -1,0 +1,62 @@
+"""The torch path error: how far the torch is from the seam while it welds.
+
+Definitions (all from a candidate's record, world frame):
+
+* e(t) (6,) = [e_p (m); e_r (rad)], the torch's pose minus the seam's at the same arc length
+  s(t): the elastic displacement of the torch (``torch_total``: the static gravity sag of the pose
+  plus the motion-induced part) minus the correction c(s) the plan commanded (zero without
+  compensation, :mod:`weld_robot.trajectory.corrected`).  e_r is the small rotation vector.
+* Its parts, which sum to e: the static error (the sag minus the correction, a function of the
+  path position alone), the quasi-static dynamic deflection (``torch_quasi_static``: the static
+  response to the motion's inertial load now) and the oscillation (the motion-induced part minus
+  the quasi-static one: what rings).
+* The weld: the law's constant-speed phase, or the whole motion [0, T] when it has none.
+* ``path_error_max_mm``: max over the weld of |e_p| (Euclidean norm) in mm;
+  ``path_error_rms_mm``: sqrt of the time average (trapezoid) of |e_p|^2 over the weld;
+  ``path_error_end_mm``: |e_p| at the end of the motion, t = T.  The same with ``_mrad`` for |e_r|
+  in mrad (position and orientation are never added).  Each part has its ``_max_mm`` and
+  ``_max_mrad``.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+PARTS = ("static", "quasi_static", "oscillation")
+
+
+def _window(t: np.ndarray, T: float, cruise: tuple[float, float] | None) -> np.ndarray:
+    t0, t1 = cruise if cruise is not None else (0.0, T)
+    inside = (t >= t0 - 1e-9) & (t <= t1 + 1e-9)
+    if np.count_nonzero(inside) < 2:                  # a window shorter than the sampling
+        inside = (t >= 0.0) & (t <= T + 1e-9)
+    return inside
+
+
+def _stats(t: np.ndarray, x: np.ndarray, scale: float) -> tuple[float, float]:
+    """(max, time RMS) of the norms of x (m, 3) times scale."""
+    n = np.linalg.norm(x, axis=1) * scale
+    span = t[-1] - t[0]
+    rms = float(np.sqrt(np.trapezoid(n * n, t) / span)) if span > 0 else float(n.max())
+    return float(n.max()), rms
+
+
+def path_error(t: np.ndarray, total: np.ndarray, vibration: np.ndarray, quasi: np.ndarray,
+               correction: np.ndarray, T: float, cruise: tuple[float, float] | None) -> dict:
+    """The path error metrics (see the module docstring) of a record: times t (m,) s, the torch's
+    total elastic displacement, its motion-induced part and that part's quasi-static share (each
+    (m, 6) [m; rad]), the commanded correction at each sample (m, 6), the duration T (s) and the
+    constant-speed phase (None: none)."""
+    e = total - correction
+    parts = {"static": total - vibration - correction, "quasi_static": quasi, "oscillation": vibration - quasi}
+    w = _window(t, T, cruise)
+    tw = t[w]
+    out = {}
+    for unit, sl, scale in (("mm", slice(0, 3), 1e3), ("mrad", slice(3, 6), 1e3)):
+        mx, rms = _stats(tw, e[w, sl], scale)
+        end = np.array([np.interp(T, t, e[:, k]) for k in range(sl.start, sl.stop)])
+        out[f"path_error_max_{unit}"] = mx
+        out[f"path_error_rms_{unit}"] = rms
+        out[f"path_error_end_{unit}"] = float(np.linalg.norm(end) * scale)
+        for name, x in parts.items():
+            out[f"path_error_{name}_max_{unit}"] = _stats(tw, x[w, sl], scale)[0]
+    return out

@@ -1,0 +1,31 @@
+"""insensitivity.png: each law's ringing and path error against the frequency error of the model
+(:mod:`weld_robot.evaluation.robustness`)."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from weld_robot.evaluation.robustness import ROBUST
+from weld_robot.reports.plotting import plt, save
+
+TITLES = {"cruise_vibration_rms_mm": "cruise vibration RMS (µm)", "residual_rms_mm": "residual vibration RMS (µm)",
+          "path_error_max_mm": "torch path error, max over the weld (µm)"}
+
+
+def plot_insensitivity(result: dict, path: Path, highlight: str | None = None) -> Path:
+    """One panel per metric, every law's curve against the frequency error (%), log scale."""
+    e = np.array(result["frequency_errors"]) * 100
+    fig, axs = plt.subplots(1, len(ROBUST), figsize=(15, 4.3))
+    for ax, key in zip(axs, ROBUST):
+        for k, (name, row) in enumerate(result["laws"].items()):
+            ax.semilogy(e, np.maximum(np.array(row["series"][key]) * 1e3, 1e-6), marker="o", color=f"C{k}",
+                        lw=2.5 if name == highlight else 1.2,
+                        label=f"{name.replace('_', ' ')} (T {row['duration_s']:.3f} s)")
+        ax.set_xlabel("frequency error of the model (%)"); ax.set_title(TITLES[key], fontsize=10)
+        ax.grid(alpha=0.3, which="both")
+    handles, labels = axs[0].get_legend_handles_labels()
+    fig.legend(handles, labels, fontsize=8, loc="lower center", ncol=min(len(labels), 5))
+    fig.suptitle("insensitivity: each law tuned to the nominal model, evaluated with every frequency scaled")
+    fig.tight_layout(rect=(0, 0.1, 1, 1))
+    return save(fig, path)
