@@ -46,7 +46,7 @@ def machine() -> str:
 
 
 def experiments_diagram(skip_reference: bool) -> None:
-    """Seconds per candidate of the experiments' diagram (5 ms step) and of the reference one."""
+    """Seconds per candidate of the experiments' diagram (5 ms pieces) and of the reference one."""
     t = time.perf_counter()
     ev = CandidateEvaluator()
     print(f"evaluator set-up (path tables, reduced structure): {time.perf_counter() - t:.2f} s")
@@ -87,7 +87,7 @@ def main() -> None:
     t = time.perf_counter()
     problem = prepare_problem()                      # the paper's problem, the guard's settings
     print(f"problem prepared (path tables, step guard): {time.perf_counter() - t:.1f} s; "
-          f"{problem.settings.flex_step * 1e3:g} ms step, {problem.settings.stepped or 'all'} coordinates stepped")
+          f"{problem.settings.describe()}")
     out = Path(tempfile.mkdtemp()) if args.out is None else args.out
     try:
         with BatchRunner(problem, args.workers, batch=25) as runner:

@@ -5,4 +5,6 @@ structure.yaml and calibrated_scenario.yaml.
 """
 from weld_robot.cli.commands.calibrate import main
 
-raise SystemExit(main())
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -5,4 +5,6 @@
 """
 from weld_robot.cli.commands.quintic import main
 
-raise SystemExit(main())
+
+if __name__ == "__main__":
+    raise SystemExit(main())

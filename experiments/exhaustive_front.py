@@ -5,4 +5,6 @@ frame.json, grid.json, front.png.
 """
 from weld_robot.cli.commands.grid import main
 
-raise SystemExit(main())
+
+if __name__ == "__main__":
+    raise SystemExit(main())

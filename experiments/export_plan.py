@@ -5,4 +5,6 @@ plan only with --allow-infeasible).
 """
 from weld_robot.cli.commands.export import main
 
-raise SystemExit(main())
+
+if __name__ == "__main__":
+    raise SystemExit(main())

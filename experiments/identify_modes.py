@@ -5,4 +5,6 @@ recording t,ax,ay,az.
 """
 from weld_robot.cli.commands.identify import main
 
-raise SystemExit(main())
+
+if __name__ == "__main__":
+    raise SystemExit(main())

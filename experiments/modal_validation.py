@@ -5,4 +5,6 @@ frequencies_along_path.png, hammer_frf.png).
 """
 from weld_robot.cli.commands.modes import main
 
-raise SystemExit(main())
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -4,4 +4,6 @@
 """
 from weld_robot.cli.commands.diagrams import main
 
-raise SystemExit(main())
+
+if __name__ == "__main__":
+    raise SystemExit(main())

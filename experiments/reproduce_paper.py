@@ -5,4 +5,6 @@ results/paper/summary.md.
 """
 from weld_robot.cli.commands.reproduce import main
 
-raise SystemExit(main())
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -5,4 +5,6 @@ Fig 12-15 (tracking.json, torch_pose.png, joints.png).
 """
 from weld_robot.cli.commands.track import main
 
-raise SystemExit(main())
+
+if __name__ == "__main__":
+    raise SystemExit(main())

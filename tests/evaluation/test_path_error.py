@@ -6,7 +6,7 @@ import pytest
 
 from weld_robot.evaluation.path_error import path_error
 
-SCHEME_B = (0.0445, 0.0376, 0.0454)
+FASTEST = (0.0445, 0.0376, 0.0454)   # the paper bounds' fastest corner (our scheme A)
 
 
 @pytest.fixture(scope="module")
@@ -55,13 +55,13 @@ def test_the_compensated_torch_lands_on_the_seam(evaluator, compensated):
     assert evc.compensation["converged"] and evc.compensation["iterations"] <= 6
 
 
-def test_static_compensation_leaves_a_small_fraction_of_the_error_at_scheme_B(evaluator, compensated):
+def test_static_compensation_leaves_a_small_fraction_of_the_error_at_the_fastest_corner(evaluator, compensated):
     """Issue 19's target on the fast diagram: the maximum torch position error over the weld with
     static compensation is at most 2 % of the uncompensated (what is left is the motion's
     quasi-static deflection and ringing, micrometres), and the compensated plan stays feasible."""
-    law = evaluator.law("double_s", *SCHEME_B)
+    law = evaluator.law("double_s", *FASTEST)
     m0, _ = evaluator.evaluate(law)
-    m1, _ = compensated.evaluate(compensated.law("double_s", *SCHEME_B))
+    m1, _ = compensated.evaluate(compensated.law("double_s", *FASTEST))
     assert m0.path_error["path_error_max_mm"] > 3.0                     # the sag: millimetres
     assert m1.path_error["path_error_max_mm"] <= 0.02 * m0.path_error["path_error_max_mm"]
     assert m1.feasible and m1.Ob1_s == m0.Ob1_s
@@ -72,8 +72,8 @@ def test_a_wrong_stiffness_leaves_its_share_of_the_sag(evaluator, scale):
     """Planned with the structure K times as stiff, the plan corrects sag / K: the torch is left
     |1 - 1/K| of the sag off the seam (25 % at 0.8, 17 % at 1.2), within the pose dependence."""
     evc = evaluator.compensated("static", scale)
-    law = evc.law("double_s", *SCHEME_B)
-    m0, _ = evaluator.evaluate(evaluator.law("double_s", *SCHEME_B))
+    law = evc.law("double_s", *FASTEST)
+    m0, _ = evaluator.evaluate(evaluator.law("double_s", *FASTEST))
     m1, _ = evc.evaluate(law)
     ratio = m1.path_error["path_error_static_max_mm"] / m0.path_error["path_error_static_max_mm"]
     assert ratio == pytest.approx(abs(1 - 1 / scale), rel=0.05)
@@ -89,11 +89,11 @@ def test_bad_compensation_is_refused(evaluator):
 @pytest.mark.slow
 def test_the_reference_diagram_confirms_the_compensation(evaluator, compensated):
     """The full reference diagram (CLIK on the commanded path, plant, 132-DOF structure, Newmark
-    0.5 ms) at scheme-B-like limits: uncompensated, its torch path error is the fast diagram's
+    0.5 ms) at the paper bounds' fastest corner: uncompensated, its torch path error is the fast diagram's
     within 0.5 %; compensated, it keeps at most 2 % of it (issue 19's targets: measured 0.03 %)."""
-    law = evaluator.law("double_s", *SCHEME_B)
+    law = evaluator.law("double_s", *FASTEST)
     fast, _ = evaluator.evaluate(law)
     ref, _ = evaluator.evaluate(law, reference=True)
     assert fast.path_error["path_error_max_mm"] == pytest.approx(ref.path_error["path_error_max_mm"], rel=0.005)
-    ref_c, _ = compensated.evaluate(compensated.law("double_s", *SCHEME_B), reference=True)
+    ref_c, _ = compensated.evaluate(compensated.law("double_s", *FASTEST), reference=True)
     assert ref_c.path_error["path_error_max_mm"] <= 0.02 * ref.path_error["path_error_max_mm"]

@@ -1,6 +1,7 @@
 """Smoke tests: every experiment script runs in a temporary folder with shrunken settings."""
 import csv
 import json
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -375,3 +376,15 @@ def test_reproduce_paper_shrunken(tmp_path):
                 "scheme_B/joints.png", "scheme_B/torch_vibration.png", "track_B/torch_pose.png",
                 "compare/fig18_compare.png"):
         assert (out / fig).stat().st_size > 10_000, fig
+
+
+def test_optimize_with_no_feasible_candidate_names_the_least_violating_one(tmp_path):
+    """Torque limits no timing in the bounds can hold: one line naming the least violating
+    candidate and its binding constraint (a drive's motor-side torque against its limit)."""
+    r = run("optimize_trajectory.py", "--pop", "6", "--gen", "1", "--workers", "1", "--set",
+            "limits.torque=[0.05,0.05,0.05,0.05,0.05,0.05]", "--out", "o", cwd=tmp_path)
+    assert r.returncode == 2
+    line = r.stderr.strip()
+    assert len(line.splitlines()) == 1
+    assert re.search(r"no feasible candidate among the \d+ of the front; the least violating, x = \[.*\], breaks "
+                     r"Eq 58: drive \d motor-side torque [\d.]+ N m against its limit 0.05 N m", line), line

@@ -81,7 +81,7 @@ def plot_front(res: dict, schemes: dict[str, int], path: Path, objectives: list[
     F = res["F"][np.all(res["G"] <= 0, axis=1)]
     labels = ["Ob1 (s)", "Ob2 (J)", next((o.label for o in VIBRATION.values() if o.metric == objectives[2]),
                                          objectives[2])]
-    fig = plt.figure(figsize=(13, 4.2))
+    fig = plt.figure(figsize=(15.5, 4.4))
     ax = fig.add_subplot(1, 4, 1, projection="3d")
     if overlay is not None:
         ax.scatter(overlay[:, 0], overlay[:, 1], overlay[:, 2], s=4, color="0.7")

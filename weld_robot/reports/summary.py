@@ -109,7 +109,7 @@ def _on_seam(on_seam: dict | None) -> list[str]:
              "Definitions: `weld_robot/evaluation/path_error.py`.", "",
              "| point | " + " | ".join(modes) + " | Eq 58 |", "|---|" + "---|" * (len(modes) + 1)]
     for name, rows in on_seam["errors"].items():
-        cells = [f"{rows[m]['path_error_max_mm']:.3g} mm ({rows[m]['max_over_uncompensated']:.1%})" for m in modes]
+        cells = [f"{rows[m]['path_error_max_mm']:.3g} mm ({100 * rows[m]['max_over_uncompensated']:.2g} %)" for m in modes]
         lines.append(f"| {name} | " + " | ".join(cells) + f" | {'feasible' if rows['static']['feasible'] else 'INFEASIBLE'} |")
     comp = on_seam["compensation"]["static"]
     lines += ["", f"The static compensation converged in {comp['iterations']} iterations (last change "
