@@ -10,9 +10,10 @@ law can drive to zero, to their largest value over the candidates (the guard's s
 per-candidate relative error beside it.  Prints, last:
 
     stepping error at the optimiser's step, 100 candidates, paper and fast regimes: Ob3 X %, cruise Y %, residual Z %
+    full 50x50 run with --compensate static: N s against M s uncompensated (xR)   (with --compensation-cost)
     compare_laws fast regime 50x50: N s            (with --compare-laws)
 
-Usage: python benchmarks/bench_stepping.py [--candidates 100] [--compare-laws] [--workers 2]
+Usage: python benchmarks/bench_stepping.py [--candidates 100] [--compensation-cost] [--compare-laws] [--workers 2]
 """
 from __future__ import annotations
 
@@ -76,11 +77,27 @@ def compare_laws_seconds(workers: int) -> float:
         return time.perf_counter() - t
 
 
+def compensation_cost(workers: int, repeats: int = 2) -> tuple[float, float]:
+    """Median seconds of the paper's full 50 x 50 run without and with --compensate static,
+    alternated ``repeats`` times (each run builds its workers' compensated path tables)."""
+    from weld_robot.optimisation.run import RunSettings, run_optimisation
+    plain, static = prepare_problem(), prepare_problem(compensate="static")
+    times: dict[str, list[float]] = {"none": [], "static": []}
+    for _ in range(repeats):
+        for name, problem in (("none", plain), ("static", static)):
+            with tempfile.TemporaryDirectory() as d:
+                t = time.perf_counter()
+                run_optimisation(RunSettings(problem, pop=50, gen=50, seed=1, workers=workers), d, log=lambda s: None)
+                times[name].append(time.perf_counter() - t)
+    return float(np.median(times["none"])), float(np.median(times["static"]))
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--candidates", type=int, default=100)
     ap.add_argument("--compare-laws", action="store_true")
     ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--compensation-cost", action="store_true")
     args = ap.parse_args()
     print(f"machine: {machine()}")
     worst: dict[str, float] = {}
@@ -89,6 +106,10 @@ def main() -> None:
             worst[vib] = max(worst.get(vib, 0.0), own if vib == "eq57" else scaled)
     print(f"stepping error at the optimiser's step, {args.candidates} candidates, paper and fast regimes: "
           f"Ob3 {worst['eq57']:.2%}, cruise {worst['cruise']:.2%}, residual {worst['residual']:.2%}")
+    if args.compensation_cost:
+        none, static = compensation_cost(args.workers)
+        print(f"full 50x50 run with --compensate static: {static:.1f} s against {none:.1f} s uncompensated "
+              f"(x{static / none:.2f})")
     if args.compare_laws:
         print(f"compare_laws fast regime 50x50: {compare_laws_seconds(args.workers):.0f} s")
 

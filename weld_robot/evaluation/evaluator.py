@@ -98,7 +98,7 @@ class CandidateEvaluator:
                            flex_step=s.flex_step, modes=s.modes, stepped=s.stepped)
 
     def compensated(self, mode: str = "static", plan_stiffness_scale: float = 1.0, iterations: int = 8,
-                    tol: float = 1e-7) -> "CandidateEvaluator":
+                    tol: float = 1e-7, start: np.ndarray | None = None) -> "CandidateEvaluator":
         """This evaluator commanding the seam corrected for the torch's predicted static gravity sag
         (``mode`` "static"; "none": this evaluator), so that the sagging torch lands on the seam.
 
@@ -108,7 +108,9 @@ class CandidateEvaluator:
         deflection divides by it) until it changes by less than ``tol`` (m or rad).  The new
         evaluator's rigid tables, limits (Eq 58) and structure are those of the corrected path;
         its metrics' path error is measured against the seam.  ``compensation`` reports the mode,
-        the iterations, the last change and the static error left (with the nominal model)."""
+        the iterations, the last change and the static error left (with the nominal model).
+        ``start``: a correction (k, 6) on the structure tables' grid to start from (an earlier
+        fixed point of the same problem: the optimiser's workers build one table set then)."""
         if mode not in COMPENSATION:
             raise ValueError(f"compensation {mode!r}: choose one of {', '.join(COMPENSATION)}")
         if not (np.isfinite(plan_stiffness_scale) and plan_stiffness_scale > 0):
@@ -117,7 +119,7 @@ class CandidateEvaluator:
             return self
         seam = self.path.seam if isinstance(self.path, CorrectedPath) else self.path
         s = self.tables.flex.s
-        c = self.tables.flex.static_full / plan_stiffness_scale
+        c = self.tables.flex.static_full / plan_stiffness_scale if start is None else np.asarray(start, float)
         changes = []
         for _ in range(iterations):
             path = CorrectedPath(seam, s, c)

@@ -46,6 +46,7 @@ class ProblemConfig:
     compensate: str = "none"          # deflection compensation (CandidateEvaluator.compensated)
     plan_stiffness_scale: float = 1.0  # the compensation planned on the structure's stiffness times this
     uncertainty: float = 0.0          # robust objective: the vibration's worst case over +-this frequency error (0: nominal)
+    correction: tuple | None = dc.field(default=None, compare=False)   # the compensation's fixed point (k, 6), a start
 
     @property
     def hold(self) -> float:
@@ -69,7 +70,8 @@ class ProblemConfig:
     def evaluator(self) -> CandidateEvaluator:
         """An evaluator of this problem (its settings, hold and compensation); builds the path tables."""
         ev = CandidateEvaluator(self.scenario, self.simulation, self.settings, hold=self.hold)
-        return ev.compensated(self.compensate, self.plan_stiffness_scale)
+        start = None if self.correction is None else np.array(self.correction)
+        return ev.compensated(self.compensate, self.plan_stiffness_scale, start=start)
 
     def identity(self) -> dict:
         """What makes two problems the same, as plain values: the scenario's digest (its file, its
@@ -154,8 +156,12 @@ def prepare_problems(scenario: str | Path | Scenario = PAPER_TASK, *, laws=("dou
             log(f"fast diagram: {settings.describe()}; the guard measured " + ", ".join(f"{k}: {v:.2%}" for k, v in measured.items())
                 + f" (no piece above {guard['nyquist_step_s'] * 1e3:.1f} ms, the first mode's Nyquist limit)")
     digest = s.digest()
+    correction = None
+    if compensate != "none":           # the fixed point once here; each worker starts from it
+        ev = CandidateEvaluator(s, sim, settings).compensated(compensate, plan_stiffness_scale)
+        correction = tuple(map(tuple, ev.path.table))
     return [ProblemConfig(s, sim, settings, law, vibration, *bounds[law], digest, guard, compensate,
-                          float(plan_stiffness_scale), float(uncertainty)) for law in laws]
+                          float(plan_stiffness_scale), float(uncertainty), correction) for law in laws]
 
 
 def prepare_problem(scenario: str | Path | Scenario = PAPER_TASK, *, law: str = "double_s", **kwargs
