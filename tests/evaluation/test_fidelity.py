@@ -78,3 +78,26 @@ def test_the_guard_never_tries_a_step_that_would_alias_the_first_mode(evaluator)
         tried = [float(k.split()[1]) * 1e-3 for k in measured if k.startswith("halving")]
         assert tried and all(h * f1 * scale <= 0.5 for h in tried)
         assert 2 * tried[0] * f1 * scale > 0.5            # and it does not halve further than it must
+
+
+@pytest.mark.parametrize("regime, vibration", [("paper", "cruise"), ("paper", "residual"),
+                                               ("fast", "cruise"), ("fast", "residual")])
+def test_the_optimisers_settings_hold_the_ringing_to_one_millisecond_pieces(regime, vibration):
+    """At the settings the step guard chooses for each regime's weld-quality objective, six random
+    candidates' cruise or residual vibration is that of 1 ms pieces (every default coordinate
+    stepped) within 1 % of the largest value among them (the guard's scale for a metric a law can
+    drive to zero; benchmarks/bench_stepping.py measures 100 candidates: 0.52 % worst)."""
+    import dataclasses as dc
+    from weld_robot.evaluation.fidelity import piece_settings
+    from weld_robot.optimisation.compare_laws import FAST
+    from weld_robot.optimisation.config import prepare_problem
+    bounds = {} if regime == "paper" else {"lower": FAST[0], "upper": FAST[1]}
+    problem = prepare_problem(vibration=vibration, **bounds)
+    ev = problem.evaluator()
+    fine = ev.with_settings(dc.replace(piece_settings(problem.settings, 1e-3), stepped=None))
+    x = np.random.default_rng(7).uniform(*problem.bounds(), size=(6, 3))
+    laws = [ev.law_at("double_s", xi) for xi in x]
+    key = problem.objectives[2]
+    a = np.array([m.value(key) for m, _ in ev.evaluate_batch(laws)])
+    b = np.array([m.value(key) for m, _ in fine.evaluate_batch(laws)])
+    assert np.abs(a - b).max() <= 0.01 * np.abs(b).max()

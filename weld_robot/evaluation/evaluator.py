@@ -16,6 +16,7 @@ from weld_robot.flex.model import FlexModel
 from weld_robot.scenario import PAPER_TASK, Scenario
 from weld_robot.systems.config import SimulationConfig, load_simulation_config
 from weld_robot.along_path.time_optimal import TimeOptimalBound, time_optimal_bound
+from weld_robot.progress import progress_bar
 from weld_robot.systems.diagrams import (build_candidate_diagram, build_reference_diagram,
                                          log_end_time, simulate)
 from weld_robot.task import Task, build_task
@@ -218,7 +219,8 @@ class CandidateEvaluator:
             out = []
             for law in laws:
                 ld = self.reference_diagram(law)
-                t, logs = simulate(ld)
+                with progress_bar(round(ld.t_end, 3), "reference diagram", "s") as bar:
+                    t, logs = simulate(ld, monitor=lambda now: bar.update(round(now, 3) - bar.n))
                 out += records_from_logs(t, logs, [law], [law.duration + self.hold])
             return out
         ld = self.fast_diagram(laws)

@@ -10,14 +10,13 @@ import heapq
 import io
 import itertools
 import json
-import sys
 import time
 from pathlib import Path
 from typing import Callable
 
 import numpy as np
 from pymoo.util.nds.non_dominated_sorting import find_non_dominated
-from tqdm import tqdm
+from weld_robot.progress import progress_bar
 
 from weld_robot.atomic import write_atomic
 from weld_robot.optimisation.config import ProblemConfig, same_problem
@@ -69,11 +68,9 @@ def greedy_subset(F: np.ndarray, frame: ObjectiveFrame, k: int) -> tuple[np.ndar
     return np.array(chosen), frame.hypervolume(F[chosen])
 
 
-def progress_bar(total: int, done: int = 0) -> tqdm:
-    """A tqdm bar over the grid's points on stderr, shown only when stderr is a terminal (the
-    printed log lines stay the record)."""
-    return tqdm(total=total, initial=done, unit="point", desc="grid", file=sys.stderr,
-                disable=not sys.stderr.isatty(), leave=False, dynamic_ncols=True)
+def grid_bar(total: int, done: int = 0):
+    """The grid's progress bar over its points (:func:`weld_robot.progress.progress_bar`)."""
+    return progress_bar(total, "grid", "point", done)
 
 
 def exhaustive_front(problem: ProblemConfig, n: int, out_dir: str | Path, workers: int = 2,
@@ -103,7 +100,7 @@ def exhaustive_front(problem: ProblemConfig, n: int, out_dir: str | Path, worker
         frame = ObjectiveFrame(tuple(saved["ideal"]), tuple(saved["nadir"]))
         log(f"resuming the grid after {done}/{m} points in {out_dir}")
     t0, first = time.perf_counter(), done
-    with BatchRunner(problem, workers, scheduler, batch) as runner, progress_bar(m, done) as bar:
+    with BatchRunner(problem, workers, scheduler, batch) as runner, grid_bar(m, done) as bar:
         if not done:
             frame = objective_frame(runner, problem)
         while done < m:

@@ -12,12 +12,13 @@ reference candidate diagram (every stage simulated), and the tracking diagram th
 from __future__ import annotations
 
 import dataclasses as dc
+from typing import Callable
 
 import numpy as np
 from pydrake.multibody.plant import AddMultibodyPlantSceneGraph
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.controllers import InverseDynamicsController
-from pydrake.systems.framework import Diagram, DiagramBuilder, OutputPort
+from pydrake.systems.framework import Diagram, DiagramBuilder, EventStatus, OutputPort
 from pydrake.systems.primitives import Demultiplexer, LogVectorOutput, VectorLogSink
 
 from weld_robot.robot.dynamics import RobotDynamics
@@ -64,9 +65,16 @@ class LoggedDiagram:
     initial_positions: tuple | None = None
 
 
-def simulate(ld: LoggedDiagram) -> tuple[np.ndarray, dict[str, np.ndarray]]:
-    """Run the diagram to ``t_end``; returns the sample times (m,) and each logger's data (m, size)."""
+def simulate(ld: LoggedDiagram, monitor: Callable[[float], None] | None = None
+             ) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+    """Run the diagram to ``t_end``; returns the sample times (m,) and each logger's data (m, size).
+    ``monitor`` is called with the simulated time after every step (a progress bar)."""
     sim = Simulator(ld.diagram)
+    if monitor is not None:
+        def watch(context):
+            monitor(context.get_time())
+            return EventStatus.Succeeded()
+        sim.set_monitor(watch)
     ctx = sim.get_mutable_context()
     if ld.initial_positions is not None:
         plant, q = ld.initial_positions
