@@ -1,8 +1,11 @@
 """Simulate one candidate timing of the weld arc (paper Sec 4.3-4.4, Fig 13-17).
 
-Writes OUT/candidate.json (Ob1-Ob3 with the six vibration components, Eq 58's constraints, the
-weld-quality metrics: cruise vibration, residual vibration and settling time; peak motor torques)
-and joints.png, torch_vibration.png.  --law picks the family, the structure-aware ones included
+Writes OUT/candidate.json (Ob1-Ob3 with the six vibration components, Eq 58's constraints and
+the one nearest its limit, the weld-quality metrics: cruise vibration, residual vibration and
+settling time; the torch path error: how far the torch is from the seam; peak motor torques; the
+duration against the seam's time-optimal bound) and joints.png, torch_vibration.png.
+--compensate static commands the seam minus the torch's predicted gravity sag; --uncertainty BAND
+adds the worst cases with the model's frequencies off by up to +-BAND and insensitivity.png.  --law picks the family, the structure-aware ones included
 (synced_double_s: jerk phases of whole periods of the local first mode).  --reference runs the
 full diagram (CLIK, plant, full 132-DOF structure) instead of the fast path-projected one.
 The limits default to Table 6's scheme B (0.035 m/s, 0.036 m/s^2, 0.016 m/s^3).
