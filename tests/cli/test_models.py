@@ -66,3 +66,29 @@ def test_a_package_xml_without_a_name_is_one_clear_error(package):
     (package / "package.xml").write_text("<package/>")
     with pytest.raises(ValueError, match="no <name>"):
         load_arm_plant(package / "urdf" / "tiny.urdf")
+
+
+def test_a_missing_visual_mesh_is_dropped_with_one_warning(package):
+    """The mesh file is gone: the plant with geometry (the animation's) still loads, without that
+    visual, and one line names the mesh; the arm's own plant never reads it."""
+    from weld_robot.robot.kinematics import add_visual_model
+    (package / "meshes" / "box.obj").unlink()
+    model = package / "urdf" / "tiny.urdf"
+    assert load_arm_plant(model).num_positions() == 1
+    builder = DiagramBuilder()
+    vis, scene_graph = AddMultibodyPlantSceneGraph(builder, 0.0)
+    lines = []
+    dropped = add_visual_model(model_parser(vis, model), model, warn=lines.append)
+    vis.Finalize()
+    assert dropped == ["package://tiny_pkg/meshes/box.obj"] and len(lines) == 1 and "box.obj" in lines[0]
+    assert len(vis.GetVisualGeometriesForBody(vis.GetBodyByName("arm"))) == 0
+
+
+def test_present_meshes_load_through_the_visual_model(package):
+    from weld_robot.robot.kinematics import add_visual_model
+    model = package / "urdf" / "tiny.urdf"
+    builder = DiagramBuilder()
+    vis, scene_graph = AddMultibodyPlantSceneGraph(builder, 0.0)
+    assert add_visual_model(model_parser(vis, model), model) == []
+    vis.Finalize()
+    assert scene_graph.model_inspector().NumGeometriesWithRole(Role.kIllustration) == 1

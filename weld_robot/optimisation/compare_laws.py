@@ -31,6 +31,7 @@ from weld_robot.optimisation.config import prepare_problem, prepare_problems
 from weld_robot.optimisation.frame import ObjectiveFrame
 from weld_robot.optimisation.run import RunSettings, run_optimisation
 from weld_robot.optimisation.schemes import pick_schemes
+from weld_robot.progress import progress_bar
 from weld_robot.scenario import Scenario
 from weld_robot.trajectory.families import DURATION, FAMILIES
 
@@ -119,7 +120,15 @@ def compare_laws(cs: CompareSettings, out_dir: str | Path, log=print,
     """Run everything (each run resumes from its own checkpoint under OUT/runs; ``optimise``
     runs one, by default :func:`run_optimisation`); return what laws.json holds."""
     out_dir = Path(out_dir)
-    optimise = optimise or (lambda run, where: run_optimisation(run, where, log=log))
+    run_one = optimise or (lambda run, where: run_optimisation(run, where, log=log))
+    total = len(cs.regimes) * (1 + len(METRICS) * len(cs.families) * (2 if cs.uncertainty else 1))
+    bar = progress_bar(total, "compare_laws runs", "run")
+
+    def optimise(run: RunSettings, where: Path) -> dict:
+        res = run_one(run, where)
+        bar.update(1)
+        return res
+
     settings = {f.name: getattr(cs, f.name) for f in dc.fields(cs)} | {"scenario": cs.scenario.source,
                                                                         "scenario_overrides": cs.scenario.overrides}
     base = CandidateEvaluator(cs.scenario)           # the path tables, once; each setting re-tabulates
@@ -174,6 +183,7 @@ def compare_laws(cs: CompareSettings, out_dir: str | Path, log=print,
         reg["verdict"] = verdict(regime, reg)
         result["regimes"][regime] = reg
         log(reg["verdict"])
+    bar.close()
     return result
 
 

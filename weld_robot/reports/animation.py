@@ -19,7 +19,7 @@ from pydrake.systems.primitives import Multiplexer
 from pydrake.systems.rendering import MultibodyPositionToGeometryPose
 
 from weld_robot.atomic import write_atomic
-from weld_robot.robot.kinematics import model_parser
+from weld_robot.robot.kinematics import add_visual_model, model_parser
 from weld_robot.evaluation.evaluator import CandidateEvaluator
 from weld_robot.reports.plotting import plt, save
 from weld_robot.systems.animation import WeldOverlay
@@ -58,7 +58,7 @@ def record_weld(ev: CandidateEvaluator, law, magnify: float, out_html: str | Pat
     scene_graph = builder.AddSystem(SceneGraph())
     vis_plant = MultibodyPlant(0.0)
     vis_plant.RegisterAsSourceForSceneGraph(scene_graph)
-    model_parser(vis_plant, ev.dyn.model_file).AddModels(str(ev.dyn.model_file))   # package:// as the arm's
+    add_visual_model(model_parser(vis_plant, ev.dyn.model_file), ev.dyn.model_file)  # package:// as the arm's
     vis_plant.Finalize()
     n = ev.dyn.n
     state = builder.AddSystem(Multiplexer([n, n]))             # [q; v] for the pose converter

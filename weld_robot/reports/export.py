@@ -81,6 +81,7 @@ def export_plan(scenario, law_name: str, limits: tuple, rate: float, out_dir: st
         "objectives": metrics.as_dict(),
         "feasible_under_eq58": bool(metrics.feasible), "binding_constraint": metrics.binding(),
         "compensation": ev.compensation,
+        "first_sample_from_q_start_rad": float(np.abs(q[0] - plain.q_start).max()),
         "torch_path_error": {"without_compensation": before.path_error, "with_this_plan": metrics.path_error},
         "sag_at_seam_ends_mm": {"start": float(np.linalg.norm(plain.tables.flex.static_full[0, :3]) * 1e3),
                                 "end": float(np.linalg.norm(plain.tables.flex.static_full[-1, :3]) * 1e3)},

@@ -113,7 +113,7 @@ def _on_seam(on_seam: dict | None) -> list[str]:
         lines.append(f"| {name} | " + " | ".join(cells) + f" | {'feasible' if rows['static']['feasible'] else 'INFEASIBLE'} |")
     comp = on_seam["compensation"]["static"]
     lines += ["", f"The static compensation converged in {comp['iterations']} iterations (last change "
-              f"{comp['last_change']:.1e} m); the sag it removes is {comp['corrected_sag_mm']['start']:.2f} mm at the seam's start, "
+              f"{comp['last_change']:.1e} m); the sag at the commanded poses, which it removes, is {comp['corrected_sag_mm']['start']:.2f} mm at the seam's start, "
               f"{comp['corrected_sag_mm']['middle']:.2f} mm mid-way and {comp['corrected_sag_mm']['end']:.2f} mm at its end.  What is left "
               "where the arm moves fast is the ringing, which no static correction removes: a structure-aware law "
               "does (below).", "", "![path error](path_error/path_error.png)", ""]
@@ -216,7 +216,7 @@ def write_summary(out_dir: Path, modal: dict, tasks: dict, compare: dict, tracki
               "![torch](track_B/torch_pose.png)", "", "![joints](scheme_B/joints.png)", "",
               "![vibration](scheme_B/torch_vibration.png)", "",
               "## The quintic comparison (Fig 18) and the 43 % claim", "",
-              "| law | T (s) | energy (J) | Ob3 (mm) | residual RMS (mm) | Ob3 vs dual-S B | residual vs dual-S B |",
+              "| law | T (s) | energy (J) | Ob3 (mm + rad) | residual RMS (mm) | its Ob3 vs dual-S B | its residual vs dual-S B |",
               "|---|---|---|---|---|---|---|"]
     for k, r in compare["laws"].items():
         c = r["change_vs_dual_s_B"]

@@ -52,6 +52,52 @@ def model_parser(plant: MultibodyPlant, model_file: str | Path) -> Parser:
     return parser
 
 
+def _mesh_path(uri: str, folder: Path, parser: Parser) -> Path:
+    """Where a model's mesh URI points: package://NAME/REST through the parser's PackageMap,
+    file://PATH, or a path relative to the model's folder."""
+    if uri.startswith("package://"):
+        name, _, rest = uri[len("package://"):].partition("/")
+        if not parser.package_map().Contains(name):
+            return Path("/nonexistent") / uri
+        return Path(parser.package_map().GetPath(name)) / rest
+    if uri.startswith("file://"):
+        return Path(uri[len("file://"):])
+    return folder / uri
+
+
+def add_visual_model(parser: Parser, model_file: str | Path, warn=None) -> list[str]:
+    """Add ``model_file`` (URDF or SDF) with its geometry to ``parser``'s plant, dropping every
+    visual whose mesh file cannot be found (each named in one warning line through ``warn``,
+    default stderr) instead of failing: a plant without geometry (the dynamics) never reads
+    them, and a replay can do without a missing mesh.  Mesh URIs are made absolute file:// URIs
+    (the model is parsed from a string).  Returns the dropped URIs."""
+    import sys
+    import xml.etree.ElementTree as ET
+    model_file = Path(model_file).resolve()
+    tree = ET.parse(model_file)
+    dropped = []
+    for parent in tree.getroot().iter():
+        for visual in [c for c in parent if c.tag == "visual"]:
+            for mesh in visual.iter("mesh"):          # URDF <mesh filename=...>, SDF <mesh><uri>
+                node = mesh.find("uri")
+                uri = (mesh.get("filename") if node is None else node.text or "").strip()
+                if not uri:
+                    continue
+                path = _mesh_path(uri, model_file.parent, parser)
+                if not path.is_file():
+                    dropped.append(uri)
+                    parent.remove(visual)
+                    break
+                if node is None:
+                    mesh.set("filename", path.resolve().as_uri())
+                else:
+                    node.text = path.resolve().as_uri()
+    for uri in dropped:
+        (warn or (lambda m: print(m, file=sys.stderr)))(f"warning: {model_file}: mesh {uri} not found; its visual is dropped")
+    parser.AddModelsFromString(ET.tostring(tree.getroot(), encoding="unicode"), model_file.suffix.lstrip("."))
+    return dropped
+
+
 def load_arm_plant(model_file: str | Path, plant: MultibodyPlant | None = None,
                    gravity: float | None = None) -> MultibodyPlant:
     """Parse ``model_file`` into ``plant`` (a new continuous plant if None; ``package://`` URIs

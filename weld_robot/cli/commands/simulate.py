@@ -66,11 +66,12 @@ def main(argv: list[str] | None = None, prog: str = "simulate_candidate") -> int
     except (ValueError, RuntimeError) as err:
         return fail(prog, err)
     settle = r.get("settling_time_s")
-    print(f"{args.law}: T = {r['Ob1_s']:.3f} s, energy {r['Ob2_J']:.2f} J, Ob3 {r['Ob3_mm']:.3g} mm, "
+    print(f"{args.law}: T = {r['Ob1_s']:.3f} s, energy {r['Ob2_J']:.2f} J, Ob3 (Eq 57, mm + rad) {r['Ob3_mm']:.3g}, "
           f"cruise {r['cruise_vibration_rms_mm']:.3g} mm RMS, residual {r['residual_rms_mm']:.3g} mm, settles "
           + ("beyond the hold" if settle is None else f"in {settle:.3f} s")
-          + f", {'feasible' if r['feasible'] else 'INFEASIBLE'} under Eq 58 ({r['binding_constraint']}); "
-          f"{r['duration_over_time_optimal_bound']:.2f} x the time-optimal bound {r['time_optimal_bound_s']:.3f} s")
+          + (f", feasible under Eq 58 (nearest limit: {r['binding_constraint']}); " if r["feasible"]
+             else f", INFEASIBLE under Eq 58 (binding: {r['binding_constraint']}); ")
+          + f"{r['duration_over_time_optimal_bound']:.2f} x the time-optimal bound {r['time_optimal_bound_s']:.3f} s")
     print(f"torch path error over the weld, compensation {args.compensate}: max {r['path_error_max_mm']:.4g} mm "
           f"(static {r['path_error_static_max_mm']:.3g}, quasi-static {r['path_error_quasi_static_max_mm']:.3g}, "
           f"oscillation {r['path_error_oscillation_max_mm']:.3g} mm), {r['path_error_max_mrad']:.3g} mrad; "
