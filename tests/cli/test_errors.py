@@ -86,6 +86,7 @@ def test_checkpoint_of_another_scenario(tmp_path):
     before = {p.name: p.stat().st_mtime_ns for p in (tmp_path / "o").iterdir()}
     r = weld_robot(*args, "--set", "bounds.upper=[0.09, 0.2, 0.5]", cwd=tmp_path)
     one_line_error(r, "checkpoint.pkl", "the scenario differs")
+    assert r.stdout == ""                      # refused before any work (the step guard prints its line)
     assert {p.name: p.stat().st_mtime_ns for p in (tmp_path / "o").iterdir()} == before
 
 

@@ -59,6 +59,27 @@ def check_resumable(state: dict, run: RunSettings, ckpt: Path) -> None:
         raise ValueError(f"{ckpt} is another run: " + "; ".join(diff) + "; use another --out, or the same settings to resume")
 
 
+def precheck_checkpoint(out_dir: str | Path, settings: dict, problem: dict) -> None:
+    """Before any work: ValueError saying what differs when ``out_dir`` holds a checkpoint of
+    another run, on what is known before the problem is prepared (``settings``: pop, seed, gen,
+    algorithm; ``problem``: some of :meth:`ProblemConfig.identity`'s fields, e.g. the scenario's
+    digest, the law, the vibration objective).  The full check follows when the run starts."""
+    ckpt = Path(out_dir) / "checkpoint.pkl"
+    if not ckpt.is_file():
+        return
+    try:
+        state = pickle.loads(ckpt.read_bytes())
+    except Exception:                                    # unreadable: the run's own check reports it
+        return
+    if "blocks" not in state or "problem" not in state.get("key", {}):
+        raise ValueError(f"{ckpt} was written by an older version of weld_robot; use another --out or delete it")
+    theirs = state["key"]
+    diff = [f"{k} = {theirs[k]} there, {v} here" for k, v in settings.items() if theirs.get(k) != v]
+    diff += same_problem({k: theirs["problem"].get(k) for k in problem}, problem)
+    if diff:
+        raise ValueError(f"{ckpt} is another run: " + "; ".join(diff) + "; use another --out, or the same settings to resume")
+
+
 def evaluation_rows(block: dict) -> list[dict]:
     """One dict per individual (generation, X, F, G, status) of a generation's block of arrays."""
     extra = block.get("path_error")

@@ -55,12 +55,17 @@ def main(argv: list[str] | None = None, prog: str = "optimize_trajectory") -> in
     args = ap.parse_args(argv)
     check_before_work(ap, args)
     from weld_robot.optimisation.config import prepare_problem
-    from weld_robot.optimisation.run import RunSettings
+    from weld_robot.optimisation.run import RunSettings, precheck_checkpoint
     from weld_robot.reports.exhaustive import check_same_problem, write_front_quality
     from weld_robot.reports.files import write_json
     from weld_robot.reports.optimisation import optimisation_outputs, optimise
     try:
-        problem = prepare_problem(scenario_of(args), law=args.law, vibration=args.vibration, **bounds_of(args),
+        scenario = scenario_of(args)
+        precheck_checkpoint(args.out, {"pop": args.pop, "seed": args.seed, "gen": args.gen, "algorithm": args.algorithm},
+                            {"scenario": scenario.source, "scenario_sha256": scenario.digest(), "law": args.law,
+                             "vibration": args.vibration, "compensate": args.compensate,
+                             "plan_stiffness_scale": args.plan_stiffness_scale, "uncertainty": args.uncertainty or 0.0})
+        problem = prepare_problem(scenario, law=args.law, vibration=args.vibration, **bounds_of(args),
                                   compensate=args.compensate, plan_stiffness_scale=args.plan_stiffness_scale,
                                   uncertainty=args.uncertainty or 0.0,
                                   log=print)                    # a bad scenario is refused before the run
