@@ -372,9 +372,17 @@ def test_reproduce_paper_shrunken(tmp_path):
     assert grid["points"] == 27 and f"reaches {held['final_front']['fraction']:.3f} of it" in s
     sms = json.loads((out / "optimize_sms_emoa" / "exhaustive.json").read_text())     # beyond the paper
     assert f"reaches {sms['final_front']['fraction']:.3f} with its final front" in s
+    # beyond the paper: the torch on the seam and the laws when the model is 10 % off, with this
+    # run's numbers; the winner is a law whose worst residual is the least of the quick ones
+    seam = json.loads((out / "path_error" / "path_error.json").read_text())
+    assert seam["errors"]["scheme B"]["static"]["path_error_max_mm"] < 0.02 * seam["errors"]["scheme B"]["none"]["path_error_max_mm"]
+    robust = json.loads((out / "robustness" / "insensitivity.json").read_text())
+    quick = {f: r for f, r in robust["laws"].items() if r["duration_s"] <= 1.08 * robust["laws"]["double_s"]["duration_s"]}
+    assert robust["winner"] == min(quick, key=lambda f: max(quick[f]["series"]["residual_rms_mm"]))
+    assert f"**{robust['winner']}** keeps the least worst-case residual" in s
     for fig in ("arm_poses.png", "modal/mode_shapes.png", "optimize/fig11_pareto.png",
                 "scheme_B/joints.png", "scheme_B/torch_vibration.png", "track_B/torch_pose.png",
-                "compare/fig18_compare.png"):
+                "compare/fig18_compare.png", "path_error/path_error.png", "robustness/insensitivity.png"):
         assert (out / fig).stat().st_size > 10_000, fig
 
 

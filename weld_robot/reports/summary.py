@@ -48,7 +48,8 @@ def _feasible(s: dict) -> str:
     return "feasible under Eq 58" if s["feasible"] else f"INFEASIBLE under Eq 58 ({s['binding_constraint']})"
 
 
-def _conclusions(modal: dict, tasks: dict, compare: dict, on_seam: dict | None = None) -> list[str]:
+def _conclusions(modal: dict, tasks: dict, compare: dict, on_seam: dict | None = None,
+                 robust: dict | None = None) -> list[str]:
     """What a welding engineer reads first: the schemes, how fast against the bound, the fast
     regime's quoted point, and at which poses the frequencies hold."""
     first = next(iter(tasks.values()))
@@ -86,6 +87,11 @@ def _conclusions(modal: dict, tasks: dict, compare: dict, on_seam: dict | None =
                      f"{rows['static']['path_error_max_mm'] * 1e3:.3g} µm; planned with a 20 % stiffness error it leaves "
                      + " and ".join(f"{rows[m]['max_over_uncompensated']:.0%}" for m in rows if m.startswith("static, plan"))
                      + " of the sag.")
+    if robust is not None:
+        w = robust["laws"][robust["winner"]]
+        lines.append(f"- **When the model is {robust['band']:.0%} off**, at the fast point: {robust['winner']} "
+                     f"({w['time_vs_double_s']:+.1%} time) keeps its worst cruise ×{w['worst_cruise_vs_double_s_nominal']:.3f} "
+                     f"and worst residual ×{w['worst_residual_vs_double_s_nominal']:.3f} of the nominal dual-S's.")
     f_path = np.asarray(modal["frequencies_along_path"]["frequencies_hz"])[:, 0]
     lines += [f"- **Frequencies and poses.** Table 4's {modal['paired_modes'][0]['model_hz']:.3f} Hz first mode holds at "
               f"Table 4's test pose θ = [0, 90°, 0, 0, 0, 0]; along the welding arc the arm is posed differently and its "
@@ -93,6 +99,12 @@ def _conclusions(modal: dict, tasks: dict, compare: dict, on_seam: dict | None =
               f"- **Eq 57** adds millimetres and radians (Table 6 does); below it is split into translation (mm) and "
               "rotation (mrad) as well.", ""]
     return lines
+
+
+def _percent(x: float) -> str:
+    """A fraction as a percentage with two significant digits, never in e-notation."""
+    p = 100 * x
+    return f"{p:.0f} %" if p >= 10 else f"{p:.2g} %"
 
 
 def _on_seam(on_seam: dict | None) -> list[str]:
@@ -109,7 +121,7 @@ def _on_seam(on_seam: dict | None) -> list[str]:
              "Definitions: `weld_robot/evaluation/path_error.py`.", "",
              "| point | " + " | ".join(modes) + " | Eq 58 |", "|---|" + "---|" * (len(modes) + 1)]
     for name, rows in on_seam["errors"].items():
-        cells = [f"{rows[m]['path_error_max_mm']:.3g} mm ({100 * rows[m]['max_over_uncompensated']:.2g} %)" for m in modes]
+        cells = [f"{rows[m]['path_error_max_mm']:.3g} mm ({_percent(rows[m]['max_over_uncompensated'])})" for m in modes]
         lines.append(f"| {name} | " + " | ".join(cells) + f" | {'feasible' if rows['static']['feasible'] else 'INFEASIBLE'} |")
     comp = on_seam["compensation"]["static"]
     lines += ["", f"The static compensation converged in {comp['iterations']} iterations (last change "
@@ -192,8 +204,28 @@ def _structure_aware(compare: dict, laws: dict | None) -> list[str]:
     return lines
 
 
+def _robust(robust: dict | None) -> list[str]:
+    """When the model is off: every family's worst case over the band at the fast point."""
+    if robust is None:
+        return []
+    band, x = robust["band"], robust["limits"]
+    lines = [f"## When the model is {band:.0%} off (beyond the paper)", "",
+             f"At v_max {x[0]} m/s, a_max {x[1]} m/s², j_max {x[2]} m/s³ every law is tuned to the nominal model and "
+             f"evaluated with every natural frequency scaled over ±{band:.0%} (5 points): the worst case against the "
+             "dual-S's nominal value.", "",
+             "| law | time vs dual-S | worst cruise | worst residual |", "|---|---|---|---|"]
+    for f, r in robust["laws"].items():
+        lines.append(f"| {f} | {r['time_vs_double_s']:+.1%} | {r['robust_cruise_worst_mm'] * 1e3:.3g} µm "
+                     f"(×{r['worst_cruise_vs_double_s_nominal']:.3f}) | {r['robust_residual_worst_mm'] * 1e3:.3g} µm "
+                     f"(×{r['worst_residual_vs_double_s_nominal']:.3f}) |")
+    lines += ["", f"Within +8 % of the dual-S's time, **{robust['winner']}** keeps the least worst-case residual.", "",
+              "![insensitivity](robustness/insensitivity.png)", ""]
+    return lines
+
+
 def write_summary(out_dir: Path, modal: dict, tasks: dict, compare: dict, tracking: dict, run: dict,
-                  exhaustive: dict | None = None, laws: dict | None = None, on_seam: dict | None = None) -> Path:
+                  exhaustive: dict | None = None, laws: dict | None = None, on_seam: dict | None = None,
+                  robust: dict | None = None) -> Path:
     """summary.md; ``tasks`` maps a task name to its model summary, schemes and Table 6 limits;
     ``exhaustive`` the grid's summary and the run held to it (None: no grid); ``laws`` the
     families' comparison (None: not run)."""
@@ -201,7 +233,7 @@ def write_summary(out_dir: Path, modal: dict, tasks: dict, compare: dict, tracki
              f"Generated by `experiments/reproduce_paper.py` (population {run['pop']}, "
              f"{run['gen']} generations, seed {run['seed']}, {run['workers']} workers; {run['evaluations']} "
              f"evaluations on both tasks in {run['seconds']:.0f} s).", ""]
-    lines += _conclusions(modal, tasks, compare, on_seam)
+    lines += _conclusions(modal, tasks, compare, on_seam, robust)
     lines += ["![arm](arm_poses.png)", ""]
     lines += _on_seam(on_seam)
     lines += _table4(modal)
@@ -228,4 +260,5 @@ def write_summary(out_dir: Path, modal: dict, tasks: dict, compare: dict, tracki
               f"{compare['residual_change_dual_s_vs_quintic']:+.1%}.", "", compare["verdict"], "",
               "![compare](compare/fig18_compare.png)", ""]
     lines += _structure_aware(compare, laws)
+    lines += _robust(robust)
     return write_atomic(Path(out_dir) / "summary.md", "\n".join(lines))

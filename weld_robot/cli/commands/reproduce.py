@@ -52,7 +52,7 @@ def stage_labels(tasks: list[str], grid: bool, laws: bool) -> list[str]:
         out.append(f"nsga2 {name}")
         if name == "reconstructed" and grid:
             out += ["grid", "sms-emoa"]
-    out += ["scheme B", "quintic", "path error"] + (["laws"] if laws else []) + ["summary"]
+    out += ["scheme B", "quintic", "path error", "insensitivity"] + (["laws"] if laws else []) + ["summary"]
     return out
 
 
@@ -76,6 +76,7 @@ def reproduce(args) -> int:
     from weld_robot.reports.summary import write_summary
     from weld_robot.evaluation.compare import FAST_HEADLINE
     from weld_robot.reports.path_error import write_path_error
+    from weld_robot.reports.robustness import write_insensitivity
     from weld_robot.reports.tracking import write_tracking
     from weld_robot.scenario import TASKS
     pop, gen, out = args.pop, args.gen, args.out
@@ -131,6 +132,8 @@ def reproduce(args) -> int:
               for k, v in tasks["reconstructed"]["schemes"].items()}
     points[f"fast {FAST_HEADLINE}"] = FAST_HEADLINE
     on_seam = write_path_error(ev, points, out / "path_error")
+    stage(f"the laws with the model's frequencies off by up to 10 % at {FAST_HEADLINE}")
+    robust = write_insensitivity(ev, FAST_HEADLINE, out / "robustness")
     laws = None
     if args.laws:
         stage("the families of laws (compare_laws)")
@@ -140,7 +143,7 @@ def reproduce(args) -> int:
     stage("summary")
     run = {"pop": pop, "gen": gen, "seed": args.seed, "evaluations": evaluations, "seconds": seconds,
            "workers": args.workers}
-    path = write_summary(out, modal, tasks, cmp, tracking, run, exhaustive, laws, on_seam)
+    path = write_summary(out, modal, tasks, cmp, tracking, run, exhaustive, laws, on_seam, robust)
     write_json(run, out / "run.json")
     print(cmp["verdict"])
     print(f"wrote {path} in {time.time() - t0:.0f} s")
