@@ -17,8 +17,7 @@ from weld_robot.scenario import PAPER_TASK, Scenario
 from weld_robot.systems.config import SimulationConfig, load_simulation_config
 from weld_robot.along_path.time_optimal import TimeOptimalBound, time_optimal_bound
 from weld_robot.progress import progress_bar
-from weld_robot.systems.diagrams import (build_candidate_diagram, build_reference_diagram,
-                                         log_end_time, simulate)
+from weld_robot.systems.diagrams import build_candidate_diagram, build_reference_diagram, simulate
 from weld_robot.task import Task, build_task
 from weld_robot.trajectory.corrected import CorrectedPath
 from weld_robot.trajectory.families import ModesAlongPath, family, make_law

@@ -32,14 +32,37 @@ from weld_robot.task import JointLimits
 UNIT = np.r_[1e3, 1e3, 1e3, 1.0, 1.0, 1.0]          # torch components to mm, rad
 
 
-def position_constraint(q: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> float:
-    """max over samples and joints of q/upper - 1 (q > 0) and q/lower - 1 (q < 0): Eq 58's
-    |q| / q_max - 1 for a range around 0; a range not around 0 is scaled by its width instead."""
+def position_ratios(q: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> np.ndarray:
+    """Eq 58's normalised position g (m, n) of every sample and joint of q (m, n): q/upper - 1
+    (q > 0) and q/lower - 1 (q < 0), |q| / q_max - 1 for a range around 0; a range not around 0
+    is scaled by its width instead."""
     around = (lower < 0) & (upper > 0)
     g = np.where(q >= 0, q / np.where(around, upper, 1.0), q / np.where(around, lower, 1.0)) - 1
-    span = upper - lower
-    g_off = np.maximum(q - upper, lower - q) / span
-    return float(np.max(np.where(around, g, g_off)))
+    g_off = np.maximum(q - upper, lower - q) / (upper - lower)
+    return np.where(around, g, g_off)
+
+
+def position_constraint(q: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> float:
+    """max over samples and joints of :func:`position_ratios`."""
+    return float(np.max(position_ratios(q, lower, upper)))
+
+
+def _nearest(name: str, g: np.ndarray, x: np.ndarray, t: np.ndarray, limits: JointLimits) -> dict:
+    """Where constraint ``name``'s normalised g (m, n) is largest: the joint (1-based), the value
+    of x (m, n) there, the limit it is held to, its unit and the time."""
+    k, j = np.unravel_index(np.argmax(g), g.shape)
+    if name == "position":
+        around = limits.lower[j] < 0 < limits.upper[j]
+        upper = x[k, j] >= (0.0 if around else 0.5 * (limits.lower[j] + limits.upper[j]))
+        value, limit = x[k, j], (limits.upper if upper else limits.lower)[j]
+    else:
+        value, limit = abs(x[k, j]), getattr(limits, LIMIT_OF[name])[j]
+    return {"joint": int(j + 1), "value": float(value), "limit": float(limit), "unit": UNIT_OF[name],
+            "t_s": float(t[k])}
+
+
+LIMIT_OF = {"speed": "velocity", "acceleration": "acceleration", "torque": "torque"}   # JointLimits fields
+UNIT_OF = {"position": "rad", "speed": "rad/s", "acceleration": "rad/s^2", "torque": "N m"}
 
 
 def eq57_rms(eps: np.ndarray, t: np.ndarray, duration: float) -> np.ndarray:
@@ -60,27 +83,12 @@ def score(record: CandidateRecord, limits: JointLimits, correction: np.ndarray |
     rms = eq57_rms(eps[during], td, T)
     rms_total = eq57_rms(total[during], td, T)
     energy = np.trapezoid(np.abs(record.motor_power[during]), td, axis=0)
-    g = {
-        "position": position_constraint(record.q[during], limits.lower, limits.upper),
-        "speed": float(np.max(np.abs(record.v[during]) / limits.velocity) - 1),
-        "acceleration": float(np.max(np.abs(record.a[during]) / limits.acceleration) - 1),
-        "torque": float(np.max(np.abs(record.motor_torque[during]) / limits.torque) - 1),
-    }
-    worst = {}
-    for name, x, limit, unit in (("speed", record.v, limits.velocity, "rad/s"),
-                                 ("acceleration", record.a, limits.acceleration, "rad/s^2"),
-                                 ("torque", record.motor_torque, limits.torque, "N m")):
-        ratio = np.abs(x[during]) / limit
-        k, j = np.unravel_index(np.argmax(ratio), ratio.shape)
-        worst[name] = {"joint": int(j + 1), "value": float(abs(x[during][k, j])), "limit": float(limit[j]),
-                       "unit": unit, "t_s": float(td[k])}
-    qd = record.q[during]
-    span = np.where(qd >= 0, np.where((limits.lower < 0) & (limits.upper > 0), limits.upper, 1.0),
-                    np.where((limits.lower < 0) & (limits.upper > 0), limits.lower, 1.0))
-    k, j = np.unravel_index(np.argmax(qd / span), qd.shape)
-    worst["position"] = {"joint": int(j + 1), "value": float(qd[k, j]),
-                         "limit": float(limits.upper[j] if qd[k, j] >= 0 else limits.lower[j]), "unit": "rad",
-                         "t_s": float(td[k])}
+    x = {"position": record.q[during], "speed": record.v[during], "acceleration": record.a[during],
+         "torque": record.motor_torque[during]}
+    ratios = {"position": position_ratios(x["position"], limits.lower, limits.upper)}
+    ratios |= {name: np.abs(x[name]) / getattr(limits, field) - 1 for name, field in LIMIT_OF.items()}
+    g = {name: float(np.max(ratios[name])) for name in CONSTRAINTS}
+    worst = {name: _nearest(name, ratios[name], x[name], td, limits) for name in CONSTRAINTS}
     out = {
         "Ob1_s": float(T),
         "Ob2_J": float(energy.sum()),
@@ -91,7 +99,7 @@ def score(record: CandidateRecord, limits: JointLimits, correction: np.ndarray |
         "rms_translation_mm": float(rms[:3].sum()),
         "rms_rotation_rad": float(rms[3:].sum()),
         "constraints": g,
-        "constraint_worst": {c: worst[c] for c in g},
+        "constraint_worst": worst,
         "feasible": bool(all(v <= 0 for v in g.values())),
         "peak_motor_torque_Nm": np.max(np.abs(record.motor_torque[during]), axis=0),
     }

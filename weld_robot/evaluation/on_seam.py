@@ -11,12 +11,13 @@ WRONG_MODEL = (0.8, 1.2)      # plan stiffness scales tried: a 20 % stiffness er
 
 
 def torch_on_seam(ev: CandidateEvaluator, points: dict[str, tuple[float, float, float]], law: str = "double_s",
-                  scales=WRONG_MODEL) -> tuple[dict, dict[str, dict[str, CandidateRecord]]]:
+                  scales=WRONG_MODEL) -> tuple[dict, dict[str, dict[str, CandidateRecord]], dict]:
     """For each named point (v_max, a_max, j_max) of ``law``: the path error metrics and Eq 58's
     verdict uncompensated ("none"), with the static compensation ("static") and with the
     compensation planned on a structure ``scale`` times as stiff ("static, plan stiffness x0.8")
-    and evaluated on the nominal one; the compensation's report; and the records of "none" and
-    "static" (for the figure)."""
+    and evaluated on the nominal one; the compensation's report; the records of "none" and
+    "static" (for the figure); and each of those two modes' commanded correction c(s) (a
+    callable, None without one)."""
     variants = {"none": ev, "static": ev.compensated("static")}
     variants |= {f"static, plan stiffness x{k:g}": ev.compensated("static", k) for k in scales}
     result = {"points": {name: list(x) for name, x in points.items()}, "law": law,
@@ -34,4 +35,4 @@ def torch_on_seam(ev: CandidateEvaluator, points: dict[str, tuple[float, float, 
         base = rows["none"]["path_error_max_mm"]
         for row in rows.values():
             row["max_over_uncompensated"] = row["path_error_max_mm"] / base
-    return result, records
+    return result, records, {mode: variants[mode].correction for mode in ("none", "static")}

@@ -153,23 +153,17 @@ def compare_laws(cs: CompareSettings, out_dir: str | Path, log=print,
             problems = prepare_problems(cs.scenario, laws=cs.families, vibration=vib, **bounds)
             settings, measured = problems[0].settings, problems[0].guard["measured_worst_change"]
             log(f"{regime} / {vib}: {settings.describe()}")
-            runs_v, frames = {}, []
-            for fam, fproblem in zip(cs.families, problems):
-                log(f"{regime} / {vib}: {fam}")
-                runs_v[fam] = optimise(RunSettings(fproblem, pop=cs.pop, gen=cs.gen, seed=cs.seed, workers=cs.workers),
-                                       runs / f"{fam}-{vib}")
-                frames.append(runs_v[fam]["frame"])
-            frame = common_frame(frames)
+            runs_v = _run_families(cs, problems, runs, vib, optimise, lambda fam: log(f"{regime} / {vib}: {fam}"))
+            frame = common_frame([r["frame"] for r in runs_v.values()])
             frame2 = ObjectiveFrame((frame.ideal[0], frame.ideal[2]), (frame.nadir[0], frame.nadir[2]))
-            frame_log = ObjectiveFrame((frame.ideal[0], _log(frame.ideal[2])), (frame.nadir[0], _log(frame.nadir[2])))
+            frame_log = _log_frame(frame)
             fams = {}
             for fam, r in runs_v.items():
                 X, F = _front(r)
                 fams[fam] = {"front": {"x": X.tolist(), "F": F.tolist()}, "evaluations": r["n_eval"],
                              "hypervolume": frame.hypervolume(F),
                              "hypervolume_time_vibration": frame2.hypervolume(F[:, [0, 2]]) if len(F) else 0.0,
-                             "hypervolume_time_log_vibration": (frame_log.hypervolume(np.c_[F[:, 0], _log(F[:, 2])])
-                                                                if len(F) else 0.0),
+                             "hypervolume_time_log_vibration": _hypervolume_time_log(frame_log, F),
                              "best_at_scheme_B_duration": _best_in_window(r, T_B)}
             reg["objectives"][vib] = {"objectives": objective_names(vib), "evaluator": dc.asdict(settings),
                                       "guard_measured": measured,
@@ -193,20 +187,36 @@ def _robust_fronts(cs: CompareSettings, vib: str, bounds: dict, settings, runs: 
     frequency error (the nominal run's fidelity), on one frame of (time, log10 worst vibration)."""
     problems = prepare_problems(cs.scenario, laws=cs.families, vibration=vib, settings=settings,
                                 uncertainty=cs.uncertainty, **bounds)
-    out, results = {"band": cs.uncertainty, "families": {}}, {}
-    for fam, p in zip(cs.families, problems):
-        log(f"{vib}, robust over +-{cs.uncertainty:.0%}: {fam}")
-        results[fam] = optimise(RunSettings(p, pop=cs.pop, gen=cs.gen, seed=cs.seed, workers=cs.workers),
-                                runs / f"{fam}-{vib}-robust")
-    frame = common_frame([r["frame"] for r in results.values()])
-    frame_log = ObjectiveFrame((frame.ideal[0], _log(frame.ideal[2])), (frame.nadir[0], _log(frame.nadir[2])))
+    results = _run_families(cs, problems, runs, f"{vib}-robust", optimise,
+                            lambda fam: log(f"{vib}, robust over +-{cs.uncertainty:.0%}: {fam}"))
+    frame_log = _log_frame(common_frame([r["frame"] for r in results.values()]))
+    out = {"band": cs.uncertainty, "families": {}}
     for fam, r in results.items():
         X, F = _front(r)
         out["families"][fam] = {"front": {"x": X.tolist(), "F": F.tolist()},
-                                "hypervolume_time_log_vibration": (frame_log.hypervolume(np.c_[F[:, 0], _log(F[:, 2])])
-                                                                   if len(F) else 0.0),
+                                "hypervolume_time_log_vibration": _hypervolume_time_log(frame_log, F),
                                 "best_at_scheme_B_duration": _best_in_window(r, T_B)}
     return out
+
+
+def _run_families(cs: CompareSettings, problems: list, runs: Path, suffix: str, optimise, announce) -> dict:
+    """Each family's run of its problem (checkpointed under runs/FAMILY-SUFFIX): {family: result}."""
+    out = {}
+    for fam, p in zip(cs.families, problems):
+        announce(fam)
+        out[fam] = optimise(RunSettings(p, pop=cs.pop, gen=cs.gen, seed=cs.seed, workers=cs.workers),
+                            runs / f"{fam}-{suffix}")
+    return out
+
+
+def _log_frame(frame: ObjectiveFrame) -> ObjectiveFrame:
+    """A frame of (time, log10 vibration) from a frame of (time, energy, vibration)."""
+    return ObjectiveFrame((frame.ideal[0], _log(frame.ideal[2])), (frame.nadir[0], _log(frame.nadir[2])))
+
+
+def _hypervolume_time_log(frame_log: ObjectiveFrame, F: np.ndarray) -> float:
+    """The hypervolume of a front F (m, 3) on (time, log10 vibration) in ``frame_log`` (0 if empty)."""
+    return frame_log.hypervolume(np.c_[F[:, 0], _log(F[:, 2])]) if len(F) else 0.0
 
 
 def verdict(regime: str, reg: dict) -> str:

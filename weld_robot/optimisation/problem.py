@@ -26,14 +26,20 @@ FAILED_F = 1e6           # objective value given to a failed candidate
 #: the torch path error kept with every evaluation (evaluations.csv), beside the objectives
 PATH_ERROR_COLUMNS = ("path_error_max_mm", "path_error_max_mrad")
 
-_EVALUATORS: dict = {}   # per process: (scenario digest, settings, hold) -> CandidateEvaluator
+_EVALUATORS: dict = {}   # per process: _evaluator_key -> CandidateEvaluator
 _SCALED: dict = {}       # per process: the same and the band -> the scaled structures' evaluators
 
 
+def _evaluator_key(problem: ProblemConfig) -> tuple:
+    """What an evaluator of ``problem`` depends on: scenario, settings, hold and compensation."""
+    return (problem.scenario_sha256, problem.settings, problem.hold, problem.compensate, problem.plan_stiffness_scale)
+
+
 def worker_evaluator(problem: ProblemConfig) -> CandidateEvaluator:
-    """The evaluator of this process for ``problem``, built once per scenario, setting and hold
-    (no Drake object crosses a process boundary: each worker builds its own path tables)."""
-    key = (problem.scenario_sha256, problem.settings, problem.hold, problem.compensate, problem.plan_stiffness_scale)
+    """The evaluator of this process for ``problem``, built once per scenario, setting, hold and
+    compensation (no Drake object crosses a process boundary: each worker builds its own path
+    tables)."""
+    key = _evaluator_key(problem)
     if key not in _EVALUATORS:
         _EVALUATORS[key] = problem.evaluator()
     return _EVALUATORS[key]
@@ -72,11 +78,10 @@ def _worst_over_band(problem: ProblemConfig, ev: CandidateEvaluator, laws: list,
     """The robust objective: replace each scored row's vibration objective by its worst case over
     the structure with its frequencies off by up to +-``problem.uncertainty`` (the same batch on
     each scaled structure; weld_robot.evaluation.robustness)."""
-    key = (problem.scenario_sha256, problem.settings, problem.hold, problem.compensate,
-           problem.plan_stiffness_scale, problem.uncertainty)
+    key = _evaluator_key(problem) + (problem.uncertainty,)
     if key not in _SCALED:
-        _SCALED[key] = [e for e, err in zip(scaled_evaluators(ev, frequency_errors(problem.uncertainty)),
-                                            frequency_errors(problem.uncertainty)) if err != 0]
+        errors = frequency_errors(problem.uncertainty)
+        _SCALED[key] = scaled_evaluators(ev, errors[errors != 0])     # the nominal is scored already
     metric = problem.objectives[2]
     for scaled in _SCALED[key]:
         for k, rec in zip(rows, scaled.simulate(laws)):

@@ -3,7 +3,6 @@ accelerations at a fixed rate), torch.csv (the planned torch pose and the predic
 deviation of the torch) and plan.json (the limits, the objectives, the scenario's hash)."""
 from __future__ import annotations
 
-import dataclasses as dc
 from pathlib import Path
 
 import numpy as np

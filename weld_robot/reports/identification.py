@@ -4,8 +4,6 @@ from __future__ import annotations
 import dataclasses as dc
 from pathlib import Path
 
-import numpy as np
-
 from weld_robot.identification.modes import identify_modes, read_recording, welch_psd
 from weld_robot.reports.files import write_json
 from weld_robot.reports.plotting import plt, save

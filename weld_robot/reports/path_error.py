@@ -14,13 +14,15 @@ from weld_robot.reports.plotting import plt, save
 
 def plot_path_error(records: dict, sag: tuple[np.ndarray, np.ndarray], path: Path, corrections: dict) -> Path:
     """|torch position error| along the seam (mm, log scale) of each point, uncompensated and
-    compensated, with the static sag; ``corrections`` maps a mode to c(s) (callable) or None."""
+    compensated, with the static sag; ``corrections`` maps a mode to its commanded correction
+    c(s) (a callable that returns None where nothing is corrected)."""
     fig, ax = plt.subplots(figsize=(9.5, 4.5))
     ax.semilogy(sag[0] * 1e3, np.linalg.norm(sag[1][:, :3], axis=1) * 1e3, color="k", lw=2, label="static sag (model)")
     styles = {"none": "--", "static": "-"}
     for k, (name, recs) in enumerate(records.items()):
         for mode, rec in recs.items():
-            c = corrections[mode](rec.s) if corrections[mode] is not None else 0.0
+            c = corrections[mode](rec.s)
+            c = 0.0 if c is None else c
             e = np.linalg.norm((rec.torch_total - c)[:, :3], axis=1) * 1e3
             moving = rec.t <= rec.duration + 1e-9
             ax.semilogy(rec.s[moving] * 1e3, np.maximum(e[moving], 1e-6), ls=styles.get(mode, ":"), color=f"C{k}",
@@ -37,9 +39,7 @@ def write_path_error(ev: CandidateEvaluator, points: dict, out_dir: str | Path) 
     """Evaluate the points without and with compensation; write path_error.json and
     path_error.png under ``out_dir``; return the json's content."""
     out_dir = Path(out_dir)
-    result, records = torch_on_seam(ev, points)
+    result, records, corrections = torch_on_seam(ev, points)
     write_json(result, out_dir / "path_error.json")
-    static = ev.compensated("static")
-    plot_path_error(records, (ev.tables.flex.s, ev.tables.flex.static_full), out_dir / "path_error.png",
-                    {"none": None, "static": static.correction})
+    plot_path_error(records, (ev.tables.flex.s, ev.tables.flex.static_full), out_dir / "path_error.png", corrections)
     return result
