@@ -10,7 +10,8 @@ law can drive to zero, to their largest value over the candidates (the guard's s
 per-candidate relative error beside it.  Prints, last:
 
     stepping error at the optimiser's step, 100 candidates, paper and fast regimes: Ob3 X %, cruise Y %, residual Z %
-    full 50x50 run with --compensate static: N s against M s uncompensated (xR)   (with --compensation-cost)
+    full 50x50 run with --compensate static: N s against M s uncompensated (xR)   (with --compensation-cost,
+    full 50x50 run with --compensate dynamic: N s against M s uncompensated (xR)    measured in one run)
     compare_laws fast regime 50x50: N s            (with --compare-laws)
 
 Usage: python benchmarks/bench_stepping.py [--candidates 100] [--compensation-cost] [--compare-laws] [--workers 2]
@@ -77,19 +78,19 @@ def compare_laws_seconds(workers: int) -> float:
         return time.perf_counter() - t
 
 
-def compensation_cost(workers: int, repeats: int = 2) -> tuple[float, float]:
-    """Median seconds of the paper's full 50 x 50 run without and with --compensate static,
-    alternated ``repeats`` times (each run builds its workers' compensated path tables)."""
+def compensation_cost(workers: int, repeats: int = 2) -> dict[str, float]:
+    """Median seconds of the paper's full 50 x 50 run without and with --compensate static and
+    dynamic, alternated ``repeats`` times (each run builds its workers' compensated path tables)."""
     from weld_robot.optimisation.run import RunSettings, run_optimisation
-    plain, static = prepare_problem(), prepare_problem(compensate="static")
-    times: dict[str, list[float]] = {"none": [], "static": []}
+    problems = {mode: prepare_problem(compensate=mode) for mode in ("none", "static", "dynamic")}
+    times: dict[str, list[float]] = {mode: [] for mode in problems}
     for _ in range(repeats):
-        for name, problem in (("none", plain), ("static", static)):
+        for name, problem in problems.items():
             with tempfile.TemporaryDirectory() as d:
                 t = time.perf_counter()
                 run_optimisation(RunSettings(problem, pop=50, gen=50, seed=1, workers=workers), d, log=lambda s: None)
                 times[name].append(time.perf_counter() - t)
-    return float(np.median(times["none"])), float(np.median(times["static"]))
+    return {mode: float(np.median(x)) for mode, x in times.items()}
 
 
 def main() -> None:
@@ -107,9 +108,10 @@ def main() -> None:
     print(f"stepping error at the optimiser's step, {args.candidates} candidates, paper and fast regimes: "
           f"Ob3 {worst['eq57']:.2%}, cruise {worst['cruise']:.2%}, residual {worst['residual']:.2%}")
     if args.compensation_cost:
-        none, static = compensation_cost(args.workers)
-        print(f"full 50x50 run with --compensate static: {static:.1f} s against {none:.1f} s uncompensated "
-              f"(x{static / none:.2f})")
+        cost = compensation_cost(args.workers)
+        for mode in ("static", "dynamic"):
+            print(f"full 50x50 run with --compensate {mode}: {cost[mode]:.1f} s against {cost['none']:.1f} s "
+                  f"uncompensated (x{cost[mode] / cost['none']:.2f})")
     if args.compare_laws:
         print(f"compare_laws fast regime 50x50: {compare_laws_seconds(args.workers):.0f} s")
 

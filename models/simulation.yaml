@@ -12,3 +12,6 @@ tracking:                    # Drake InverseDynamicsController driving the plant
   kd: 40.0                   # 1/s, joint velocity gain (fixed)
 plant_time_step: 0.001       # s, discrete MultibodyPlant step
 hold: 1.0                    # s simulated after the motion ends (residual vibration window)
+structure_acceleration: plant   # the reference's structure rides on the plant's own joint acceleration (its
+                                # discrete step's), which holds the drives' transients; command: the CLIK's
+                                # 2 ms zero-order-held acceleration command

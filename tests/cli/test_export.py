@@ -24,3 +24,34 @@ def test_an_infeasible_plan_is_written_marked_when_allowed(tmp_path):
     assert "motor-side torque" in plan["binding_constraint"] and "over" in plan["binding_constraint"]
     assert "feasible False (drive" in r.stdout
     assert (tmp_path / "x" / "trajectory.csv").is_file() and (tmp_path / "x" / "torch.csv").is_file()
+
+
+def test_a_dynamic_plan_carries_the_feedforward_joints(tmp_path):
+    """--compensate dynamic on the 6R test arm (its structure generated): the exported joints differ
+    from the static plan's by the feed-forward (milliradians at most), their rates are the time
+    derivative of the exported angles between the jerk switches (central differences), plan.json
+    names the compensation and the rate steps, and the predicted path error is below the static
+    plan's."""
+    import numpy as np
+    plans = {}
+    for mode in ("static", "dynamic"):
+        r = weld_robot("export", "--scenario", str(SIX_R), "--vmax", "0.05", "--amax", "0.1", "--jmax", "0.3",
+                       "--rate", "1000", "--compensate", mode, "--out", mode, cwd=tmp_path)
+        assert r.returncode == 0, r.stderr
+        data = np.loadtxt(tmp_path / mode / "trajectory.csv", delimiter=",", skiprows=1)
+        plans[mode] = (data, json.loads((tmp_path / mode / "plan.json").read_text()))
+    (static, _), (dyn, plan) = plans["static"], plans["dynamic"]
+    n = (dyn.shape[1] - 1) // 3
+    dq = dyn[:, 1:1 + n] - static[:, 1:1 + n]
+    assert 0 < np.abs(dq).max() < 5e-3
+    t, q, qd = dyn[:, 0], dyn[:, 1:1 + n], dyn[:, 1 + n:1 + 2 * n]
+    fd = (q[2:] - q[:-2]) / (t[2:] - t[:-2])[:, None]
+    steps = np.array(plan["compensation"]["feedforward_rate_steps"]["max_rad_s"])
+    from weld_robot.trajectory.profiles import DoubleS
+    breaks = DoubleS(0.0, plan["seam_length_m"], 0.05, 0.1, 0.3).breaks
+    smooth = np.abs(t[1:-1, None] - breaks[None, :]).min(axis=1) > 2.5e-3      # no jerk switch next to the sample
+    assert smooth.mean() > 0.9
+    np.testing.assert_allclose(fd[smooth], qd[1:-1][smooth], atol=1e-3 * np.abs(qd).max())
+    assert plan["compensation"]["mode"] == "dynamic" and steps.max() > 0
+    assert plan["torch_path_error"]["with_this_plan"]["path_error_max_mm"] < \
+        plans["static"][1]["torch_path_error"]["with_this_plan"]["path_error_max_mm"]

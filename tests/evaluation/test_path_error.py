@@ -1,4 +1,4 @@
-"""The torch path error and the static deflection compensation, against independent computations:
+"""The torch path error and the static and dynamic deflection compensation, against independent computations:
 forward kinematics of the commanded joints plus the full model's static deflection, a closed-form
 record, and the sag a stiffness error leaves."""
 import numpy as np
@@ -79,9 +79,42 @@ def test_a_wrong_stiffness_leaves_its_share_of_the_sag(evaluator, scale):
     assert ratio == pytest.approx(abs(1 - 1 / scale), rel=0.05)
 
 
-def test_bad_compensation_is_refused(evaluator):
-    with pytest.raises(ValueError, match="compensation 'dynamic': choose one of none, static"):
-        evaluator.compensated("dynamic")
+@pytest.fixture(scope="module")
+def dynamic(evaluator):
+    return evaluator.compensated("dynamic")
+
+
+def test_the_dynamic_feedforward_cancels_the_ringing_at_the_fast_point(evaluator, compensated, dynamic):
+    """Issue 19's fast-regime target on the fast diagram, at (0.18, 0.8, 8): with the dynamic
+    compensation the dual-S's maximum error over the weld is at most 5 % of the uncompensated
+    (measured 0.51 %), where the static one leaves 5.8 %, mostly ringing.  The quasi-static part
+    left is zero at the grid points for this 6-joint arm (J D = -Q) and 8e-5 of the static plan's
+    between them (the structure's tables are linear in s, the commanded correction a cubic
+    spline), and the ringing falls
+    tenfold, not only the quasi-static part; the plan (its joints with the feed-forward) keeps
+    Eq 58."""
+    x = (0.18, 0.8, 8.0)
+    m0, _ = evaluator.evaluate(evaluator.law("double_s", *x))
+    ms, _ = compensated.evaluate(compensated.law("double_s", *x))
+    md, rec = dynamic.evaluate(dynamic.law("double_s", *x))
+    e0, es, ed = (m.path_error for m in (m0, ms, md))
+    assert ed["path_error_max_mm"] <= 0.05 * e0["path_error_max_mm"] < es["path_error_max_mm"]
+    assert ed["path_error_quasi_static_max_mm"] <= 1e-3 * es["path_error_quasi_static_max_mm"]
+    assert ed["path_error_oscillation_max_mm"] <= 0.15 * es["path_error_oscillation_max_mm"]
+    assert md.feasible
+    # the record's joints are the static plan's plus D u
+    _, rec_s = compensated.evaluate(compensated.law("double_s", *x))
+    from weld_robot.along_path.feedforward import law_derivatives
+    dq = dynamic.feedforward.motion(law_derivatives(dynamic.law("double_s", *x), rec.t))[0]
+    np.testing.assert_allclose(rec.q - rec_s.q, dq, atol=1e-12)
+    assert np.abs(dq).max() > 1e-4
+
+
+def test_bad_compensation_is_refused(evaluator, compensated):
+    with pytest.raises(ValueError, match="compensation 'quasi': choose one of none, static, dynamic"):
+        evaluator.compensated("quasi")
+    with pytest.raises(ValueError, match=r"already compensated \(static\)"):
+        compensated.compensated("dynamic")
     with pytest.raises(ValueError, match="plan_stiffness_scale = 0 must be a finite number > 0"):
         evaluator.compensated("static", 0)
 
@@ -97,3 +130,17 @@ def test_the_reference_diagram_confirms_the_compensation(evaluator, compensated)
     assert fast.path_error["path_error_max_mm"] == pytest.approx(ref.path_error["path_error_max_mm"], rel=0.005)
     ref_c, _ = compensated.evaluate(compensated.law("double_s", *FASTEST), reference=True)
     assert ref_c.path_error["path_error_max_mm"] <= 0.02 * ref.path_error["path_error_max_mm"]
+
+
+@pytest.mark.slow
+def test_the_reference_diagram_confirms_the_dynamic_compensation(evaluator, dynamic):
+    """At the fast point (0.18, 0.8, 8) the reference diagram (the plant's drives following the
+    feed-forward's rate steps through their loop, the structure riding on the plant's own
+    acceleration) keeps at most 5 % of its uncompensated error with the dynamic compensation
+    (issue 19's target; measured 1.35 %, against 0.51 % on the fast diagram: the reference
+    realises each rate step through its tracking loop, a filter the fast diagram has not)."""
+    x = (0.18, 0.8, 8.0)
+    ref, _ = evaluator.evaluate(evaluator.law("double_s", *x), reference=True)
+    ref_d, _ = dynamic.evaluate(dynamic.law("double_s", *x), reference=True)
+    assert ref_d.path_error["path_error_max_mm"] <= 0.05 * ref.path_error["path_error_max_mm"]
+    assert ref_d.feasible

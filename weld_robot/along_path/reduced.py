@@ -29,6 +29,23 @@ class ReducedPath:
     basis: np.ndarray           # (N, r)
     first_mode_hz: float        # at mid-path (full model)
     first_mode_damping: float   # its modal damping ratio
+    rigid_field: np.ndarray | None = None   # (k, r, n): Psi = M_r^-1 V^T M U_j, the rigid displacement
+                                            # field per unit joint angle on the basis (M-projection)
+    jacobian: np.ndarray | None = None      # (k, 6, n): the torch's rigid displacement per unit joint angle
+    feedforward: np.ndarray | None = None   # (k, n, 3): the commanded joint correction per unit
+                                            # [sddot, sdot^2, sdot] (rad per m/s^2, (m/s)^2, m/s)
+
+    def with_feedforward(self, joint: np.ndarray | None) -> "ReducedPath":
+        """This structure driven, besides the path, by a joint correction dq = D(s) u (``joint``
+        D (k, n, 3); None: none), see :func:`weld_robot.along_path.stepping.tabulate`."""
+        if joint is not None:
+            if self.rigid_field is None:
+                raise ValueError("a joint feed-forward needs the rigid fields: reduce with joint_fields()")
+            joint = np.asarray(joint, float)
+            want = (len(self.s), self.rigid_field.shape[2], 3)
+            if joint.shape != want or not np.all(np.isfinite(joint)):
+                raise ValueError(f"a joint feed-forward must be finite with shape {want}; got {joint.shape}")
+        return dc.replace(self, feedforward=joint)
 
     def scaled(self, factor: float) -> "ReducedPath":
         """Every stiffness times ``factor``, every damping matrix kept: frequencies times
@@ -38,6 +55,21 @@ class ReducedPath:
         return dc.replace(self, K=self.K * factor, static_full=self.static_full / factor,
                           frequencies_hz=self.frequencies_hz * root, first_mode_hz=self.first_mode_hz * root,
                           first_mode_damping=self.first_mode_damping / root)
+
+
+def joint_fields(model: FlexModel, rigid: RigidTables, red: ReducedPath) -> ReducedPath:
+    """``red`` with each joint's rigid displacement field on its basis and the torch's rigid
+    Jacobian at its grid points (from the nodes' rigid kinematics: the field of a unit joint
+    angle is the nodal acceleration field of a unit joint acceleration at rest)."""
+    q_f = lerp(rigid.s, rigid.q, red.s)
+    n = q_f.shape[1]
+    V, fields, jac = red.basis, [], []
+    for qk, Mr in zip(q_f, red.M):
+        S = model.matrices(qk)
+        U = np.column_stack([model.rigid_accelerations(qk, np.zeros(n), e) for e in np.eye(n)])   # (N, n)
+        fields.append(np.linalg.solve(Mr, V.T @ S.M @ U))
+        jac.append(S.torch_map @ U)
+    return dc.replace(red, rigid_field=np.array(fields), jacobian=np.array(jac))
 
 
 def reduce_along_path(model: FlexModel, rigid: RigidTables, grid: int = 41, modes: int = 10,

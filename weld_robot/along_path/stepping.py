@@ -31,6 +31,12 @@ as the pieces shrink: it was tried and measured.)
 
 The torch at a sample instant: T y plus the static gravity sag, and the quasi-static Q u at the
 sample's own position.  A candidate's state (3m,) is [d; y'; y_s] at its last update.
+
+**A joint feed-forward** (the dynamic compensation, :mod:`weld_robot.along_path.feedforward`):
+with the commanded joints q(s) + D(s) u, the coordinates stepped are y_a = y + Psi D u, which
+move with the commanded joints; their load is f u + K Psi D u plus C Psi D u' (a load per unit
+u', which enters the pieces' affine maps beside the static map's B S u'), and the torch relative
+to the commanded pose is T y_a - T Psi D u (:func:`tabulate`).
 """
 from __future__ import annotations
 
@@ -141,6 +147,7 @@ class FlexTables:
     first_mode_hz: float        # at mid-path
     first_mode_damping: float   # damping ratio of that mode
     reduced: ReducedPath | None = None
+    dynamics_rate_loads: np.ndarray | None = None   # (kf, 3, m): load per unit u' (a joint feed-forward's servo damping)
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "grid", Grid(self.s))
@@ -151,7 +158,11 @@ class FlexTables:
         # B = [-I; 0]: the modal forcing per unit u' (d' = v - S u')
         static = np.swapaxes(np.linalg.solve(self.dynamics_stiffness, np.swapaxes(self.dynamics_loads, 1, 2)), 1, 2)
         object.__setattr__(self, "dynamics_static", static)
-        object.__setattr__(self, "_Q", -static @ np.swapaxes(self.Winv[:, :, :m], 1, 2))
+        Q = -static @ np.swapaxes(self.Winv[:, :, :m], 1, 2)
+        if self.dynamics_rate_loads is not None:      # a load H u' adds W^-1 [0; M^-1 H] per unit u'
+            MinvH = np.swapaxes(np.linalg.solve(self.dynamics_mass, np.swapaxes(self.dynamics_rate_loads, 1, 2)), 1, 2)
+            Q = Q + MinvH @ np.swapaxes(self.Winv[:, :, m:], 1, 2)
+        object.__setattr__(self, "_Q", Q)
         # the static map and the torch as segments' start values and changes (one product each)
         object.__setattr__(self, "_static", segments(self.static, axis=1))
         # the condensed coordinates' own static response to the load (mode-acceleration correction,
@@ -364,7 +375,16 @@ def tabulate(red: ReducedPath, step: float, modes: int | None = None, refine: in
     f2 = red.inertial[:, 1] - np.einsum("kij,kj->ki", red.M, ddxs)
     f3 = -np.einsum("kij,kj->ki", red.C, dxs)
     loads = np.stack([f1, f2, f3], axis=1)                               # (k, 3, r)
-    quasi = np.einsum("kir,krs,kjs->kij", red.torch, np.linalg.inv(red.K), loads)   # (k, 6, 3)
+    rate = None
+    offset = np.zeros((len(s_f), 6, 3))
+    if red.feedforward is not None:
+        # a commanded joint correction dq = D u, in the coordinates y_a = y + Psi dq that move with
+        # it: its inertial load -M Psi dq'' becomes the servo's pull K Psi dq + C Psi dq' (module doc)
+        PsiD = red.rigid_field @ red.feedforward                        # (k, r, 3)
+        loads = loads + np.swapaxes(red.K @ PsiD, 1, 2)
+        rate = np.swapaxes(red.C @ PsiD, 1, 2)                           # (k, 3, r) per unit u'
+        offset = -red.torch @ PsiD            # T y = T y_a - T Psi dq: the torch relative to the commanded pose
+    quasi = np.einsum("kir,krs,kjs->kij", red.torch, np.linalg.inv(red.K), loads) + offset   # (k, 6, 3)
     torch_static = np.einsum("kij,kj->ki", red.torch, xs)
     if m == r:
         M, C, K, loads_m, torch_m, basis = red.M, red.C, red.K, loads, red.torch, red.basis
@@ -379,6 +399,7 @@ def tabulate(red: ReducedPath, step: float, modes: int | None = None, refine: in
         PsiT = np.transpose(Psi, (0, 2, 1))
         M, C, K = (PsiT @ X @ Psi for X in (red.M, red.C, red.K))
         loads_m = np.einsum("kri,kjr->kji", Psi, loads)                    # Psi^T F per load shape
+        rate = None if rate is None else np.einsum("kri,kjr->kji", Psi, rate)
         torch_m = red.torch @ Psi
         basis = red.basis @ Psi[len(s_f) // 2]          # for drawing: the condensation at mid-path
     static = np.transpose(np.linalg.solve(K, np.transpose(loads_m, (0, 2, 1))), (0, 2, 1))   # (k, 3, m)
@@ -386,9 +407,10 @@ def tabulate(red: ReducedPath, step: float, modes: int | None = None, refine: in
     fine = np.linspace(s_f[0], s_f[-1], (len(s_f) - 1) * refine + 1)
     Mf, Cf, Kf, Ff = (lerp(s_f, X, fine) for X in (M, C, K, loads_m))
     lam, W, Winv = modal_decomposition(Mf, Cf, Kf)
+    Rf = None if rate is None else lerp(s_f, rate, fine)
     return FlexTables(s_f, fine, lam, W, Winv, Ff, Kf, Mf, static, loads_m, K, M, torch_m, torch_static,
                       red.static_full, quasi,
-                      red.frequencies_hz, basis, step, red.first_mode_hz, red.first_mode_damping, red)
+                      red.frequencies_hz, basis, step, red.first_mode_hz, red.first_mode_damping, red, Rf)
 
 
 def flex_tables(model: FlexModel, rigid: RigidTables, grid: int = 41, step: float = 0.01,

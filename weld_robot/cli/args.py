@@ -236,11 +236,13 @@ def scenario_of(args):
 
 
 def add_compensation_arguments(ap) -> None:
-    """--compensate none|static and --plan-stiffness-scale K: the deflection compensation
+    """--compensate none|static|dynamic and --plan-stiffness-scale K: the deflection compensation
     (CandidateEvaluator.compensated)."""
-    ap.add_argument("--compensate", choices=["none", "static"], default="none",
+    ap.add_argument("--compensate", choices=["none", "static", "dynamic"], default="none",
                     help="static: command the seam minus the torch's predicted gravity sag, so that it lands on the "
-                         "seam (the motion's own deflection and ringing are left: a structure-aware law reduces them)")
+                         "seam (the motion's own deflection and ringing are left); dynamic: also move the joints "
+                         "against the torch's quasi-static deflection under the motion's load, which cancels most "
+                         "of the ringing too")
     ap.add_argument("--plan-stiffness-scale", type=positive_float, default=1.0, metavar="K",
                     help="plan the compensation on the structure's stiffness times K, evaluate on the nominal "
                          "(what a model K times too stiff leaves), dimensionless")

@@ -9,6 +9,8 @@ import numpy as np
 
 from weld_robot.evaluation.metrics import Metrics
 from weld_robot.evaluation.objectives import score
+from weld_robot.along_path.feedforward import Feedforward, joint_feedforward
+from weld_robot.along_path.reduced import joint_fields
 from weld_robot.along_path.stepping import tabulate
 from weld_robot.along_path.tables import PathTables, path_tables
 from weld_robot.evaluation.record import CandidateRecord, records_from_logs
@@ -19,13 +21,13 @@ from weld_robot.along_path.time_optimal import TimeOptimalBound, time_optimal_bo
 from weld_robot.progress import progress_bar
 from weld_robot.systems.diagrams import build_candidate_diagram, build_reference_diagram, simulate
 from weld_robot.task import Task, build_task
-from weld_robot.trajectory.corrected import CorrectedPath
+from weld_robot.trajectory.corrected import CorrectedPath, FeedforwardPath
 from weld_robot.trajectory.families import ModesAlongPath, family, make_law
 from weld_robot.trajectory.profiles import PiecewiseProfile
 
 
 #: deflection compensation modes (CandidateEvaluator.compensated)
-COMPENSATION = ("none", "static")
+COMPENSATION = ("none", "static", "dynamic")
 
 
 @dc.dataclass(frozen=True)
@@ -91,6 +93,7 @@ class CandidateEvaluator:
             raise ValueError(f"{self.scenario.source}: {err}") from None
         check_followable(self.task, self.tables)
         self.compensation: dict = {"mode": "none"}
+        self.feedforward: Feedforward | None = None
 
     def _tables_on(self, path) -> PathTables:
         s = self.settings
@@ -100,7 +103,10 @@ class CandidateEvaluator:
     def compensated(self, mode: str = "static", plan_stiffness_scale: float = 1.0, iterations: int = 8,
                     tol: float = 1e-7, start: np.ndarray | None = None) -> "CandidateEvaluator":
         """This evaluator commanding the seam corrected for the torch's predicted static gravity sag
-        (``mode`` "static"; "none": this evaluator), so that the sagging torch lands on the seam.
+        (``mode`` "static"; "none": this evaluator), so that the sagging torch lands on the seam;
+        "dynamic" also commands the joint feed-forward D(s) u that moves the rigid torch against
+        its quasi-static deflection under the motion's load (:mod:`weld_robot.along_path.feedforward`),
+        planned, like the sag, on the structure ``plan_stiffness_scale`` times as stiff.
 
         The sag depends on the pose, which the correction changes: the correction c is iterated to
         the fixed point c = sag(seam - c) / plan_stiffness_scale (the sag a structure
@@ -117,7 +123,9 @@ class CandidateEvaluator:
             raise ValueError(f"plan_stiffness_scale = {plan_stiffness_scale} must be a finite number > 0")
         if mode == "none":
             return self
-        seam = self.path.seam if isinstance(self.path, CorrectedPath) else self.path
+        if self.compensation["mode"] != "none":
+            raise ValueError(f"this evaluator is already compensated ({self.compensation['mode']})")
+        seam = self.path
         s = self.tables.flex.s
         c = self.tables.flex.static_full / plan_stiffness_scale if start is None else np.asarray(start, float)
         changes = []
@@ -148,11 +156,57 @@ class CandidateEvaluator:
             "definition": "the commanded torch path is the seam minus the predicted static gravity sag of the "
                           "torch at the commanded pose (fixed point), the sag computed with the structure's stiffness "
                           "times plan_stiffness_scale; the path error is measured on the nominal model"}
+        return other._with_feedforward(plan_stiffness_scale) if mode == "dynamic" else other
+
+    def _with_feedforward(self, plan_stiffness_scale: float) -> "CandidateEvaluator":
+        """This (statically compensated) evaluator with the joint feed-forward D = -J^+ Q / K added
+        (Q the quasi-static torch map of the nominal structure, K the plan's stiffness scale: a
+        static response divides by it)."""
+        flex, rigid = self.tables.flex, self.tables.rigid
+        red = joint_fields(self.flex_model, rigid, flex.reduced)
+        D = joint_feedforward(red.jacobian, flex.quasi_static / plan_stiffness_scale)
+        other = copy.copy(self)
+        other.path = FeedforwardPath(self.path, red.s, -red.jacobian @ D)
+        q = np.array([np.interp(red.s, rigid.s, rigid.q[:, j]) for j in range(rigid.q.shape[1])]).T
+        other.feedforward = Feedforward(red.s, D, self.dyn, q)
+        other.tables = PathTables(other.path, rigid, tabulate(red.with_feedforward(D), self.settings.flex_step,
+                                                             self.settings.stepped))
+        other.compensation = dict(self.compensation, mode="dynamic", definition=(
+            self.compensation["definition"] + "; and the joints add D(s) u(t), u = [sddot, sdot^2, sdot], "
+            "D = -J^+ Q / plan_stiffness_scale, which moves the rigid torch by minus its quasi-static deflection "
+            "Q u under the motion's load (the rates step where the law's jerk jumps)"))
         return other
 
     def correction(self, s) -> np.ndarray | None:
-        """The correction (..., 6) [m; rad] commanded at arc lengths s (None: none)."""
-        return self.path.correction(s) if isinstance(self.path, CorrectedPath) else None
+        """The correction (..., 6) [m; rad] commanded at arc lengths s that depends on s alone
+        (None: none)."""
+        return self.path.correction(s) if isinstance(self.path, (CorrectedPath, FeedforwardPath)) else None
+
+    def compensation_of(self, law: PiecewiseProfile) -> dict:
+        """The compensation's report for one law: ``compensation`` and, with the dynamic one, the
+        steps of the joint rates at the law's jerk switches (the feed-forward is proportional to
+        sddot, whose rate is the jerk), in rad/s and over Eq 58's velocity limits."""
+        if self.feedforward is None:
+            return self.compensation
+        jumps = np.abs(self.feedforward.velocity_steps(law)).max(axis=0)
+        return self.compensation | {"feedforward_rate_steps": {
+            "max_rad_s": jumps, "over_velocity_limit": jumps / np.asarray(self.limits.velocity, float),
+            "definition": "the steps of the commanded joint rates at the law's jerk switches; the plan's joint "
+                          "accelerations leave out their impulses: the drives' servo follows the steps"}}
+
+    def commanded_correction(self, record: CandidateRecord) -> np.ndarray:
+        """Everything the plan commanded against the deflection at a record's samples (m, 6)
+        [m; rad]: the record's elastic torch displacement minus this is its path error."""
+        c = self.correction(record.s)
+        d = self.dynamic_correction(record)
+        return (np.zeros_like(record.torch_total) if c is None else c) + (0.0 if d is None else d)
+
+    def dynamic_correction(self, record: CandidateRecord) -> np.ndarray | None:
+        """The correction (m, 6) [m; rad] commanded in proportion to the motion at a record's
+        samples (None: none)."""
+        if not isinstance(self.path, FeedforwardPath):
+            return None
+        return self.path.dynamic_correction(record.s, record.sdot, record.sddot)
 
     def _variant(self, settings: EvaluatorSettings, reduced, hold: float) -> "CandidateEvaluator":
         """This evaluator's task on re-tabulated structure tables (a new object)."""
@@ -224,7 +278,10 @@ class CandidateEvaluator:
             return out
         ld = self.fast_diagram(laws)
         t, logs = simulate(ld)
-        return records_from_logs(t, logs, laws, [law.duration + self.hold for law in laws], self.settings.samples)
+        records = records_from_logs(t, logs, laws, [law.duration + self.hold for law in laws], self.settings.samples)
+        if self.feedforward is not None:         # the tables' rigid motion is q(s): add the joints' D u
+            records = [self.feedforward.add_to(rec, law) for rec, law in zip(records, laws)]
+        return records
 
     def evaluate_batch(self, laws: list[PiecewiseProfile], reference: bool = False
                        ) -> list[tuple[Metrics, CandidateRecord]]:
@@ -241,7 +298,7 @@ class CandidateEvaluator:
 
     def score(self, record: CandidateRecord) -> Metrics:
         """Objectives, constraints and vibration metrics of a record (this task's limits)."""
-        return score(record, self.limits, self.correction(record.s))
+        return score(record, self.limits, self.correction(record.s), self.dynamic_correction(record))
 
 
 def check_followable(task: Task, tables: PathTables) -> None:

@@ -70,10 +70,12 @@ def eq57_rms(eps: np.ndarray, t: np.ndarray, duration: float) -> np.ndarray:
     return np.sqrt(np.trapezoid((eps - np.trapezoid(eps, t, axis=0) / duration) ** 2, t, axis=0) / duration)
 
 
-def score(record: CandidateRecord, limits: JointLimits, correction: np.ndarray | None = None) -> Metrics:
+def score(record: CandidateRecord, limits: JointLimits, correction: np.ndarray | None = None,
+          dynamic: np.ndarray | None = None) -> Metrics:
     """Objectives, constraints, vibration metrics and the torch path error of a candidate's
     record; ``correction`` (m, 6) [m; rad]: the deflection the plan compensated at each sample
-    (None: none)."""
+    as a function of s (None: none), ``dynamic`` (m, 6): what it compensated in proportion to the
+    motion (None: none)."""
     T = record.duration
     t = record.t
     during = t <= T + 1e-9
@@ -106,5 +108,5 @@ def score(record: CandidateRecord, limits: JointLimits, correction: np.ndarray |
     out |= weld_quality(t, eps[:, :3], record.torch_quasi_static[:, :3] * 1e3, T, record.cruise, end=record.end)
     c = np.zeros_like(record.torch_total) if correction is None else correction
     out["path_error"] = path_error(t, record.torch_total, record.torch_vibration, record.torch_quasi_static, c,
-                                   T, record.cruise)
+                                   T, record.cruise, dynamic)
     return Metrics(**out)

@@ -1,5 +1,5 @@
 """Is the torch on the seam: the torch path error of dual-S points without and with the static
-deflection compensation, and what a stiffness error in the plan leaves (issue 19)."""
+and the dynamic deflection compensation, and what a stiffness error in the plan leaves (issue 19)."""
 from __future__ import annotations
 
 from weld_robot.evaluation.evaluator import CandidateEvaluator
@@ -8,18 +8,20 @@ from weld_robot.evaluation.record import CandidateRecord
 KEYS = ("path_error_max_mm", "path_error_rms_mm", "path_error_end_mm", "path_error_max_mrad",
         "path_error_static_max_mm", "path_error_quasi_static_max_mm", "path_error_oscillation_max_mm")
 WRONG_MODEL = (0.8, 1.2)      # plan stiffness scales tried: a 20 % stiffness error either way
+FIGURE = ("none", "static", "dynamic")   # the modes whose records are kept for the figure
 
 
 def torch_on_seam(ev: CandidateEvaluator, points: dict[str, tuple[float, float, float]], law: str = "double_s",
                   scales=WRONG_MODEL) -> tuple[dict, dict[str, dict[str, CandidateRecord]], dict]:
     """For each named point (v_max, a_max, j_max) of ``law``: the path error metrics and Eq 58's
-    verdict uncompensated ("none"), with the static compensation ("static") and with the
-    compensation planned on a structure ``scale`` times as stiff ("static, plan stiffness x0.8")
-    and evaluated on the nominal one; the compensation's report; the records of "none" and
-    "static" (for the figure); and each of those two modes' commanded correction c(s) (a
-    callable, None without one)."""
-    variants = {"none": ev, "static": ev.compensated("static")}
-    variants |= {f"static, plan stiffness x{k:g}": ev.compensated("static", k) for k in scales}
+    verdict uncompensated ("none"), with the static and the dynamic compensation ("static",
+    "dynamic") and with each planned on a structure ``scale`` times as stiff ("static, plan
+    stiffness x0.8") and evaluated on the nominal one; the compensations' reports; the records of
+    "none", "static" and "dynamic" (for the figure); and each of those modes' commanded
+    correction (a callable of a record, (m, 6))."""
+    variants = {"none": ev, "static": ev.compensated("static"), "dynamic": ev.compensated("dynamic")}
+    variants |= {f"{mode}, plan stiffness x{k:g}": ev.compensated(mode, k) for mode in ("static", "dynamic")
+                 for k in scales}
     result = {"points": {name: list(x) for name, x in points.items()}, "law": law,
               "compensation": {name: e.compensation for name, e in variants.items()}, "errors": {}}
     records: dict[str, dict[str, CandidateRecord]] = {name: {} for name in points}
@@ -29,10 +31,10 @@ def torch_on_seam(ev: CandidateEvaluator, points: dict[str, tuple[float, float, 
             result["errors"].setdefault(name, {})[mode] = (
                 {k: m.path_error[k] for k in KEYS} | {"feasible": m.feasible, "binding_constraint": m.binding(),
                                                       "duration_s": m.Ob1_s})
-            if mode in ("none", "static"):
+            if mode in FIGURE:
                 records[name][mode] = rec
     for rows in result["errors"].values():
         base = rows["none"]["path_error_max_mm"]
         for row in rows.values():
             row["max_over_uncompensated"] = row["path_error_max_mm"] / base
-    return result, records, {mode: variants[mode].correction for mode in ("none", "static")}
+    return result, records, {mode: variants[mode].commanded_correction for mode in FIGURE}

@@ -5,10 +5,13 @@ Definitions (all from a candidate's record, world frame):
 * e(t) (6,) = [e_p (m); e_r (rad)], the torch's pose minus the seam's at the same arc length
   s(t): the elastic displacement of the torch (``torch_total``: the static gravity sag of the pose
   plus the motion-induced part) minus the correction c(s) the plan commanded (zero without
-  compensation, :mod:`weld_robot.trajectory.corrected`).  e_r is the small rotation vector.
+  compensation, :mod:`weld_robot.trajectory.corrected`), and minus the correction d(t) it
+  commanded in proportion to the motion (``dynamic`` compensation:
+  :mod:`weld_robot.along_path.feedforward`; the elastic displacement is relative to the commanded
+  pose, which carries it).  e_r is the small rotation vector.
 * Its parts, which sum to e: the static error (the sag minus the correction, a function of the
   path position alone), the quasi-static dynamic deflection (``torch_quasi_static``: the static
-  response to the motion's inertial load now) and the oscillation (the motion-induced part minus
+  response to the motion's inertial load now, minus d(t)) and the oscillation (the motion-induced part minus
   the quasi-static one: what rings).
 * The weld: the law's constant-speed phase, or the whole motion [0, T] when it has none.
 * ``path_error_max_mm``: max over the weld of |e_p| (Euclidean norm) in mm;
@@ -41,13 +44,16 @@ def _stats(t: np.ndarray, x: np.ndarray, scale: float) -> tuple[float, float]:
 
 
 def path_error(t: np.ndarray, total: np.ndarray, vibration: np.ndarray, quasi: np.ndarray,
-               correction: np.ndarray, T: float, cruise: tuple[float, float] | None) -> dict:
+               correction: np.ndarray, T: float, cruise: tuple[float, float] | None,
+               dynamic: np.ndarray | None = None) -> dict:
     """The path error metrics (see the module docstring) of a record: times t (m,) s, the torch's
     total elastic displacement, its motion-induced part and that part's quasi-static share (each
-    (m, 6) [m; rad]), the commanded correction at each sample (m, 6), the duration T (s) and the
-    constant-speed phase (None: none)."""
-    e = total - correction
-    parts = {"static": total - vibration - correction, "quasi_static": quasi, "oscillation": vibration - quasi}
+    (m, 6) [m; rad]), the commanded correction at each sample (m, 6), the duration T (s), the
+    constant-speed phase (None: none) and the commanded correction that follows the motion (m, 6)
+    (None: none)."""
+    dyn = np.zeros_like(total) if dynamic is None else dynamic
+    e = total - correction - dyn
+    parts = {"static": total - vibration - correction, "quasi_static": quasi - dyn, "oscillation": vibration - quasi}
     w = _window(t, T, cruise)
     tw = t[w]
     out = {}

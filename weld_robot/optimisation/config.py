@@ -159,7 +159,7 @@ def prepare_problems(scenario: str | Path | Scenario = PAPER_TASK, *, laws=("dou
     correction = None
     if compensate != "none":           # the fixed point once here; each worker starts from it
         ev = CandidateEvaluator(s, sim, settings).compensated(compensate, plan_stiffness_scale)
-        correction = tuple(map(tuple, ev.path.table))
+        correction = tuple(map(tuple, getattr(ev.path, "base", ev.path).table))   # the static fixed point
     return [ProblemConfig(s, sim, settings, law, vibration, *bounds[law], digest, guard, compensate,
                           float(plan_stiffness_scale), float(uncertainty), correction) for law in laws]
 

@@ -41,7 +41,7 @@ def candidate_summary(ev: CandidateEvaluator, law, metrics: Metrics, reference: 
              "fidelity": "reference" if reference else "fast",
              "feasible_under_eq58": metrics.feasible, "binding_constraint": metrics.binding(),
              "time_optimal_bound_s": bound.duration_s, "duration_over_time_optimal_bound": law.duration / bound.duration_s,
-             "time_optimal_binding": list(bound.binding), "compensation": ev.compensation}
+             "time_optimal_binding": list(bound.binding), "compensation": ev.compensation_of(law)}
             | law_details(law) | (extra or {}) | metrics.as_dict())
 
 

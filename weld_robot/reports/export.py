@@ -10,6 +10,7 @@ from pydrake.math import RotationMatrix
 
 from weld_robot.evaluation.evaluator import CandidateEvaluator, EvaluatorSettings
 from weld_robot.evaluation.fidelity import piece_settings
+from weld_robot.along_path.feedforward import law_derivatives
 from weld_robot.along_path.rigid import joint_trajectory
 from weld_robot.reports.files import write_csv, write_json
 
@@ -31,7 +32,9 @@ def export_plan(scenario, law_name: str, limits: tuple, rate: float, out_dir: st
     and the motion's vibration) that the fast diagram predicts; the joint trajectory is the
     IK of the commanded path (tabulated, cubic Hermite between grid points) timed by the law: the
     seam, or with ``compensate`` "static" the seam minus the predicted sag
-    (:meth:`CandidateEvaluator.compensated`, ``plan_stiffness_scale`` as there).  plan.json gives
+    (:meth:`CandidateEvaluator.compensated`, ``plan_stiffness_scale`` as there), and with
+    "dynamic" plus the joint feed-forward D(s) u(t) against the deflection under the motion's
+    load (plan.json gives the steps of its rates at the law's jerk switches).  plan.json gives
     the compensation, the torch path error predicted without and with it and the sag at the seam's
     ends; torch.csv the commanded pose, the predicted deviation and the predicted path error.
 
@@ -52,15 +55,19 @@ def export_plan(scenario, law_name: str, limits: tuple, rate: float, out_dir: st
                          "(slower limits, or --allow-infeasible to write it marked infeasible)")
     T = law.duration
     t = np.arange(int(np.ceil(T / h - 1e-9)) + 1) * h         # a constant rate; the last sample at or
-    s, sd, sdd, _ = law.evaluate(t)                          # after T holds the end at rest
+    d = law_derivatives(law, t)                              # after T holds the end at rest
+    s, sd, sdd = d[:3]
     q, qd, qdd = joint_trajectory(ev.tables.rigid, s, sd, sdd)
+    if ev.feedforward is not None:                           # dynamic: the joints' feed-forward D(s) u(t)
+        dq, dqd, dqdd = ev.feedforward.motion(d)
+        q, qd, qdd = q + dq, qd + dqd, qdd + dqdd
     n = ev.dyn.n
     out_dir = Path(out_dir)
     write_csv(out_dir / "trajectory.csv",
               ["t", *[f"q{i}" for i in range(1, n + 1)], *[f"qd{i}" for i in range(1, n + 1)],
                *[f"qdd{i}" for i in range(1, n + 1)]],
               (np.r_[tk, a, b, c] for tk, a, b, c in zip(t, q, qd, qdd)))
-    p, R, _, _ = ev.path.evaluate(s, sd, sdd)
+    p, R, _, _ = ev.path.evaluate(*d) if ev.feedforward is not None else ev.path.evaluate(s, sd, sdd)
     dev = np.array([np.interp(t, rec.t, rec.torch_total[:, k]) for k in range(3)]).T
     err = p + dev - plain.path.position(s)                   # predicted torch position minus the seam's
     quat = np.array([RotationMatrix(Rk).ToQuaternion().wxyz() for Rk in R])
@@ -79,7 +86,7 @@ def export_plan(scenario, law_name: str, limits: tuple, rate: float, out_dir: st
                          "torque_motor_Nm": task.limits.torque},
         "objectives": metrics.as_dict(),
         "feasible_under_eq58": bool(metrics.feasible), "binding_constraint": metrics.binding(),
-        "compensation": ev.compensation,
+        "compensation": ev.compensation_of(law),
         "first_sample_from_q_start_rad": float(np.abs(q[0] - plain.q_start).max()),
         "torch_path_error": {"without_compensation": before.path_error, "with_this_plan": metrics.path_error},
         "sag_at_seam_ends_mm": {"start": float(np.linalg.norm(plain.tables.flex.static_full[0, :3]) * 1e3),

@@ -1,5 +1,5 @@
 """path_error.json and path_error.png: the torch path error along the seam, without and with the
-static deflection compensation (:mod:`weld_robot.evaluation.on_seam`)."""
+static and the dynamic deflection compensation (:mod:`weld_robot.evaluation.on_seam`)."""
 from __future__ import annotations
 
 from pathlib import Path
@@ -15,15 +15,13 @@ from weld_robot.reports.plotting import plt, save
 def plot_path_error(records: dict, sag: tuple[np.ndarray, np.ndarray], path: Path, corrections: dict) -> Path:
     """|torch position error| along the seam (mm, log scale) of each point, uncompensated and
     compensated, with the static sag; ``corrections`` maps a mode to its commanded correction
-    c(s) (a callable that returns None where nothing is corrected)."""
+    (a callable of a record, (m, 6))."""
     fig, ax = plt.subplots(figsize=(9.5, 4.5))
     ax.semilogy(sag[0] * 1e3, np.linalg.norm(sag[1][:, :3], axis=1) * 1e3, color="k", lw=2, label="static sag (model)")
-    styles = {"none": "--", "static": "-"}
+    styles = {"none": "--", "static": "-", "dynamic": "-."}
     for k, (name, recs) in enumerate(records.items()):
         for mode, rec in recs.items():
-            c = corrections[mode](rec.s)
-            c = 0.0 if c is None else c
-            e = np.linalg.norm((rec.torch_total - c)[:, :3], axis=1) * 1e3
+            e = np.linalg.norm((rec.torch_total - corrections[mode](rec))[:, :3], axis=1) * 1e3
             moving = rec.t <= rec.duration + 1e-9
             ax.semilogy(rec.s[moving] * 1e3, np.maximum(e[moving], 1e-6), ls=styles.get(mode, ":"), color=f"C{k}",
                         label=f"{name}, compensation {mode}")

@@ -116,19 +116,25 @@ def _on_seam(on_seam: dict | None) -> list[str]:
              "The torch path error is the torch's pose minus the seam's at the same arc length (the static gravity "
              "sag, the quasi-static response to the accelerations and the ringing), its position part's maximum over "
              "the weld (the constant-speed phase) in mm; `static` commands the seam minus the predicted sag "
-             "(iterated to a fixed point at the commanded pose); `plan stiffness ×K` plans that correction on a "
-             "structure K times as stiff and evaluates it on the nominal one (a 20 % model error).  "
-             "Definitions: `weld_robot/evaluation/path_error.py`.", "",
+             "(iterated to a fixed point at the commanded pose); `dynamic` also adds to the joints the feed-forward "
+             "D(s) u(t) that moves the rigid torch against its quasi-static deflection under the motion's load "
+             "(`weld_robot/along_path/feedforward.py`), which cancels most of the ringing as well; `plan stiffness ×K` "
+             "plans the correction on a structure K times as stiff and evaluates it on the nominal one (a 20 % model "
+             "error).  Definitions: `weld_robot/evaluation/path_error.py`.", "",
              "| point | " + " | ".join(modes) + " | Eq 58 |", "|---|" + "---|" * (len(modes) + 1)]
     for name, rows in on_seam["errors"].items():
         cells = [f"{rows[m]['path_error_max_mm']:.3g} mm ({_percent(rows[m]['max_over_uncompensated'])})" for m in modes]
-        lines.append(f"| {name} | " + " | ".join(cells) + f" | {'feasible' if rows['static']['feasible'] else 'INFEASIBLE'} |")
+        broken = [m for m in modes if not rows[m]["feasible"]]
+        verdict = "feasible" if not broken else "INFEASIBLE: " + ", ".join(broken)
+        lines.append(f"| {name} | " + " | ".join(cells) + f" | {verdict} |")
     comp = on_seam["compensation"]["static"]
     lines += ["", f"The static compensation converged in {comp['iterations']} iterations (last change "
               f"{comp['last_change']:.1e} m); the sag at the commanded poses, which it removes, is {comp['corrected_sag_mm']['start']:.2f} mm at the seam's start, "
-              f"{comp['corrected_sag_mm']['middle']:.2f} mm mid-way and {comp['corrected_sag_mm']['end']:.2f} mm at its end.  What is left "
-              "where the arm moves fast is the ringing, which no static correction removes: a structure-aware law "
-              "does (below).", "", "![path error](path_error/path_error.png)", ""]
+              f"{comp['corrected_sag_mm']['middle']:.2f} mm mid-way and {comp['corrected_sag_mm']['end']:.2f} mm at its end.  What the static correction leaves "
+              "where the arm moves fast is the ringing; the dynamic feed-forward removes most of it, and so, without "
+              "touching the path, does a structure-aware law (below).  The dynamic one relies on the model's "
+              "frequencies (its `plan stiffness` columns) and on drives that follow a step in the commanded joint "
+              "rate at each jerk switch.", "", "![path error](path_error/path_error.png)", ""]
     return lines
 
 

@@ -27,12 +27,17 @@ class TrackingConfig:
     kd: float = 40.0       # 1/s, fixed joint velocity gain
 
 
+STRUCTURE_ACCELERATION = ("plant", "command")
+
+
 @dc.dataclass
 class SimulationConfig:
     controller: ControllerConfig = dc.field(default_factory=ControllerConfig)
     tracking: TrackingConfig = dc.field(default_factory=TrackingConfig)
     plant_time_step: float = 0.001  # s, discrete MultibodyPlant step
     hold: float = 1.0               # s simulated after the motion ends
+    structure_acceleration: str = "plant"   # the rigid joint acceleration the reference's structure is loaded
+                                            # with: the plant's own, or the controller's command
 
 
 def load_simulation_config(path: "str | Path" = DEFAULT_SIMULATION) -> SimulationConfig:
@@ -47,6 +52,9 @@ def load_simulation_config(path: "str | Path" = DEFAULT_SIMULATION) -> Simulatio
             v = getattr(section, f.name)
             if not v > 0:
                 raise ValueError(f"{path}: {type(section).__name__}.{f.name} = {v} must be > 0")
+    if cfg.structure_acceleration not in STRUCTURE_ACCELERATION:
+        raise ValueError(f"{path}: structure_acceleration = {cfg.structure_acceleration!r}: choose one of "
+                         f"{', '.join(STRUCTURE_ACCELERATION)}")
     if not cfg.plant_time_step > 0:
         raise ValueError(f"{path}: plant_time_step = {cfg.plant_time_step} must be > 0")
     if not cfg.hold >= 0:

@@ -172,7 +172,8 @@ def _add_tracking_loop(builder: DiagramBuilder, *, model_file, frame: str, gravi
     arm = Arm(model_file, frame, gravity=gravity)            # the controller's own model
     n = arm.n
     path_ports = add_path_timing(builder, [law])
-    pose_path = builder.AddNamedSystem("pose_path", PosePath(path))
+    timed = law if hasattr(path, "dynamic_correction") else None      # a correction that needs the jerk
+    pose_path = builder.AddNamedSystem("pose_path", PosePath(path, timed))
     sync = builder.AddNamedSystem("synchronous_controller",
                                   SynchronousController(arm, config.controller, q_start))
     tr = config.tracking
@@ -221,8 +222,12 @@ def build_tracking_diagram(*, model_file, frame: str, law, path, q_start: np.nda
 def build_reference_diagram(*, law, dyn: RobotDynamics, path, q_start: np.ndarray, flex_model,
                             config: SimulationConfig, hold: float, flex_dt: float = 1e-3) -> LoggedDiagram:
     """One candidate with every stage simulated, on the robot that ``dyn`` holds: the tracking
-    loop (with tracking gains "drives", the structure's own servo: :func:`servo_gains`), then ``drive_torques`` and the full ``flexible_structure`` (Newmark every ``flex_dt`` s)
-    fed by the plant's state and the commanded acceleration; logged every ``flex_dt`` s, to the
+    loop (with tracking gains "drives", the structure's own servo: :func:`servo_gains`), then
+    ``drive_torques`` and the full ``flexible_structure`` (Newmark every ``flex_dt`` s) fed by the
+    plant's state and its acceleration (``config.structure_acceleration`` "plant": the rigid
+    motion the structure rides on, which holds the transients by which the drives follow a
+    commanded rate step, as a dynamic compensation's feed-forward commands; "command": the
+    controller's 2 ms zero-order-held acceleration command); logged every ``flex_dt`` s, to the
     law's end plus ``hold`` s."""
     builder = DiagramBuilder()
     t_end = log_end_time(law.duration, hold, flex_dt)
@@ -231,8 +236,9 @@ def build_reference_diagram(*, law, dyn: RobotDynamics, path, q_start: np.ndarra
                               config=config, t_end=t_end, servo=flex_model.joint_servo())
     drives = builder.AddNamedSystem("drive_torques", DriveTorques(dyn))
     flex = builder.AddNamedSystem("flexible_structure", FlexibleStructure(flex_model, dt=flex_dt))
-    motion = {"q": loop.plant_state.get_output_port(0), "v": loop.plant_state.get_output_port(1),
-              "a": loop.controller.GetOutputPort("acceleration_command")}
+    acceleration = (loop.plant.get_generalized_acceleration_output_port() if config.structure_acceleration == "plant"
+                    else loop.controller.GetOutputPort("acceleration_command"))
+    motion = {"q": loop.plant_state.get_output_port(0), "v": loop.plant_state.get_output_port(1), "a": acceleration}
     for name, port in motion.items():
         builder.Connect(port, drives.GetInputPort(name))
         builder.Connect(port, flex.GetInputPort(name))

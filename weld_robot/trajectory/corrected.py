@@ -71,3 +71,63 @@ class CorrectedPath:
         dA = (np.concatenate([c1[..., 3:], c1[..., :3]], axis=-1) * sdd_
               + np.concatenate([c2[..., 3:], c2[..., :3]], axis=-1) * (sd * sd)[..., None])
         return p - c[..., :3], small_rotation(-c[..., 3:]) @ R, V - dV, A - dA
+
+
+class FeedforwardPath:
+    """A commanded pose path that also subtracts a correction proportional to the motion:
+    C(s) u, u = [sddot, sdot^2, sdot], C (k, 6, 3) tabulated at arc lengths ``s`` (cubic spline),
+    on top of ``base`` (a :class:`PosePath` or :class:`CorrectedPath`): the pose of the joints
+    q(s) + D(s) u (:mod:`weld_robot.along_path.feedforward`, C = -J D to first order).
+
+    Its twist and acceleration need the law's jerk and snap (``evaluate``'s ``sddd``, ``sdddd``);
+    the acceleration leaves out the impulses where the jerk jumps (the twist steps there)."""
+
+    def __init__(self, base, s: np.ndarray, per_input: np.ndarray) -> None:
+        s, per_input = np.asarray(s, float), np.asarray(per_input, float)
+        if per_input.shape != (len(s), 6, 3) or not np.all(np.isfinite(per_input)):
+            raise ValueError(f"a feed-forward correction needs finite values (k, 6, 3) on k = {len(s)} points; "
+                             f"got {per_input.shape}")
+        self.base, self.seam = base, getattr(base, "seam", base)
+        self.length, self.weave = base.length, base.weave
+        self.s_table, self.table = s, per_input
+        self._spline = CubicSpline(s, per_input, axis=0, bc_type="natural")
+
+    def correction(self, s) -> np.ndarray:
+        """The base's correction c(s) (..., 6) (zero without one): the part that depends on s alone."""
+        s = np.asarray(s, float)
+        return self.base.correction(s) if hasattr(self.base, "correction") else np.zeros(s.shape + (6,))
+
+    def dynamic_correction(self, s, sd, sdd) -> np.ndarray:
+        """C(s) u (..., 6) [m; rad] at path states."""
+        s, sd, sdd = (np.asarray(a, float) for a in (s, sd, sdd))
+        u = np.stack([sdd, sd * sd, sd], axis=-1)
+        return np.einsum("...ij,...j->...i", self._spline(np.clip(s, 0.0, self.length)), u)
+
+    def pose(self, s: float) -> RigidTransform:
+        """The base's pose at s (at rest the motion's correction is zero)."""
+        return self.base.pose(s)
+
+    def position(self, s) -> np.ndarray:
+        """The base's position (..., 3) m at s: the part that depends on s alone."""
+        return self.base.position(s)
+
+    def rotation(self, s) -> np.ndarray:
+        """The base's attitude (..., 3, 3) at s."""
+        return self.base.rotation(s)
+
+    def evaluate(self, s, sd, sdd, sddd=0.0, sdddd=0.0) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """As :meth:`PosePath.evaluate`, with the law's jerk ``sddd`` (m/s^3) and snap ``sdddd``
+        (m/s^4, without the impulses at jerk switches) for the twist and acceleration."""
+        s, sd, sdd, sddd, sdddd = (np.asarray(a, float) for a in (s, sd, sdd, sddd, sdddd))
+        p, R, V, A = self.base.evaluate(s, sd, sdd)
+        sc = np.clip(s, 0.0, self.length)
+        C, C1, C2 = self._spline(sc), self._spline(sc, 1), self._spline(sc, 2)
+        u = np.stack([sdd, sd * sd, sd], axis=-1)
+        u1 = np.stack([sddd, 2 * sd * sdd, sdd], axis=-1)
+        u2 = np.stack([sdddd + 0 * sd, 2 * sdd * sdd + 2 * sd * sddd, sddd], axis=-1)
+        mv = lambda X, x: np.einsum("...ij,...j->...i", X, x)
+        c = mv(C, u)
+        c1 = mv(C, u1) + sd[..., None] * mv(C1, u)
+        c2 = mv(C, u2) + 2 * sd[..., None] * mv(C1, u1) + (sd * sd)[..., None] * mv(C2, u) + sdd[..., None] * mv(C1, u)
+        swap = lambda x: np.concatenate([x[..., 3:], x[..., :3]], axis=-1)        # [m; rad] -> [w; v]
+        return p - c[..., :3], small_rotation(-c[..., 3:]) @ R, V - swap(c1), A - swap(c2)

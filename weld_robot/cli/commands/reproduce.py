@@ -127,7 +127,7 @@ def reproduce(args) -> int:
                               out / "track_B")
     stage("quintic comparison")
     cmp = write_compare(ev, b, ev.task.upper, out / "compare")
-    stage("the torch on the seam: path error without and with the static compensation")
+    stage("the torch on the seam: path error without and with the static and the dynamic compensation")
     points = {f"scheme {k}": (v["v_max_m_s"], v["a_max_m_s2"], v["j_max_m_s3"])
               for k, v in tasks["reconstructed"]["schemes"].items()}
     points[f"fast {FAST_HEADLINE}"] = FAST_HEADLINE

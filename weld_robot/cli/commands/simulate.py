@@ -4,7 +4,8 @@ Writes OUT/candidate.json (Ob1-Ob3 with the six vibration components, Eq 58's co
 the one nearest its limit, the weld-quality metrics: cruise vibration, residual vibration and
 settling time; the torch path error: how far the torch is from the seam; peak motor torques; the
 duration against the seam's time-optimal bound) and joints.png, torch_vibration.png.
---compensate static commands the seam minus the torch's predicted gravity sag; --uncertainty BAND
+--compensate static commands the seam minus the torch's predicted gravity sag, dynamic also a joint
+feed-forward against its deflection under the motion's load; --uncertainty BAND
 adds the worst cases with the model's frequencies off by up to +-BAND and insensitivity.png.  --law picks the family, the structure-aware ones included
 (synced_double_s: jerk phases of whole periods of the local first mode).  --reference runs the
 full diagram (CLIK, plant, full 132-DOF structure) instead of the fast path-projected one.

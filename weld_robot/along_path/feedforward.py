@@ -1,0 +1,138 @@
+"""Dynamic deflection compensation as a joint feed-forward (plain numpy).
+
+The structure deflects quasi-statically by Q(s) u at the torch, u = [sddot, sdot^2, sdot] (Q: the
+static response of the torch to the motion's inertial load, (6, 3) per unit u).  The plan adds to
+the joints the correction dq(t) = D(s) u(t), D = -J^+ Q (J the torch's rigid Jacobian, (6, n);
+for a 6-joint arm J D = -Q exactly), so that the rigid torch moves by -Q u against it.
+
+What that does to the structure (:func:`weld_robot.along_path.stepping.tabulate`): dq's inertial
+load is -M Psi dq'' (Psi the joints' rigid displacement field on the Ritz basis).  In the
+coordinates y_a = y + Psi dq, which move with the commanded joints, the load is instead the pull of
+the servo on its moved set point, K Psi dq + C Psi dq' (y the elastic coordinates relative to the
+commanded pose), so the stepping stays exact for the laws' piecewise-polynomial u, and dq'' never
+appears (the law's jerk switches make it impulsive: dq' steps by D [delta jerk, 0, 0] there, the
+drives follow the step through their servo).  Because the correction moves the structure's base
+the way its own quasi-static deflection would, it cancels most of the oscillation too, not only the
+quasi-static part: for one mode seen at the torch the cancellation is exact (x_r = x_seam - delta_qs
+makes the mode's equation homogeneous).  Neglected: the correction's Coriolis and centrifugal loads
+(terms in qdot dq'), the change of M, K and Psi with dq (dq is milliradians), and Psi's change
+along the path within dq's own time scale (d/dt Psi dq = Psi dq' + Psi' sdot dq, ~1 % at 0.2 m/s).
+
+The plan's joints: q(s) + D(s) u(t), with rates and the smooth part of the accelerations from the
+law's derivatives (:func:`feedforward_motion`) and the steps in the rates at the jerk switches
+(:func:`velocity_steps`).
+"""
+from __future__ import annotations
+
+import dataclasses as dc
+
+import numpy as np
+from scipy.interpolate import CubicSpline
+
+from weld_robot.robot.dynamics import RobotDynamics, motor_power, motor_speed, motor_torque
+
+
+def joint_feedforward(jacobian: np.ndarray, quasi: np.ndarray) -> np.ndarray:
+    """D (k, n, 3) = -J^+ Q: the joint correction per unit u that moves the rigid torch by minus
+    its quasi-static deflection, from the torch Jacobians (k, 6, n) and the quasi-static torch
+    maps (k, 6, 3) at grid points."""
+    return -np.linalg.pinv(jacobian) @ quasi
+
+
+def law_derivatives(law, t: np.ndarray) -> np.ndarray:
+    """s and its first four time derivatives (5, m) of a law at times t (m,) (snap from the law's
+    own polynomial pieces; zero outside [0, T] and, for a piecewise-cubic law, inside its pieces:
+    the impulses at its jerk switches are not part of it)."""
+    t = np.asarray(t, float)
+    s, sd, sdd, sddd = (np.asarray(x, float) for x in law.evaluate(t))
+    k = np.clip(np.searchsorted(law.breaks, t, side="right") - 1, 0, len(law.coeffs) - 1)
+    c = law.coeffs[k]
+    tau = t - law.breaks[k]
+    snap = np.zeros_like(t)
+    for p in range(4, c.shape[-1]):
+        snap = snap + p * (p - 1) * (p - 2) * (p - 3) * c[:, p] * tau ** (p - 4)
+    inside = (t >= law.breaks[0]) & (t <= law.breaks[-1])
+    return np.stack([s, sd, sdd, sddd, np.where(inside, snap, 0.0)])
+
+
+def _inputs(d: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """u, u', u'' (m, 3) from s and its derivatives (5, m)."""
+    _, sd, sdd, sddd, snap = d
+    u = np.stack([sdd, sd * sd, sd], axis=1)
+    u1 = np.stack([sddd, 2 * sd * sdd, sdd], axis=1)
+    u2 = np.stack([snap, 2 * sdd * sdd + 2 * sd * sddd, sddd], axis=1)
+    return u, u1, u2
+
+
+def rigid_gradients(dyn: RobotDynamics, q: np.ndarray, step: float = 1e-6) -> tuple[np.ndarray, np.ndarray]:
+    """The arm's mass matrices M (k, n, n) kg m^2 and gravity-torque gradients dg/dq (k, n, n)
+    N m/rad (central differences of ``step`` rad) at joint angles q (k, n): what a small joint
+    correction adds to the joint torques, M dq'' + D_m dq' + dg/dq dq."""
+    n = q.shape[1]
+    ctx = dyn.plant.CreateDefaultContext()
+    zero, mass, grad = np.zeros(n), [], []
+    for qk in q:
+        dyn.set_state(ctx, qk)
+        mass.append(np.column_stack([dyn.joint_torques(ctx, e, gravity=False, damping=False) for e in np.eye(n)]))
+        cols = []
+        for e in np.eye(n):
+            g = []
+            for sign in (1.0, -1.0):
+                dyn.set_state(ctx, qk + sign * step * e)
+                g.append(dyn.joint_torques(ctx, zero, gravity=True, damping=False))
+            cols.append((g[0] - g[1]) / (2 * step))
+        grad.append(np.column_stack(cols))
+    return np.array(mass), np.array(grad)
+
+
+class Feedforward:
+    """D(s) (k, n, 3) on grid points s (k,), a cubic spline in s (its first two derivatives exist
+    for the rates and accelerations), with the arm's mass matrices and gravity gradients there
+    (:func:`rigid_gradients`, interpolated linearly) for the torques it adds."""
+
+    def __init__(self, s: np.ndarray, joint: np.ndarray, dyn: RobotDynamics, q: np.ndarray) -> None:
+        self.s, self.joint = np.asarray(s, float), np.asarray(joint, float)
+        if self.joint.shape[0] != len(self.s) or self.joint.shape[2] != 3:
+            raise ValueError(f"a feed-forward needs D (k, n, 3) on k = {len(self.s)} points; got {self.joint.shape}")
+        self._spline = CubicSpline(self.s, self.joint, axis=0, bc_type="natural")
+        self.mass, self.gravity_gradient = rigid_gradients(dyn, np.asarray(q, float))
+        self._damping, self._G, self._G_inv_T, self._ratio = dyn.damping, dyn.G, dyn.G_inv_T, dyn.ratio
+
+    def add_to(self, record, law):
+        """The record of a motion along the tabulated path (rigid q, v, a, motor torque and power
+        of q(s)) with this feed-forward's joint motion and torques added (smooth part)."""
+        d = law_derivatives(law, record.t)
+        dq, dqd, dqdd = self.motion(d)
+        i = np.clip(np.searchsorted(self.s, d[0], side="right") - 1, 0, len(self.s) - 2)
+        w = ((d[0] - self.s[i]) / (self.s[i + 1] - self.s[i]))[:, None, None]
+        M = (1 - w) * self.mass[i] + w * self.mass[i + 1]
+        dG = (1 - w) * self.gravity_gradient[i] + w * self.gravity_gradient[i + 1]
+        mv = lambda A, x: np.einsum("mij,mj->mi", A, x)
+        tau = mv(M, dqdd) + dqd @ self._damping.T + mv(dG, dq)
+        v = record.v + dqd
+        torque = record.motor_torque + motor_torque(tau, self._G_inv_T, self._ratio)
+        return dc.replace(record, q=record.q + dq, v=v, a=record.a + dqdd, motor_torque=torque,
+                          motor_power=motor_power(torque, motor_speed(v, self._G, self._ratio)))
+
+    def _D(self, s: np.ndarray, nu: int = 0) -> np.ndarray:
+        return self._spline(np.clip(s, self.s[0], self.s[-1]), nu)
+
+    def motion(self, d: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """dq, dq', dq'' (m, n) rad, rad/s, rad/s^2 at the path's s and its derivatives (5, m)
+        (:func:`law_derivatives`); dq'' without the impulses at jerk switches."""
+        s, sd, sdd = d[0], d[1], d[2]
+        u, u1, u2 = _inputs(d)
+        D, D1, D2 = (self._D(s, nu) for nu in (0, 1, 2))
+        mv = lambda A, x: np.einsum("mnj,mj->mn", A, x)
+        dq = mv(D, u)
+        dqd = mv(D, u1) + sd[:, None] * mv(D1, u)
+        dqdd = mv(D, u2) + 2 * sd[:, None] * mv(D1, u1) + (sd * sd)[:, None] * mv(D2, u) + sdd[:, None] * mv(D1, u)
+        return dq, dqd, dqdd
+
+    def velocity_steps(self, law) -> np.ndarray:
+        """The steps of dq' (K, n) rad/s at the law's breakpoints, where its jerk jumps."""
+        b = np.asarray(law.breaks, float)
+        eps = 1e-9 * max(1.0, float(b[-1]))
+        jump = np.asarray(law.evaluate(b + eps)[3], float) - np.asarray(law.evaluate(b - eps)[3], float)
+        s = np.asarray(law.evaluate(b)[0], float)
+        return self._D(s)[:, :, 0] * jump[:, None]
