@@ -110,6 +110,13 @@ def test_the_dynamic_feedforward_cancels_the_ringing_at_the_fast_point(evaluator
     assert np.abs(dq).max() > 1e-4
 
 
+def test_the_dynamic_compensation_refuses_a_law_whose_acceleration_jumps(dynamic):
+    """A trapezoid's acceleration jumps, so D u would step the commanded joints: refused, naming the
+    jump and what would do."""
+    with pytest.raises(ValueError, match=r"acceleration is continuous: Trapezoid's jumps by 0.8 m/s\^2 at t = 0 s"):
+        dynamic.evaluate(dynamic.law("trapezoid", 0.18, 0.8, 8.0))
+
+
 def test_bad_compensation_is_refused(evaluator, compensated):
     with pytest.raises(ValueError, match="compensation 'quasi': choose one of none, static, dynamic"):
         evaluator.compensated("quasi")

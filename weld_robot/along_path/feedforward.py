@@ -129,6 +129,18 @@ class Feedforward:
         dqdd = mv(D, u2) + 2 * sd[:, None] * mv(D1, u1) + (sd * sd)[:, None] * mv(D2, u) + sdd[:, None] * mv(D1, u)
         return dq, dqd, dqdd
 
+    def check_law(self, law) -> None:
+        """ValueError when the law's acceleration jumps (a trapezoid's): the correction D u would
+        step the commanded joint angles there (the torch's rigid pose by D's share of the jump)."""
+        b = np.asarray(law.breaks, float)
+        eps = 1e-9 * max(1.0, float(b[-1]))
+        jump = np.abs(np.asarray(law.evaluate(b + eps)[2], float) - np.asarray(law.evaluate(b - eps)[2], float))
+        k = int(np.argmax(jump))
+        if jump[k] > 1e-6 * max(1.0, float(np.abs(law.evaluate(b)[2]).max())):
+            raise ValueError(f"the dynamic compensation needs a law whose acceleration is continuous: "
+                             f"{type(law).__name__}'s jumps by {jump[k]:.3g} m/s^2 at t = {b[k]:.4g} s, which "
+                             "would step the commanded joints (a jerk-limited law: double_s and its variants, quintic)")
+
     def velocity_steps(self, law) -> np.ndarray:
         """The steps of dq' (K, n) rad/s at the law's breakpoints, where its jerk jumps."""
         b = np.asarray(law.breaks, float)

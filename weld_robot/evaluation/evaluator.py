@@ -114,7 +114,8 @@ class CandidateEvaluator:
         deflection divides by it) until it changes by less than ``tol`` (m or rad).  The new
         evaluator's rigid tables, limits (Eq 58) and structure are those of the corrected path;
         its metrics' path error is measured against the seam.  ``compensation`` reports the mode,
-        the iterations, the last change and the static error left (with the nominal model).
+        the iterations, the last change and the static error left (with the nominal model, at the
+        structure's grid points: between them the path error's static part adds the interpolation).
         ``start``: a correction (k, 6) on the structure tables' grid to start from (an earlier
         fixed point of the same problem: the optimiser's workers build one table set then)."""
         if mode not in COMPENSATION:
@@ -149,7 +150,7 @@ class CandidateEvaluator:
         other.compensation = {
             "mode": mode, "plan_stiffness_scale": plan_stiffness_scale, "iterations": len(changes),
             "last_change": changes[-1], "converged": changes[-1] < tol,
-            "static_error_left_max_mm": float(np.linalg.norm(left[:, :3], axis=1).max() * 1e3),
+            "static_error_left_max_mm": float(np.linalg.norm(left[:, :3], axis=1).max() * 1e3),   # at the grid points
             "static_error_left_max_mrad": float(np.linalg.norm(left[:, 3:], axis=1).max() * 1e3),
             "corrected_sag_mm": {"start": float(np.linalg.norm(sag[0, :3]) * 1e3), "middle": float(np.linalg.norm(sag[len(s) // 2, :3]) * 1e3),
                        "end": float(np.linalg.norm(sag[-1, :3]) * 1e3)},
@@ -174,7 +175,9 @@ class CandidateEvaluator:
         other.compensation = dict(self.compensation, mode="dynamic", definition=(
             self.compensation["definition"] + "; and the joints add D(s) u(t), u = [sddot, sdot^2, sdot], "
             "D = -J^+ Q / plan_stiffness_scale, which moves the rigid torch by minus its quasi-static deflection "
-            "Q u under the motion's load (the rates step where the law's jerk jumps)"))
+            "Q u under the motion's load (the rates step where the law's jerk jumps); Eq 57 (Ob3) and the "
+            "vibration metrics measure the structure's deflection relative to the commanded pose, which the "
+            "feed-forward leaves: the path error is what it reduces"))
         return other
 
     def correction(self, s) -> np.ndarray | None:
@@ -267,7 +270,11 @@ class CandidateEvaluator:
 
     def simulate(self, laws: list[PiecewiseProfile], reference: bool = False) -> list[CandidateRecord]:
         """Records of the laws over their motion and the hold after it (the reference diagram
-        takes one law at a time)."""
+        takes one law at a time).  ValueError when a law's acceleration jumps and the dynamic
+        compensation would step the commanded joints."""
+        if self.feedforward is not None:
+            for law in laws:
+                self.feedforward.check_law(law)
         if reference:
             out = []
             for law in laws:

@@ -160,6 +160,9 @@ def prepare_problems(scenario: str | Path | Scenario = PAPER_TASK, *, laws=("dou
     if compensate != "none":           # the fixed point once here; each worker starts from it
         ev = CandidateEvaluator(s, sim, settings).compensated(compensate, plan_stiffness_scale)
         correction = tuple(map(tuple, getattr(ev.path, "base", ev.path).table))   # the static fixed point
+        if ev.feedforward is not None:                  # a law family the feed-forward cannot follow: refused now
+            for law in laws:
+                ev.feedforward.check_law(ev.law_at(law, np.array(bounds[law][0])))
     return [ProblemConfig(s, sim, settings, law, vibration, *bounds[law], digest, guard, compensate,
                           float(plan_stiffness_scale), float(uncertainty), correction) for law in laws]
 

@@ -91,7 +91,13 @@ def export_plan(scenario, law_name: str, limits: tuple, rate: float, out_dir: st
         "torch_path_error": {"without_compensation": before.path_error, "with_this_plan": metrics.path_error},
         "sag_at_seam_ends_mm": {"start": float(np.linalg.norm(plain.tables.flex.static_full[0, :3]) * 1e3),
                                 "end": float(np.linalg.norm(plain.tables.flex.static_full[-1, :3]) * 1e3)},
-        "files": {"trajectory.csv": "t s; q rad, qd rad/s, qdd rad/s^2 per joint",
+        "definitions": {"first_sample_from_q_start_rad": "the largest joint difference between the plan's first "
+                                                          "sample and the scenario's start pose (a compensated plan "
+                                                          "starts on the corrected path; move there before it)"},
+        "files": {"trajectory.csv": "t s; q rad, qd rad/s, qdd rad/s^2 per joint"
+                                    + ("; with the dynamic compensation qd steps at the law's jerk switches and qdd "
+                                       "leaves out those impulses (compensation.feedforward_rate_steps)"
+                                       if ev.feedforward is not None else ""),
                   "torch.csv": "t s; commanded torch position x, y, z m and attitude quaternion (w, x, y, z), "
                                "world frame; predicted elastic deviation dx, dy, dz m (static sag and vibration); "
                                "predicted torch path error ex, ey, ez m (predicted position minus the seam's)"},

@@ -69,6 +69,10 @@ def main(argv: list[str] | None = None, prog: str = "optimize_trajectory") -> in
                                   compensate=args.compensate, plan_stiffness_scale=args.plan_stiffness_scale,
                                   uncertainty=args.uncertainty or 0.0,
                                   log=print)                    # a bad scenario is refused before the run
+        if args.compensate == "dynamic" and args.vibration != "path_error":
+            print(f"note: with --compensate dynamic the {args.vibration} objective measures the structure's deflection "
+                  "relative to the commanded pose, which the feed-forward leaves; --vibration path_error scores the "
+                  "torch's distance from the seam, which it reduces")
         if args.exhaustive is not None:
             check_same_problem(args.exhaustive, problem)       # refused before the run
         run = RunSettings(problem, pop=args.pop, gen=args.gen, seed=args.seed, workers=args.workers,
