@@ -243,11 +243,16 @@ class FlexTables:
         # each piece as an affine map x -> Phi x + c of x = [d; v] (real): from tables for the
         # pieces of the common length (the samples' spacing), computed for the others (those that
         # end at a breakpoint)
-        Phi_c, Gam_c = self._transition((t_end - t_start) / S, P)
-        common = self._common
-        hit = np.abs(tau - common) <= 1e-12 * common
-        Phi = Phi_c[g]                                                   # (N, E, 2m, 2m)
-        c = (Gam_c[g] @ rate.reshape(N, E, -1, 1))[..., 0]               # (N, E, 2m)
+        common = (t_end - t_start) / S
+        if abs(common * S - self.step) <= 1e-9 * self.step:            # a full step: tables for its pieces
+            Phi_c, Gam_c = self._transition(common, P)
+            common = self._common
+            hit = np.abs(tau - common) <= 1e-12 * common
+            Phi = Phi_c[g]                                               # (N, E, 2m, 2m)
+            c = (Gam_c[g] @ rate.reshape(N, E, -1, 1))[..., 0]           # (N, E, 2m)
+        else:                        # a shorter last step: its few pieces computed, no table for their length
+            hit = np.zeros(tau.shape, bool)
+            Phi, c = np.empty((N, E, 2 * m, 2 * m)), np.empty((N, E, 2 * m))
         empty = tau <= 0.0                                               # zero-length pieces: nothing happens
         if empty.any():
             Phi[empty], c[empty] = np.eye(2 * m), 0.0
@@ -286,13 +291,15 @@ class FlexTables:
         return Phi, (W @ kick[..., None])[..., 0].real
 
     def _transition(self, common: float, order: int) -> tuple[np.ndarray, np.ndarray]:
-        """For pieces of the common length (the samples' spacing; made once per length, a few
-        kept): Phi (kf, 2m, 2m) and Gam (kf, 2m, 3P), c = Gam u' (u' (3, P) flattened), at every
-        dynamics grid point."""
+        """For pieces of the common length (the samples' spacing in a full step; made once per
+        length and input order, the most recently used few kept): Phi (kf, 2m, 2m) and Gam
+        (kf, 2m, 3P), c = Gam u' (u' (3, P) flattened), at every dynamics grid point."""
         key = (float(f"{common:.9e}"), order)              # a step's length to 1e-9 (float rounding)
-        hit = self._phi_tables.get(key)
-        if hit is None:
-            if len(self._phi_tables) >= 8:                  # a few lengths in use: keep the memo small
+        hit = self._phi_tables.pop(key, None)
+        if hit is not None:
+            self._phi_tables[key] = hit                     # most recently used last
+        else:
+            if len(self._phi_tables) >= 8:                  # a few in use: drop the least recently used
                 self._phi_tables.pop(next(iter(self._phi_tables)))
             kf, tau = len(self.lam), np.full(len(self.lam), key[0])
             g = np.arange(kf)

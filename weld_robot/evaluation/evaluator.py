@@ -252,9 +252,12 @@ class CandidateEvaluator:
         a duration)."""
         return family(name).at(x, self.path.length, modes=self.modes)
 
-    def fast_diagram(self, laws: list[PiecewiseProfile]):
+    def fast_diagram(self, laws: list[PiecewiseProfile], export_ports: bool = True):
+        """The fast candidate diagram of a batch of laws (``export_ports``: with every logged
+        quantity as an output port, for a diagram that embeds it)."""
         return build_candidate_diagram(laws=laws, tables=self.tables, hold=self.hold,
-                                       log_every=self.settings.log_every, samples=self.settings.samples)
+                                       log_every=self.settings.log_every, samples=self.settings.samples,
+                                       export_ports=export_ports)
 
     def reference_diagram(self, law: PiecewiseProfile):
         return build_reference_diagram(law=law, dyn=self.dyn, path=self.path, q_start=self.q_start,
@@ -283,7 +286,7 @@ class CandidateEvaluator:
                     t, logs = simulate(ld, monitor=lambda now: bar.update(round(now, 3) - bar.n))
                 out += records_from_logs(t, logs, [law], [law.duration + self.hold])
             return out
-        ld = self.fast_diagram(laws)
+        ld = self.fast_diagram(laws, export_ports=False)      # the loggers are all a batch needs
         t, logs = simulate(ld)
         records = records_from_logs(t, logs, laws, [law.duration + self.hold for law in laws], self.settings.samples)
         if self.feedforward is not None:         # the tables' rigid motion is q(s): add the joints' D u

@@ -35,14 +35,6 @@ def _window(t: np.ndarray, T: float, cruise: tuple[float, float] | None) -> np.n
     return inside
 
 
-def _stats(t: np.ndarray, x: np.ndarray, scale: float) -> tuple[float, float]:
-    """(max, time RMS) of the norms of x (m, 3) times scale."""
-    n = np.linalg.norm(x, axis=1) * scale
-    span = t[-1] - t[0]
-    rms = float(np.sqrt(np.trapezoid(n * n, t) / span)) if span > 0 else float(n.max())
-    return float(n.max()), rms
-
-
 def path_error(t: np.ndarray, total: np.ndarray, vibration: np.ndarray, quasi: np.ndarray,
                correction: np.ndarray, T: float, cruise: tuple[float, float] | None,
                dynamic: np.ndarray | None = None) -> dict:
@@ -51,18 +43,23 @@ def path_error(t: np.ndarray, total: np.ndarray, vibration: np.ndarray, quasi: n
     (m, 6) [m; rad]), the commanded correction at each sample (m, 6), the duration T (s), the
     constant-speed phase (None: none) and the commanded correction that follows the motion (m, 6)
     (None: none)."""
-    dyn = np.zeros_like(total) if dynamic is None else dynamic
+    dyn = 0.0 if dynamic is None else dynamic
     e = total - correction - dyn
-    parts = {"static": total - vibration - correction, "quasi_static": quasi - dyn, "oscillation": vibration - quasi}
     w = _window(t, T, cruise)
     tw = t[w]
+    # the error and its parts over the weld, (4, mw, 2, 3): position and orientation, norms in one go
+    stack = np.stack([e[w], (total - vibration - correction)[w], (quasi - dyn)[w] if dynamic is not None
+                      else quasi[w], (vibration - quasi)[w]]).reshape(4, len(tw), 2, 3)
+    norms = np.sqrt((stack * stack).sum(axis=3)) * 1e3                   # (4, mw, 2) mm, mrad
+    peaks = norms.max(axis=1)                                           # (4, 2)
+    span = tw[-1] - tw[0]
+    rms = (np.sqrt(np.trapezoid(norms[0] ** 2, tw, axis=0) / span) if span > 0 else peaks[0])
+    end = np.array([np.interp(T, t, e[:, k]) for k in range(6)]).reshape(2, 3)
     out = {}
-    for unit, sl, scale in (("mm", slice(0, 3), 1e3), ("mrad", slice(3, 6), 1e3)):
-        mx, rms = _stats(tw, e[w, sl], scale)
-        end = np.array([np.interp(T, t, e[:, k]) for k in range(sl.start, sl.stop)])
-        out[f"path_error_max_{unit}"] = mx
-        out[f"path_error_rms_{unit}"] = rms
-        out[f"path_error_end_{unit}"] = float(np.linalg.norm(end) * scale)
-        for name, x in parts.items():
-            out[f"path_error_{name}_max_{unit}"] = _stats(tw, x[w, sl], scale)[0]
+    for j, unit in enumerate(("mm", "mrad")):
+        out[f"path_error_max_{unit}"] = float(peaks[0, j])
+        out[f"path_error_rms_{unit}"] = float(rms[j])
+        out[f"path_error_end_{unit}"] = float(np.linalg.norm(end[j]) * 1e3)
+        for i, name in enumerate(PARTS, start=1):
+            out[f"path_error_{name}_max_{unit}"] = float(peaks[i, j])
     return out

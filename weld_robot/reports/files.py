@@ -29,10 +29,16 @@ def write_json(data: dict, path: str | Path) -> Path:
     return write_atomic(path, json.dumps(plain(data), indent=2))
 
 
-def write_csv(path: str | Path, header: list[str], rows) -> Path:
-    """A CSV file with ``header`` and ``rows`` (iterables of values), atomically."""
+def csv_text(header: list[str] | None, rows) -> str:
+    """CSV text of ``header`` (None: none) and ``rows`` (iterables of values)."""
     buf = io.StringIO()
     w = csv.writer(buf, lineterminator="\n")
-    w.writerow(header)
+    if header is not None:
+        w.writerow(header)
     w.writerows(plain(list(r)) for r in rows)
-    return write_atomic(path, buf.getvalue())
+    return buf.getvalue()
+
+
+def write_csv(path: str | Path, header: list[str], rows) -> Path:
+    """A CSV file with ``header`` and ``rows`` (iterables of values), atomically."""
+    return write_atomic(path, csv_text(header, rows))

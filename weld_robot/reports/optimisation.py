@@ -16,24 +16,41 @@ from weld_robot.optimisation.run import RunSettings, run_optimisation
 from weld_robot.optimisation.schemes import pick_schemes
 from weld_robot.reports.candidate import candidate_summary
 from weld_robot.trajectory.families import DURATION, family
-from weld_robot.reports.files import write_csv, write_json
+from weld_robot.atomic import write_atomic
+from weld_robot.reports.files import csv_text, write_csv, write_json
 from weld_robot.reports.plotting import plt, save
 
 HISTORY_COLUMNS = ["generation", "evaluations", "feasible", "front_size", "hypervolume", "elapsed_s"]
 
 
-def write_generation(out_dir: Path, state: dict, variables: list[str], objectives: list[str]) -> None:
-    """history.csv (with the fixed hypervolume frame in its last columns) and evaluations.csv."""
-    frame = state["frame"]
-    write_csv(out_dir / "history.csv", HISTORY_COLUMNS + ["hv_ideal", "hv_nadir", "hv_reference"],
-              ([h[c] for c in HISTORY_COLUMNS] + [" ".join(f"{x:.6g}" for x in frame.ideal),
-                                                  " ".join(f"{x:.6g}" for x in frame.nadir), HV_REFERENCE]
-               for h in state["history"]))
-    blank = [float("nan")] * len(PATH_ERROR_COLUMNS)
-    write_csv(out_dir / "evaluations.csv",
-              ["generation", *variables, *objectives, *[f"g_{c}" for c in CONSTRAINTS], *PATH_ERROR_COLUMNS, "status"],
-              ([e["generation"], *e["X"], *e["F"], *e["G"],
-                *(blank if e.get("path_error") is None else e["path_error"]), e["status"]] for e in state["evaluations"]))
+class GenerationWriter:
+    """Writes history.csv (with the fixed hypervolume frame in its last columns) and
+    evaluations.csv after each generation, each whole and atomically.  The evaluations only grow,
+    so their rows are formatted once: each generation formats its new rows and writes the text
+    kept so far (re-formatting every row every generation made the writing quadratic in the
+    generations: 7 % of a 50 x 20 run)."""
+
+    def __init__(self, out_dir: Path, variables: list[str], objectives: list[str]) -> None:
+        self.out_dir = Path(out_dir)
+        self.header = ["generation", *variables, *objectives, *[f"g_{c}" for c in CONSTRAINTS],
+                       *PATH_ERROR_COLUMNS, "status"]
+        self._text, self._rows = csv_text(self.header, []), 0
+
+    def __call__(self, state: dict) -> None:
+        frame = state["frame"]
+        write_csv(self.out_dir / "history.csv", HISTORY_COLUMNS + ["hv_ideal", "hv_nadir", "hv_reference"],
+                  ([h[c] for c in HISTORY_COLUMNS] + [" ".join(f"{x:.6g}" for x in frame.ideal),
+                                                      " ".join(f"{x:.6g}" for x in frame.nadir), HV_REFERENCE]
+                   for h in state["history"]))
+        evaluations = state["evaluations"]
+        if len(evaluations) < self._rows:                 # another run's state: start again
+            self._text, self._rows = csv_text(self.header, []), 0
+        blank = [float("nan")] * len(PATH_ERROR_COLUMNS)
+        self._text += csv_text(None, ([e["generation"], *e["X"], *e["F"], *e["G"],
+                                       *(blank if e.get("path_error") is None else e["path_error"]), e["status"]]
+                                      for e in evaluations[self._rows:]))
+        self._rows = len(evaluations)
+        write_atomic(self.out_dir / "evaluations.csv", self._text)
 
 
 def optimise(run: RunSettings, out_dir: str | Path, log=print) -> dict:
@@ -42,8 +59,7 @@ def optimise(run: RunSettings, out_dir: str | Path, log=print) -> dict:
     out_dir = Path(out_dir)
     variables = variable_names(run.problem.law)
     objectives = run.problem.objectives
-    res = run_optimisation(run, out_dir, log=log,
-                    on_generation=lambda st: write_generation(out_dir, st, variables, objectives))
+    res = run_optimisation(run, out_dir, log=log, on_generation=GenerationWriter(out_dir, variables, objectives))
     write_json(frame_record(res["frame"], objectives), out_dir / "frame.json")
     return res
 

@@ -100,15 +100,18 @@ def log_end_time(duration: float, hold: float, period: float) -> float:
 
 
 # -- the fast candidate diagram ------------------------------------------------------------------
-def build_candidate_diagram(*, laws: list, tables, hold: float, log_every: int = 2, samples: int = 1) -> LoggedDiagram:
+def build_candidate_diagram(*, laws: list, tables, hold: float, log_every: int = 2, samples: int = 1,
+                            export_ports: bool = True) -> LoggedDiagram:
     """Wire N candidates (``laws``) over the path tables: ``path_timing`` (``samples`` instants of
     each step) -> ``path_projected_robot`` and ``flexible_structure`` (the reduced structure,
     stepped every ``tables.flex.step`` s, exactly through the laws' breakpoints), their outputs
     split into one port per quantity (Demultiplexers ``path_samples_parts``,
     ``rigid_motion_parts``, ``torch_parts``) for the diagram's output ports; the three blocks
     are recorded every ``log_every`` steps (:class:`BlockRecorder`, each recording the samples of
-    the step that ends there).  Runs to the longest law plus ``hold``.  Every
-    logged quantity, and ``elastic_coordinates``, is also an output port of the diagram."""
+    the step that ends there).  Runs to the longest law plus ``hold``.  With ``export_ports``,
+    every logged quantity, and ``elastic_coordinates``, is also an output port of the diagram (for
+    a diagram that embeds it); without, the Demultiplexers are left out: their Build costs about
+    3 ms per candidate of a batch (150 ms of 167 ms at 50), which batch evaluation does not need."""
     if tables.flex is None:
         raise ValueError("the fast candidate diagram needs path tables with the structure (model given)")
     count = len(laws)
@@ -116,24 +119,25 @@ def build_candidate_diagram(*, laws: list, tables, hold: float, log_every: int =
     period = step * log_every
     t_end = max(log_end_time(law.duration, hold, period) for law in laws)
     builder = DiagramBuilder()
-    path = add_sampled_path_timing(builder, laws, step, samples)
+    path = add_sampled_path_timing(builder, laws, step, samples, split=export_ports)
     robot = builder.AddNamedSystem("path_projected_robot", PathProjectedRobot(tables.rigid, count, samples))
     flex = builder.AddNamedSystem("flexible_structure", ReducedFlexibleStructure(tables.flex, count, samples))
     builder.Connect(path["path_samples"], robot.GetInputPort("path_samples"))
     builder.Connect(path["path_samples"], flex.GetInputPort("path_samples"))
     builder.Connect(path["laws"], flex.GetInputPort("laws"))
-    ports = {name: path[name] for name in SAMPLED_PARTS}
-    ports |= add_parts(builder, "rigid_motion_parts", robot.GetOutputPort("rigid_motion"), RIGID_PARTS)
-    ports |= add_parts(builder, "torch_parts", flex.GetOutputPort("torch"), TORCH_PARTS)
     loggers = {}
     for name, port, parts in (("path_samples", path["path_samples"], SAMPLED_PARTS),
                               ("rigid_motion", robot.GetOutputPort("rigid_motion"), RIGID_PARTS),
                               ("torch", flex.GetOutputPort("torch"), TORCH_PARTS)):
         loggers[name] = builder.AddNamedSystem(f"log_{name}", BlockRecorder(port.size(), period, parts))
         builder.Connect(port, loggers[name].get_input_port())
-    ports["elastic_coordinates"] = flex.GetOutputPort("elastic_coordinates")
-    for name, port in ports.items():            # the diagram's own ports, for diagrams that embed it
-        builder.ExportOutput(port, name)
+    if export_ports:                            # the diagram's own ports, for diagrams that embed it
+        ports = {name: path[name] for name in SAMPLED_PARTS}
+        ports |= add_parts(builder, "rigid_motion_parts", robot.GetOutputPort("rigid_motion"), RIGID_PARTS)
+        ports |= add_parts(builder, "torch_parts", flex.GetOutputPort("torch"), TORCH_PARTS)
+        ports["elastic_coordinates"] = flex.GetOutputPort("elastic_coordinates")
+        for name, port in ports.items():
+            builder.ExportOutput(port, name)
     diagram = builder.Build()
     diagram.set_name("candidate")
     return LoggedDiagram(diagram, loggers, period, t_end)

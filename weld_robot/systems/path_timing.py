@@ -84,13 +84,15 @@ class SampledPathTiming(LeafSystem):
 
 
 def add_sampled_path_timing(builder: DiagramBuilder, laws: list[PiecewiseProfile], step: float,
-                            samples: int) -> dict[str, OutputPort]:
-    """Add the laws' :class:`SampledPathTiming` (named ``path_timing``) and a Demultiplexer of its
-    path_samples (``path_samples_parts``); returns the ports ``path_samples``, ``laws``, ``t``,
-    ``s``, ``sdot``, ``sddot``."""
+                            samples: int, split: bool = True) -> dict[str, OutputPort]:
+    """Add the laws' :class:`SampledPathTiming` (named ``path_timing``) and (``split``) a
+    Demultiplexer of its path_samples (``path_samples_parts``); returns the ports
+    ``path_samples``, ``laws`` and, split, ``t``, ``s``, ``sdot``, ``sddot``."""
     timing = builder.AddNamedSystem("path_timing", SampledPathTiming(laws, step, samples))
-    size = len(laws) * samples
-    parts = builder.AddNamedSystem("path_samples_parts", Demultiplexer([size] * 4))
-    builder.Connect(timing.GetOutputPort("path_samples"), parts.get_input_port())
-    return ({"path_samples": timing.GetOutputPort("path_samples"), "laws": timing.GetOutputPort("laws")}
-            | {name: parts.get_output_port(k) for k, name in enumerate(SAMPLED_PARTS)})
+    out = {"path_samples": timing.GetOutputPort("path_samples"), "laws": timing.GetOutputPort("laws")}
+    if split:
+        size = len(laws) * samples
+        parts = builder.AddNamedSystem("path_samples_parts", Demultiplexer([size] * 4))
+        builder.Connect(timing.GetOutputPort("path_samples"), parts.get_input_port())
+        out |= {name: parts.get_output_port(k) for k, name in enumerate(SAMPLED_PARTS)}
+    return out

@@ -287,15 +287,12 @@ class Shaped(PiecewiseProfile):
         self.base, self.amplitudes, self.delays = base, A, d
         self.q0, self.q1, self.v0, self.v1 = base.q0, base.q1, 0.0, 0.0
         breaks = np.unique(np.concatenate([base.breaks + dk for dk in d]))
-        order = base.coeffs.shape[1]
-        coeffs = []
-        for a, b in zip(breaks[:-1], breaks[1:]):
-            t0 = a + 1e-12 * max(1.0, b - a)   # inside the segment (right limit of the derivatives)
-            c = np.zeros(order)
-            for Ak, dk in zip(A, d):
-                c += Ak * base.taylor(a - dk, t0 - dk)
-            coeffs.append(c)
-        self.breaks, self.coeffs = breaks, np.array(coeffs)
+        a, b = breaks[:-1], breaks[1:]
+        t0 = a + 1e-12 * np.maximum(1.0, b - a)   # inside each segment (right limit of the derivatives)
+        coeffs = np.zeros((len(a), base.coeffs.shape[1]))
+        for Ak, dk in zip(A, d):
+            coeffs += Ak * base.taylor_many(a - dk, t0 - dk)
+        self.breaks, self.coeffs = breaks, coeffs
 
 
 def _taylor(self: PiecewiseProfile, t: float, probe: float) -> np.ndarray:
@@ -316,7 +313,24 @@ def _taylor(self: PiecewiseProfile, t: float, probe: float) -> np.ndarray:
     return out
 
 
+def _taylor_many(self: PiecewiseProfile, t: np.ndarray, probe: np.ndarray) -> np.ndarray:
+    """:func:`_taylor` at arrays of times t (M,) and probes (M,): (M, n), the same arithmetic."""
+    t, probe = np.asarray(t, float), np.asarray(probe, float)
+    n = self.coeffs.shape[1]
+    k = np.clip(np.searchsorted(self.breaks, probe, side="right") - 1, 0, len(self.coeffs) - 1)
+    c = self.coeffs[k]
+    tau = t - self.breaks[k]
+    out = np.zeros((len(t), n))
+    for p in range(n):     # shift the polynomials sum_p c_p x^p to x = tau + y
+        for m in range(p, n):
+            out[:, p] += c[:, m] * math.comb(m, p) * tau ** (m - p)
+    const = np.zeros_like(out)
+    const[:, 0] = np.where(probe <= self.breaks[0], self.q0, self.q1)
+    return np.where(((probe <= self.breaks[0]) | (probe >= self.breaks[-1]))[:, None], const, out)
+
+
 PiecewiseProfile.taylor = _taylor
+PiecewiseProfile.taylor_many = _taylor_many
 
 
 def _integral(coeffs: np.ndarray, tau: float) -> float:
