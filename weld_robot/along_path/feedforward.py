@@ -1,4 +1,5 @@
-"""Dynamic deflection compensation as a joint feed-forward (plain numpy).
+"""Dynamic deflection compensation as a joint feed-forward (numpy; the arm's mass matrices and
+gravity gradients from its dynamics, :func:`rigid_gradients`).
 
 The structure deflects quasi-statically by Q(s) u at the torch, u = [sddot, sdot^2, sdot] (Q: the
 static response of the torch to the motion's inertial load, (6, 3) per unit u).  The plan adds to
@@ -19,8 +20,9 @@ makes the mode's equation homogeneous).  Neglected: the correction's Coriolis an
 along the path within dq's own time scale (d/dt Psi dq = Psi dq' + Psi' sdot dq, ~1 % at 0.2 m/s).
 
 The plan's joints: q(s) + D(s) u(t), with rates and the smooth part of the accelerations from the
-law's derivatives (:func:`feedforward_motion`) and the steps in the rates at the jerk switches
-(:func:`velocity_steps`).
+law's derivatives (:meth:`Feedforward.motion`) and the steps in the rates at the jerk switches
+(:meth:`Feedforward.velocity_steps`); a law whose acceleration jumps would step the joints
+themselves and is refused (:meth:`Feedforward.check_law`).
 """
 from __future__ import annotations
 
