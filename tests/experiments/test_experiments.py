@@ -376,6 +376,9 @@ def test_reproduce_paper_shrunken(tmp_path):
     # run's numbers; the winner is a law whose worst residual is the least of the quick ones
     seam = json.loads((out / "path_error" / "path_error.json").read_text())
     assert seam["errors"]["scheme B"]["static"]["path_error_max_mm"] < 0.02 * seam["errors"]["scheme B"]["none"]["path_error_max_mm"]
+    fast = next(rows for name, rows in seam["errors"].items() if name.startswith("fast"))
+    assert fast["dynamic"]["path_error_max_mm"] < 0.05 * fast["none"]["path_error_max_mm"] < fast["static"]["path_error_max_mm"]
+    assert f"the dynamic feed-forward leaves {fast['dynamic']['path_error_max_mm']:.3g} mm" in s
     robust = json.loads((out / "robustness" / "insensitivity.json").read_text())
     quick = {f: r for f, r in robust["laws"].items() if r["duration_s"] <= 1.08 * robust["laws"]["double_s"]["duration_s"]}
     assert robust["winner"] == min(quick, key=lambda f: max(quick[f]["series"]["residual_rms_mm"]))

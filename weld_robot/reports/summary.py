@@ -86,7 +86,8 @@ def _conclusions(modal: dict, tasks: dict, compare: dict, on_seam: dict | None =
                      f"counts micrometres.  Commanding the seam minus the predicted sag leaves "
                      f"{rows['static']['path_error_max_mm'] * 1e3:.3g} µm; planned with a 20 % stiffness error it leaves "
                      + " and ".join(f"{rows[m]['max_over_uncompensated']:.0%}" for m in rows if m.startswith("static, plan"))
-                     + " of the sag.")
+                     + " of the sag."
+                     + _fast_on_seam(on_seam["errors"]))
     if robust is not None:
         w = robust["laws"][robust["winner"]]
         lines.append(f"- **When the model is {robust['band']:.0%} off**, at the fast point: {robust['winner']} "
@@ -99,6 +100,17 @@ def _conclusions(modal: dict, tasks: dict, compare: dict, on_seam: dict | None =
               f"- **Eq 57** adds millimetres and radians (Table 6 does); below it is split into translation (mm) and "
               "rotation (mrad) as well.", ""]
     return lines
+
+
+def _fast_on_seam(errors: dict) -> str:
+    """The fast point's path error with the static and the dynamic compensation (a sentence)."""
+    fast = next((rows for name, rows in errors.items() if name.startswith("fast")), None)
+    if fast is None or "dynamic" not in fast:
+        return ""
+    return (f"  At the fast point the ringing is what the static correction leaves ({fast['static']['path_error_max_mm']:.3g} mm); "
+            f"the dynamic feed-forward leaves {fast['dynamic']['path_error_max_mm']:.3g} mm "
+            f"({_percent(fast['dynamic']['max_over_uncompensated'])} of the uncompensated), "
+            f"{'feasible' if fast['dynamic']['feasible'] else 'INFEASIBLE'} under Eq 58.")
 
 
 def _percent(x: float) -> str:
