@@ -122,6 +122,8 @@ def test_bad_compensation_is_refused(evaluator, compensated):
         evaluator.compensated("quasi")
     with pytest.raises(ValueError, match=r"already compensated \(static\)"):
         compensated.compensated("dynamic")
+    with pytest.raises(ValueError, match="the joint feed-forward goes on the static compensation; this evaluator's is 'none'"):
+        evaluator.with_feedforward()
     with pytest.raises(ValueError, match="plan_stiffness_scale = 0 must be a finite number > 0"):
         evaluator.compensated("static", 0)
 

@@ -35,7 +35,9 @@ import dataclasses as dc
 import numpy as np
 from scipy.interpolate import CubicSpline
 
+from weld_robot.along_path.grid import lerp
 from weld_robot.robot.dynamics import RobotDynamics, motor_power, motor_speed, motor_torque
+from weld_robot.trajectory.corrected import proportional_motion
 
 
 def joint_feedforward(jacobian: np.ndarray, quasi: np.ndarray) -> np.ndarray:
@@ -61,13 +63,12 @@ def law_derivatives(law, t: np.ndarray) -> np.ndarray:
     return np.stack([s, sd, sdd, sddd, np.where(inside, snap, 0.0)])
 
 
-def _inputs(d: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """u, u', u'' (m, 3) from s and its derivatives (5, m)."""
-    _, sd, sdd, sddd, snap = d
-    u = np.stack([sdd, sd * sd, sd], axis=1)
-    u1 = np.stack([sddd, 2 * sd * sdd, sdd], axis=1)
-    u2 = np.stack([snap, 2 * sdd * sdd + 2 * sd * sddd, sddd], axis=1)
-    return u, u1, u2
+def _jumps(law, derivative: int) -> tuple[np.ndarray, np.ndarray]:
+    """The law's breakpoints (K,) s and the jump of its ``derivative``-th time derivative there
+    (K,): right limit minus left limit."""
+    b = np.asarray(law.breaks, float)
+    eps = 1e-9 * max(1.0, float(b[-1]))
+    return b, np.asarray(law.evaluate(b + eps)[derivative], float) - np.asarray(law.evaluate(b - eps)[derivative], float)
 
 
 def rigid_gradients(dyn: RobotDynamics, q: np.ndarray, step: float = 1e-6) -> tuple[np.ndarray, np.ndarray]:
@@ -109,10 +110,7 @@ class Feedforward:
         of q(s)) with this feed-forward's joint motion and torques added (smooth part)."""
         d = law_derivatives(law, record.t)
         dq, dqd, dqdd = self.motion(d)
-        i = np.clip(np.searchsorted(self.s, d[0], side="right") - 1, 0, len(self.s) - 2)
-        w = ((d[0] - self.s[i]) / (self.s[i + 1] - self.s[i]))[:, None, None]
-        M = (1 - w) * self.mass[i] + w * self.mass[i + 1]
-        dG = (1 - w) * self.gravity_gradient[i] + w * self.gravity_gradient[i + 1]
+        M, dG = lerp(self.s, self.mass, d[0]), lerp(self.s, self.gravity_gradient, d[0])
         mv = lambda A, x: np.einsum("mij,mj->mi", A, x)
         tau = mv(M, dqdd) + dqd @ self._damping.T + mv(dG, dq)
         v = record.v + dqd
@@ -120,27 +118,16 @@ class Feedforward:
         return dc.replace(record, q=record.q + dq, v=v, a=record.a + dqdd, motor_torque=torque,
                           motor_power=motor_power(torque, motor_speed(v, self._G, self._ratio)))
 
-    def _D(self, s: np.ndarray, nu: int = 0) -> np.ndarray:
-        return self._spline(np.clip(s, self.s[0], self.s[-1]), nu)
-
     def motion(self, d: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """dq, dq', dq'' (m, n) rad, rad/s, rad/s^2 at the path's s and its derivatives (5, m)
         (:func:`law_derivatives`); dq'' without the impulses at jerk switches."""
-        s, sd, sdd = d[0], d[1], d[2]
-        u, u1, u2 = _inputs(d)
-        D, D1, D2 = (self._D(s, nu) for nu in (0, 1, 2))
-        mv = lambda A, x: np.einsum("mnj,mj->mn", A, x)
-        dq = mv(D, u)
-        dqd = mv(D, u1) + sd[:, None] * mv(D1, u)
-        dqdd = mv(D, u2) + 2 * sd[:, None] * mv(D1, u1) + (sd * sd)[:, None] * mv(D2, u) + sdd[:, None] * mv(D1, u)
-        return dq, dqd, dqdd
+        return proportional_motion(self._spline, np.clip(d[0], self.s[0], self.s[-1]), *d[1:])
 
     def check_law(self, law) -> None:
         """ValueError when the law's acceleration jumps (a trapezoid's): the correction D u would
         step the commanded joint angles there (the torch's rigid pose by D's share of the jump)."""
-        b = np.asarray(law.breaks, float)
-        eps = 1e-9 * max(1.0, float(b[-1]))
-        jump = np.abs(np.asarray(law.evaluate(b + eps)[2], float) - np.asarray(law.evaluate(b - eps)[2], float))
+        b, jump = _jumps(law, 2)
+        jump = np.abs(jump)
         k = int(np.argmax(jump))
         if jump[k] > 1e-6 * max(1.0, float(np.abs(law.evaluate(b)[2]).max())):
             raise ValueError(f"the dynamic compensation needs a law whose acceleration is continuous: "
@@ -149,8 +136,6 @@ class Feedforward:
 
     def velocity_steps(self, law) -> np.ndarray:
         """The steps of dq' (K, n) rad/s at the law's breakpoints, where its jerk jumps."""
-        b = np.asarray(law.breaks, float)
-        eps = 1e-9 * max(1.0, float(b[-1]))
-        jump = np.asarray(law.evaluate(b + eps)[3], float) - np.asarray(law.evaluate(b - eps)[3], float)
-        s = np.asarray(law.evaluate(b)[0], float)
-        return self._D(s)[:, :, 0] * jump[:, None]
+        b, jump = _jumps(law, 3)
+        s = np.clip(np.asarray(law.evaluate(b)[0], float), self.s[0], self.s[-1])
+        return self._spline(s)[:, :, 0] * jump[:, None]

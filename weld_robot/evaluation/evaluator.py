@@ -10,6 +10,7 @@ import numpy as np
 from weld_robot.evaluation.metrics import Metrics
 from weld_robot.evaluation.objectives import score
 from weld_robot.along_path.feedforward import Feedforward, joint_feedforward
+from weld_robot.along_path.grid import lerp
 from weld_robot.along_path.reduced import joint_fields
 from weld_robot.along_path.stepping import tabulate
 from weld_robot.along_path.tables import PathTables, path_tables
@@ -148,7 +149,7 @@ class CandidateEvaluator:
         other.q_start = tables.rigid.q[0]             # the reference diagram starts on the corrected path
         check_followable(self.task, tables)
         other.compensation = {
-            "mode": mode, "plan_stiffness_scale": plan_stiffness_scale, "iterations": len(changes),
+            "mode": "static", "plan_stiffness_scale": plan_stiffness_scale, "iterations": len(changes),
             "last_change": changes[-1], "converged": changes[-1] < tol,
             "static_error_left_max_mm": float(np.linalg.norm(left[:, :3], axis=1).max() * 1e3),   # at the grid points
             "static_error_left_max_mrad": float(np.linalg.norm(left[:, 3:], axis=1).max() * 1e3),
@@ -157,19 +158,22 @@ class CandidateEvaluator:
             "definition": "the commanded torch path is the seam minus the predicted static gravity sag of the "
                           "torch at the commanded pose (fixed point), the sag computed with the structure's stiffness "
                           "times plan_stiffness_scale; the path error is measured on the nominal model"}
-        return other._with_feedforward(plan_stiffness_scale) if mode == "dynamic" else other
+        return other.with_feedforward() if mode == "dynamic" else other
 
-    def _with_feedforward(self, plan_stiffness_scale: float) -> "CandidateEvaluator":
-        """This (statically compensated) evaluator with the joint feed-forward D = -J^+ Q / K added
-        (Q the quasi-static torch map of the nominal structure, K the plan's stiffness scale: a
-        static response divides by it)."""
+    def with_feedforward(self) -> "CandidateEvaluator":
+        """This statically compensated evaluator with the joint feed-forward D = -J^+ Q / K added:
+        the dynamic compensation (Q the quasi-static torch map of the nominal structure, K the
+        static compensation's plan stiffness scale: a static response divides by it)."""
+        if self.compensation["mode"] != "static":
+            raise ValueError(f"the joint feed-forward goes on the static compensation; this evaluator's is "
+                             f"{self.compensation['mode']!r}")
+        plan_stiffness_scale = self.compensation["plan_stiffness_scale"]
         flex, rigid = self.tables.flex, self.tables.rigid
         red = joint_fields(self.flex_model, rigid, flex.reduced)
         D = joint_feedforward(red.jacobian, flex.quasi_static / plan_stiffness_scale)
         other = copy.copy(self)
         other.path = FeedforwardPath(self.path, red.s, -red.jacobian @ D)
-        q = np.array([np.interp(red.s, rigid.s, rigid.q[:, j]) for j in range(rigid.q.shape[1])]).T
-        other.feedforward = Feedforward(red.s, D, self.dyn, q)
+        other.feedforward = Feedforward(red.s, D, self.dyn, lerp(rigid.s, rigid.q, red.s))
         other.tables = PathTables(other.path, rigid, tabulate(red.with_feedforward(D), self.settings.flex_step,
                                                              self.settings.stepped))
         other.compensation = dict(self.compensation, mode="dynamic", definition=(

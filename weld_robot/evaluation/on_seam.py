@@ -19,9 +19,10 @@ def torch_on_seam(ev: CandidateEvaluator, points: dict[str, tuple[float, float, 
     stiffness x0.8") and evaluated on the nominal one; the compensations' reports; the records of
     "none", "static" and "dynamic" (for the figure); and each of those modes' commanded
     correction (a callable of a record, (m, 6))."""
-    variants = {"none": ev, "static": ev.compensated("static"), "dynamic": ev.compensated("dynamic")}
-    variants |= {f"{mode}, plan stiffness x{k:g}": ev.compensated(mode, k) for mode in ("static", "dynamic")
-                 for k in scales}
+    statics = {k: ev.compensated("static", k) for k in (1.0, *scales)}     # each fixed point once
+    variants = {"none": ev, "static": statics[1.0], "dynamic": statics[1.0].with_feedforward()}
+    variants |= {f"static, plan stiffness x{k:g}": statics[k] for k in scales}
+    variants |= {f"dynamic, plan stiffness x{k:g}": statics[k].with_feedforward() for k in scales}
     result = {"points": {name: list(x) for name, x in points.items()}, "law": law,
               "compensation": {name: e.compensation for name, e in variants.items()}, "errors": {}}
     records: dict[str, dict[str, CandidateRecord]] = {name: {} for name in points}

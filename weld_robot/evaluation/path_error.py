@@ -48,8 +48,8 @@ def path_error(t: np.ndarray, total: np.ndarray, vibration: np.ndarray, quasi: n
     w = _window(t, T, cruise)
     tw = t[w]
     # the error and its parts over the weld, (4, mw, 2, 3): position and orientation, norms in one go
-    stack = np.stack([e[w], (total - vibration - correction)[w], (quasi - dyn)[w] if dynamic is not None
-                      else quasi[w], (vibration - quasi)[w]]).reshape(4, len(tw), 2, 3)
+    stack = np.stack([e[w], (total - vibration - correction)[w], (quasi - dyn)[w],
+                      (vibration - quasi)[w]]).reshape(4, len(tw), 2, 3)
     norms = np.sqrt((stack * stack).sum(axis=3)) * 1e3                   # (4, mw, 2) mm, mrad
     peaks = norms.max(axis=1)                                           # (4, 2)
     span = tw[-1] - tw[0]

@@ -73,6 +73,30 @@ class CorrectedPath:
         return p - c[..., :3], small_rotation(-c[..., 3:]) @ R, V - dV, A - dA
 
 
+def motion_inputs(sd, sdd, sddd, sdddd) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """u = [sddot, sdot^2, sdot] and its first two time derivatives (..., 3) each, from the law's
+    speed, acceleration, jerk and snap (arrays of one shape)."""
+    sd, sdd, sddd, sdddd = np.broadcast_arrays(*(np.asarray(a, float) for a in (sd, sdd, sddd, sdddd)))
+    u = np.stack([sdd, sd * sd, sd], axis=-1)
+    u1 = np.stack([sddd, 2 * sd * sdd, sdd], axis=-1)
+    u2 = np.stack([sdddd, 2 * sdd * sdd + 2 * sd * sddd, sddd], axis=-1)
+    return u, u1, u2
+
+
+def proportional_motion(spline: CubicSpline, s, sd, sdd, sddd, sdddd) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """X(s) u and its first two time derivatives (..., a) each, for a table X(s) (a, 3) per unit
+    u = [sddot, sdot^2, sdot] given as a cubic spline in s, along a law's s, speed, acceleration,
+    jerk and snap (s within the spline's range)."""
+    u, u1, u2 = motion_inputs(sd, sdd, sddd, sdddd)
+    s, sd, sdd = np.asarray(s, float), u[..., 2], u[..., 0]
+    X, X1, X2 = spline(s), spline(s, 1), spline(s, 2)
+    mv = lambda A, x: np.einsum("...ij,...j->...i", A, x)
+    c = mv(X, u)
+    c1 = mv(X, u1) + sd[..., None] * mv(X1, u)
+    c2 = mv(X, u2) + 2 * sd[..., None] * mv(X1, u1) + (sd * sd)[..., None] * mv(X2, u) + sdd[..., None] * mv(X1, u)
+    return c, c1, c2
+
+
 class FeedforwardPath:
     """A commanded pose path that also subtracts a correction proportional to the motion:
     C(s) u, u = [sddot, sdot^2, sdot], C (k, 6, 3) tabulated at arc lengths ``s`` (cubic spline),
@@ -99,9 +123,8 @@ class FeedforwardPath:
 
     def dynamic_correction(self, s, sd, sdd) -> np.ndarray:
         """C(s) u (..., 6) [m; rad] at path states."""
-        s, sd, sdd = (np.asarray(a, float) for a in (s, sd, sdd))
-        u = np.stack([sdd, sd * sd, sd], axis=-1)
-        return np.einsum("...ij,...j->...i", self._spline(np.clip(s, 0.0, self.length)), u)
+        u, _, _ = motion_inputs(sd, sdd, 0.0, 0.0)
+        return np.einsum("...ij,...j->...i", self._spline(np.clip(np.asarray(s, float), 0.0, self.length)), u)
 
     def pose(self, s: float) -> RigidTransform:
         """The base's pose at s (at rest the motion's correction is zero)."""
@@ -118,16 +141,8 @@ class FeedforwardPath:
     def evaluate(self, s, sd, sdd, sddd=0.0, sdddd=0.0) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """As :meth:`PosePath.evaluate`, with the law's jerk ``sddd`` (m/s^3) and snap ``sdddd``
         (m/s^4, without the impulses at jerk switches) for the twist and acceleration."""
-        s, sd, sdd, sddd, sdddd = (np.asarray(a, float) for a in (s, sd, sdd, sddd, sdddd))
+        s, sd, sdd = (np.asarray(a, float) for a in (s, sd, sdd))
         p, R, V, A = self.base.evaluate(s, sd, sdd)
-        sc = np.clip(s, 0.0, self.length)
-        C, C1, C2 = self._spline(sc), self._spline(sc, 1), self._spline(sc, 2)
-        u = np.stack([sdd, sd * sd, sd], axis=-1)
-        u1 = np.stack([sddd, 2 * sd * sdd, sdd], axis=-1)
-        u2 = np.stack([sdddd + 0 * sd, 2 * sdd * sdd + 2 * sd * sddd, sddd], axis=-1)
-        mv = lambda X, x: np.einsum("...ij,...j->...i", X, x)
-        c = mv(C, u)
-        c1 = mv(C, u1) + sd[..., None] * mv(C1, u)
-        c2 = mv(C, u2) + 2 * sd[..., None] * mv(C1, u1) + (sd * sd)[..., None] * mv(C2, u) + sdd[..., None] * mv(C1, u)
+        c, c1, c2 = proportional_motion(self._spline, np.clip(s, 0.0, self.length), sd, sdd, sddd, sdddd)
         swap = lambda x: np.concatenate([x[..., 3:], x[..., :3]], axis=-1)        # [m; rad] -> [w; v]
         return p - c[..., :3], small_rotation(-c[..., 3:]) @ R, V - swap(c1), A - swap(c2)
