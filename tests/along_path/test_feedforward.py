@@ -41,7 +41,7 @@ def torch_error(ft, D, law, samples: int = 16):
     h, ts, es = ft.step, [], []
     for k in range(int(np.ceil((law.duration + 1.0) / h))):
         times = k * h + h * np.arange(1, samples + 1)[None, :] / samples
-        x, y = ft.advance(x, k * h, (k + 1) * h, batch, times)
+        x, y, _ = ft.advance(x, k * h, (k + 1) * h, batch, times)
         s, sd, sdd = batch.evaluate_many(times)
         dx = ft.torch_array(y[0], s[0], sd[0], sdd[0])[:, 0, 0]
         ts.append(times[0]); es.append(dx + PSI * D[0, 0, 0] * sdd[0])

@@ -102,7 +102,9 @@ class Cubic(PiecewiseProfile):
 def test_a_piece_is_the_exact_solution_of_the_reduced_model_frozen_there(evaluator, tables):
     """One 80 ms piece at a dynamics grid point (the motion stays nearest to it), from a non-zero
     state, with an input polynomial in time: y and y' at its end are an ODE solver's on the
-    reduced model's own M, C, K and loads there (assembled again from the full model)."""
+    reduced model's own M, C, K and loads there (assembled again from the full model), the load's
+    static response following the path within the piece, K (S + S' (s - s_f)) u (S' the static
+    map's slope there, by central differences)."""
     ft = tables.flex
     k = 7                                   # a grid point of the tables, also one of the dynamics'
     g = int(np.argmin(np.abs(ft.dynamics_s - ft.s[k])))
@@ -118,15 +120,18 @@ def test_a_piece_is_the_exact_solution_of_the_reduced_model_frozen_there(evaluat
     Minv_C, Minv_K = -A[m:, m:].real, -A[m:, :m].real
     np.testing.assert_allclose(Minv_K, np.linalg.solve(Mk, Kk), rtol=1e-8, atol=1e-10 * np.abs(Minv_K).max())
     F = ft.dynamics_loads[g]                                     # (3, m)
+    slope = (ft.dynamics_static[g + 1] - ft.dynamics_static[g - 1]) / (ft.dynamics_s[g + 1] - ft.dynamics_s[g - 1])
+    s_of = lambda t: ft.s[k] + 2e-4 * t + 5e-3 * t ** 3
 
     def rhs(t, z):
-        return np.r_[z[m:], np.linalg.solve(Mk, u(t) @ F) - Minv_C @ z[m:] - Minv_K @ z[:m]]
+        load = u(t) @ F + (s_of(t) - ft.dynamics_s[g]) * (u(t) @ slope) @ Kk
+        return np.r_[z[m:], np.linalg.solve(Mk, load) - Minv_C @ z[m:] - Minv_K @ z[:m]]
 
     sol = solve_ivp(rhs, (0, h), np.r_[y0, v0], method="DOP853", rtol=1e-12, atol=1e-20)
     batch = LawBatch([law])
     ys0 = u(0.0) @ ft.dynamics_static[g]
     state = np.r_[y0 - ys0, v0, ys0][None]
-    new, y = ft.advance(state, 0.0, h, batch)
+    new, y, _ = ft.advance(state, 0.0, h, batch)
     np.testing.assert_allclose(y[0, -1], sol.y[:m, -1], rtol=1e-9, atol=1e-9 * np.abs(sol.y[:m, -1]).max())
     np.testing.assert_allclose(new[0, m:2 * m], sol.y[m:, -1], rtol=1e-8, atol=1e-8 * np.abs(sol.y[m:, -1]).max())
 
@@ -175,7 +180,7 @@ def test_cruising_leaves_only_the_physical_lag_whatever_the_piece(tables):
         x = ft.initial_state(np.array([0.05]), np.array([v]), np.array([0.0]))
         osc, t = [], 0.0
         for _ in range(int(round(2.0 / piece))):
-            x, y = ft.advance(x, t, t + piece, batch)
+            x, y, _ = ft.advance(x, t, t + piece, batch)
             t += piece
             s = np.array([0.05 + v * t])
             total, vib, quasi = (p[0] for p in ft.torch_array(y[:, 0], s, np.array([v]), np.array([0.0])).transpose(1, 0, 2))

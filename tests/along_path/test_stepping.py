@@ -55,21 +55,22 @@ def stepped_response(ft, law, samples: int, t_end: float) -> tuple[np.ndarray, n
     for k in range(int(round(t_end / h))):
         t0 = k * h
         times = t0 + h * np.arange(1, samples + 1)[None, :] / samples
-        x, d = ft.advance(x, t0, t0 + h, batch, times)
+        x, d, _ = ft.advance(x, t0, t0 + h, batch, times)
         s, sd, sdd = batch.evaluate_many(times)
         tor = ft.torch_array(d[0], s[0], sd[0], sdd[0])
         ts += list(times[0]); xs += list(tor[:, 1, 0])          # the motion-induced dx
     return np.array(ts), np.array(xs)
 
 
-def test_phi_functions_against_their_integral_definition():
+@pytest.mark.parametrize("order", [6, 13])
+def test_phi_functions_against_their_integral_definition(order):
     """phi_k(z) = int_0^1 e^((1 - x) z) x^(k-1) / (k-1)! dx, by quadrature, across the series and
-    the recursion's ranges of |z|."""
+    the recursion's ranges of |z| (13: a quintic's piece input, where the series reaches 4.7)."""
     from scipy.integrate import quad
-    for z in (1e-6, 0.3 + 0.4j, -1.9 + 0.1j, 2.5j, -3.0 + 20j, -40.0):
-        ph = phi_functions(np.array([z]), 6)[:, 0]
+    for z in (1e-6, 0.3 + 0.4j, -1.9 + 0.1j, 2.5j, -3.0 + 20j, -40.0, 4.5 - 1.0j, -4.8, 5.2j):
+        ph = phi_functions(np.array([z]), order)[:, 0]
         assert ph[0] == pytest.approx(np.exp(z), rel=1e-14)
-        for k in range(1, 7):
+        for k in range(1, order + 1):
             f = lambda x, part: getattr(np.exp((1 - x) * z) * x ** (k - 1) / math.factorial(k - 1), part)
             ref = quad(f, 0, 1, args=("real",), epsabs=1e-16, epsrel=1e-13, limit=200)[0] + \
                 1j * quad(f, 0, 1, args=("imag",), epsabs=1e-16, epsrel=1e-13, limit=200)[0]
@@ -103,3 +104,73 @@ def test_a_quintic_is_stepped_exactly_too():
     sol = solve_ivp(lambda t, y: [y[1], -w * w * y[0] - 2 * zeta * w * y[1] - c * float(law.evaluate(t)[2])],
                     (0, 2.4), [0.0, 0.0], t_eval=ts, rtol=1e-12, atol=1e-16, method="DOP853", max_step=1e-3)
     np.testing.assert_allclose(xs, sol.y[0], rtol=0, atol=1e-8 * np.abs(sol.y[0]).max())
+
+
+def ringing_integrals(ft, law, hold: float, samples: int = 1) -> np.ndarray:
+    """The stepped ringing integrals over the law's weld window and its hold (2,) m^2 s."""
+    batch = LawBatch([law])
+    windows = batch.ringing_windows(hold)
+    x = ft.initial_state(np.array([0.0]), np.array([0.0]), np.array([0.0]))
+    h, total = ft.step, np.zeros(2)
+    for k in range(int(np.ceil((law.duration + hold) / h - 1e-9))):
+        times = k * h + h * np.arange(1, samples + 1)[None, :] / samples
+        x, _, ring = ft.advance(x, k * h, (k + 1) * h, batch, times, windows)
+        total += ring[0]
+    return total
+
+
+def quadrature(f, cuts: np.ndarray, nodes: int = 12) -> float:
+    """int f over [cuts[0], cuts[-1]] by Gauss-Legendre on each interval between the cuts."""
+    u, wts = np.polynomial.legendre.leggauss(nodes)
+    a, b = cuts[:-1], cuts[1:]
+    t = (0.5 * (b - a)[:, None] * (u + 1) + a[:, None]).ravel()
+    return float((f(t).reshape(len(a), nodes) * wts * 0.5 * (b - a)[:, None]).sum())
+
+
+@pytest.mark.parametrize("step", [0.0025, 0.011, 0.08, 0.16])
+@pytest.mark.parametrize("limits", [(0.2, 1.0, 10.0), (0.035, 0.036, 0.016), (0.4, 0.3, 40.0)])
+def test_the_ringing_integrals_are_exact_at_any_step(step, limits):
+    """int |o|^2 over the weld window (the constant-speed phase; the third limits never reach
+    v_max, so the middle third, where the input still changes) and over the hold after the stop,
+    o = x - x_static the oscillatory deviation: equal to Gauss-Legendre quadrature (cut at every
+    breakpoint, 1/8 s subintervals) of the closed form, to 1e-9, at steps up to 160 ms."""
+    f, zeta, c, hold = 5.66, 0.02, 1e-3, 1.0
+    law = DoubleS(0.0, 0.2076, *limits)
+    ft = oscillator_tables(f, zeta, c, step, length=0.2076)
+    got = ringing_integrals(ft, law, hold, samples=3)
+    w = 2 * np.pi * f
+    windows = LawBatch([law]).ringing_windows(hold)[0]
+    ref = []
+    for t0, t1 in windows:
+        cuts = np.unique(np.r_[t0, t1, law.breaks[(law.breaks > t0) & (law.breaks < t1)]])
+        cuts = np.unique(np.r_[cuts, np.arange(t0, t1, 0.125)])
+
+        def o2(t):
+            x = exact_response(law, f, zeta, c, np.sort(t))[np.argsort(np.argsort(t))]
+            return (x + c * law.evaluate(t)[2] / (w * w)) ** 2
+        ref.append(quadrature(o2, cuts))
+    np.testing.assert_allclose(got, ref, rtol=1e-9)
+    assert min(ref) > 0
+
+
+def test_the_ringing_integral_of_a_quintic_against_an_ode_solver():
+    """The quintic's input is polynomial of degree 8 over its middle third: the integral of o^2
+    there and over the hold, at 80 ms steps, against an ODE solver integrating o^2 alongside."""
+    from scipy.integrate import solve_ivp
+    f, zeta, c, hold = 5.66, 0.02, 1e-3, 1.0
+    law = Quintic(0.0, 0.2076, 1.3)
+    ft = oscillator_tables(f, zeta, c, 0.08, length=0.2076)
+    got = ringing_integrals(ft, law, hold)
+    w = 2 * np.pi * f
+    (a0, a1), (r0, r1) = LawBatch([law]).ringing_windows(hold)[0]
+
+    def rhs(t, y):
+        sdd = float(law.evaluate(t)[2])
+        o = y[0] + c * sdd / (w * w)
+        return [y[1], -w * w * y[0] - 2 * zeta * w * y[1] - c * sdd, o * o * (a0 <= t <= a1), o * o * (r0 <= t <= r1)]
+    ref = [0.0, 0.0]
+    y = np.zeros(4)
+    for t0, t1 in ((0, a0), (a0, a1), (a1, r0), (r0, r1)):
+        y = solve_ivp(rhs, (t0, t1), y, rtol=1e-12, atol=[1e-18, 1e-16, 1e-28, 1e-28], method="DOP853",
+                      max_step=1e-3).y[:, -1]
+    np.testing.assert_allclose(got, y[2:], rtol=1e-9)

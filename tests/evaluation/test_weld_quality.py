@@ -91,3 +91,26 @@ def test_settling_time_is_the_last_crossing_of_the_tolerance(zeta):
 def test_the_window_needs_a_law_phase_longer_than_zero():
     assert cruise_window((1.0, 1.0), 3.0)["start_s"] == pytest.approx(1.0)     # empty phase: middle third
     assert cruise_window((0.5, 2.0), 3.0) == {"start_s": 0.5, "end_s": 2.0, "definition": "the constant-speed phase"}
+
+
+def test_the_exact_ringing_integrals_are_the_records_samples_integrated_finely(evaluator):
+    """The fast diagram's exact ringing integrals (the structure's closed form per piece) against
+    the trapezoid of its own record, sampled at 0.5 ms pieces (the record's o comes through the
+    torch tables at each sample's position, not the modal closed form): within 0.1 % on the
+    cruise and residual RMS, in both regimes; and at 80 ms samples the trapezoid alone would err
+    by several % (so the comparison discriminates)."""
+    import dataclasses as dc
+    from weld_robot.evaluation.fidelity import piece_settings
+    laws = [evaluator.law("double_s", 0.0445, 0.0376, 0.0454), evaluator.law("double_s", 0.3, 3.0, 30.0)]
+    for piece, tol in ((5e-4, 1e-3), (0.08, None)):
+        ev = evaluator.with_settings(dc.replace(piece_settings(evaluator.settings, piece), stepped=None), hold=1.0)
+        for rec in ev.simulate(laws):
+            eps = rec.torch_vibration[:, :3] * 1e3
+            qs = rec.torch_quasi_static[:, :3] * 1e3
+            exact = weld_quality(rec.t, eps, qs, rec.duration, rec.cruise, end=rec.end, ringing=rec.ringing)
+            sampled = weld_quality(rec.t, eps, qs, rec.duration, rec.cruise, end=rec.end)
+            for key in ("cruise_vibration_rms_mm", "residual_rms_mm"):
+                if tol is None:
+                    assert abs(sampled[key] - exact[key]) > 0.01 * exact[key]
+                else:
+                    assert sampled[key] == pytest.approx(exact[key], rel=tol)

@@ -6,25 +6,37 @@ with M, C, K, f depending on the path position s.  The motion is cut into **piec
 samples (``samples`` to a Drake step of ``step`` s), at the law's breakpoints (jerk switches,
 start, end, a shaper's impulse times) and at the step's end.  On each piece
 
-* the structure is **frozen** at the dynamics grid point nearest the piece's middle position (a
-  grid ``refine`` times finer than the tables', its M, C, K, f interpolated linearly in s), and
-* the law's s(t) is one polynomial, so u(t) and u'(t) are polynomials in time.
+* the structure's M, C, K are **frozen** at the dynamics grid point s_f nearest the piece's
+  middle position (a grid ``refine`` times finer than the tables', the matrices interpolated
+  linearly in s), while the static response it is pulled to follows the path:
+  y_s = S(s) u with S(s) = S_f + S'_f (s - s_f) (S = K^-1 f, S' its slope on the fine grid), the
+  load K_f S(s) u; so the equilibrium moves continuously from piece to piece instead of in a
+  staircase whose steps, one per piece, would ring the structure (at 80 ms pieces that staircase
+  alone gave the paper's cruise 3 % of error against 1 ms pieces, and 1.3 % with it removed);
+* the law's s(t) is one polynomial, so the input u~ = [u; (s - s_f) u] is a polynomial in time.
 
-With y_s = S u the frozen system's static response (S = K^-1 f) and d = y - y_s, the state
-x = [d; y'] obeys x' = A x + B S u', A = [[0, I], [-M^-1 K, -M^-1 C]], B = [-I; 0]; in modal
-coordinates (A = W diag(lambda) W^-1) a piece of length tau with u' = sum_p g_p t^p maps x to
-W [e^(lambda tau) W^-1 x + sum_p p! tau^(p+1) phi_(p+1)(lambda tau) W^-1 B S g_p], phi_k the
-phi-functions of exponential integrators.  Where the frozen system changes from one piece to the
-next, y and y' are kept and d takes the new static map.  So each piece is stepped **exactly**, to
+With d = y - y_s the state x = [d; y'] obeys x' = A x + B S~ u~', A = [[0, I], [-M^-1 K,
+-M^-1 C]], B = [-I; 0], S~ = [S_f; S'_f]; in modal coordinates (A = W diag(lambda) W^-1) a piece
+of length tau with u~' = sum_p g_p t^p maps x to W [e^(lambda tau) W^-1 x + sum_p p! tau^(p+1)
+phi_(p+1)(lambda tau) W^-1 B S~ g_p], phi_k the phi-functions of exponential integrators.  Where
+the frozen system changes from one piece to the next, y and y' are kept and d takes the new
+static map.  So each piece is stepped **exactly**, to
 rounding, for any length and any breakpoints (a single-mode oscillator matches its closed form to
 1e-13 at an 80 ms step: tests/along_path/test_stepping.py).  The pieces of the common length
 (the samples' spacing) use tables made once per length; the rest are computed.
 
-**What is not exact.** The structure's dependence on the pose: within a piece it is the nearest
-grid point's, a staircase along s of steps 1/refine of the tables' spacing (8: 0.65 mm on the
-paper's arc; at the motion's speeds the staircase's steps come at 50 Hz and more, far above the
-first mode).  That error shrinks with the pieces and the grid, and is what the step guard
-measures (:mod:`weld_robot.evaluation.fidelity`).  (Blending the two neighbouring grid points'
+**Ringing integrals.**  Over windows given to :meth:`FlexTables.advance` (the weld window and the
+hold after the stop, whose ends cut the pieces) the integral of |o|^2, o = T(s) d the torch's
+oscillatory deviation (translation, T(s) = T_f + T'_f (s - s_f) within a piece), is computed
+exactly per piece in closed form (:func:`ringing_integral`), so the cruise and residual RMS do
+not depend on the sampling: integrating samples of a 5-6 Hz ringing taken every 80 ms errs by up
+to 18 %.
+
+**What is not exact.** The structure's dynamics' dependence on the pose: within a piece M, C, K
+are the nearest grid point's (its static response follows the path, above).  That error is of
+second order in the piece (measured: 80, 40, 20 ms pieces against 1 ms, paper's regime, 20
+random candidates: cruise RMS 1.33, 0.42, 0.13 %, residual 0.86, 0.24, 0.07 % of the largest
+value), and is what the step guard measures (:mod:`weld_robot.evaluation.fidelity`).  (Blending the two neighbouring grid points'
 solutions instead, which interpolates the transition maps, is smooth but projects coordinates
 that relax within a piece onto two different slow subspaces at every piece, a drift that grows
 as the pieces shrink: it was tried and measured.)
@@ -50,21 +62,29 @@ from weld_robot.along_path.reduced import ReducedPath, reduce_along_path
 from weld_robot.along_path.rigid import RigidTables
 from weld_robot.flex.model import FlexModel
 
-_SERIES_BELOW = 1.0      # |z| below which the highest phi-function is summed as a series
+def series_radius(order: int) -> float:
+    """|z| below which :func:`phi_functions` sums phi_order by its series: where the recursion
+    from e^z would lose more than a factor 10 to cancellation (order! / |z|^order), at least 1."""
+    return max(1.0, (math.factorial(order) / 10.0) ** (1.0 / max(order, 1)))
 
 
 def phi_functions(z: np.ndarray, order: int) -> np.ndarray:
     """phi_0 ... phi_order (order + 1, *z.shape) of complex z: phi_k(z) = sum_j z^j / (j + k)!.
-    Where |z| < 1: phi_order by its series (20 terms, Horner; the error is below 1 / 20!), the
-    lower ones by phi_(k-1) = 1/(k-1)! + z phi_k, which is stable there; elsewhere from
-    phi_0 = e^z by phi_k = (phi_(k-1) - 1/(k-1)!) / z, which loses at most k! / |z|^k <= k! to
-    cancellation."""
+    Where |z| < R (:func:`series_radius`: 1 up to order 3, 2.8 at 8, 4.7 at 13): phi_order by its
+    series (Horner, terms until R^j order! / (j + order)! < 1e-17), the lower ones by
+    phi_(k-1) = 1/(k-1)! + z phi_k, which amplifies phi_order's error by at most R^order / order!;
+    elsewhere from phi_0 = e^z by phi_k = (phi_(k-1) - 1/(k-1)!) / z, which loses at most
+    order! / R^order <= 10 to cancellation."""
     z = np.asarray(z, complex)
     out = np.empty((order + 1,) + z.shape, complex)
-    small = np.abs(z) < _SERIES_BELOW
+    R = series_radius(order)
+    small = np.abs(z) < R
     zs, zl = z[small], z[~small]
-    acc = np.full(zs.shape, 1.0 / math.factorial(19 + order), complex)
-    for j in range(18, -1, -1):
+    terms = 20
+    while R ** terms * math.factorial(order) / math.factorial(terms + order) > 1e-17:
+        terms += 1
+    acc = np.full(zs.shape, 1.0 / math.factorial(terms - 1 + order), complex)
+    for j in range(terms - 2, -1, -1):
         acc = acc * zs + 1.0 / math.factorial(j + order)
     low = [acc]
     for k in range(order, 0, -1):
@@ -106,18 +126,89 @@ def polynomial_square(c: np.ndarray) -> np.ndarray:
     return out
 
 
-def input_rate(taylor: np.ndarray) -> np.ndarray:
-    """Ascending coefficients (..., 3, P) of u' = d/dt [sddot, sdot^2, sdot] from the Taylor
-    coefficients (..., D) of s(t) about a piece's start (P = 2D - 4 >= 1)."""
+def polynomial_product(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Ascending coefficients (..., A + B - 1) of the products of polynomials a (..., A) and b (..., B)."""
+    A, B = a.shape[-1], b.shape[-1]
+    out = np.zeros(np.broadcast_shapes(a.shape[:-1], b.shape[:-1]) + (A + B - 1,))
+    for i in range(A):
+        out[..., i:i + B] += a[..., i:i + 1] * b
+    return out
+
+
+def piece_input(taylor: np.ndarray, s_frozen: np.ndarray) -> np.ndarray:
+    """Ascending coefficients (..., 6, L) in t of a piece's input u~ = [u; (s - s_f) u], u =
+    [sddot, sdot^2, sdot], from the Taylor coefficients (..., D) of s(t) about the piece's start
+    and the position s_f (...) its structure is frozen at (L = 3D - 4)."""
     sd = polynomial_derivative(taylor)
     sdd = polynomial_derivative(sd)
-    parts = [polynomial_derivative(sdd), polynomial_derivative(polynomial_square(sd)), polynomial_derivative(sd)]
-    P = max(1, 2 * taylor.shape[-1] - 4)
-    out = np.zeros(taylor.shape[:-1] + (3, P))
+    parts = [sdd, polynomial_square(sd), sd]
+    L = 2 * taylor.shape[-1] - 3
+    u = np.zeros(taylor.shape[:-1] + (3, L))
     for c, p in enumerate(parts):
-        n = min(p.shape[-1], P)
-        out[..., c, :n] = p[..., :n]
+        u[..., c, :p.shape[-1]] = p
+    offset = taylor.copy()
+    offset[..., 0] -= s_frozen
+    w = polynomial_product(offset[..., None, :], u)
+    return np.concatenate([np.pad(u, [(0, 0)] * (u.ndim - 1) + [(0, w.shape[-1] - L)]), w], axis=-2)
+
+
+def polynomial_value(c: np.ndarray, t: np.ndarray) -> np.ndarray:
+    """Polynomials c (..., L) (ascending) at t (broadcasting with c[..., 0])."""
+    out = c[..., -1]
+    for j in range(c.shape[-1] - 2, -1, -1):
+        out = out * t + c[..., j]
     return out
+
+
+def monomial_exponential_integrals(z: np.ndarray, tau: np.ndarray, order: int) -> np.ndarray:
+    """int_0^tau e^(z t / tau) t^k dt for k = 0 ... order - 1: (order, *z.shape), z complex and
+    tau broadcasting with it; = tau^(k+1) sum_j (-1)^j k! / (k - j)! phi_(j+1)(z), from
+    t^k = (tau - (tau - t))^k and int_0^tau e^(z (tau - t) / tau) t^j dt = j! tau^(j+1) phi_(j+1)(z)
+    (no e^(-z), which would overflow for a stiff decaying mode)."""
+    phi = phi_functions(z, order)
+    out = np.zeros((order,) + np.shape(z), complex)
+    for k in range(order):
+        for j in range(k + 1):
+            out[k] += (-1) ** j * math.factorial(k) / math.factorial(k - j) * phi[j + 1]
+        out[k] *= tau ** (k + 1)
+    return out
+
+
+def ringing_integral(lam: np.ndarray, R: np.ndarray, z0: np.ndarray, beta: np.ndarray, tau: np.ndarray) -> np.ndarray:
+    """int_0^tau |R(t) z(t)|^2 dt (M,), exactly, for the modal system z' = lam z + sum_p beta_p t^p,
+    z(0) = z0, seen through R(t) = sum_q R_q t^q (R z real): lam (M, n), R (M, Q, c, n),
+    z0 (M, n), beta (M, P, n), tau (M,).
+
+    z(t) = e^(lam t) alpha + pi(t), pi = sum_k c_k t^k the polynomial particular solution
+    (c_(P-1) = -beta_(P-1) / lam, c_k = ((k + 1) c_(k+1) - beta_k) / lam) and alpha = z0 - c_0.
+    With V_q = R_q diag(alpha) and the real polynomial rho(t) = R(t) pi(t) = sum_l rho_l t^l, the
+    integral is the sum of V_qi^H V_rj int t^(q+r) e^((conj lam_i + lam_j) t),
+    2 Re V_qi^H rho_l int t^(q+l) e^(conj lam_i t) and rho_l . rho_k tau^(l+k+1) / (l + k + 1),
+    the exponential integrals by :func:`monomial_exponential_integrals`."""
+    M, P, n = beta.shape
+    Q = R.shape[1]
+    c = np.zeros((M, P, n), complex)
+    c[:, P - 1] = -beta[:, P - 1] / lam
+    for k in range(P - 2, -1, -1):
+        c[:, k] = ((k + 1) * c[:, k + 1] - beta[:, k]) / lam
+    V = R * (z0 - c[:, 0])[:, None, None, :]                            # (M, Q, c, n)
+    Rc = np.einsum("mqai,mki->mqka", R, c).real                         # (M, Q, P, c)
+    rho = np.zeros((M, Q + P - 1, R.shape[2]))
+    for q in range(Q):
+        rho[:, q:q + P] += Rc[:, q]
+    lt = lam * tau[:, None]
+    pair = np.conj(lt)[:, :, None] + lt[:, None, :]                     # (M, n, n)
+    e_pair = monomial_exponential_integrals(pair, tau[:, None, None], 2 * Q - 1)      # (2Q-1, M, n, n)
+    G = np.einsum("mqai,mraj->mqrij", V.conj(), V)                       # (M, Q, Q, n, n)
+    free = sum(np.einsum("mij,mij->m", G[:, q, r], e_pair[q + r]) for q in range(Q) for r in range(Q)).real
+    L = rho.shape[1]
+    e_one = monomial_exponential_integrals(np.conj(lt), tau[:, None], Q + L - 1)      # (Q+L-1, M, n)
+    H = np.einsum("mqai,mla->mqli", V.conj(), rho)                       # (M, Q, L, n)
+    cross = 2 * sum(np.einsum("mli,lmi->m", H[:, q], e_one[q:q + L]) for q in range(Q)).real
+    k = np.arange(L)
+    pw = k[:, None] + k[None, :] + 1
+    forced = np.einsum("mka,mla,mkl->m", rho, rho, tau[:, None, None] ** pw / pw)
+    return free + cross + forced
 
 
 @dc.dataclass(frozen=True)
@@ -158,11 +249,21 @@ class FlexTables:
         # B = [-I; 0]: the modal forcing per unit u' (d' = v - S u')
         static = np.swapaxes(np.linalg.solve(self.dynamics_stiffness, np.swapaxes(self.dynamics_loads, 1, 2)), 1, 2)
         object.__setattr__(self, "dynamics_static", static)
-        Q = -static @ np.swapaxes(self.Winv[:, :, :m], 1, 2)
+        # within a piece the static map follows the path, S(s) = S_f + S'_f (s - s_f) (S' by central
+        # differences on the fine grid): the maps per unit u~ = [u; (s - s_f) u] (kf, 6, m)
+        slope = np.gradient(static, self.dynamics_s, axis=0)
+        object.__setattr__(self, "_static_ext", np.concatenate([static, slope], axis=1))
+        Q = -self._static_ext @ np.swapaxes(self.Winv[:, :, :m], 1, 2)
         if self.dynamics_rate_loads is not None:      # a load H u' adds W^-1 [0; M^-1 H] per unit u'
             MinvH = np.swapaxes(np.linalg.solve(self.dynamics_mass, np.swapaxes(self.dynamics_rate_loads, 1, 2)), 1, 2)
-            Q = Q + MinvH @ np.swapaxes(self.Winv[:, :, m:], 1, 2)
+            Q[:, :3] += MinvH @ np.swapaxes(self.Winv[:, :, m:], 1, 2)
         object.__setattr__(self, "_Q", Q)
+        # the torch's translation per unit modal coordinate at the frozen systems' points, and its
+        # slope along the path: o = T(s) d, the oscillatory deviation the ringing integrals
+        # measure, T(s) = T_f + T'_f (s - s_f) within a piece (kf, 2, 3, 2m)
+        T = lerp(self.s, self.torch[:, :3], self.dynamics_s)
+        T = np.stack([T, np.gradient(T, self.dynamics_s, axis=0)], axis=1)
+        object.__setattr__(self, "_R", T @ self.W[:, None, :m, :])
         # the static map and the torch as segments' start values and changes (one product each)
         object.__setattr__(self, "_static", segments(self.static, axis=1))
         # the condensed coordinates' own static response to the load (mode-acceleration correction,
@@ -204,18 +305,25 @@ class FlexTables:
         return np.concatenate([np.zeros((len(s), 2 * self.r)), ys], axis=1)
 
     def advance(self, state: np.ndarray, t_start: float, t_end: float, laws,
-                sample_times: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+                sample_times: np.ndarray | None = None, windows: np.ndarray | None = None
+                ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Every candidate from t_start to t_end s along its law (a :class:`LawBatch`), exactly for
-        each frozen piece (module docstring).  Returns the state at t_end (N, 3m) and the
+        each frozen piece (module docstring).  Returns the state at t_end (N, 3m), the
         motion-induced coordinates y (N, S, m) at ``sample_times`` (N, S) in [t_start, t_end]
-        (default: t_end)."""
+        (default: t_end), and the ringing integrals (N, W) m^2 s of the step: int |o|^2 dt over
+        the part of each of ``windows`` (N, W, 2) s [start, end] inside the step, o = T d the
+        torch's oscillatory deviation (translation), exact on every piece
+        (:func:`ringing_integral`; W = 0 without windows)."""
         m, N = self.r, len(state)
         ts = np.full((N, 1), t_end) if sample_times is None else np.clip(sample_times, t_start, t_end)
         S = ts.shape[1]
+        windows = np.zeros((N, 0, 2)) if windows is None else np.asarray(windows, float)
         if t_end <= t_start:
-            return state.copy(), np.repeat(self.coordinates(state)[:, None, :], S, axis=1)
-        # the pieces: split at the breakpoints inside the step, at the samples and at t_end
-        br = laws.breaks
+            return (state.copy(), np.repeat(self.coordinates(state)[:, None, :], S, axis=1),
+                    np.zeros(windows.shape[:2]))
+        # the pieces: split at the breakpoints inside the step, at the windows' ends, at the
+        # samples and at t_end
+        br = np.concatenate([laws.breaks, windows.reshape(N, -1)], axis=1)
         br = np.where((br > t_start) & (br < t_end), br, np.inf)
         nb = int(np.isfinite(br).sum(axis=1).max())
         events = np.concatenate([ts, np.full((N, 1), t_end)]
@@ -233,12 +341,16 @@ class FlexTables:
         powers = (0.5 * tau)[..., None] ** np.arange(taylor.shape[-1])    # s at the middle, from the Taylor form
         i, w = self.dynamics_grid.locate((taylor * powers).sum(axis=-1).ravel())
         g = (i + (w >= 0.5)).reshape(N, E)
-        rate = input_rate(taylor)                                        # u' (N, E, 3, P)
+        sf = self.dynamics_s[g]                                          # (N, E) where each piece is frozen
+        inp = piece_input(taylor, sf)                                    # u~ = [u; (s - s_f) u] (N, E, 6, L)
+        rate = polynomial_derivative(inp)                                # u~' (N, E, 6, P)
         P = rate.shape[-1]
-        u_a = np.stack([2 * taylor[..., 2], taylor[..., 1] ** 2, taylor[..., 1]], axis=-1)   # u(a) (N, E, 3)
-        Sg = self.dynamics_static[g]                                     # (N, E, 3, m)
-        ys_a = (u_a[:, :, None, :] @ Sg)[:, :, 0]                        # its static response at a
-        prev = np.concatenate([state[:, None, 2 * m:], (u_a[:, 1:, None, :] @ Sg[:, :-1])[:, :, 0]], axis=1)
+        Sg = self._static_ext[g]                                         # (N, E, 6, m)
+        ys_a = (inp[:, :, None, :, 0] @ Sg)[:, :, 0]                     # the static response at a
+        u_a = inp[:, :, :3, 0]                                           # the previous piece's there
+        before = np.concatenate([u_a, (taylor[..., :1] - np.concatenate([sf[:, :1], sf[:, :-1]], axis=1)[..., None]) * u_a],
+                                axis=-1)
+        prev = np.concatenate([state[:, None, 2 * m:], (before[:, 1:, None, :] @ Sg[:, :-1])[:, :, 0]], axis=1)
         jump = prev - ys_a                          # d's change where the frozen system changes (y kept)
         # each piece as an affine map x -> Phi x + c of x = [d; v] (real): from tables for the
         # pieces of the common length (the samples' spacing), computed for the others (those that
@@ -267,15 +379,41 @@ class FlexTables:
             x = Phi[:, e] @ x
             x[:, :, 0] += c[:, e]
             xs[e] = x[:, :, 0]
+        ringing = self._ringing(state, xs, jump, a, b, g, taylor, rate, windows)
         d = xs[where, rows][..., :m]                                     # (N, S + 1, m)
-        D = taylor.shape[-1]
-        ends = tau[..., None] ** np.arange(D)                          # u at each piece's end
-        sd_b = (taylor[..., 1:] * np.arange(1, D) * ends[..., :-1]).sum(axis=-1)
-        sdd_b = (taylor[..., 2:] * (np.arange(2, D) * np.arange(1, D - 1)) * ends[..., :-2]).sum(axis=-1)
-        u_t = np.stack([sdd_b, sd_b * sd_b, sd_b], axis=-1)[rows, where]    # (N, S + 1, 3) at the samples
-        ys_t = (u_t[:, :, None, :] @ self.dynamics_static[g[rows, where]])[:, :, 0]
+        u_t = polynomial_value(inp, tau[..., None])[rows, where]       # u~ at the samples (N, S + 1, 6)
+        ys_t = (u_t[:, :, None, :] @ Sg[rows, where])[:, :, 0]
         y = d + ys_t
-        return np.concatenate([xs[-1], ys_t[:, S]], axis=1), y[:, :S]
+        return np.concatenate([xs[-1], ys_t[:, S]], axis=1), y[:, :S], ringing
+
+    def _ringing(self, state, xs, jump, a, b, g, taylor, rate, windows) -> np.ndarray:
+        """The ringing integrals (N, W) of the pieces [a, b] (N, E) that lie in the windows (each
+        piece lies in a window or outside it: the windows' ends cut the pieces), from the state at
+        each piece's start (after its jump) in modal coordinates."""
+        N, W = windows.shape[:2]
+        out = np.zeros((N, W))
+        if W == 0:
+            return out
+        eps = 1e-12 * max(1.0, float(np.max(b)))
+        inside = ((a[:, :, None] >= windows[:, None, :, 0] - eps) & (b[:, :, None] <= windows[:, None, :, 1] + eps)
+                  & (b > a)[:, :, None])                                  # (N, E, W)
+        sel = inside.any(axis=2)
+        if not sel.any():
+            return out
+        m = self.r
+        start = np.concatenate([state[None, :, :2 * m], xs[:-1]], axis=0).transpose(1, 0, 2)   # (N, E, 2m)
+        start = start[sel]
+        start[:, :m] += jump[sel]
+        gs = g[sel]
+        z0 = (self.Winv[gs] @ start[:, :, None])[:, :, 0]
+        beta = np.swapaxes(rate[sel], -1, -2) @ self._Q[gs]                # (M, P, 2m)
+        val = np.zeros(sel.shape)
+        sigma = taylor[sel]                                              # s - s_f over the piece (M, D)
+        sigma[:, 0] -= self.dynamics_s[gs]
+        R = self._R[gs]                                                  # (M, 2, 3, 2m): T_f, T'_f
+        R = R[:, :1] * np.eye(1, sigma.shape[1])[0][None, :, None, None] + R[:, 1:] * sigma[:, :, None, None]
+        val[sel] = ringing_integral(self.lam[gs], R, z0, beta, (b - a)[sel])
+        return np.einsum("ne,new->nw", val, inside)
 
     def _pieces(self, g: np.ndarray, tau: np.ndarray, rate: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """The affine maps (Phi (M, 2m, 2m), c per unit u' (M, 2m)) of pieces of lengths tau (M,)
@@ -303,14 +441,15 @@ class FlexTables:
                 self._phi_tables.pop(next(iter(self._phi_tables)))
             kf, tau = len(self.lam), np.full(len(self.lam), key[0])
             g = np.arange(kf)
-            Phi, _ = self._pieces(g, tau, np.zeros((kf, 3, order)))
-            Gam = np.empty((kf, 2 * self.r, 3, order))
+            inputs = self._Q.shape[1]
+            Phi, _ = self._pieces(g, tau, np.zeros((kf, inputs, order)))
+            Gam = np.empty((kf, 2 * self.r, inputs, order))
             for p in range(order):
-                for comp in range(3):
-                    unit = np.zeros((kf, 3, order))
+                for comp in range(inputs):
+                    unit = np.zeros((kf, inputs, order))
                     unit[:, comp, p] = 1.0
                     Gam[:, :, comp, p] = self._pieces(g, tau, unit)[1]
-            Gam = Gam.reshape(kf, 2 * self.r, 3 * order)
+            Gam = Gam.reshape(kf, 2 * self.r, inputs * order)
             hit = self._phi_tables[key] = (Phi, Gam)
         object.__setattr__(self, "_common", key[0])
         return hit

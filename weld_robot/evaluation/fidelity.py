@@ -11,8 +11,11 @@ condensed statically) when stepping all of them changes every objective by at mo
 The steps tried start at ``start`` (80 ms), halved first until the step samples the structure's
 first mode at least twice a period wherever it is along the path (its Nyquist rate: h <= 1 / (2
 f_1), f_1 its highest value along the path): the loggers sample at the step, and a coarser
-sampling would alias the mode that the vibration objectives measure, whatever the objectives at
-the corners said.  (Paper's task: f_1 is 5.2-6.1 Hz along the arc, so at most 81.8 ms.)
+sampling would alias the mode in what is read from the samples (Eq 57, the peaks, the settling
+time), whatever the objectives at the corners said.  (Paper's task: f_1 is 5.2-6.1 Hz along the
+arc, so at most 81.8 ms.)  The cruise and residual RMS do not read the samples: the structure
+integrates them exactly over its pieces (:mod:`weld_robot.along_path.stepping`), so what the
+guard measures on them is the pieces' frozen dynamics alone.
 """
 from __future__ import annotations
 

@@ -105,7 +105,8 @@ def score(record: CandidateRecord, limits: JointLimits, correction: np.ndarray |
         "feasible": bool(all(v <= 0 for v in g.values())),
         "peak_motor_torque_Nm": np.max(np.abs(record.motor_torque[during]), axis=0),
     }
-    out |= weld_quality(t, eps[:, :3], record.torch_quasi_static[:, :3] * 1e3, T, record.cruise, end=record.end)
+    out |= weld_quality(t, eps[:, :3], record.torch_quasi_static[:, :3] * 1e3, T, record.cruise, end=record.end,
+                        ringing=record.ringing)
     c = np.zeros_like(record.torch_total) if correction is None else correction
     out["path_error"] = path_error(t, record.torch_total, record.torch_vibration, record.torch_quasi_static, c,
                                    T, record.cruise, dynamic)

@@ -24,6 +24,10 @@ class CandidateRecord:
     ``duration`` is the motion's T (s); samples after it form the hold after the stop, up to
     ``end`` (s; the last sample may lie beyond it: the metrics interpolate there).
     ``cruise`` is the law's constant-speed phase (t0, t1) s, None if it has none.
+    ``ringing``: (int |o|^2 dt over the weld window, int |o|^2 dt over the hold after the stop)
+    m^2 s, o the torch's oscillatory deviation (translation), integrated exactly over the fast
+    diagram's pieces (the windows of :meth:`LawBatch.ringing_windows`); None where the diagram
+    does not integrate them (the reference diagram: the metrics then integrate the samples).
     """
     t: np.ndarray
     s: np.ndarray
@@ -40,6 +44,7 @@ class CandidateRecord:
     duration: float
     cruise: tuple[float, float] | None = None
     end: float | None = None
+    ringing: tuple[float, float] | None = None
 
     def check_finite(self) -> None:
         """RuntimeError naming the first quantity with a non-finite value."""
@@ -63,6 +68,7 @@ def records_from_logs(t: np.ndarray, logs: dict[str, np.ndarray], laws: list, t_
         samples = 1
     per = {name: logs[name].reshape(len(t), count, samples, -1).transpose(1, 0, 2, 3).reshape(count, len(t) * samples, -1)
            for name in QUANTITIES}
+    ringing = logs["ringing_integrals"][-1].reshape(count, 2) if "ringing_integrals" in logs else None
     out = []
     for c, (law, t_end) in enumerate(zip(laws, t_ends)):
         tc = times[c]
@@ -72,5 +78,6 @@ def records_from_logs(t: np.ndarray, logs: dict[str, np.ndarray], laws: list, t_
         fields = {name: (per[name][c, keep, 0] if name in ("s", "sdot", "sddot") else per[name][c, keep])
                   for name in QUANTITIES}
         out.append(CandidateRecord(t=np.maximum(tc[keep], 0.0), duration=float(law.duration), cruise=law.cruise(),
-                                   end=float(t_end), **fields))
+                                   end=float(t_end), **fields,
+                                   ringing=None if ringing is None else (float(ringing[c, 0]), float(ringing[c, 1]))))
     return out

@@ -17,11 +17,18 @@ Definitions (translations only, mm; d(t) is the Euclidean norm of a 3-vector):
   does after T; None when it still exceeds it at the end of the simulated hold
   (``settled_within_hold`` False).
 
-Integrals are trapezoidal over the record's samples.
+The RMS integrals: with the fast diagram's ``ringing`` integrals (int |o|^2 dt over the weld
+window and over the hold, integrated exactly over its pieces by
+:meth:`weld_robot.along_path.stepping.FlexTables.advance`), those, so that the RMS does not
+depend on how often the record is sampled (sampling a 5-6 Hz ringing every 80 ms and integrating
+the samples errs by up to 18 % on the cruise); without (the reference diagram's records),
+trapezoidal over the record's samples.  Peaks and the settling time always come from the samples.
 """
 from __future__ import annotations
 
 import numpy as np
+
+from weld_robot.trajectory.profiles import weld_window
 
 SETTLING_TOLERANCE_MM = 1e-3        # 1 um
 
@@ -37,12 +44,18 @@ def window_rms_peak(t: np.ndarray, d: np.ndarray, t0: float, t1: float) -> tuple
     return float(np.sqrt(np.trapezoid(dw**2, tw) / (t1 - t0))), float(dw.max())
 
 
+def exact_rms(integral: float, t0: float, t1: float) -> float:
+    """mm: the RMS over [t0, t1] s of a signal whose square integrates to ``integral`` m^2 s."""
+    return float(np.sqrt(max(integral, 0.0) / (t1 - t0)) * 1e3) if t1 > t0 else float("nan")
+
+
 def cruise_window(cruise: tuple[float, float] | None, duration: float) -> dict:
-    """The cruise metrics' window: the law's constant-speed phase, else the middle third."""
-    if cruise is not None and cruise[1] > cruise[0]:
-        return {"start_s": cruise[0], "end_s": cruise[1], "definition": "the constant-speed phase"}
-    return {"start_s": duration / 3, "end_s": 2 * duration / 3,
-            "definition": "the middle third of the motion (the law has no constant-speed phase)"}
+    """The cruise metrics' window: the law's constant-speed phase, else the middle third
+    (:func:`weld_robot.trajectory.profiles.weld_window`)."""
+    t0, t1 = weld_window(cruise, duration)
+    phase = cruise is not None and cruise[1] > cruise[0]
+    return {"start_s": t0, "end_s": t1, "definition": "the constant-speed phase" if phase else
+            "the middle third of the motion (the law has no constant-speed phase)"}
 
 
 def settling_time(t: np.ndarray, d: np.ndarray, stop: float, tol: float = SETTLING_TOLERANCE_MM) -> float | None:
@@ -62,19 +75,24 @@ def settling_time(t: np.ndarray, d: np.ndarray, stop: float, tol: float = SETTLI
 
 def weld_quality(t: np.ndarray, eps_mm: np.ndarray, eps_qs_mm: np.ndarray, duration: float,
                  cruise: tuple[float, float] | None, tol: float = SETTLING_TOLERANCE_MM,
-                 end: float | None = None) -> dict:
+                 end: float | None = None, ringing: tuple[float, float] | None = None) -> dict:
     """The metrics of the module docstring from the torch's motion-induced displacement eps
     (m, 3) mm and its quasi-static part (m, 3) mm at t (m,) s; ``cruise`` the law's
-    constant-speed phase (or None); ``end`` the end of the hold (default the last sample)."""
+    constant-speed phase (or None); ``end`` the end of the hold (default the last sample);
+    ``ringing`` the exact integrals of |o|^2 (m^2 s) over the weld window and the hold, or None."""
     o = np.linalg.norm(eps_mm - eps_qs_mm, axis=1)
     win = cruise_window(cruise, duration)
     rms, peak = window_rms_peak(t, o, win["start_s"], win["end_s"])
+    if ringing is not None:
+        rms = exact_rms(ringing[0], win["start_s"], win["end_s"])
     out = {"cruise_vibration_rms_mm": rms, "cruise_vibration_peak_mm": peak, "cruise_window": win}
     hold = t >= duration - 1e-9
     end = float(t[-1]) if end is None else min(float(end), float(t[-1]))
     if np.count_nonzero(hold) >= 2 and end > duration + 1e-9:      # a simulated hold after the stop
         d = np.linalg.norm(eps_mm, axis=1)
         rms_r, peak_r = window_rms_peak(t, d, duration, end)
+        if ringing is not None:
+            rms_r = exact_rms(ringing[1], duration, end)
         within = t <= end + 1e-9
         settle = settling_time(t[within], d[within], duration, tol)
         out |= {"residual_rms_mm": rms_r, "residual_peak_mm": peak_r, "settling_time_s": settle,

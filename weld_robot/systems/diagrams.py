@@ -108,8 +108,9 @@ def build_candidate_diagram(*, laws: list, tables, hold: float, log_every: int =
     split into one port per quantity (Demultiplexers ``path_samples_parts``,
     ``rigid_motion_parts``, ``torch_parts``) for the diagram's output ports; the three blocks
     are recorded every ``log_every`` steps (:class:`BlockRecorder`, each recording the samples of
-    the step that ends there).  Runs to the longest law plus ``hold``.  With ``export_ports``,
-    every logged quantity, and ``elastic_coordinates``, is also an output port of the diagram (for
+    the step that ends there), and so are the structure's exact ringing integrals over each
+    candidate's weld window and ``hold``.  Runs to the longest law plus ``hold``.  With ``export_ports``,
+    every logged quantity, ``elastic_coordinates`` and ``ringing_integrals``, is also an output port of the diagram (for
     a diagram that embeds it); without, the Demultiplexers are left out: their Build costs about
     3 ms per candidate of a batch (150 ms of 167 ms at 50), which batch evaluation does not need."""
     if tables.flex is None:
@@ -121,14 +122,15 @@ def build_candidate_diagram(*, laws: list, tables, hold: float, log_every: int =
     builder = DiagramBuilder()
     path = add_sampled_path_timing(builder, laws, step, samples, split=export_ports)
     robot = builder.AddNamedSystem("path_projected_robot", PathProjectedRobot(tables.rigid, count, samples))
-    flex = builder.AddNamedSystem("flexible_structure", ReducedFlexibleStructure(tables.flex, count, samples))
+    flex = builder.AddNamedSystem("flexible_structure", ReducedFlexibleStructure(tables.flex, count, samples, hold))
     builder.Connect(path["path_samples"], robot.GetInputPort("path_samples"))
     builder.Connect(path["path_samples"], flex.GetInputPort("path_samples"))
     builder.Connect(path["laws"], flex.GetInputPort("laws"))
     loggers = {}
     for name, port, parts in (("path_samples", path["path_samples"], SAMPLED_PARTS),
                               ("rigid_motion", robot.GetOutputPort("rigid_motion"), RIGID_PARTS),
-                              ("torch", flex.GetOutputPort("torch"), TORCH_PARTS)):
+                              ("torch", flex.GetOutputPort("torch"), TORCH_PARTS),
+                              ("ringing", flex.GetOutputPort("ringing_integrals"), ("ringing_integrals",))):
         loggers[name] = builder.AddNamedSystem(f"log_{name}", BlockRecorder(port.size(), period, parts))
         builder.Connect(port, loggers[name].get_input_port())
     if export_ports:                            # the diagram's own ports, for diagrams that embed it
@@ -136,6 +138,7 @@ def build_candidate_diagram(*, laws: list, tables, hold: float, log_every: int =
         ports |= add_parts(builder, "rigid_motion_parts", robot.GetOutputPort("rigid_motion"), RIGID_PARTS)
         ports |= add_parts(builder, "torch_parts", flex.GetOutputPort("torch"), TORCH_PARTS)
         ports["elastic_coordinates"] = flex.GetOutputPort("elastic_coordinates")
+        ports["ringing_integrals"] = flex.GetOutputPort("ringing_integrals")
         for name, port in ports.items():
             builder.ExportOutput(port, name)
     diagram = builder.Build()

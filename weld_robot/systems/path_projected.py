@@ -59,7 +59,8 @@ class ReducedFlexibleStructure(LeafSystem):
     """The KED structure on the tabulated Ritz basis for N candidates, stepped together every
     ``tables.step`` s (from t = step; at initialisation every candidate rests in static
     equilibrium at its path state), exactly through each law's breakpoints
-    (:meth:`FlexTables.advance`).
+    (:meth:`FlexTables.advance`); it integrates each candidate's ringing exactly over its weld
+    window and over the ``hold`` s after its stop (:meth:`LawBatch.ringing_windows`).
 
     Input ports:
         path_samples (4 N S,): [t; s; sdot; sddot] at the step's S sample instants.
@@ -71,8 +72,11 @@ class ReducedFlexibleStructure(LeafSystem):
             response of the torch to the motion's load (the part of torch_vibration that follows
             the load without ringing).
         elastic_coordinates (r N,): the motion-induced Ritz coordinates y now; U = basis @ y.
+        ringing_integrals (2 N,): per candidate [int |o|^2 dt over the weld window, int |o|^2 dt
+            over the hold] (m^2 s) so far, o the torch's oscillatory deviation (translation).
     Discrete state: each candidate's (3r,) of :class:`FlexTables` ([d; v; y_s]) at the last
-    update, y at that step's samples (N S r,), and the time of that update (1,).
+    update, y at that step's samples (N S r,), the time of that update (1,), and the ringing
+    integrals then (2 N,).
 
     The outputs are the structure over the step that ends at the current time: at t_k before the
     update, the step the update will commit, computed once in a declared cache entry that the
@@ -81,15 +85,16 @@ class ReducedFlexibleStructure(LeafSystem):
     come first; the loggers see the same step either way.)
     """
 
-    def __init__(self, tables: FlexTables, count: int = 1, samples: int = 1) -> None:
+    def __init__(self, tables: FlexTables, count: int = 1, samples: int = 1, hold: float = 0.0) -> None:
         super().__init__()
-        self.tables, self.count, self.samples = tables, count, samples
+        self.tables, self.count, self.samples, self.hold = tables, count, samples, float(hold)
         r = tables.r
         self._path = self.DeclareVectorInputPort("path_samples", len(SAMPLED_PARTS) * count * samples)
         self._laws = self.DeclareAbstractInputPort("laws", AbstractValue.Make(None))
         self._x = self.DeclareDiscreteState(3 * r * count)
         self._d = self.DeclareDiscreteState(r * count * samples)
         self._t = self.DeclareDiscreteState(1)
+        self._ring = self.DeclareDiscreteState(2 * count)
         self.DeclareInitializationDiscreteUpdateEvent(self.Initialize)
         self.DeclarePeriodicDiscreteUpdateEvent(tables.step, tables.step, self.Update)
         self._step = self.DeclareCacheEntry(
@@ -99,6 +104,8 @@ class ReducedFlexibleStructure(LeafSystem):
         self.DeclareVectorOutputPort("torch", len(TORCH_PARTS) * 6 * count * samples, self.CalcTorch,
                                      prerequisites_of_calc=ticket)
         self.DeclareVectorOutputPort("elastic_coordinates", r * count, self.CalcElasticCoordinates,
+                                     prerequisites_of_calc=ticket)
+        self.DeclareVectorOutputPort("ringing_integrals", 2 * count, self.CalcRingingIntegrals,
                                      prerequisites_of_calc=ticket)
 
     def _samples(self, context) -> np.ndarray:
@@ -112,23 +119,27 @@ class ReducedFlexibleStructure(LeafSystem):
         y = np.repeat(self.tables.coordinates(x)[:, None, :], self.samples, axis=1)
         discrete_state.get_mutable_vector(self._d).SetFromVector(y.ravel())
         discrete_state.get_mutable_vector(self._t).SetFromVector([context.get_time()])
+        discrete_state.get_mutable_vector(self._ring).SetFromVector(np.zeros(2 * self.count))
 
     def CalcStep(self, context, value) -> None:
-        """(state now (N, 3r), y at the samples (N, S, r), path samples (4, N, S)): the state as
-        committed at this instant, or the step to it."""
+        """(state now (N, 3r), y at the samples (N, S, r), path samples (4, N, S), ringing
+        integrals (2N,)): the state as committed at this instant, or the step to it."""
         r = self.tables.r
         x = context.get_discrete_state(self._x).get_value().reshape(self.count, 3 * r)
+        ring = context.get_discrete_state(self._ring).get_value()
         path = self._samples(context)
         if _is_current(context, self._t, self.tables.step):
             y = context.get_discrete_state(self._d).get_value().reshape(self.count, self.samples, r)
-            value.set_value((x, y, path))
+            value.set_value((x, y, path, ring.copy()))
             return
         t_last = context.get_discrete_state(self._t).get_value()[0]
-        x_new, y = self.tables.advance(x, t_last, context.get_time(), self._laws.Eval(context), path[0])
-        value.set_value((x_new, y, path))
+        laws = self._laws.Eval(context)
+        x_new, y, add = self.tables.advance(x, t_last, context.get_time(), laws, path[0],
+                                            laws.ringing_windows(self.hold))
+        value.set_value((x_new, y, path, ring + add.ravel()))
 
     def CalcTorch(self, context, output: BasicVector) -> None:
-        _, y, path = self._step.Eval(context)
+        _, y, path, _ = self._step.Eval(context)
         _, s, sd, sdd = (p.ravel() for p in path)
         out = self.tables.torch_array(y.reshape(-1, self.tables.r), s, sd, sdd)      # (N S, 3, 6)
         output.SetFromVector(out.transpose(1, 0, 2).ravel())
@@ -136,8 +147,12 @@ class ReducedFlexibleStructure(LeafSystem):
     def CalcElasticCoordinates(self, context, output: BasicVector) -> None:
         output.SetFromVector(self.tables.coordinates(self._step.Eval(context)[0]).ravel())
 
+    def CalcRingingIntegrals(self, context, output: BasicVector) -> None:
+        output.SetFromVector(self._step.Eval(context)[3])
+
     def Update(self, context, discrete_state) -> None:
-        x, y, _ = self._step.Eval(context)
+        x, y, _, ring = self._step.Eval(context)
+        discrete_state.get_mutable_vector(self._ring).SetFromVector(ring)
         discrete_state.get_mutable_vector(self._x).SetFromVector(x.ravel())
         discrete_state.get_mutable_vector(self._d).SetFromVector(y.ravel())
         discrete_state.get_mutable_vector(self._t).SetFromVector([context.get_time()])

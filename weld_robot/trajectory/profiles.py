@@ -107,6 +107,14 @@ class PiecewiseProfile:
         return float(np.abs(v).max()), float(np.abs(a).max()), float(np.abs(j).max())
 
 
+def weld_window(cruise: tuple[float, float] | None, duration: float) -> tuple[float, float]:
+    """The window (t0, t1) s where the weld is laid at its nominal speed: the law's constant-speed
+    phase ``cruise``, else (no phase, or an empty one) the middle third of the motion."""
+    if cruise is not None and cruise[1] > cruise[0]:
+        return float(cruise[0]), float(cruise[1])
+    return duration / 3, 2 * duration / 3
+
+
 def _segments_from_jerk(q0: float, v0: float, a0: float, durations, jerks) -> tuple[np.ndarray, np.ndarray]:
     """Integrate a piecewise-constant jerk exactly: breaks (K+1,) and cubic coeffs (K, 4)."""
     breaks, coeffs = [0.0], []
@@ -421,6 +429,7 @@ class LawBatch:
         self._rows = np.arange(n)
         z = np.zeros((n, 1))
         self._first, self._last = np.hstack([self.first, z]), np.hstack([self.last, z])   # (N, 3), no acceleration
+        self.weld = np.array([weld_window(law.cruise(), law.duration) for law in laws]).reshape(n, 2)   # (N, 2) s
 
     def evaluate(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         seg = np.maximum((t >= self.starts).sum(axis=1) - 1, 0)
@@ -463,4 +472,9 @@ class LawBatch:
     def breaks(self) -> np.ndarray:
         """Every law's breakpoints (N, K + 1) s: its pieces' starts and its end (padding inf)."""
         return np.concatenate([self.starts, self.t1[:, None]], axis=1)
+
+    def ringing_windows(self, hold: float) -> np.ndarray:
+        """(N, 2, 2) s: each law's weld window (:func:`weld_window`) and its hold after the stop
+        [T, T + hold], the windows of the cruise and the residual vibration."""
+        return np.stack([self.weld, np.stack([self.t1, self.t1 + hold], axis=1)], axis=1)
 
