@@ -27,7 +27,7 @@ rounding, for any length and any breakpoints (a single-mode oscillator matches i
 
 **Ringing integrals.**  Over windows given to :meth:`FlexTables.advance` (the weld window and the
 hold after the stop, whose ends cut the pieces) the integral of |o|^2, o = T(s) d the torch's
-oscillatory deviation (translation, T(s) = T_f + T'_f (s - s_f) within a piece), is computed
+oscillatory deviation (translation, T = T_f + T'_f (s_mid - s_f) at the piece's middle), is computed
 exactly per piece in closed form (:func:`ringing_integral`), so the cruise and residual RMS do
 not depend on the sampling: integrating samples of a 5-6 Hz ringing taken every 80 ms errs by up
 to 18 %.
@@ -72,9 +72,10 @@ def phi_functions(z: np.ndarray, order: int) -> np.ndarray:
     """phi_0 ... phi_order (order + 1, *z.shape) of complex z: phi_k(z) = sum_j z^j / (j + k)!.
     Where |z| < R (:func:`series_radius`: 1 up to order 3, 2.8 at 8, 4.7 at 13): phi_order by its
     series (Horner, terms until R^j order! / (j + order)! < 1e-17), the lower ones by
-    phi_(k-1) = 1/(k-1)! + z phi_k, which amplifies phi_order's error by at most R^order / order!;
-    elsewhere from phi_0 = e^z by phi_k = (phi_(k-1) - 1/(k-1)!) / z, which loses at most
-    order! / R^order <= 10 to cancellation."""
+    phi_(k-1) = 1/(k-1)! + z phi_k; elsewhere from phi_0 = e^z by phi_k = (phi_(k-1) - 1/(k-1)!) / z,
+    which for Re z <= 0 (decaying modes, all this module uses) loses at most order! / R^order <= 10
+    to cancellation.  Measured against 40-digit arithmetic for Re z <= 0, orders 1-13: worst
+    relative error 1.8e-13 (phi_0 just inside R; phi_1 and above 1.6e-15)."""
     z = np.asarray(z, complex)
     out = np.empty((order + 1,) + z.shape, complex)
     R = series_radius(order)
@@ -184,7 +185,13 @@ def ringing_integral(lam: np.ndarray, R: np.ndarray, z0: np.ndarray, beta: np.nd
     With V_q = R_q diag(alpha) and the real polynomial rho(t) = R(t) pi(t) = sum_l rho_l t^l, the
     integral is the sum of V_qi^H V_rj int t^(q+r) e^((conj lam_i + lam_j) t),
     2 Re V_qi^H rho_l int t^(q+l) e^(conj lam_i t) and rho_l . rho_k tau^(l+k+1) / (l + k + 1),
-    the exponential integrals by :func:`monomial_exponential_integrals`."""
+    the exponential integrals by :func:`monomial_exponential_integrals`.
+
+    Exact up to rounding, which the three terms' cancellation amplifies when |lam| tau is small
+    against the forcing's variation over the piece (c_k grows as k! beta_k / lam^(k+1)): an
+    independent check measured 5e-14 from a generic state, 2.5e-8 from rest over a 0.1 ms piece,
+    1.4e-11 end to end for a quintic at 80 ms; the modes stepped here have |lam| >= 30 1/s.  A
+    zero eigenvalue (a structure free to move rigidly) is not allowed."""
     M, P, n = beta.shape
     Q = R.shape[1]
     c = np.zeros((M, P, n), complex)
@@ -199,8 +206,8 @@ def ringing_integral(lam: np.ndarray, R: np.ndarray, z0: np.ndarray, beta: np.nd
     lt = lam * tau[:, None]
     pair = np.conj(lt)[:, :, None] + lt[:, None, :]                     # (M, n, n)
     e_pair = monomial_exponential_integrals(pair, tau[:, None, None], 2 * Q - 1)      # (2Q-1, M, n, n)
-    G = np.einsum("mqai,mraj->mqrij", V.conj(), V)                       # (M, Q, Q, n, n)
-    free = sum(np.einsum("mij,mij->m", G[:, q, r], e_pair[q + r]) for q in range(Q) for r in range(Q)).real
+    Vh = np.swapaxes(V.conj(), -1, -2)                                  # (M, Q, n, c)
+    free = sum(((Vh[:, q] @ V[:, r]) * e_pair[q + r]).sum(axis=(1, 2)) for q in range(Q) for r in range(Q)).real
     L = rho.shape[1]
     e_one = monomial_exponential_integrals(np.conj(lt), tau[:, None], Q + L - 1)      # (Q+L-1, M, n)
     H = np.einsum("mqai,mla->mqli", V.conj(), rho)                       # (M, Q, L, n)
@@ -260,7 +267,7 @@ class FlexTables:
         object.__setattr__(self, "_Q", Q)
         # the torch's translation per unit modal coordinate at the frozen systems' points, and its
         # slope along the path: o = T(s) d, the oscillatory deviation the ringing integrals
-        # measure, T(s) = T_f + T'_f (s - s_f) within a piece (kf, 2, 3, 2m)
+        # measure, T = T_f + T'_f (s_mid - s_f) at a piece's middle (kf, 2, 3, 2m)
         T = lerp(self.s, self.torch[:, :3], self.dynamics_s)
         T = np.stack([T, np.gradient(T, self.dynamics_s, axis=0)], axis=1)
         object.__setattr__(self, "_R", T @ self.W[:, None, :m, :])
@@ -408,11 +415,11 @@ class FlexTables:
         z0 = (self.Winv[gs] @ start[:, :, None])[:, :, 0]
         beta = np.swapaxes(rate[sel], -1, -2) @ self._Q[gs]                # (M, P, 2m)
         val = np.zeros(sel.shape)
-        sigma = taylor[sel]                                              # s - s_f over the piece (M, D)
-        sigma[:, 0] -= self.dynamics_s[gs]
+        tau = (b - a)[sel]
+        mid = polynomial_value(taylor[sel], 0.5 * tau) - self.dynamics_s[gs]             # s_mid - s_f (M,)
         R = self._R[gs]                                                  # (M, 2, 3, 2m): T_f, T'_f
-        R = R[:, :1] * np.eye(1, sigma.shape[1])[0][None, :, None, None] + R[:, 1:] * sigma[:, :, None, None]
-        val[sel] = ringing_integral(self.lam[gs], R, z0, beta, (b - a)[sel])
+        R = R[:, :1] + R[:, 1:] * mid[:, None, None, None]               # T at the piece's middle
+        val[sel] = ringing_integral(self.lam[gs], R, z0, beta, tau)
         return np.einsum("ne,new->nw", val, inside)
 
     def _pieces(self, g: np.ndarray, tau: np.ndarray, rate: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -44,6 +44,9 @@ class EvaluatorSettings:
     samples: int = 64            # pieces of each step: the structure is frozen and reported on each
                                  # (5 ms: within 0.75 % of 1 ms on every metric, 40 random candidates)
     stepped: int | None = None   # Ritz coordinates stepped, the rest condensed statically (None: all)
+    ringing: bool = True         # the structure integrates the cruise and residual RMS exactly over its
+                                 # pieces (False: the trapezoid of the samples; a batch at 80 ms pieces
+                                 # runs about 1.8x as fast, for a problem that scores neither)
 
     @property
     def piece(self) -> float:
@@ -261,7 +264,7 @@ class CandidateEvaluator:
         quantity as an output port, for a diagram that embeds it)."""
         return build_candidate_diagram(laws=laws, tables=self.tables, hold=self.hold,
                                        log_every=self.settings.log_every, samples=self.settings.samples,
-                                       export_ports=export_ports)
+                                       export_ports=export_ports, ringing=self.settings.ringing)
 
     def reference_diagram(self, law: PiecewiseProfile):
         return build_reference_diagram(law=law, dyn=self.dyn, path=self.path, q_start=self.q_start,

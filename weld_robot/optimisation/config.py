@@ -151,6 +151,9 @@ def prepare_problems(scenario: str | Path | Scenario = PAPER_TASK, *, laws=("dou
             compensate, plan_stiffness_scale)
         corners = [law for name in laws for law in corner_laws(ev, *bounds[name], name)]
         settings, measured = choose_settings(ev, corners, keys=tuple(objective_names(vibration)))
+        # the exact ringing integrals only where an objective reads them (bench_evaluation: the
+        # paper's full run 11.2 s with them, where Eq 57 is scored)
+        settings = dc.replace(settings, ringing=vibration != "eq57")
         guard = {"measured_worst_change": measured, "nyquist_step_s": nyquist_step(ev)}
         if log is not None:
             log(f"fast diagram: {settings.describe()}; the guard measured " + ", ".join(f"{k}: {v:.2%}" for k, v in measured.items())

@@ -60,7 +60,8 @@ class ReducedFlexibleStructure(LeafSystem):
     ``tables.step`` s (from t = step; at initialisation every candidate rests in static
     equilibrium at its path state), exactly through each law's breakpoints
     (:meth:`FlexTables.advance`); it integrates each candidate's ringing exactly over its weld
-    window and over the ``hold`` s after its stop (:meth:`LawBatch.ringing_windows`).
+    window and over the ``hold`` s after its stop (:meth:`LawBatch.ringing_windows`; ``hold``
+    None: it does not, and ``ringing_integrals`` stays zero).
 
     Input ports:
         path_samples (4 N S,): [t; s; sdot; sddot] at the step's S sample instants.
@@ -85,9 +86,10 @@ class ReducedFlexibleStructure(LeafSystem):
     come first; the loggers see the same step either way.)
     """
 
-    def __init__(self, tables: FlexTables, count: int = 1, samples: int = 1, hold: float = 0.0) -> None:
+    def __init__(self, tables: FlexTables, count: int = 1, samples: int = 1, hold: float | None = 0.0) -> None:
         super().__init__()
-        self.tables, self.count, self.samples, self.hold = tables, count, samples, float(hold)
+        self.tables, self.count, self.samples = tables, count, samples
+        self.hold = None if hold is None else float(hold)
         r = tables.r
         self._path = self.DeclareVectorInputPort("path_samples", len(SAMPLED_PARTS) * count * samples)
         self._laws = self.DeclareAbstractInputPort("laws", AbstractValue.Make(None))
@@ -134,9 +136,9 @@ class ReducedFlexibleStructure(LeafSystem):
             return
         t_last = context.get_discrete_state(self._t).get_value()[0]
         laws = self._laws.Eval(context)
-        x_new, y, add = self.tables.advance(x, t_last, context.get_time(), laws, path[0],
-                                            laws.ringing_windows(self.hold))
-        value.set_value((x_new, y, path, ring + add.ravel()))
+        windows = None if self.hold is None else laws.ringing_windows(self.hold)
+        x_new, y, add = self.tables.advance(x, t_last, context.get_time(), laws, path[0], windows)
+        value.set_value((x_new, y, path, ring + add.ravel() if windows is not None else ring.copy()))
 
     def CalcTorch(self, context, output: BasicVector) -> None:
         _, y, path, _ = self._step.Eval(context)
