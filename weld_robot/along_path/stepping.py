@@ -176,16 +176,16 @@ def monomial_exponential_integrals(z: np.ndarray, tau: np.ndarray, order: int) -
 
 
 def ringing_integral(lam: np.ndarray, R: np.ndarray, z0: np.ndarray, beta: np.ndarray, tau: np.ndarray) -> np.ndarray:
-    """int_0^tau |R(t) z(t)|^2 dt (M,), exactly, for the modal system z' = lam z + sum_p beta_p t^p,
-    z(0) = z0, seen through R(t) = sum_q R_q t^q (R z real): lam (M, n), R (M, Q, c, n),
-    z0 (M, n), beta (M, P, n), tau (M,).
+    """int_0^tau |R z(t)|^2 dt (M,), exactly, for the modal system z' = lam z + sum_p beta_p t^p,
+    z(0) = z0, seen through R (R z real): lam (M, n), R (M, c, n), z0 (M, n), beta (M, P, n),
+    tau (M,).
 
     z(t) = e^(lam t) alpha + pi(t), pi = sum_k c_k t^k the polynomial particular solution
     (c_(P-1) = -beta_(P-1) / lam, c_k = ((k + 1) c_(k+1) - beta_k) / lam) and alpha = z0 - c_0.
-    With V_q = R_q diag(alpha) and the real polynomial rho(t) = R(t) pi(t) = sum_l rho_l t^l, the
-    integral is the sum of V_qi^H V_rj int t^(q+r) e^((conj lam_i + lam_j) t),
-    2 Re V_qi^H rho_l int t^(q+l) e^(conj lam_i t) and rho_l . rho_k tau^(l+k+1) / (l + k + 1),
-    the exponential integrals by :func:`monomial_exponential_integrals`.
+    With V = R diag(alpha) and the real r_k = R c_k, the integral is the sum of
+    V_i^H V_j int e^((conj lam_i + lam_j) t), 2 Re V_i^H r_k int t^k e^(conj lam_i t) and
+    r_k . r_l tau^(k+l+1) / (k + l + 1), the exponential integrals by
+    :func:`monomial_exponential_integrals`.
 
     Exact up to rounding, which the three terms' cancellation amplifies when |lam| tau is small
     against the forcing's variation over the piece (c_k grows as k! beta_k / lam^(k+1)): an
@@ -193,28 +193,21 @@ def ringing_integral(lam: np.ndarray, R: np.ndarray, z0: np.ndarray, beta: np.nd
     1.4e-11 end to end for a quintic at 80 ms; the modes stepped here have |lam| >= 30 1/s.  A
     zero eigenvalue (a structure free to move rigidly) is not allowed."""
     M, P, n = beta.shape
-    Q = R.shape[1]
     c = np.zeros((M, P, n), complex)
     c[:, P - 1] = -beta[:, P - 1] / lam
     for k in range(P - 2, -1, -1):
         c[:, k] = ((k + 1) * c[:, k + 1] - beta[:, k]) / lam
-    V = R * (z0 - c[:, 0])[:, None, None, :]                            # (M, Q, c, n)
-    Rc = np.einsum("mqai,mki->mqka", R, c).real                         # (M, Q, P, c)
-    rho = np.zeros((M, Q + P - 1, R.shape[2]))
-    for q in range(Q):
-        rho[:, q:q + P] += Rc[:, q]
+    V = R * (z0 - c[:, 0])[:, None, :]                                  # (M, c, n)
+    r = (c @ np.swapaxes(R, 1, 2)).real                                 # (M, P, c)
     lt = lam * tau[:, None]
     pair = np.conj(lt)[:, :, None] + lt[:, None, :]                     # (M, n, n)
-    e_pair = monomial_exponential_integrals(pair, tau[:, None, None], 2 * Q - 1)      # (2Q-1, M, n, n)
-    Vh = np.swapaxes(V.conj(), -1, -2)                                  # (M, Q, n, c)
-    free = sum(((Vh[:, q] @ V[:, r]) * e_pair[q + r]).sum(axis=(1, 2)) for q in range(Q) for r in range(Q)).real
-    L = rho.shape[1]
-    e_one = monomial_exponential_integrals(np.conj(lt), tau[:, None], Q + L - 1)      # (Q+L-1, M, n)
-    H = np.einsum("mqai,mla->mqli", V.conj(), rho)                       # (M, Q, L, n)
-    cross = 2 * sum(np.einsum("mli,lmi->m", H[:, q], e_one[q:q + L]) for q in range(Q)).real
-    k = np.arange(L)
+    e_pair = tau[:, None, None] * phi_functions(pair, 1)[1]             # int_0^tau e^(pair t / tau) dt
+    free = ((np.swapaxes(V.conj(), 1, 2) @ V) * e_pair).sum(axis=(1, 2)).real
+    e_one = monomial_exponential_integrals(np.conj(lt), tau[:, None], P)   # (P, M, n)
+    cross = 2 * np.einsum("mai,mka,kmi->m", V.conj(), r, e_one).real
+    k = np.arange(P)
     pw = k[:, None] + k[None, :] + 1
-    forced = np.einsum("mka,mla,mkl->m", rho, rho, tau[:, None, None] ** pw / pw)
+    forced = np.einsum("mka,mla,mkl->m", r, r, tau[:, None, None] ** pw / pw)
     return free + cross + forced
 
 
@@ -345,8 +338,8 @@ class FlexTables:
         # u(t) a polynomial from the piece's start (u = [sddot, sdot^2, sdot])
         mid = 0.5 * (a + b)
         taylor = laws.taylor(a, mid)                                     # (N, E, D) s about a
-        powers = (0.5 * tau)[..., None] ** np.arange(taylor.shape[-1])    # s at the middle, from the Taylor form
-        i, w = self.dynamics_grid.locate((taylor * powers).sum(axis=-1).ravel())
+        s_mid = polynomial_value(taylor, 0.5 * tau)                      # s at the middle (N, E)
+        i, w = self.dynamics_grid.locate(s_mid.ravel())
         g = (i + (w >= 0.5)).reshape(N, E)
         sf = self.dynamics_s[g]                                          # (N, E) where each piece is frozen
         inp = piece_input(taylor, sf)                                    # u~ = [u; (s - s_f) u] (N, E, 6, L)
@@ -354,10 +347,10 @@ class FlexTables:
         P = rate.shape[-1]
         Sg = self._static_ext[g]                                         # (N, E, 6, m)
         ys_a = (inp[:, :, None, :, 0] @ Sg)[:, :, 0]                     # the static response at a
-        u_a = inp[:, :, :3, 0]                                           # the previous piece's there
-        before = np.concatenate([u_a, (taylor[..., :1] - np.concatenate([sf[:, :1], sf[:, :-1]], axis=1)[..., None]) * u_a],
-                                axis=-1)
-        prev = np.concatenate([state[:, None, 2 * m:], (before[:, 1:, None, :] @ Sg[:, :-1])[:, :, 0]], axis=1)
+        # the previous piece's static response there: the same u, its own frozen point
+        u_a = inp[:, 1:, :3, 0]
+        before = np.concatenate([u_a, (taylor[:, 1:, :1] - sf[:, :-1, None]) * u_a], axis=-1)
+        prev = np.concatenate([state[:, None, 2 * m:], (before[:, :, None, :] @ Sg[:, :-1])[:, :, 0]], axis=1)
         jump = prev - ys_a                          # d's change where the frozen system changes (y kept)
         # each piece as an affine map x -> Phi x + c of x = [d; v] (real): from tables for the
         # pieces of the common length (the samples' spacing), computed for the others (those that
@@ -386,17 +379,18 @@ class FlexTables:
             x = Phi[:, e] @ x
             x[:, :, 0] += c[:, e]
             xs[e] = x[:, :, 0]
-        ringing = self._ringing(state, xs, jump, a, b, g, taylor, rate, windows)
+        ringing = self._ringing(state, xs, jump, a, b, g, s_mid - sf, rate, windows)
         d = xs[where, rows][..., :m]                                     # (N, S + 1, m)
         u_t = polynomial_value(inp, tau[..., None])[rows, where]       # u~ at the samples (N, S + 1, 6)
         ys_t = (u_t[:, :, None, :] @ Sg[rows, where])[:, :, 0]
         y = d + ys_t
         return np.concatenate([xs[-1], ys_t[:, S]], axis=1), y[:, :S], ringing
 
-    def _ringing(self, state, xs, jump, a, b, g, taylor, rate, windows) -> np.ndarray:
+    def _ringing(self, state, xs, jump, a, b, g, offset, rate, windows) -> np.ndarray:
         """The ringing integrals (N, W) of the pieces [a, b] (N, E) that lie in the windows (each
         piece lies in a window or outside it: the windows' ends cut the pieces), from the state at
-        each piece's start (after its jump) in modal coordinates."""
+        each piece's start (after its jump) in modal coordinates; ``offset`` (N, E) m: each
+        piece's middle position from its frozen point."""
         N, W = windows.shape[:2]
         out = np.zeros((N, W))
         if W == 0:
@@ -413,24 +407,26 @@ class FlexTables:
         start[:, :m] += jump[sel]
         gs = g[sel]
         z0 = (self.Winv[gs] @ start[:, :, None])[:, :, 0]
-        beta = np.swapaxes(rate[sel], -1, -2) @ self._Q[gs]                # (M, P, 2m)
-        val = np.zeros(sel.shape)
-        tau = (b - a)[sel]
-        mid = polynomial_value(taylor[sel], 0.5 * tau) - self.dynamics_s[gs]             # s_mid - s_f (M,)
         R = self._R[gs]                                                  # (M, 2, 3, 2m): T_f, T'_f
-        R = R[:, :1] + R[:, 1:] * mid[:, None, None, None]               # T at the piece's middle
-        val[sel] = ringing_integral(self.lam[gs], R, z0, beta, tau)
+        R = R[:, 0] + R[:, 1] * offset[sel][:, None, None]               # T at the piece's middle
+        val = np.zeros(sel.shape)
+        val[sel] = ringing_integral(self.lam[gs], R, z0, self._modal_forcing(gs, rate[sel]), (b - a)[sel])
         return np.einsum("ne,new->nw", val, inside)
 
+    def _modal_forcing(self, g: np.ndarray, rate: np.ndarray) -> np.ndarray:
+        """The modal forcing's coefficients beta (M, P, 2m), z' = lambda z + sum_p beta_p t^p, of
+        pieces frozen at dynamics grid points g (M,) with input-rate coefficients rate (M, 6, P)."""
+        return np.swapaxes(rate, -1, -2) @ self._Q[g]
+
     def _pieces(self, g: np.ndarray, tau: np.ndarray, rate: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """The affine maps (Phi (M, 2m, 2m), c per unit u' (M, 2m)) of pieces of lengths tau (M,)
-        frozen at dynamics grid points g (M,), with u' coefficients rate (M, 3, P): Phi =
-        W e^(lambda tau) W^-1 and c = W sum_p p! tau^(p+1) phi_(p+1)(lambda tau) W^-1 B S u'_p."""
+        """The affine maps (Phi (M, 2m, 2m), c per unit u~' (M, 2m)) of pieces of lengths tau (M,)
+        frozen at dynamics grid points g (M,), with u~' coefficients rate (M, 6, P): Phi =
+        W e^(lambda tau) W^-1 and c = W sum_p p! tau^(p+1) phi_(p+1)(lambda tau) W^-1 B S~ u~'_p."""
         P = rate.shape[-1]
         phi = phi_functions(self.lam[g] * tau[:, None], P)              # (P + 1, M, 2m)
         W, Winv = self.W[g], self.Winv[g]
         Phi = ((W * phi[0][:, None, :]) @ Winv).real
-        beta = np.swapaxes(rate, -1, -2) @ self._Q[g]                  # (M, P, 2m)
+        beta = self._modal_forcing(g, rate)                              # (M, P, 2m)
         scale = np.stack([math.factorial(p) * tau ** (p + 1) for p in range(P)], axis=1)   # (M, P)
         kick = (beta * scale[..., None] * np.moveaxis(phi[1:], 0, 1)).sum(axis=1)          # (M, 2m)
         return Phi, (W @ kick[..., None])[..., 0].real
@@ -446,17 +442,14 @@ class FlexTables:
         else:
             if len(self._phi_tables) >= 8:                  # a few in use: drop the least recently used
                 self._phi_tables.pop(next(iter(self._phi_tables)))
-            kf, tau = len(self.lam), np.full(len(self.lam), key[0])
-            g = np.arange(kf)
-            inputs = self._Q.shape[1]
-            Phi, _ = self._pieces(g, tau, np.zeros((kf, inputs, order)))
-            Gam = np.empty((kf, 2 * self.r, inputs, order))
-            for p in range(order):
-                for comp in range(inputs):
-                    unit = np.zeros((kf, inputs, order))
-                    unit[:, comp, p] = 1.0
-                    Gam[:, :, comp, p] = self._pieces(g, tau, unit)[1]
-            Gam = Gam.reshape(kf, 2 * self.r, inputs * order)
+            # c is linear in u~': the map of a unit coefficient (input comp, power p) is
+            # W (Q_comp p! tau^(p+1) phi_(p+1)(lambda tau)), from one set of phi-functions
+            tau = key[0]
+            phi = phi_functions(self.lam * tau, order)                  # (order + 1, kf, 2m)
+            Phi = ((self.W * phi[0][:, None, :]) @ self.Winv).real
+            scale = np.array([math.factorial(p) * tau ** (p + 1) for p in range(order)])
+            kick = self._Q[:, :, None, :] * (scale[:, None, None] * phi[1:]).transpose(1, 0, 2)[:, None]   # (kf, 6, order, 2m)
+            Gam = np.einsum("kij,kcpj->kicp", self.W, kick).real.reshape(len(self.lam), 2 * self.r, -1)
             hit = self._phi_tables[key] = (Phi, Gam)
         object.__setattr__(self, "_common", key[0])
         return hit
