@@ -175,10 +175,19 @@ def monomial_exponential_integrals(z: np.ndarray, tau: np.ndarray, order: int) -
     return out
 
 
-def ringing_integral(lam: np.ndarray, R: np.ndarray, z0: np.ndarray, beta: np.ndarray, tau: np.ndarray) -> np.ndarray:
+def free_gram(lam: np.ndarray, R: np.ndarray, tau: np.ndarray) -> np.ndarray:
+    """(R^H R) * int_0^tau e^((conj lam_i + lam_j) t) dt (M, n, n): the free response's share of
+    :func:`ringing_integral`, alpha^H G alpha; lam (M, n), R (M, c, n), tau (M,)."""
+    lt = lam * tau[:, None]
+    pair = np.conj(lt)[:, :, None] + lt[:, None, :]
+    return (np.swapaxes(R.conj(), 1, 2) @ R) * (tau[:, None, None] * phi_functions(pair, 1)[1])
+
+
+def ringing_integral(lam: np.ndarray, R: np.ndarray, z0: np.ndarray, beta: np.ndarray, tau: np.ndarray,
+                     gram: np.ndarray | None = None) -> np.ndarray:
     """int_0^tau |R z(t)|^2 dt (M,), exactly, for the modal system z' = lam z + sum_p beta_p t^p,
     z(0) = z0, seen through R (R z real): lam (M, n), R (M, c, n), z0 (M, n), beta (M, P, n),
-    tau (M,).
+    tau (M,); ``gram``: :func:`free_gram` of the same pieces, when known (tabulated).
 
     z(t) = e^(lam t) alpha + pi(t), pi = sum_k c_k t^k the polynomial particular solution
     (c_(P-1) = -beta_(P-1) / lam, c_k = ((k + 1) c_(k+1) - beta_k) / lam) and alpha = z0 - c_0.
@@ -197,12 +206,12 @@ def ringing_integral(lam: np.ndarray, R: np.ndarray, z0: np.ndarray, beta: np.nd
     c[:, P - 1] = -beta[:, P - 1] / lam
     for k in range(P - 2, -1, -1):
         c[:, k] = ((k + 1) * c[:, k + 1] - beta[:, k]) / lam
-    V = R * (z0 - c[:, 0])[:, None, :]                                  # (M, c, n)
+    alpha = z0 - c[:, 0]
+    V = R * alpha[:, None, :]                                           # (M, c, n)
     r = (c @ np.swapaxes(R, 1, 2)).real                                 # (M, P, c)
+    G = free_gram(lam, R, tau) if gram is None else gram
+    free = (alpha.conj()[:, None, :] @ G @ alpha[:, :, None])[:, 0, 0].real
     lt = lam * tau[:, None]
-    pair = np.conj(lt)[:, :, None] + lt[:, None, :]                     # (M, n, n)
-    e_pair = tau[:, None, None] * phi_functions(pair, 1)[1]             # int_0^tau e^(pair t / tau) dt
-    free = ((np.swapaxes(V.conj(), 1, 2) @ V) * e_pair).sum(axis=(1, 2)).real
     e_one = monomial_exponential_integrals(np.conj(lt), tau[:, None], P)   # (P, M, n)
     cross = 2 * np.einsum("mai,mka,kmi->m", V.conj(), r, e_one).real
     k = np.arange(P)
@@ -379,18 +388,19 @@ class FlexTables:
             x = Phi[:, e] @ x
             x[:, :, 0] += c[:, e]
             xs[e] = x[:, :, 0]
-        ringing = self._ringing(state, xs, jump, a, b, g, s_mid - sf, rate, windows)
+        ringing = self._ringing(state, xs, jump, a, b, g, s_mid - sf, rate, windows, hit)
         d = xs[where, rows][..., :m]                                     # (N, S + 1, m)
         u_t = polynomial_value(inp, tau[..., None])[rows, where]       # u~ at the samples (N, S + 1, 6)
         ys_t = (u_t[:, :, None, :] @ Sg[rows, where])[:, :, 0]
         y = d + ys_t
         return np.concatenate([xs[-1], ys_t[:, S]], axis=1), y[:, :S], ringing
 
-    def _ringing(self, state, xs, jump, a, b, g, offset, rate, windows) -> np.ndarray:
+    def _ringing(self, state, xs, jump, a, b, g, offset, rate, windows, hit) -> np.ndarray:
         """The ringing integrals (N, W) of the pieces [a, b] (N, E) that lie in the windows (each
         piece lies in a window or outside it: the windows' ends cut the pieces), from the state at
         each piece's start (after its jump) in modal coordinates; ``offset`` (N, E) m: each
-        piece's middle position from its frozen point."""
+        piece's middle position from its frozen point; ``hit`` (N, E): the pieces of the common
+        length, whose free-response Gram matrices come from a table (:meth:`_gram_table`)."""
         N, W = windows.shape[:2]
         out = np.zeros((N, W))
         if W == 0:
@@ -407,10 +417,19 @@ class FlexTables:
         start[:, :m] += jump[sel]
         gs = g[sel]
         z0 = (self.Winv[gs] @ start[:, :, None])[:, :, 0]
+        delta = offset[sel]
         R = self._R[gs]                                                  # (M, 2, 3, 2m): T_f, T'_f
-        R = R[:, 0] + R[:, 1] * offset[sel][:, None, None]               # T at the piece's middle
+        R = R[:, 0] + R[:, 1] * delta[:, None, None]                     # T at the piece's middle
+        tau, common = (b - a)[sel], hit[sel]
+        gram = np.empty((len(gs), 2 * m, 2 * m), complex)
+        if common.any():                   # R^H R is quadratic in delta: G = G_0 + delta G_1 + delta^2 G_2
+            G = self._gram_table(self._common)[:, gs[common]]
+            dc_ = delta[common][:, None, None]
+            gram[common] = G[0] + dc_ * (G[1] + dc_ * G[2])
+        if not common.all():
+            gram[~common] = free_gram(self.lam[gs[~common]], R[~common], tau[~common])
         val = np.zeros(sel.shape)
-        val[sel] = ringing_integral(self.lam[gs], R, z0, self._modal_forcing(gs, rate[sel]), (b - a)[sel])
+        val[sel] = ringing_integral(self.lam[gs], R, z0, self._modal_forcing(gs, rate[sel]), tau, gram)
         return np.einsum("ne,new->nw", val, inside)
 
     def _modal_forcing(self, g: np.ndarray, rate: np.ndarray) -> np.ndarray:
@@ -431,28 +450,46 @@ class FlexTables:
         kick = (beta * scale[..., None] * np.moveaxis(phi[1:], 0, 1)).sum(axis=1)          # (M, 2m)
         return Phi, (W @ kick[..., None])[..., 0].real
 
-    def _transition(self, common: float, order: int) -> tuple[np.ndarray, np.ndarray]:
-        """For pieces of the common length (the samples' spacing in a full step; made once per
-        length and input order, the most recently used few kept): Phi (kf, 2m, 2m) and Gam
-        (kf, 2m, 3P), c = Gam u' (u' (3, P) flattened), at every dynamics grid point."""
-        key = (float(f"{common:.9e}"), order)              # a step's length to 1e-9 (float rounding)
+    def _memoised(self, key, make):
+        """``make()`` for ``key``, from the tables' memo (the most recently used few kept)."""
         hit = self._phi_tables.pop(key, None)
-        if hit is not None:
-            self._phi_tables[key] = hit                     # most recently used last
-        else:
+        if hit is None:
             if len(self._phi_tables) >= 8:                  # a few in use: drop the least recently used
                 self._phi_tables.pop(next(iter(self._phi_tables)))
+            hit = make()
+        self._phi_tables[key] = hit                         # most recently used last
+        return hit
+
+    def _transition(self, common: float, order: int) -> tuple[np.ndarray, np.ndarray]:
+        """For pieces of the common length (the samples' spacing in a full step; made once per
+        length and input order): Phi (kf, 2m, 2m) and Gam (kf, 2m, 6P), c = Gam u~' (u~' (6, P)
+        flattened), at every dynamics grid point."""
+        tau = float(f"{common:.9e}")                        # a step's length to 1e-9 (float rounding)
+
+        def make():
             # c is linear in u~': the map of a unit coefficient (input comp, power p) is
             # W (Q_comp p! tau^(p+1) phi_(p+1)(lambda tau)), from one set of phi-functions
-            tau = key[0]
             phi = phi_functions(self.lam * tau, order)                  # (order + 1, kf, 2m)
             Phi = ((self.W * phi[0][:, None, :]) @ self.Winv).real
             scale = np.array([math.factorial(p) * tau ** (p + 1) for p in range(order)])
             kick = self._Q[:, :, None, :] * (scale[:, None, None] * phi[1:]).transpose(1, 0, 2)[:, None]   # (kf, 6, order, 2m)
             Gam = np.einsum("kij,kcpj->kicp", self.W, kick).real.reshape(len(self.lam), 2 * self.r, -1)
-            hit = self._phi_tables[key] = (Phi, Gam)
-        object.__setattr__(self, "_common", key[0])
+            return Phi, Gam
+        hit = self._memoised(("transition", tau, order), make)
+        object.__setattr__(self, "_common", tau)
         return hit
+
+    def _gram_table(self, common: float) -> np.ndarray:
+        """(3, kf, 2m, 2m): :func:`free_gram` of pieces of the common length at every dynamics grid
+        point, split by powers of the torch map's offset delta: T = T_f + delta T'_f gives
+        R^H R = R_0^H R_0 + delta (R_0^H R_1 + R_1^H R_0) + delta^2 R_1^H R_1."""
+        def make():
+            tau = np.full(len(self.lam), common)
+            R0, R1 = self._R[:, 0], self._R[:, 1]
+            E = free_gram(self.lam, np.ones((len(self.lam), 1, 2 * self.r)), tau)   # the exponential integrals
+            H = lambda A, B: np.swapaxes(A.conj(), 1, 2) @ B
+            return np.stack([H(R0, R0) * E, (H(R0, R1) + H(R1, R0)) * E, H(R1, R1) * E])
+        return self._memoised(("gram", common), make)
 
     def coordinates(self, state: np.ndarray) -> np.ndarray:
         """The motion-induced Ritz coordinates y (N, m) of states (N, 3m)."""
