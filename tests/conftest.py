@@ -19,7 +19,7 @@ PF = np.radians([5.0, 45.0, 12.0, 15.0, -67.0, 0.0])       # and end pose
 #: the fast diagram's fidelity that the step guard chooses for the paper's problem (80 ms, 8 Ritz
 #: coordinates stepped; tests/evaluation/test_fidelity.py holds the guard to it): tests that run
 #: the optimiser on the paper's problem take it rather than running the guard each time
-QUICK = EvaluatorSettings(flex_step=0.32, log_every=1, samples=4, stepped=8, ringing=False)   # 80 ms pieces, Eq 57's
+QUICK = EvaluatorSettings(flex_step=1.28, log_every=1, samples=16, stepped=8, ringing=False)   # 80 ms pieces, Eq 57's
 
 
 @pytest.fixture(scope="session")

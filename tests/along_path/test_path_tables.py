@@ -99,12 +99,16 @@ class Cubic(PiecewiseProfile):
         self.breaks, self.coeffs = np.array([0.0, T]), np.array([[s0, v0, 0.0, c]])
 
 
-def test_a_piece_is_the_exact_solution_of_the_reduced_model_frozen_there(evaluator, tables):
+def test_a_piece_is_the_solution_of_the_reduced_model_varying_along_the_path(evaluator, tables):
     """One 80 ms piece at a dynamics grid point (the motion stays nearest to it), from a non-zero
     state, with an input polynomial in time: y and y' at its end are an ODE solver's on the
-    reduced model's own M, C, K and loads there (assembled again from the full model), the load's
-    static response following the path within the piece, K (S + S' (s - s_f)) u (S' the static
-    map's slope there, by central differences)."""
+    reduced model's own M, C, K and loads there (assembled again from the full model), M^-1 K and
+    M^-1 C varying linearly along the path (their central differences on the fine grid), the
+    load's static response following the path within the piece, K (S + S' (s - s_f)) u.  The
+    piece takes the variation to first order, with the position linear in time about the piece's
+    middle (this law's s(t) has a cubic term, 16 % of its motion over the piece): the variation
+    changes y and y' by 1.4e-5 and 2.5e-5 of their size over these 0.02 mm, and the piece agrees
+    with the varying model 35 times closer than that (asserted: 20)."""
     ft = tables.flex
     k = 7                                   # a grid point of the tables, also one of the dynamics'
     g = int(np.argmin(np.abs(ft.dynamics_s - ft.s[k])))
@@ -116,24 +120,31 @@ def test_a_piece_is_the_exact_solution_of_the_reduced_model_frozen_there(evaluat
     u = lambda t: np.array([6 * 5e-3 * t, (2e-4 + 3 * 5e-3 * t * t) ** 2, 2e-4 + 3 * 5e-3 * t * t])
     Mk, Kk = ft.dynamics_mass[g], ft.dynamics_stiffness[g]
     # C from the state matrix's modal data (A = W diag(lambda) W^-1: its lower right block is -M^-1 C)
-    A = (ft.W[g] * ft.lam[g]) @ ft.Winv[g]
-    Minv_C, Minv_K = -A[m:, m:].real, -A[m:, :m].real
+    A = [((ft.W[j] * ft.lam[j]) @ ft.Winv[j]).real for j in (g - 1, g, g + 1)]
+    Minv_C, Minv_K = -A[1][m:, m:], -A[1][m:, :m]
     np.testing.assert_allclose(Minv_K, np.linalg.solve(Mk, Kk), rtol=1e-8, atol=1e-10 * np.abs(Minv_K).max())
-    F = ft.dynamics_loads[g]                                     # (3, m)
-    slope = (ft.dynamics_static[g + 1] - ft.dynamics_static[g - 1]) / (ft.dynamics_s[g + 1] - ft.dynamics_s[g - 1])
+    ds = ft.dynamics_s[g + 1] - ft.dynamics_s[g - 1]
+    dC, dK = (-(A[2][m:, m:] - A[0][m:, m:]) / ds, -(A[2][m:, :m] - A[0][m:, :m]) / ds)
+    slope = (ft.dynamics_static[g + 1] - ft.dynamics_static[g - 1]) / ds
     s_of = lambda t: ft.s[k] + 2e-4 * t + 5e-3 * t ** 3
 
-    def rhs(t, z):
-        load = u(t) @ F + (s_of(t) - ft.dynamics_s[g]) * (u(t) @ slope) @ Kk
-        return np.r_[z[m:], np.linalg.solve(Mk, load) - Minv_C @ z[m:] - Minv_K @ z[:m]]
+    def rhs(t, z, varying=True):
+        sigma = s_of(t) - ft.dynamics_s[g]
+        ys = u(t) @ ft.dynamics_static[g] + sigma * (u(t) @ slope)       # the static response there
+        GK, GC = (Minv_K + sigma * dK, Minv_C + sigma * dC) if varying else (Minv_K, Minv_C)
+        return np.r_[z[m:], -GK @ (z[:m] - ys) - GC @ z[m:]]
 
-    sol = solve_ivp(rhs, (0, h), np.r_[y0, v0], method="DOP853", rtol=1e-12, atol=1e-20)
+    def solve(varying):
+        return solve_ivp(rhs, (0, h), np.r_[y0, v0], method="DOP853", rtol=1e-12, atol=1e-20, args=(varying,)).y[:, -1]
+    sol, frozen = solve(True), solve(False)
     batch = LawBatch([law])
     ys0 = u(0.0) @ ft.dynamics_static[g]
     state = np.r_[y0 - ys0, v0, ys0][None]
     new, y, _ = ft.advance(state, 0.0, h, batch)
-    np.testing.assert_allclose(y[0, -1], sol.y[:m, -1], rtol=1e-9, atol=1e-9 * np.abs(sol.y[:m, -1]).max())
-    np.testing.assert_allclose(new[0, m:2 * m], sol.y[m:, -1], rtol=1e-8, atol=1e-8 * np.abs(sol.y[m:, -1]).max())
+    rel = lambda a, b: np.abs(a - b).max() / np.abs(b).max()
+    effect_y, effect_v = rel(frozen[:m], sol[:m]), rel(frozen[m:], sol[m:])
+    assert effect_y > 1e-5 and effect_v > 1e-5                         # the variation matters here
+    assert rel(y[0, -1], sol[:m]) < effect_y / 20 and rel(new[0, m:2 * m], sol[m:]) < effect_v / 20
 
 
 @pytest.mark.parametrize("stepped", [None, 8, 4])

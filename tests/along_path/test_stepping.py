@@ -7,17 +7,20 @@ import pytest
 from scipy.linalg import expm
 
 from weld_robot.along_path.reduced import ReducedPath
-from weld_robot.along_path.stepping import phi_functions, tabulate
+from weld_robot.along_path.stepping import pair_kernels, phi_functions, tabulate
 from weld_robot.trajectory.profiles import DoubleS, LawBatch, Quintic
 
 
-def oscillator_tables(f_hz: float, zeta: float, c: float, step: float, length: float = 1.0):
-    """FlexTables of one time-invariant mode x'' + 2 zeta w x' + w^2 x = -c sddot (the torch's
-    dx is x), the same at every path position."""
+def oscillator_tables(f_hz: float, zeta: float, c: float, step: float, length: float = 1.0,
+                      stiffening: float = 0.0, points: int = 3):
+    """FlexTables of one mode x'' + 2 zeta w x' + w^2 (1 + stiffening s / length) x = -c sddot
+    (the torch's dx is x) on ``points`` path positions: time-invariant without ``stiffening``."""
     w = 2 * np.pi * f_hz
-    k = 3
+    k = points
     one = np.ones((k, 1, 1))
-    red = ReducedPath(s=np.linspace(0.0, length, k), M=one, C=2 * zeta * w * one, K=w * w * one,
+    s = np.linspace(0.0, length, k)
+    K = (w * w * (1 + stiffening * s / length))[:, None, None]
+    red = ReducedPath(s=s, M=one, C=2 * zeta * w * one, K=K,
                       inertial=np.concatenate([-c * np.ones((k, 1, 1)), np.zeros((k, 1, 1))], axis=1),
                       gravity=np.zeros((k, 1)), torch=np.tile(np.eye(6, 1)[None], (k, 1, 1)),
                       static_full=np.zeros((k, 6)), frequencies_hz=np.full((k, 1), f_hz),
@@ -104,6 +107,82 @@ def test_a_quintic_is_stepped_exactly_too():
     sol = solve_ivp(lambda t, y: [y[1], -w * w * y[0] - 2 * zeta * w * y[1] - c * float(law.evaluate(t)[2])],
                     (0, 2.4), [0.0, 0.0], t_eval=ts, rtol=1e-12, atol=1e-16, method="DOP853", max_step=1e-3)
     np.testing.assert_allclose(xs, sol.y[0], rtol=0, atol=1e-8 * np.abs(sol.y[0]).max())
+
+
+@pytest.mark.parametrize("limits", [(0.4, 4.0, 40.0), (0.2, 1.0, 10.0), (0.035, 0.036, 0.016)])
+def test_a_mode_stiffening_along_the_path_is_followed_within_each_piece(limits):
+    """A mode whose stiffness grows 40 % along the path (5.66 to 6.7 Hz, like the arm's first
+    mode's 5.2-6.1 Hz along the paper's arc) under dual-S laws up to 0.4 m/s: stepped at 80 and
+    40 ms pieces, the response is an ODE solver's with K(s(t)) to 3e-5 of its peak.  Where the
+    path position moves far within a piece (the two fast laws) it is at least 5 times closer than
+    pieces frozen at the nearest grid point (the same tables with the change within a piece, A',
+    zeroed; measured 6.7-17 times).  What is left: the second order in A' times the offset from
+    the grid point (the step-independent floor of 3.6e-6 the slow law shows, 129 grid points) and
+    the path position's curvature within a piece (it is taken linear about the middle)."""
+    from scipy.integrate import solve_ivp
+    f, zeta, c, L, stiff = 5.66, 0.02, 1e-3, 0.2076, 0.4
+    w = 2 * np.pi * f
+    law = DoubleS(0.0, L, *limits)
+
+    def rhs(t, y):
+        s, _, sdd = (float(v) for v in law.evaluate(t)[:3])
+        return [y[1], -w * w * (1 + stiff * s / L) * y[0] - 2 * zeta * w * y[1] - c * sdd]
+    for step in (0.08, 0.04):
+        ft = oscillator_tables(f, zeta, c, step, L, stiffening=stiff, points=17)
+        t_end = step * np.ceil((law.duration + 1.0) / step)
+        ts, xs = stepped_response(ft, law, 8, t_end)
+        ref = solve_ivp(rhs, (0, t_end), [0.0, 0.0], t_eval=ts, rtol=1e-12, atol=1e-16, method="DOP853",
+                        max_step=1e-3).y[0]
+        object.__setattr__(ft, "_A1", np.zeros_like(ft._A1))
+        _, frozen = stepped_response(ft, law, 8, t_end)
+        err, err_frozen = (np.abs(x - ref).max() / np.abs(ref).max() for x in (xs, frozen))
+        assert err < 3e-5, (step, err, err_frozen)
+        if limits[0] >= 0.2:
+            assert err < err_frozen / 5, (step, err, err_frozen)
+
+
+@pytest.mark.parametrize("tau", [1e-4, 1e-3, 0.08, 0.5])
+def test_the_pair_kernels_against_quadrature(tau):
+    """int_0^1 e^(x_i (1 - th) + x_j th) (th - 1/2)^r d th for modes from 30 to 1000 rad/s, a
+    near-double pair (1e-3 apart) and one 0.3 rad/s apart, against composite Gauss-Legendre
+    quadrature (256 intervals of 20 nodes), relative to the larger of the result and the two
+    modes' e^x: 1e-14."""
+    rng = np.random.default_rng(0)
+    w = rng.uniform(30, 1000, 8)
+    lam = -rng.uniform(0.01, 0.5, 8) * w + 1j * w
+    lam = np.concatenate([lam, lam.conj()])
+    lam[3], lam[5] = lam[2] + 1e-3, lam[4] + 0.3j
+    x = lam * tau
+    got = pair_kernels(x[None])[:, 0]
+    u, wt = np.polynomial.legendre.leggauss(20)
+    cuts = np.linspace(0, 1, 257)
+    th = (0.5 * np.diff(cuts)[:, None] * (u + 1) + cuts[:-1, None]).ravel()
+    wts = (0.5 * np.diff(cuts)[:, None] * wt).ravel()
+    E = np.exp(x[:, None, None] * (1 - th) + x[None, :, None] * th)
+    ex = np.abs(np.exp(x))
+    for r in range(len(got)):
+        ref = (E * (th - 0.5) ** r * wts).sum(-1)
+        scale = np.maximum(np.abs(ref), np.maximum(ex[:, None], ex[None, :]))
+        assert np.max(np.abs(got[r] - ref) / scale) < 1e-14
+
+
+def test_the_tables_are_the_computed_pieces():
+    """A piece of the common length from the tables (frozen maps and their change per unit
+    offset and speed) is the same map as one computed on its own (:meth:`_pieces`), at grid
+    points along an oscillator stiffening along the path, to 1e-12."""
+    ft = oscillator_tables(5.66, 0.02, 1e-3, 0.08, 0.2076, stiffening=0.4, points=17)
+    P, tau = 7, 0.02
+    Phi_c, Gam_c = ft._transition(tau, P)
+    rng = np.random.default_rng(4)
+    g = rng.integers(0, len(ft.lam), 6)
+    rate = rng.normal(size=(6, 6, P))
+    sigma = rng.normal(size=(6, Phi_c.shape[1] - 1)) * [1e-3, 0.3][:Phi_c.shape[1] - 1]
+    weights = np.concatenate([np.ones((6, 1)), sigma], axis=1)
+    Phi = np.einsum("mk,mkij->mij", weights, Phi_c[g])
+    c = np.einsum("mk,mkij,mj->mi", weights, Gam_c[g], rate.reshape(6, -1))
+    Phi_p, c_p = ft._pieces(g, np.full(6, tau), rate, sigma)
+    np.testing.assert_allclose(Phi, Phi_p, rtol=0, atol=1e-12 * np.abs(Phi_p).max())
+    np.testing.assert_allclose(c, c_p, rtol=0, atol=1e-12 * np.abs(c_p).max())
 
 
 def ringing_integrals(ft, law, hold: float, samples: int = 1) -> np.ndarray:

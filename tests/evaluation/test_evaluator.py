@@ -49,3 +49,25 @@ def test_a_batch_of_five_scores_as_five_single_runs(evaluator):
             assert getattr(m, key) == pytest.approx(getattr(alone, key), rel=1e-9), key
         for key, value in alone.constraints.items():
             assert m.constraints[key] == pytest.approx(value, rel=1e-9, abs=1e-12), key
+
+
+def test_the_energy_and_eq58_do_not_depend_on_the_structures_pieces(evaluator):
+    """A fast candidate (0.18 m/s, 0.8 m/s^2, 8 m/s^3) at 80 and 10 ms pieces: its energy and its
+    constraint values are the same to 1e-12 (the drives are sampled on their own, every 40 ms,
+    16 times a law piece and at its breakpoints), and its energy is within 1e-3 of the trapezoid
+    of the drives read every 10 ms from the simulation's own samples (``drive_step`` 0), which
+    80 ms samples miss by more."""
+    from weld_robot.evaluation.fidelity import piece_settings
+    import dataclasses as dc
+    law = evaluator.law("double_s", 0.18, 0.8, 8.0)
+    st = evaluator.settings
+    coarse, fine = (evaluator.with_settings(piece_settings(st, h)) for h in (0.08, 0.01))
+    (a, _), = coarse.evaluate_batch([law])
+    (b, _), = fine.evaluate_batch([law])
+    assert a.Ob2_J == pytest.approx(b.Ob2_J, rel=1e-12)
+    for key, value in b.constraints.items():
+        assert a.constraints[key] == pytest.approx(value, rel=1e-12, abs=1e-12), key
+    (sampled, _), = fine.with_settings(dc.replace(fine.settings, drive_step=0.0)).evaluate_batch([law])
+    (sampled80, _), = coarse.with_settings(dc.replace(coarse.settings, drive_step=0.0)).evaluate_batch([law])
+    assert a.Ob2_J == pytest.approx(sampled.Ob2_J, rel=1e-3)
+    assert abs(sampled80.Ob2_J / a.Ob2_J - 1) > abs(sampled.Ob2_J / a.Ob2_J - 1)

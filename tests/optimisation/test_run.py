@@ -12,7 +12,7 @@ from weld_robot.optimisation.config import prepare_problem
 from weld_robot.optimisation.frame import objective_frame
 from weld_robot.optimisation.problem import WeldTrajectoryProblem
 from weld_robot.optimisation.run import RunSettings, run_optimisation
-from weld_robot.optimisation.runner import BatchRunner
+from weld_robot.optimisation.runner import BatchRunner, shared_pool
 from weld_robot.reports.optimisation import optimise
 
 from conftest import QUICK
@@ -62,6 +62,28 @@ def test_same_front_whatever_the_workers_or_the_batch_size(tmp_path, workers, ba
     np.testing.assert_array_equal(ref["X"], other["X"])
     # the pool's workers run single-threaded BLAS, and batches round differently: equal to rounding
     np.testing.assert_allclose(ref["F"], other["F"], rtol=1e-9)
+
+
+def test_runners_in_a_shared_pool_use_one_pool_and_score_as_alone():
+    """Two runners of two different problems inside one ``shared_pool`` run on the same worker
+    pool, which outlives each runner's close and is closed when the context ends; each scores as
+    a runner in this process does (to rounding: the workers run single-threaded BLAS)."""
+    other = prepare_problem(settings=QUICK, overrides={"limits.torque": [25.0, 1.0, 7.1, 16.0, 3.0, 5.0]})
+    X = np.array([[0.035, 0.036, 0.016], [0.0445, 0.0376, 0.0454], [0.03, 0.02, 0.02]])
+    with BatchRunner(PAPER, workers=1) as a, BatchRunner(other, workers=1) as b:
+        alone = [a(X), b(X)]
+    with shared_pool(2):
+        with BatchRunner(PAPER, workers=2, batch=1) as a:
+            pool, first = a._pool, a(X)
+        assert pool is not None and pool._state == "RUN"           # not closed with its runner
+        with BatchRunner(other, workers=2, batch=1) as b:
+            assert b._pool is pool
+            second = b(X)
+    assert pool._state != "RUN"
+    for got, ref in zip([first, second], alone):
+        np.testing.assert_allclose([r["F"] for r in got], [r["F"] for r in ref], rtol=1e-9)
+        np.testing.assert_allclose([r["G"] for r in got], [r["G"] for r in ref], rtol=1e-9, atol=1e-12)
+    assert alone[1][0]["G"][3] > 0 and alone[0][0]["G"][3] < 0      # the two problems differ
 
 
 def test_the_hypervolume_frame_comes_from_the_bounds_corners(tmp_path):

@@ -69,6 +69,37 @@ class RigidTables:
         return RigidMotion(*np.moveaxis(self.motion_array(s, sd, sdd), 1, 0))
 
 
+def drive_samples(tables: RigidTables, laws, spacing: float, per_piece: int = 16) -> tuple[np.ndarray, np.ndarray]:
+    """The rigid motion of a batch of laws (a :class:`weld_robot.trajectory.profiles.LawBatch`)
+    over their motion [0, T], independent of any simulation step: at most ``spacing`` s apart
+    and ``per_piece`` intervals in each of the law's polynomial pieces at least (so the short
+    jerk phases are resolved), each breakpoint from both sides (a trapezoid's acceleration
+    jumps there).  Returns times t (N, K) s, sorted, padded with the law's end, and the motion
+    (N, K, 5, n) [q, v, a, motor_torque, motor_power] (:meth:`RigidTables.motion_array`).  A
+    jerk-limited law's joint acceleration peaks at its breakpoints, which are sampled exactly; the
+    joint speed and the torque peak within pieces.  Measured against 0.5 ms apart, 50 random
+    dual-S, at 40 ms and 16 per piece: in compare_laws' fast bounds energy within 9e-4 of itself
+    and the torque constraint within 4e-4 of its limit; in the paper's bounds 7e-6 and 4e-6
+    (tests/along_path/test_rigid.py holds the energy and the peaks to 0.1 ms)."""
+    if not spacing > 0 or per_piece < 1:
+        raise ValueError(f"spacing = {spacing} s, per_piece = {per_piece}: the drives' sampling needs "
+                         "an interval > 0 and at least one interval per piece")
+    T = laws.t1
+    uniform = np.minimum(spacing * np.arange(int(np.ceil(T.max() / spacing)) + 1)[None, :], T[:, None])
+    br = laws.breaks
+    br = np.where(np.isfinite(br), np.minimum(br, T[:, None]), T[:, None])
+    inner = (br[:, :-1, None] + (br[:, 1:] - br[:, :-1])[:, :, None] * np.arange(1, per_piece) / per_piece).reshape(len(T), -1)
+    eps = 1e-9 * max(1.0, float(T.max()))
+    t = np.concatenate([uniform, inner, br, br], axis=1)
+    within = np.concatenate([uniform, inner, br - eps, br], axis=1)   # the piece each value is taken from
+    order = np.lexsort((within, t), axis=1)
+    t, within = np.take_along_axis(t, order, axis=1), np.take_along_axis(within, order, axis=1)
+    c = laws.taylor(t, within)                                         # (N, K, D) about t itself
+    N, K = t.shape
+    motion = tables.motion_array(c[..., 0].ravel(), c[..., 1].ravel(), 2 * c[..., 2].ravel())
+    return t, motion.reshape(N, K, 5, -1)
+
+
 # quintic Hermite basis on u in [0, 1] (rows: p0, h m0, h^2 a0, p1, h m1, h^2 a1; columns: u^0..u^5)
 _QUINTIC_HERMITE = np.array([[1, 0, 0, -10, 15, -6], [0, 1, 0, -6, 8, -3], [0, 0, 0.5, -1.5, 1.5, -0.5],
                              [0, 0, 0, 10, -15, 6], [0, 0, 0, -4, 7, -3], [0, 0, 0, 0.5, -1, 0.5]])

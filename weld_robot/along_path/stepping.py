@@ -6,13 +6,12 @@ with M, C, K, f depending on the path position s.  The motion is cut into **piec
 samples (``samples`` to a Drake step of ``step`` s), at the law's breakpoints (jerk switches,
 start, end, a shaper's impulse times) and at the step's end.  On each piece
 
-* the structure's M, C, K are **frozen** at the dynamics grid point s_f nearest the piece's
-  middle position (a grid ``refine`` times finer than the tables', the matrices interpolated
-  linearly in s), while the static response it is pulled to follows the path:
-  y_s = S(s) u with S(s) = S_f + S'_f (s - s_f) (S = K^-1 f, S' its slope on the fine grid), the
-  load K_f S(s) u; so the equilibrium moves continuously from piece to piece instead of in a
-  staircase whose steps, one per piece, would ring the structure (at 80 ms pieces that staircase
-  alone gave the paper's cruise 3 % of error against 1 ms pieces, and 1.3 % with it removed);
+* the structure's M, C, K are taken at the dynamics grid point s_f nearest the piece's middle
+  position (a grid ``refine`` times finer than the tables', the matrices interpolated by a cubic
+  spline in s: linear interpolation kinks A(s) at every table point), while the static response
+  it is pulled to follows the path: y_s = S(s) u with S(s) = S_f + S'_f (s - s_f) (S = K^-1 f,
+  S' its slope on the fine grid), the load K_f S(s) u; so the equilibrium moves continuously from
+  piece to piece instead of in a staircase whose steps, one per piece, would ring the structure;
 * the law's s(t) is one polynomial, so the input u~ = [u; (s - s_f) u] is a polynomial in time.
 
 With d = y - y_s the state x = [d; y'] obeys x' = A x + B S~ u~', A = [[0, I], [-M^-1 K,
@@ -20,26 +19,40 @@ With d = y - y_s the state x = [d; y'] obeys x' = A x + B S~ u~', A = [[0, I], [
 of length tau with u~' = sum_p g_p t^p maps x to W [e^(lambda tau) W^-1 x + sum_p p! tau^(p+1)
 phi_(p+1)(lambda tau) W^-1 B S~ g_p], phi_k the phi-functions of exponential integrators.  Where
 the frozen system changes from one piece to the next, y and y' are kept and d takes the new
-static map.  So each piece is stepped **exactly**, to
-rounding, for any length and any breakpoints (a single-mode oscillator matches its closed form to
-1e-13 at an 80 ms step: tests/along_path/test_stepping.py).  The pieces of the common length
-(the samples' spacing) use tables made once per length; the rest are computed.
+static map.
+
+**A varying within a piece.**  The path moves on within a piece, and A(s) with it: A = A_f +
+A'_f sigma(t), sigma(t) = s(t) - s_f taken about the piece's middle as sigma_0 + sigma_1 (t -
+tau / 2) (its offset from the grid point and the speed there; ``VARIATION_ORDER``).  The pieces'
+maps carry the first-order term in A': the free map's change int_0^tau e^(A (tau - t)) A'
+sigma(t) e^(A t) dt (closed form in modal coordinates, :func:`pair_kernels`) and the forced
+response's (:meth:`FlexTables._lag_variation`).  Without it an 80 ms piece in the fast regime
+(0.4 m/s) sweeps the first mode's frequency across several percent and is parametrically
+resonant with it: cruise 1.6 % off against 1 ms pieces, 0.25 % with it.
+
+**What is exact.**  For a structure that does not change along the path (A' = 0), each piece is
+stepped **exactly**, to rounding, for any length and any breakpoints: a single-mode oscillator
+matches its closed form to 1e-9 of its peak (asserted) at 10-160 ms steps under dual-S and
+quintic laws with breakpoints anywhere (tests/along_path/test_stepping.py).  The pieces of the common length (the samples' spacing)
+use tables made once per length (their maps per unit sigma_r); the rest are computed.
 
 **Ringing integrals.**  Over windows given to :meth:`FlexTables.advance` (the weld window and the
 hold after the stop, whose ends cut the pieces) the integral of |o|^2, o = T(s) d the torch's
 oscillatory deviation (translation, T = T_f + T'_f (s_mid - s_f) at the piece's middle), is computed
-exactly per piece in closed form (:func:`ringing_integral`), so the cruise and residual RMS do
-not depend on the sampling: integrating samples of a 5-6 Hz ringing taken every 80 ms errs by up
-to 18 %.
+exactly per piece in closed form (:func:`ringing_integral`) for the frozen system, so the cruise
+and residual RMS do not depend on the sampling: integrating samples of a 5-6 Hz ringing taken
+every 80 ms errs by up to 18 %.
 
-**What is not exact.** The structure's dynamics' dependence on the pose: within a piece M, C, K
-are the nearest grid point's (its static response follows the path, above).  That error is of
-second order in the piece (measured: 80, 40, 20 ms pieces against 1 ms, paper's regime, 20
-random candidates: cruise RMS 1.33, 0.42, 0.13 %, residual 0.86, 0.24, 0.07 % of the largest
-value), and is what the step guard measures (:mod:`weld_robot.evaluation.fidelity`).  (Blending the two neighbouring grid points'
-solutions instead, which interpolates the transition maps, is smooth but projects coordinates
-that relax within a piece onto two different slow subspaces at every piece, a drift that grows
-as the pieces shrink: it was tried and measured.)
+**What is not exact.**  The pose dependence within a piece beyond the first order in A' and
+beyond sigma's linear term, and the ringing integral's (taken at the frozen system with the
+piece's end states).  Against an ODE solver for a mode stiffening 40 % along the path, at 80 ms
+pieces: 1.8e-5 of the peak (tests/along_path/test_stepping.py).  Against 1 ms pieces of the whole
+model, 12 random candidates, 8 coordinates stepped at 80 ms: the paper's regime cruise RMS
+0.021 %, residual 0.005 %; the fast regime 0.25 % and 0.05 % (benchmarks/bench_evaluation.py
+measures 100).  The step guard keeps measuring it (:mod:`weld_robot.evaluation.fidelity`).
+(Blending the two neighbouring grid points' solutions instead, which interpolates the transition
+maps, is smooth but projects coordinates that relax within a piece onto two different slow
+subspaces at every piece, a drift that grows as the pieces shrink: it was tried and measured.)
 
 The torch at a sample instant: T y plus the static gravity sag, and the quasi-static Q u at the
 sample's own position.  A candidate's state (3m,) is [d; y'; y_s] at its last update.
@@ -56,6 +69,7 @@ import dataclasses as dc
 import math
 
 import numpy as np
+from scipy.interpolate import CubicSpline
 
 from weld_robot.along_path.grid import Grid, lerp, segments, weighted
 from weld_robot.along_path.reduced import ReducedPath, reduce_along_path
@@ -183,6 +197,60 @@ def free_gram(lam: np.ndarray, R: np.ndarray, tau: np.ndarray) -> np.ndarray:
     return (np.swapaxes(R.conj(), 1, 2) @ R) * (tau[:, None, None] * phi_functions(pair, 1)[1])
 
 
+# The path position within a piece is taken to the power VARIATION_ORDER - 1 of (t - tau / 2):
+# 2 keeps its offset from the grid point and its speed at the middle (sigma, sdot).  3 (adding
+# sddot / 2) took the fast regime's residual from 0.049 to 0.009 % of a 1 ms run but not its cruise
+# (0.245 %), for 14 % more time: not worth it.
+VARIATION_ORDER = 2
+
+
+def pair_kernels(x: np.ndarray, orders: int = VARIATION_ORDER) -> np.ndarray:
+    """For eigenvalue pairs of a piece, x = lambda tau (..., n): K_r,ij = int_0^1 e^(x_i (1 - th)
+    + x_j th) (th - 1/2)^r d th for r < ``orders`` (orders, ..., n, n), from the moments I_k =
+    int e^(...) th^k d th: with d = x_j - x_i, I_0 = (e^(x_j) - e^(x_i)) / d and I_k =
+    (e^(x_j) - k I_(k-1)) / d where |d| >= 1 (integration by parts; it loses at most k! / |d|^k
+    to cancellation), else e^(x_i) sum_l d^l / (l! (l + k + 1)) (20 terms: below 1e-19).  Only the
+    modes' own e^(x) appear, so nothing overflows for decaying modes."""
+    e = np.exp(x)
+    ea, eb = e[..., :, None], e[..., None, :]
+    d = x[..., None, :] - x[..., :, None]
+    small = np.abs(d) < 1.0
+    dl = np.where(small, 1.0, d)                             # the recursion where |d| >= 1
+    moments = [(eb - ea) / dl]
+    for k in range(1, orders):
+        moments.append((eb - k * moments[-1]) / dl)
+    if small.any():                                          # the series where |d| < 1
+        ds, es = d[small], np.broadcast_to(ea, d.shape)[small]
+        for k in range(orders):
+            acc = np.zeros(ds.shape, complex)
+            for l in range(19, -1, -1):                      # Horner in d
+                acc = acc * ds + 1.0 / (math.factorial(l) * (l + k + 1))
+            moments[k][small] = es * acc
+    return np.stack([sum(math.comb(r, k) * (-0.5) ** (r - k) * moments[k] for k in range(r + 1))
+                     for r in range(orders)])
+
+
+def centred_powers(tau: np.ndarray, orders: int = VARIATION_ORDER) -> np.ndarray:
+    """Ascending coefficients in t (..., orders, orders) of (t - tau / 2)^r, r < ``orders``."""
+    out = np.zeros(np.shape(tau) + (orders, orders))
+    for r in range(orders):
+        for j in range(r + 1):
+            out[..., r, j] = math.comb(r, j) * (-0.5 * tau) ** (r - j)
+    return out
+
+
+def particular_solution(lam: np.ndarray, beta: np.ndarray) -> np.ndarray:
+    """Coefficients c (M, P, n) of the polynomial solution pi(t) = sum_k c_k t^k of the modal
+    system z' = lam z + sum_p beta_p t^p: lam (M, n), beta (M, P, n); c_(P-1) = -beta_(P-1) /
+    lam, c_k = ((k + 1) c_(k+1) - beta_k) / lam."""
+    M, P, n = beta.shape
+    c = np.zeros((M, P, n), complex)
+    c[:, P - 1] = -beta[:, P - 1] / lam
+    for k in range(P - 2, -1, -1):
+        c[:, k] = ((k + 1) * c[:, k + 1] - beta[:, k]) / lam
+    return c
+
+
 def ringing_integral(lam: np.ndarray, R: np.ndarray, z0: np.ndarray, beta: np.ndarray, tau: np.ndarray,
                      gram: np.ndarray | None = None) -> np.ndarray:
     """int_0^tau |R z(t)|^2 dt (M,), exactly, for the modal system z' = lam z + sum_p beta_p t^p,
@@ -202,10 +270,7 @@ def ringing_integral(lam: np.ndarray, R: np.ndarray, z0: np.ndarray, beta: np.nd
     1.4e-11 end to end for a quintic at 80 ms; the modes stepped here have |lam| >= 30 1/s.  A
     zero eigenvalue (a structure free to move rigidly) is not allowed."""
     M, P, n = beta.shape
-    c = np.zeros((M, P, n), complex)
-    c[:, P - 1] = -beta[:, P - 1] / lam
-    for k in range(P - 2, -1, -1):
-        c[:, k] = ((k + 1) * c[:, k + 1] - beta[:, k]) / lam
+    c = particular_solution(lam, beta)
     alpha = z0 - c[:, 0]
     V = R * alpha[:, None, :]                                           # (M, c, n)
     r = (c @ np.swapaxes(R, 1, 2)).real                                 # (M, P, c)
@@ -267,10 +332,14 @@ class FlexTables:
             MinvH = np.swapaxes(np.linalg.solve(self.dynamics_mass, np.swapaxes(self.dynamics_rate_loads, 1, 2)), 1, 2)
             Q[:, :3] += MinvH @ np.swapaxes(self.Winv[:, :, m:], 1, 2)
         object.__setattr__(self, "_Q", Q)
+        # the frozen systems' change along the path, dA/ds in their modal coordinates (kf, 2m, 2m):
+        # the pieces' first-order correction for A varying within them (:meth:`_variation`)
+        A = ((self.W * self.lam[:, None, :]) @ self.Winv).real
+        object.__setattr__(self, "_A1", self.Winv @ np.gradient(A, self.dynamics_s, axis=0) @ self.W)
         # the torch's translation per unit modal coordinate at the frozen systems' points, and its
         # slope along the path: o = T(s) d, the oscillatory deviation the ringing integrals
         # measure, T = T_f + T'_f (s_mid - s_f) at a piece's middle (kf, 2, 3, 2m)
-        T = lerp(self.s, self.torch[:, :3], self.dynamics_s)
+        T = smooth(self.s, self.torch[:, :3], self.dynamics_s)
         T = np.stack([T, np.gradient(T, self.dynamics_s, axis=0)], axis=1)
         object.__setattr__(self, "_R", T @ self.W[:, None, :m, :])
         # the static map and the torch as segments' start values and changes (one product each)
@@ -361,25 +430,32 @@ class FlexTables:
         before = np.concatenate([u_a, (taylor[:, 1:, :1] - sf[:, :-1, None]) * u_a], axis=-1)
         prev = np.concatenate([state[:, None, 2 * m:], (before[:, :, None, :] @ Sg[:, :-1])[:, :, 0]], axis=1)
         jump = prev - ys_a                          # d's change where the frozen system changes (y kept)
-        # each piece as an affine map x -> Phi x + c of x = [d; v] (real): from tables for the
-        # pieces of the common length (the samples' spacing), computed for the others (those that
-        # end at a breakpoint)
+        # each piece as an affine map x -> Phi x + c of x = [d; v] (real), to first order in A's
+        # change within it, A_f + A'_f (sigma + sdot (t - tau / 2)) (sigma, sdot at its middle):
+        # from tables for the pieces of the common length (the samples' spacing), computed for
+        # the others (those that end at a breakpoint)
+        sd_taylor = polynomial_derivative(taylor)
+        sigma = np.stack([s_mid - sf, polynomial_value(sd_taylor, 0.5 * tau),   # s - s_f about the middle (N, E, R)
+                          0.5 * polynomial_value(polynomial_derivative(sd_taylor), 0.5 * tau)][:VARIATION_ORDER], axis=-1)
         common = (t_end - t_start) / S
+        Phi, c = np.empty((N, E, 2 * m, 2 * m)), np.empty((N, E, 2 * m))
         if abs(common * S - self.step) <= 1e-9 * self.step:            # a full step: tables for its pieces
             Phi_c, Gam_c = self._transition(common, P)
             common = self._common
             hit = np.abs(tau - common) <= 1e-12 * common
-            Phi = Phi_c[g]                                               # (N, E, 2m, 2m)
-            c = (Gam_c[g] @ rate.reshape(N, E, -1, 1))[..., 0]           # (N, E, 2m)
+            if hit.any():
+                gh, K = g[hit], int(hit.sum())
+                weights = np.concatenate([np.ones((K, 1)), sigma[hit]], axis=-1)[:, None, :]   # (K, 1, 1 + R)
+                Phi[hit] = (weights @ Phi_c[gh].reshape(K, -1, 4 * m * m)).reshape(K, 2 * m, 2 * m)
+                c[hit] = (weights @ (Gam_c[gh] @ rate[hit].reshape(K, 1, -1, 1))[..., 0])[:, 0]
         else:                        # a shorter last step: its few pieces computed, no table for their length
             hit = np.zeros(tau.shape, bool)
-            Phi, c = np.empty((N, E, 2 * m, 2 * m)), np.empty((N, E, 2 * m))
         empty = tau <= 0.0                                               # zero-length pieces: nothing happens
         if empty.any():
             Phi[empty], c[empty] = np.eye(2 * m), 0.0
         miss = ~(hit | empty)
         if miss.any():
-            Phi[miss], c[miss] = self._pieces(g[miss], tau[miss], rate[miss])
+            Phi[miss], c[miss] = self._pieces(g[miss], tau[miss], rate[miss], sigma[miss])
         c = c + (Phi[..., :m] @ jump[..., None])[..., 0]                # the jump on d, then the piece
         rows = np.arange(N)[:, None]
         x = state[:, :2 * m, None].copy()
@@ -388,7 +464,7 @@ class FlexTables:
             x = Phi[:, e] @ x
             x[:, :, 0] += c[:, e]
             xs[e] = x[:, :, 0]
-        ringing = self._ringing(state, xs, jump, a, b, g, s_mid - sf, rate, windows, hit)
+        ringing = self._ringing(state, xs, jump, a, b, g, sigma[..., 0], rate, windows, hit)
         d = xs[where, rows][..., :m]                                     # (N, S + 1, m)
         u_t = polynomial_value(inp, tau[..., None])[rows, where]       # u~ at the samples (N, S + 1, 6)
         ys_t = (u_t[:, :, None, :] @ Sg[rows, where])[:, :, 0]
@@ -437,18 +513,90 @@ class FlexTables:
         pieces frozen at dynamics grid points g (M,) with input-rate coefficients rate (M, 6, P)."""
         return np.swapaxes(rate, -1, -2) @ self._Q[g]
 
-    def _pieces(self, g: np.ndarray, tau: np.ndarray, rate: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """The affine maps (Phi (M, 2m, 2m), c per unit u~' (M, 2m)) of pieces of lengths tau (M,)
-        frozen at dynamics grid points g (M,), with u~' coefficients rate (M, 6, P): Phi =
-        W e^(lambda tau) W^-1 and c = W sum_p p! tau^(p+1) phi_(p+1)(lambda tau) W^-1 B S~ u~'_p."""
-        P = rate.shape[-1]
+    def _pieces(self, g: np.ndarray, tau: np.ndarray, rate: np.ndarray, sigma: np.ndarray
+                ) -> tuple[np.ndarray, np.ndarray]:
+        """The affine maps (Phi (M, 2m, 2m), c (M, 2m)) of pieces of lengths tau (M,) frozen at
+        dynamics grid points g (M,), with u~' coefficients rate (M, 6, P), whose A varies within
+        them as A_f + A'_f sum_r sigma_r (t - tau / 2)^r (sigma (M, R)): the frozen maps
+        (:meth:`_frozen`) and their first-order change (:meth:`_variation`, :meth:`_lag_variation`)."""
+        beta = self._modal_forcing(g, rate)
+        Phi, c = self._frozen(g, tau, beta)
+        V = np.einsum("mr,rmij->mij", sigma, self._variation(g, tau))
+        lag = self._lag_variation(g, tau, particular_solution(self.lam[g], beta)[..., None], sigma, V)
+        return Phi + V, c + lag[..., 0]
+
+    def _frozen(self, g: np.ndarray, tau: np.ndarray, beta: np.ndarray, free: bool = True):
+        """The frozen systems' maps of pieces (M,) with modal forcing beta (M, P, 2m): Phi =
+        W e^(lambda tau) W^-1 (M, 2m, 2m; None unless ``free``) and c = W sum_p p! tau^(p+1)
+        phi_(p+1)(lambda tau) beta_p (M, 2m)."""
+        P = beta.shape[1]
         phi = phi_functions(self.lam[g] * tau[:, None], P)              # (P + 1, M, 2m)
-        W, Winv = self.W[g], self.Winv[g]
-        Phi = ((W * phi[0][:, None, :]) @ Winv).real
-        beta = self._modal_forcing(g, rate)                              # (M, P, 2m)
+        W = self.W[g]
+        Phi = ((W * phi[0][:, None, :]) @ self.Winv[g]).real if free else None
         scale = np.stack([math.factorial(p) * tau ** (p + 1) for p in range(P)], axis=1)   # (M, P)
         kick = (beta * scale[..., None] * np.moveaxis(phi[1:], 0, 1)).sum(axis=1)          # (M, 2m)
         return Phi, (W @ kick[..., None])[..., 0].real
+
+    def _variation(self, g: np.ndarray, tau: np.ndarray) -> np.ndarray:
+        """The free response's change V_r (R, M, 2m, 2m) per unit sigma_r of pieces of lengths tau
+        (M,) frozen at dynamics grid points g (M,) whose A varies as A_f + A'_f sigma(t), sigma =
+        sum_r sigma_r (t - tau / 2)^r (R = VARIATION_ORDER): first order in A', x(tau) = (Phi +
+        sum_r sigma_r V_r) x(0), from int_0^tau e^(A (tau - t)) A' (t - tau / 2)^r e^(A t) dt in
+        modal coordinates (:func:`pair_kernels`)."""
+        D = pair_kernels(self.lam[g] * tau[:, None])                   # (R, M, 2m, 2m)
+        A1, W, Winv = self._A1[g], self.W[g], self.Winv[g]
+        t = tau[:, None, None] ** (np.arange(len(D))[:, None, None, None] + 1)
+        return (W @ (A1 * D * t) @ Winv).real
+
+    def _lag_variation(self, g, tau, c, sigma, V) -> np.ndarray:
+        """The forced response's first-order change (M, 2m, U) over pieces (M,) whose A varies
+        within them as A_f + A'_f sum_r sigma_r (t - tau / 2)^r (sigma (M, R), V = sum_r sigma_r
+        V_r (M, 2m, 2m), :meth:`_variation`), for U forcings each (c (M, P, 2m, U): the modal
+        coefficients of the frozen system's polynomial solution pi, :func:`particular_solution`):
+        the free map's change acts on the state less pi (so -V pi(0)), and pi itself adds
+        int_0^tau e^(A (tau - t)) A' sigma(t) pi(t) dt, each t^k of it by k! tau^(k+1)
+        phi_(k+1)(lambda tau).  (Below |lambda| tau ~ 1 the terms cancel to a small result; their
+        rounding is then that of the quasi-static series sum_p p! beta_p / lambda^(p+1), which is
+        small against the response.)"""
+        W = self.W[g]
+        out = -V @ (W @ c[:, 0]).real
+        A1c = self._A1[g][:, None] @ c                                   # (M, P, 2m, U)
+        M, P, n, U = c.shape
+        R = sigma.shape[1]
+        s_t = (sigma[:, :, None] * centred_powers(tau, R)).sum(axis=1)  # sigma(t) ascending in t (M, R)
+        q = np.zeros((M, P + R - 1, n, U), complex)
+        for j in range(R):
+            q[:, j:j + P] += s_t[:, j, None, None, None] * A1c
+        phi = phi_functions(self.lam[g] * tau[:, None], P + R - 1)      # (P + R, M, 2m)
+        scale = np.stack([math.factorial(k) * tau ** (k + 1) for k in range(P + R - 1)], axis=1)
+        kick = (q * (scale[..., None] * np.moveaxis(phi[1:], 0, 1))[..., None]).sum(axis=1)   # (M, 2m, U)
+        return out + (W @ kick).real
+
+    def _lag_table(self, tau: float, order: int, w: np.ndarray, V: np.ndarray) -> list[np.ndarray]:
+        """:meth:`_lag_variation` per unit sigma_r (r < R) for the unit coefficients (comp, p) of
+        u~' at every grid point, in modal coordinates (R of (kf, 2m, 6, P)); ``w`` (P + R - 1, kf,
+        2m): k! tau^(k+1) phi_(k+1)(lambda tau); V (R, kf, 2m, 2m): :meth:`_variation`.  A unit
+        (comp, p)'s polynomial solution is c_k = -p! / k! Q_comp / lambda^(p-k+1) (k <= p), so
+        A' c_k = -p! / k! H_(p-k+1) with H_e = A' (Q_comp / lambda^e)."""
+        kf, n = self.lam.shape
+        R = len(V)
+        Qm = np.swapaxes(self._Q, 1, 2)                                  # (kf, n, 6)
+        inv = [Qm / self.lam[:, :, None] ** e for e in range(1, order + 1)]
+        H = [self._A1 @ x for x in inv]
+        cp = centred_powers(tau, R)                                      # (t - tau / 2)^r in t
+        # the free map's change on -pi(0): pi(0) = W c_0 = W (-p! Q_comp / lambda^(p+1))
+        pi0 = (self.W[:, None] @ np.stack([-math.factorial(p) * inv[p] for p in range(order)], axis=1)).real   # (kf, P, 2m, 6)
+        out = []
+        for r in range(R):
+            g_r = np.zeros((kf, n, 6, order), complex)
+            for p in range(order):
+                for k in range(p + 1):
+                    A1c = -math.factorial(p) / math.factorial(k) * H[p - k]
+                    weight = sum(cp[r, j] * w[k + j] for j in range(r + 1))
+                    g_r[..., p] += weight[:, :, None] * A1c             # q = (t - tau / 2)^r A' c
+            corr = -(V[r][:, None] @ pi0)                                # (kf, P, 2m, 6) physical
+            out.append(g_r + np.moveaxis(self.Winv[:, None] @ corr, 1, -1))   # back to modal
+        return out
 
     def _memoised(self, key, make):
         """``make()`` for ``key``, from the tables' memo (the most recently used few kept)."""
@@ -462,19 +610,29 @@ class FlexTables:
 
     def _transition(self, common: float, order: int) -> tuple[np.ndarray, np.ndarray]:
         """For pieces of the common length (the samples' spacing in a full step; made once per
-        length and input order): Phi (kf, 2m, 2m) and Gam (kf, 2m, 6P), c = Gam u~' (u~' (6, P)
-        flattened), at every dynamics grid point."""
+        length and input order), at every dynamics grid point: Phi (kf, 1 + R, 2m, 2m) and Gam
+        (kf, 1 + R, 2m, 6P), the frozen maps and their changes per unit sigma_r (R =
+        VARIATION_ORDER, see :meth:`_pieces`): a piece's map is x -> (Phi_0 + sum_r sigma_r
+        Phi_(r+1)) x + (Gam_0 + sum_r sigma_r Gam_(r+1)) u~' (u~' (6, P) flattened)."""
         tau = float(f"{common:.9e}")                        # a step's length to 1e-9 (float rounding)
 
         def make():
-            # c is linear in u~': the map of a unit coefficient (input comp, power p) is
-            # W (Q_comp p! tau^(p+1) phi_(p+1)(lambda tau)), from one set of phi-functions
-            phi = phi_functions(self.lam * tau, order)                  # (order + 1, kf, 2m)
-            Phi = ((self.W * phi[0][:, None, :]) @ self.Winv).real
-            scale = np.array([math.factorial(p) * tau ** (p + 1) for p in range(order)])
-            kick = self._Q[:, :, None, :] * (scale[:, None, None] * phi[1:]).transpose(1, 0, 2)[:, None]   # (kf, 6, order, 2m)
-            Gam = np.einsum("kij,kcpj->kicp", self.W, kick).real.reshape(len(self.lam), 2 * self.r, -1)
-            return Phi, Gam
+            # c is linear in u~': the maps of the unit coefficients (input comp, power p) at every
+            # grid point, as pieces
+            kf, n, units = len(self.lam), 2 * self.r, 6 * order
+            g, t = np.arange(kf), np.full(kf, tau)
+            Phi, _ = self._frozen(g, t, np.zeros((kf, 1, n)))
+            V = self._variation(g, t)                                    # (R, kf, n, n)
+            # the frozen map of unit coefficient (comp, p): W Q_comp p! tau^(p+1) phi_(p+1)(lambda tau)
+            top = order + len(V) - 1
+            phi = phi_functions(self.lam * tau, top)                    # (top + 1, kf, n)
+            fact = np.array([math.factorial(p) for p in range(top)], float)
+            w = (fact * tau ** (np.arange(top) + 1))[:, None, None] * phi[1:]   # k! tau^(k+1) phi_(k+1) (top, kf, n)
+            Qm = np.swapaxes(self._Q, 1, 2)                              # (kf, n, 6)
+            frozen = np.stack([w[p][:, :, None] * Qm for p in range(order)], axis=-1)   # (kf, n, 6, P) modal
+            Gam = np.stack([frozen, *self._lag_table(tau, order, w, V)], axis=1)
+            Gam = (self.W[:, None] @ Gam.reshape(kf, len(V) + 1, n, units)).real           # (kf, 1 + R, 2m, 6P)
+            return np.concatenate([Phi[:, None], np.moveaxis(V, 0, 1)], axis=1), Gam
         hit = self._memoised(("transition", tau, order), make)
         object.__setattr__(self, "_common", tau)
         return hit
@@ -516,6 +674,15 @@ class FlexTables:
     def static_torch(self, s: np.ndarray, reduced: bool = True) -> np.ndarray:
         """Torch static deflection under gravity (m, 6) at path positions s (m,)."""
         return lerp(self.s, self.torch_static if reduced else self.static_full, s)
+
+
+def smooth(s: np.ndarray, X: np.ndarray, at: np.ndarray) -> np.ndarray:
+    """Tables X (k, ...) given at path positions s (k,), at positions ``at`` by a cubic spline
+    (not-a-knot): the frozen systems' grid takes the structure's matrices from it, because linear
+    interpolation puts a kink at every table point into A(s) and S(s), which a piece that spans
+    one cannot follow to first order (at 80 ms pieces that kink alone made the paper's cruise RMS
+    err 1.35 % against 1 ms pieces with 12 coordinates stepped; 0.02 % with the spline)."""
+    return CubicSpline(s, X, axis=0)(at)
 
 
 DYNAMICS_REFINE = 8          # the frozen systems' grid is this many times finer than the tables'
@@ -586,11 +753,11 @@ def tabulate(red: ReducedPath, step: float, modes: int | None = None, refine: in
         torch_m = red.torch @ Psi
         basis = red.basis @ Psi[len(s_f) // 2]          # for drawing: the condensation at mid-path
     static = np.transpose(np.linalg.solve(K, np.transpose(loads_m, (0, 2, 1))), (0, 2, 1))   # (k, 3, m)
-    # the frozen systems on a grid refine times finer, the matrices interpolated linearly in s
+    # the frozen systems on a grid refine times finer, the matrices interpolated by a cubic spline in s
     fine = np.linspace(s_f[0], s_f[-1], (len(s_f) - 1) * refine + 1)
-    Mf, Cf, Kf, Ff = (lerp(s_f, X, fine) for X in (M, C, K, loads_m))
+    Mf, Cf, Kf, Ff = (smooth(s_f, X, fine) for X in (M, C, K, loads_m))
     lam, W, Winv = modal_decomposition(Mf, Cf, Kf)
-    Rf = None if rate is None else lerp(s_f, rate, fine)
+    Rf = None if rate is None else smooth(s_f, rate, fine)
     return FlexTables(s_f, fine, lam, W, Winv, Ff, Kf, Mf, static, loads_m, K, M, torch_m, torch_static,
                       red.static_full, quasi,
                       red.frequencies_hz, basis, step, red.first_mode_hz, red.first_mode_damping, red, Rf)

@@ -12,9 +12,10 @@ from weld_robot.evaluation.objectives import score
 from weld_robot.along_path.feedforward import Feedforward, joint_feedforward
 from weld_robot.along_path.grid import lerp
 from weld_robot.along_path.reduced import joint_fields
+from weld_robot.along_path.rigid import drive_samples
 from weld_robot.along_path.stepping import tabulate
 from weld_robot.along_path.tables import PathTables, path_tables
-from weld_robot.evaluation.record import CandidateRecord, records_from_logs
+from weld_robot.evaluation.record import CandidateRecord, DriveSamples, records_from_logs
 from weld_robot.flex.model import FlexModel
 from weld_robot.scenario import PAPER_TASK, Scenario
 from weld_robot.systems.config import SimulationConfig, load_simulation_config
@@ -24,7 +25,7 @@ from weld_robot.systems.diagrams import build_candidate_diagram, build_reference
 from weld_robot.task import Task, build_task
 from weld_robot.trajectory.corrected import CorrectedPath, FeedforwardPath
 from weld_robot.trajectory.families import ModesAlongPath, family, make_law
-from weld_robot.trajectory.profiles import PiecewiseProfile
+from weld_robot.trajectory.profiles import LawBatch, PiecewiseProfile
 
 
 #: deflection compensation modes (CandidateEvaluator.compensated)
@@ -44,6 +45,9 @@ class EvaluatorSettings:
     samples: int = 64            # pieces of each step: the structure is frozen and reported on each
                                  # (5 ms: within 0.75 % of 1 ms on every metric, 40 random candidates)
     stepped: int | None = None   # Ritz coordinates stepped, the rest condensed statically (None: all)
+    drive_step: float = 0.04     # s: the drives (energy, Eq 58's constraints) are evaluated at most this far
+                                 # apart, 16 times in each of the law's pieces at least and at its breakpoints,
+                                 # not at the structure's pieces (0: at the pieces; see rigid.drive_samples)
     ringing: bool = True         # the structure integrates the cruise and residual RMS exactly over its
                                  # pieces (False: the trapezoid of the samples; a batch at 80 ms pieces
                                  # runs about 1.8x as fast, for a problem that scores neither)
@@ -296,8 +300,14 @@ class CandidateEvaluator:
         ld = self.fast_diagram(laws, export_ports=False)      # the loggers are all a batch needs
         t, logs = simulate(ld)
         records = records_from_logs(t, logs, laws, [law.duration + self.hold for law in laws], self.settings.samples)
+        if self.settings.drive_step > 0:         # the drives densely, whatever the structure's pieces
+            td, motion = drive_samples(self.tables.rigid, LawBatch(laws), self.settings.drive_step)
+            records = [dc.replace(rec, drives=DriveSamples(td[c], *np.moveaxis(motion[c], 1, 0)))
+                       for c, rec in enumerate(records)]
         if self.feedforward is not None:         # the tables' rigid motion is q(s): add the joints' D u
-            records = [self.feedforward.add_to(rec, law) for rec, law in zip(records, laws)]
+            records = [dc.replace(self.feedforward.add_to(rec, law),
+                                  drives=None if rec.drives is None else self.feedforward.add_to(rec.drives, law))
+                       for rec, law in zip(records, laws)]
         return records
 
     def evaluate_batch(self, laws: list[PiecewiseProfile], reference: bool = False

@@ -15,7 +15,9 @@ sampling would alias the mode in what is read from the samples (Eq 57, the peaks
 time), whatever the objectives at the corners said.  (Paper's task: f_1 is 5.2-6.1 Hz along the
 arc, so at most 81.8 ms.)  The cruise and residual RMS do not read the samples: the structure
 integrates them exactly over its pieces (:mod:`weld_robot.along_path.stepping`), so what the
-guard measures on them is the pieces' frozen dynamics alone.
+guard measures on them is the structure's change along the path within a piece, beyond the
+first order the pieces carry.  The energy and Eq 58 do not read the samples either (the drives are
+sampled densely: ``EvaluatorSettings.drive_step``); Eq 57, the peaks and the settling time do.
 """
 from __future__ import annotations
 
@@ -51,7 +53,9 @@ def worst_change(ev_a: CandidateEvaluator, ev_b: CandidateEvaluator, laws: list,
     return worst
 
 
-STEP = 0.32    # s: the fast diagram's Drake step, made of pieces (samples) when these are shorter
+STEP = 1.28    # s: the fast diagram's Drake step, made of pieces (samples) when these are shorter (a longer
+               # step only makes fewer Python calls: a batch of 50 at 80 ms pieces runs 0.118 s at 1.28 s
+               # steps against 0.142 s at 0.32 s, fast bounds)
 MAX_PIECES = 64  # pieces to a step at most (the arrays of a step grow with them)
 
 

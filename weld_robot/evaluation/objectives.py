@@ -17,7 +17,9 @@
   norm of eps's translation, mm: its deviation from the final static deflection) and the
   settling time.
 
-Integrals are trapezoidal over the record's samples.
+Integrals are trapezoidal over the record's samples; the energy and Eq 58 over its drives' dense
+samples when it has them (:class:`weld_robot.evaluation.record.DriveSamples`: every 40 ms, 16 times a piece and at
+the law's breakpoints, whatever the structure's pieces), else over its samples.
 """
 from __future__ import annotations
 
@@ -84,13 +86,14 @@ def score(record: CandidateRecord, limits: JointLimits, correction: np.ndarray |
     total = record.torch_total * UNIT
     rms = eq57_rms(eps[during], td, T)
     rms_total = eq57_rms(total[during], td, T)
-    energy = np.trapezoid(np.abs(record.motor_power[during]), td, axis=0)
-    x = {"position": record.q[during], "speed": record.v[during], "acceleration": record.a[during],
-         "torque": record.motor_torque[during]}
+    # the drives: densely sampled where the record has them, else its own samples
+    drives = record.drives if record.drives is not None else record.drives_of(during)
+    energy = np.trapezoid(np.abs(drives.motor_power), drives.t, axis=0)
+    x = {"position": drives.q, "speed": drives.v, "acceleration": drives.a, "torque": drives.motor_torque}
     ratios = {"position": position_ratios(x["position"], limits.lower, limits.upper)}
     ratios |= {name: np.abs(x[name]) / getattr(limits, field) - 1 for name, field in LIMIT_OF.items()}
     g = {name: float(np.max(ratios[name])) for name in CONSTRAINTS}
-    worst = {name: _nearest(name, ratios[name], x[name], td, limits) for name in CONSTRAINTS}
+    worst = {name: _nearest(name, ratios[name], x[name], drives.t, limits) for name in CONSTRAINTS}
     out = {
         "Ob1_s": float(T),
         "Ob2_J": float(energy.sum()),
@@ -103,7 +106,7 @@ def score(record: CandidateRecord, limits: JointLimits, correction: np.ndarray |
         "constraints": g,
         "constraint_worst": worst,
         "feasible": bool(all(v <= 0 for v in g.values())),
-        "peak_motor_torque_Nm": np.max(np.abs(record.motor_torque[during]), axis=0),
+        "peak_motor_torque_Nm": np.max(np.abs(drives.motor_torque), axis=0),
     }
     out |= weld_quality(t, eps[:, :3], record.torch_quasi_static[:, :3] * 1e3, T, record.cruise, end=record.end,
                         ringing=record.ringing)

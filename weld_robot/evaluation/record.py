@@ -11,6 +11,21 @@ QUANTITIES = ("s", "sdot", "sddot", "q", "v", "a", "motor_torque", "motor_power"
 
 
 @dc.dataclass(frozen=True)
+class DriveSamples:
+    """The drives over the motion [0, T], sampled densely and at the law's breakpoints
+    (:func:`weld_robot.along_path.rigid.drive_samples`) instead of at the structure's pieces:
+    t (K,) s (repeated instants: a breakpoint's two sides); q, v, a (K, n) rad, rad/s, rad/s^2;
+    motor_torque (K, n) N m (motor side); motor_power (K, n) W.  Energy (Eq 56) and Eq 58's
+    constraints are taken from these when a record has them."""
+    t: np.ndarray
+    q: np.ndarray
+    v: np.ndarray
+    a: np.ndarray
+    motor_torque: np.ndarray
+    motor_power: np.ndarray
+
+
+@dc.dataclass(frozen=True)
 class CandidateRecord:
     """What one candidate did, sampled on one time base ``t``.
 
@@ -28,6 +43,8 @@ class CandidateRecord:
     m^2 s, o the torch's oscillatory deviation (translation), integrated exactly over the fast
     diagram's pieces (the windows of :meth:`LawBatch.ringing_windows`); None where the diagram
     does not integrate them (the reference diagram: the metrics then integrate the samples).
+    ``drives``: the drives sampled densely over the motion (:class:`DriveSamples`), None where the
+    record's own samples are dense (the reference diagram's).
     """
     t: np.ndarray
     s: np.ndarray
@@ -45,12 +62,21 @@ class CandidateRecord:
     cruise: tuple[float, float] | None = None
     end: float | None = None
     ringing: tuple[float, float] | None = None
+    drives: DriveSamples | None = None
+
+    def drives_of(self, keep: np.ndarray) -> DriveSamples:
+        """The record's own samples of the drives where ``keep`` (m,) holds."""
+        return DriveSamples(self.t[keep], self.q[keep], self.v[keep], self.a[keep], self.motor_torque[keep],
+                            self.motor_power[keep])
 
     def check_finite(self) -> None:
         """RuntimeError naming the first quantity with a non-finite value."""
         for name in QUANTITIES:
             if not np.all(np.isfinite(getattr(self, name))):
                 raise RuntimeError(f"simulation produced non-finite {name}")
+        if self.drives is not None and not all(np.all(np.isfinite(getattr(self.drives, f.name)))
+                                               for f in dc.fields(self.drives)):
+            raise RuntimeError("the drives' dense samples have non-finite values")
 
 
 def records_from_logs(t: np.ndarray, logs: dict[str, np.ndarray], laws: list, t_ends: list[float],

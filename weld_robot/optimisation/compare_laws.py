@@ -30,6 +30,7 @@ from weld_robot.evaluation.metrics import objective_names
 from weld_robot.optimisation.config import prepare_problem, prepare_problems
 from weld_robot.optimisation.frame import ObjectiveFrame
 from weld_robot.optimisation.run import RunSettings, run_optimisation
+from weld_robot.optimisation.runner import shared_pool
 from weld_robot.optimisation.schemes import pick_schemes
 from weld_robot.progress import progress_bar
 from weld_robot.scenario import Scenario
@@ -118,7 +119,13 @@ def at_scheme_b(ev: CandidateEvaluator, families, x_B) -> dict:
 def compare_laws(cs: CompareSettings, out_dir: str | Path, log=print,
                  optimise: Callable[[RunSettings, Path], dict] | None = None) -> dict:
     """Run everything (each run resumes from its own checkpoint under OUT/runs; ``optimise``
-    runs one, by default :func:`run_optimisation`); return what laws.json holds."""
+    runs one, by default :func:`run_optimisation`; all on one pool of ``cs.workers`` processes,
+    :func:`weld_robot.optimisation.runner.shared_pool`); return what laws.json holds."""
+    with shared_pool(cs.workers):
+        return _compare_laws(cs, out_dir, log, optimise)
+
+
+def _compare_laws(cs: CompareSettings, out_dir, log, optimise) -> dict:
     out_dir = Path(out_dir)
     run_one = optimise or (lambda run, where: run_optimisation(run, where, log=log))
     total = len(cs.regimes) * (1 + len(METRICS) * len(cs.families) * (2 if cs.uncertainty else 1))

@@ -27,6 +27,7 @@ FAILED_F = 1e6           # objective value given to a failed candidate
 PATH_ERROR_COLUMNS = ("path_error_max_mm", "path_error_max_mrad")
 
 _EVALUATORS: dict = {}   # per process: _evaluator_key -> CandidateEvaluator
+_KEPT = 4                # evaluators a process keeps (a shared pool's worker serves many runs)
 _SCALED: dict = {}       # per process: the same and the band -> the scaled structures' evaluators
 
 
@@ -40,9 +41,13 @@ def worker_evaluator(problem: ProblemConfig) -> CandidateEvaluator:
     compensation (no Drake object crosses a process boundary: each worker builds its own path
     tables)."""
     key = _evaluator_key(problem)
-    if key not in _EVALUATORS:
-        _EVALUATORS[key] = problem.evaluator()
-    return _EVALUATORS[key]
+    ev = _EVALUATORS.pop(key, None)
+    if ev is None:
+        if len(_EVALUATORS) >= _KEPT:           # a worker kept between runs: drop the least recently used
+            _EVALUATORS.pop(next(iter(_EVALUATORS)))
+        ev = problem.evaluator()
+    _EVALUATORS[key] = ev                       # most recently used last
+    return ev
 
 
 def evaluate_rows(problem: ProblemConfig, X: np.ndarray) -> list[dict]:

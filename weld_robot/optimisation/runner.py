@@ -4,6 +4,7 @@ candidate's result does not depend on the batch it ran in, so a front does not d
 worker count or the batch size."""
 from __future__ import annotations
 
+import contextlib
 import itertools
 import math
 import os
@@ -21,6 +22,47 @@ def _warm(problem: ProblemConfig) -> None:
     worker_evaluator(problem)
 
 
+_SHARED: dict[int, object] = {}      # workers -> the pool of an open shared_pool context
+
+
+@contextlib.contextmanager
+def shared_pool(workers: int = 2):
+    """Within this context, every local :class:`BatchRunner` of ``workers`` processes runs on one
+    pool (started here, each worker keeping its evaluators between runs), instead of starting a
+    pool per run: a driver of many runs (compare_laws: 11 in a regime) saves each worker's start
+    and its evaluator's path tables per run.  A runner on a Dask scheduler or in this process
+    is not affected."""
+    if workers <= 1 or workers in _SHARED:
+        yield
+        return
+    _SHARED[workers] = _start_pool(workers)
+    try:
+        yield
+    finally:
+        pool = _SHARED.pop(workers)
+        pool.close()
+        pool.join()
+
+
+def _start_pool(workers: int, problem: ProblemConfig | None = None):
+    """A spawned process pool of ``workers``, each warmed on ``problem`` (if given)."""
+    import multiprocessing as mp
+    # one BLAS thread per worker: the workers' small matrix products would otherwise
+    # oversubscribe the cores (the variables are read when a spawned worker imports numpy)
+    saved = {k: os.environ.get(k) for k in _THREAD_VARS}
+    os.environ.update({k: "1" for k in _THREAD_VARS})
+    try:
+        if problem is None:
+            return mp.get_context("spawn").Pool(workers)
+        return mp.get_context("spawn").Pool(workers, initializer=_warm, initargs=(problem,))
+    finally:
+        for k, v in saved.items():
+            if v is None:
+                os.environ.pop(k, None)
+            else:
+                os.environ[k] = v
+
+
 class BatchRunner:
     """Scores rows x in batches: a process pool, a Dask cluster, or this process.
 
@@ -35,26 +77,17 @@ class BatchRunner:
             raise ValueError(f"batch = {batch} must be >= 1")
         self.problem, self.batch = problem, batch
         self._pool = self._client = None
+        self._owned = True                 # the pool is this runner's (not a shared_pool's)
         if scheduler:
             from dask.distributed import Client
             self._client = Client(scheduler)
             self.workers = max(1, len(self._client.scheduler_info()["workers"]))
         else:
             self.workers = workers
-            if workers > 1:
-                import multiprocessing as mp
-                # one BLAS thread per worker: the workers' small matrix products would otherwise
-                # oversubscribe the cores (the variables are read when a spawned worker imports numpy)
-                saved = {k: os.environ.get(k) for k in _THREAD_VARS}
-                os.environ.update({k: "1" for k in _THREAD_VARS})
-                try:
-                    self._pool = mp.get_context("spawn").Pool(workers, initializer=_warm, initargs=(problem,))
-                finally:
-                    for k, v in saved.items():
-                        if v is None:
-                            os.environ.pop(k, None)
-                        else:
-                            os.environ[k] = v
+            if workers in _SHARED:
+                self._pool, self._owned = _SHARED[workers], False
+            elif workers > 1:
+                self._pool = _start_pool(workers, problem)
 
     def batches(self, X: np.ndarray) -> list[np.ndarray]:
         size = self.batch or max(1, math.ceil(len(X) / self.workers))
@@ -73,10 +106,10 @@ class BatchRunner:
         return list(itertools.chain.from_iterable(done))
 
     def close(self) -> None:
-        if self._pool is not None:
+        if self._pool is not None and self._owned:
             self._pool.close()
             self._pool.join()
-            self._pool = None
+        self._pool = None
         if self._client is not None:
             self._client.close()
             self._client = None
