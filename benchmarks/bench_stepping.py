@@ -1,8 +1,8 @@
 """How exact the fast diagram's stepping is at the optimiser's settings, and what compare_laws costs.
 
 For each regime (the paper's bounds and compare_laws' fast one), 100 random dual-S candidates are
-scored at the settings the step guard chooses for each objective the optimiser runs there (Eq 57
-in the paper's regime; the cruise and the residual vibration in both), and again with 1 ms pieces
+scored at the settings the step guard chooses for each objective the optimiser runs there (Eq 57,
+the cruise and the residual vibration in both), and again with 1 ms pieces
 and the default stepped coordinates (those up to 200 Hz, 12 of 32 on the paper's task; stepping
 the 0.5-1.3 kHz coordinates too is wrong at any piece length, see ``along_path.stepping.tabulate``).
 Errors are relative: Ob3 to each candidate's own value; the cruise and residual vibration, which a
@@ -32,7 +32,7 @@ from weld_robot.optimisation.compare_laws import FAST
 from weld_robot.optimisation.config import prepare_problem
 
 REGIMES = {"paper": {}, "fast": {"lower": FAST[0], "upper": FAST[1]}}
-OBJECTIVES = {"paper": ("eq57", "cruise", "residual"), "fast": ("cruise", "residual")}
+OBJECTIVES = {"paper": ("eq57", "cruise", "residual"), "fast": ("eq57", "cruise", "residual")}
 METRIC = {"eq57": "Ob3_mm", "cruise": "cruise_vibration_rms_mm", "residual": "residual_rms_mm"}
 
 

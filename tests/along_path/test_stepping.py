@@ -253,3 +253,63 @@ def test_the_ringing_integral_of_a_quintic_against_an_ode_solver():
         y = solve_ivp(rhs, (t0, t1), y, rtol=1e-12, atol=[1e-18, 1e-16, 1e-28, 1e-28], method="DOP853",
                       max_step=1e-3).y[:, -1]
     np.testing.assert_allclose(got, y[2:], rtol=1e-9)
+
+
+@pytest.mark.parametrize("tau", [1e-3, 0.08, 0.5])
+def test_profile_moments_against_an_ode_solver(tau):
+    """int o_a and int o_a^2 per component over a piece, o = R x + p(t) for a damped two-mode
+    system x' = A x + sum_p b_p t^p (4 and 11 Hz, 2 and 5 % damping) from a generic state, R a
+    6 x 4 map and p a cubic: against the ODE solver's quadrature of the same integrands, to 1e-9
+    of the largest."""
+    from scipy.integrate import solve_ivp
+    from weld_robot.along_path.stepping import profile_moments
+    rng = np.random.default_rng(3)
+    w = 2 * np.pi * np.array([4.0, 11.0])
+    Kd, Cd = np.diag(w ** 2), np.diag(2 * np.array([0.02, 0.05]) * w)
+    Q = np.linalg.qr(rng.normal(size=(2, 2)))[0]                      # coupled modes
+    A = np.block([[np.zeros((2, 2)), np.eye(2)], [-Q @ Kd @ Q.T, -Q @ Cd @ Q.T]])
+    lam, W = np.linalg.eig(A)
+    Winv = np.linalg.inv(W)
+    Rp = rng.normal(size=(6, 4))
+    b = rng.normal(size=(3, 4))                                       # forcing b_0 + b_1 t + b_2 t^2
+    poly = rng.normal(size=(4, 6)) * [[1.0], [1 / tau], [1 / tau ** 2], [1 / tau ** 3]]
+    x0 = rng.normal(size=4)
+    got = profile_moments(lam[None], (Rp @ W)[None], (Winv @ x0)[None], (b @ Winv.T)[None], np.array([tau]),
+                          poly[None])[0]
+
+    def rhs(t, y):
+        x = y[:4]
+        o = Rp @ x + sum(poly[k] * t ** k for k in range(4))
+        return np.concatenate([A @ x + sum(b[p] * t ** p for p in range(3)), o, o * o])
+    sol = solve_ivp(rhs, (0, tau), np.concatenate([x0, np.zeros(12)]), rtol=1e-12, atol=1e-14, method="DOP853")
+    ref = sol.y[4:, -1].reshape(2, 6)
+    np.testing.assert_allclose(got, ref, rtol=0, atol=1e-9 * np.abs(ref).max())
+
+
+@pytest.mark.parametrize("step", [0.011, 0.08, 0.16])
+@pytest.mark.parametrize("limits", [(0.2, 1.0, 10.0), (0.035, 0.036, 0.016)])
+def test_the_eq57_moments_are_exact_at_any_step(step, limits):
+    """int e and int e^2 over the motion [0, T], e the torch's motion-induced dx (the oscillator's
+    x: T d + Q u), stepped at 11-160 ms with 3 samples a step: equal to Gauss-Legendre quadrature
+    of the closed form (cut at every breakpoint, 1/8 s subintervals) to 1e-9; the other five
+    components zero."""
+    f, zeta, c = 5.66, 0.02, 1e-3
+    law = DoubleS(0.0, 0.2076, *limits)
+    ft = oscillator_tables(f, zeta, c, step, length=0.2076)
+    batch = LawBatch([law])
+    profile = np.array([[0.0, law.duration]])
+    x = ft.initial_state(np.array([0.0]), np.array([0.0]), np.array([0.0]))
+    total = np.zeros(12)
+    for k in range(int(np.ceil(law.duration / step - 1e-9)) + 1):
+        times = k * step + step * np.arange(1, 4)[None, :] / 3
+        x, _, out = ft.advance(x, k * step, (k + 1) * step, batch, times, None, profile)
+        total += out[0]
+    got = total.reshape(2, 6)
+    cuts = np.unique(np.r_[0.0, law.duration, law.breaks[(law.breaks > 0) & (law.breaks < law.duration)],
+                           np.arange(0.0, law.duration, 0.125)])
+
+    def x_at(t):
+        return exact_response(law, f, zeta, c, np.sort(t))[np.argsort(np.argsort(t))]
+    ref = [quadrature(x_at, cuts), quadrature(lambda t: x_at(t) ** 2, cuts)]
+    np.testing.assert_allclose(got[:, 0], ref, rtol=1e-9)
+    assert np.all(got[:, 1:] == 0) and min(abs(r) for r in ref) > 0

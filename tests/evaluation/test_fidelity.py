@@ -101,3 +101,32 @@ def test_the_optimisers_settings_hold_the_ringing_to_one_millisecond_pieces(regi
     a = np.array([m.value(key) for m, _ in ev.evaluate_batch(laws)])
     b = np.array([m.value(key) for m, _ in fine.evaluate_batch(laws)])
     assert np.abs(a - b).max() <= 0.01 * np.abs(b).max()
+
+
+def test_eq57_integrated_over_80_ms_pieces_is_the_1_ms_samples(evaluator):
+    """Eq 57 from the exact integrals over 80 ms pieces against the trapezoid of 1 ms samples
+    (an independent quadrature of the same structure), for fast candidates where 80 ms samples
+    miss it by 2-3 % (measured 0.04-0.06 %, 2-3.4 % from the samples): within 0.2 %."""
+    import dataclasses as dc
+    from weld_robot.evaluation.fidelity import piece_settings
+    base = dc.replace(evaluator.settings, stepped=8)
+    laws = [evaluator.law("double_s", *x) for x in [(0.18, 0.8, 8.0), (0.4, 4.0, 40.0), (0.05, 0.1, 1.0)]]
+    exact = evaluator.with_settings(dc.replace(piece_settings(base, 0.08), ringing=True)).evaluate_batch(laws)
+    sampled = evaluator.with_settings(dc.replace(piece_settings(base, 0.08), ringing=False)).evaluate_batch(laws)
+    fine = evaluator.with_settings(dc.replace(piece_settings(base, 0.001), ringing=False)).evaluate_batch(laws)
+    for (e, _), (s, _), (f, _) in zip(exact, sampled, fine):
+        assert e.Ob3_mm == pytest.approx(f.Ob3_mm, rel=0.002)
+        assert abs(s.Ob3_mm / f.Ob3_mm - 1) > abs(e.Ob3_mm / f.Ob3_mm - 1)
+
+
+def test_the_guard_integrates_eq57_exactly_only_where_its_samples_miss_it():
+    """For Eq 57 the guard takes 80 ms pieces in both regimes; in the paper's it scores Eq 57 from
+    the samples (within 0.5 % of the exact integrals there, and cheaper), in compare_laws' fast
+    regime from the exact integrals (its 80 ms samples miss them by more than 0.5 %)."""
+    from weld_robot.optimisation.compare_laws import FAST
+    from weld_robot.optimisation.config import prepare_problem
+    paper, fast = prepare_problem(), prepare_problem(lower=FAST[0], upper=FAST[1])
+    key = "Eq 57 from the samples against its exact integrals"
+    assert paper.settings.piece == pytest.approx(0.08) and fast.settings.piece == pytest.approx(0.08)
+    assert not paper.settings.ringing and paper.guard["measured_worst_change"][key] <= 0.005
+    assert fast.settings.ringing and fast.guard["measured_worst_change"][key] > 0.005

@@ -41,7 +41,10 @@ hold after the stop, whose ends cut the pieces) the integral of |o|^2, o = T(s) 
 oscillatory deviation (translation, T = T_f + T'_f (s_mid - s_f) at the piece's middle), is computed
 exactly per piece in closed form (:func:`ringing_integral`) for the frozen system, so the cruise
 and residual RMS do not depend on the sampling: integrating samples of a 5-6 Hz ringing taken
-every 80 ms errs by up to 18 %.
+every 80 ms errs by up to 18 %.  Likewise, over a ``profile`` window (the motion [0, T]), the
+integrals of e and e^2 per torch component, e = T d + Q u the motion-induced deviation that
+Eq 57 takes the RMS of (:func:`profile_moments`): in the fast regime 80 ms samples miss Eq 57
+by 2-3 %, the integrals over 80 ms pieces are within 0.06 % of 1 ms samples.
 
 **What is not exact.**  The pose dependence within a piece beyond the first order in A' and
 beyond sigma's linear term, and the ringing integral's (taken at the frozen system with the
@@ -285,6 +288,40 @@ def ringing_integral(lam: np.ndarray, R: np.ndarray, z0: np.ndarray, beta: np.nd
     return free + cross + forced
 
 
+def profile_moments(lam: np.ndarray, R: np.ndarray, z0: np.ndarray, beta: np.ndarray, tau: np.ndarray,
+                    poly: np.ndarray, exp_pairs: np.ndarray | None = None) -> np.ndarray:
+    """[int_0^tau o_a dt, int_0^tau o_a^2 dt] per component a (M, 2, c), exactly, for o = R z +
+    p(t): the modal system z' = lam z + sum_p beta_p t^p, z(0) = z0 (as :func:`ringing_integral`:
+    lam (M, n), R (M, c, n) with R z real, z0 (M, n), beta (M, P, n), tau (M,)) plus a real
+    polynomial p(t) = sum_k poly_k t^k (poly (M, L, c)); ``exp_pairs``: int_0^tau e^((conj lam_i +
+    lam_j) t) dt (M, n, n) when known (:func:`free_gram` with R = 1).
+
+    With z = e^(lam t) alpha + pi(t) (:func:`particular_solution`), V = R diag(alpha) and the real
+    r_k = R c_k + poly_k: int o_a = Re sum_i V_ai tau phi_1(lam_i tau) + sum_k r_ka tau^(k+1) / (k + 1)
+    and int o_a^2 the three terms of :func:`ringing_integral`, per component instead of summed."""
+    M, P, n = beta.shape
+    c = particular_solution(lam, beta)
+    alpha = z0 - c[:, 0]
+    V = R * alpha[:, None, :]                                           # (M, c, n)
+    L = poly.shape[1]
+    K = max(P, L)
+    r = np.zeros((M, K, R.shape[1]))
+    r[:, :P] = (c @ np.swapaxes(R, 1, 2)).real
+    r[:, :L] += poly
+    lt = lam * tau[:, None]
+    phi1 = phi_functions(lt, 1)[1]
+    k = np.arange(K)
+    mean = (V * (tau[:, None] * phi1)[:, None, :]).sum(-1).real + np.einsum("mka,mk->ma", r, tau[:, None] ** (k + 1) / (k + 1))
+    if exp_pairs is None:
+        exp_pairs = free_gram(lam, np.ones((M, 1, n)), tau)
+    free = np.einsum("mai,mij,maj->ma", V.conj(), exp_pairs, V).real
+    e_one = monomial_exponential_integrals(np.conj(lt), tau[:, None], K)   # (K, M, n)
+    cross = 2 * np.einsum("mai,mka,kmi->ma", V.conj(), r, e_one).real
+    pw = k[:, None] + k[None, :] + 1
+    forced = np.einsum("mka,mla,mkl->ma", r, r, tau[:, None, None] ** pw / pw)
+    return np.stack([mean, free + cross + forced], axis=1)
+
+
 @dc.dataclass(frozen=True)
 class FlexTables:
     """The reduced structure along the path, for a batch of candidates stepped every ``step`` s
@@ -342,6 +379,14 @@ class FlexTables:
         T = smooth(self.s, self.torch[:, :3], self.dynamics_s)
         T = np.stack([T, np.gradient(T, self.dynamics_s, axis=0)], axis=1)
         object.__setattr__(self, "_R", T @ self.W[:, None, :m, :])
+        # the same for all six torch components, and the quasi-static map Q (u -> torch) with its
+        # slope: the torch's motion-induced deviation T d + Q u that Eq 57 integrates
+        # (:meth:`FlexTables._profile`; (kf, 2, 6, 2m) and (kf, 2, 6, 3))
+        T6 = smooth(self.s, self.torch, self.dynamics_s)
+        T6 = np.stack([T6, np.gradient(T6, self.dynamics_s, axis=0)], axis=1)
+        object.__setattr__(self, "_R6", T6 @ self.W[:, None, :m, :])
+        Q6 = smooth(self.s, self.quasi_static, self.dynamics_s)
+        object.__setattr__(self, "_Q6", np.stack([Q6, np.gradient(Q6, self.dynamics_s, axis=0)], axis=1))
         # the static map and the torch as segments' start values and changes (one product each)
         object.__setattr__(self, "_static", segments(self.static, axis=1))
         # the condensed coordinates' own static response to the load (mode-acceleration correction,
@@ -383,15 +428,19 @@ class FlexTables:
         return np.concatenate([np.zeros((len(s), 2 * self.r)), ys], axis=1)
 
     def advance(self, state: np.ndarray, t_start: float, t_end: float, laws,
-                sample_times: np.ndarray | None = None, windows: np.ndarray | None = None
-                ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+                sample_times: np.ndarray | None = None, windows: np.ndarray | None = None,
+                profile: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Every candidate from t_start to t_end s along its law (a :class:`LawBatch`), exactly for
         each frozen piece (module docstring).  Returns the state at t_end (N, 3m), the
         motion-induced coordinates y (N, S, m) at ``sample_times`` (N, S) in [t_start, t_end]
         (default: t_end), and the ringing integrals (N, W) m^2 s of the step: int |o|^2 dt over
         the part of each of ``windows`` (N, W, 2) s [start, end] inside the step, o = T d the
         torch's oscillatory deviation (translation), exact on every piece
-        (:func:`ringing_integral`; W = 0 without windows)."""
+        (:func:`ringing_integral`; W = 0 without windows).  With a ``profile`` window (N, 2) s,
+        12 more columns follow: [int e_a dt (6), int e_a^2 dt (6)] over its part inside the step,
+        e = T d + Q u the torch's motion-induced deviation [m; rad] (what Eq 57 takes the RMS of
+        about its mean), exact on every piece for the frozen system (:func:`profile_moments`;
+        T and Q at the piece's middle)."""
         m, N = self.r, len(state)
         ts = np.full((N, 1), t_end) if sample_times is None else np.clip(sample_times, t_start, t_end)
         S = ts.shape[1]
@@ -401,7 +450,8 @@ class FlexTables:
                     np.zeros(windows.shape[:2]))
         # the pieces: split at the breakpoints inside the step, at the windows' ends, at the
         # samples and at t_end
-        br = np.concatenate([laws.breaks, windows.reshape(N, -1)], axis=1)
+        cuts = [laws.breaks, windows.reshape(N, -1)] + ([] if profile is None else [np.asarray(profile, float)])
+        br = np.concatenate(cuts, axis=1)
         br = np.where((br > t_start) & (br < t_end), br, np.inf)
         nb = int(np.isfinite(br).sum(axis=1).max())
         events = np.concatenate([ts, np.full((N, 1), t_end)]
@@ -465,6 +515,9 @@ class FlexTables:
             x[:, :, 0] += c[:, e]
             xs[e] = x[:, :, 0]
         ringing = self._ringing(state, xs, jump, a, b, g, sigma[..., 0], rate, windows, hit)
+        if profile is not None:
+            moments = self._profile(state, xs, jump, a, b, g, sigma[..., 0], rate, inp, np.asarray(profile, float), hit)
+            ringing = np.concatenate([ringing, moments.reshape(N, 12)], axis=1)
         d = xs[where, rows][..., :m]                                     # (N, S + 1, m)
         u_t = polynomial_value(inp, tau[..., None])[rows, where]       # u~ at the samples (N, S + 1, 6)
         ys_t = (u_t[:, :, None, :] @ Sg[rows, where])[:, :, 0]
@@ -507,6 +560,43 @@ class FlexTables:
         val = np.zeros(sel.shape)
         val[sel] = ringing_integral(self.lam[gs], R, z0, self._modal_forcing(gs, rate[sel]), tau, gram)
         return np.einsum("ne,new->nw", val, inside)
+
+    def _profile(self, state, xs, jump, a, b, g, offset, rate, inp, window, hit) -> np.ndarray:
+        """[int e_a dt, int e_a^2 dt] (N, 2, 6) over the pieces [a, b] (N, E) inside each
+        candidate's ``window`` (N, 2) s, e = T d + Q u (:meth:`advance`), from the state at each
+        piece's start (after its jump); ``inp`` (N, E, 6, L): u~'s coefficients in time from each
+        piece's start; the rest as :meth:`_ringing`."""
+        N = len(state)
+        out = np.zeros((N, 2, 6))
+        eps = 1e-12 * max(1.0, float(np.max(b)))
+        sel = (a >= window[:, :1] - eps) & (b <= window[:, 1:] + eps) & (b > a)
+        if not sel.any():
+            return out
+        m = self.r
+        start = np.concatenate([state[None, :, :2 * m], xs[:-1]], axis=0).transpose(1, 0, 2)[sel]
+        start[:, :m] += jump[sel]
+        gs, delta = g[sel], offset[sel][:, None, None]
+        z0 = (self.Winv[gs] @ start[:, :, None])[:, :, 0]
+        R = self._R6[gs, 0] + self._R6[gs, 1] * delta                   # T at the piece's middle (M, 6, 2m)
+        Q = self._Q6[gs, 0] + self._Q6[gs, 1] * delta                   # Q there (M, 6, 3)
+        poly = np.swapaxes(Q @ inp[sel][:, :3], 1, 2)                   # Q u(t) (M, L, 6)
+        tau, common = (b - a)[sel], hit[sel]
+        pairs = np.empty((len(gs), 2 * m, 2 * m), complex)
+        if common.any():
+            pairs[common] = self._pair_table(self._common)[gs[common]]
+        if not common.all():
+            pairs[~common] = free_gram(self.lam[gs[~common]], np.ones((int((~common).sum()), 1, 2 * m)), tau[~common])
+        val = np.zeros((N,) + sel.shape[1:] + (2, 6))
+        val[sel] = profile_moments(self.lam[gs], R, z0, self._modal_forcing(gs, rate[sel]), tau, poly, pairs)
+        return val.sum(axis=1)
+
+    def _pair_table(self, common: float) -> np.ndarray:
+        """int_0^tau e^((conj lam_i + lam_j) t) dt (kf, 2m, 2m) for pieces of the common length at
+        every dynamics grid point."""
+        def make():
+            kf, n = self.lam.shape
+            return free_gram(self.lam, np.ones((kf, 1, n)), np.full(kf, common))
+        return self._memoised(("pairs", common), make)
 
     def _modal_forcing(self, g: np.ndarray, rate: np.ndarray) -> np.ndarray:
         """The modal forcing's coefficients beta (M, P, 2m), z' = lambda z + sum_p beta_p t^p, of

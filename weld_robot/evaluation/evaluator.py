@@ -48,9 +48,9 @@ class EvaluatorSettings:
     drive_step: float = 0.04     # s: the drives (energy, Eq 58's constraints) are evaluated at most this far
                                  # apart, 16 times in each of the law's pieces at least and at its breakpoints,
                                  # not at the structure's pieces (0: at the pieces; see rigid.drive_samples)
-    ringing: bool = True         # the structure integrates the cruise and residual RMS exactly over its
-                                 # pieces (False: the trapezoid of the samples; a batch at 80 ms pieces
-                                 # runs about 1.8x as fast, for a problem that scores neither)
+    ringing: bool = True         # the structure integrates the cruise and residual RMS and Eq 57 exactly
+                                 # over its pieces (False: the trapezoid of the samples; a batch at 80 ms
+                                 # pieces runs about 1.8x as fast, for a problem that scores none of them)
 
     @property
     def piece(self) -> float:
@@ -58,9 +58,10 @@ class EvaluatorSettings:
         return self.flex_step / self.samples
 
     def describe(self) -> str:
-        """One phrase: the pieces, the Drake step and the stepped coordinates."""
+        """One phrase: the pieces, the Drake step, the stepped coordinates and the integrals."""
         return (f"{self.piece * 1e3:g} ms pieces ({self.samples} to a {self.flex_step * 1e3:g} ms step), "
-                f"{self.stepped or 'the default'} Ritz coordinates stepped")
+                f"{self.stepped or 'the default'} Ritz coordinates stepped, "
+                + ("RMS integrated exactly over the pieces" if self.ringing else "RMS from the samples"))
 
 
 class CandidateEvaluator:

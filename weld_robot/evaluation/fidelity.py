@@ -14,10 +14,11 @@ f_1), f_1 its highest value along the path): the loggers sample at the step, and
 sampling would alias the mode in what is read from the samples (Eq 57, the peaks, the settling
 time), whatever the objectives at the corners said.  (Paper's task: f_1 is 5.2-6.1 Hz along the
 arc, so at most 81.8 ms.)  The cruise and residual RMS do not read the samples: the structure
-integrates them exactly over its pieces (:mod:`weld_robot.along_path.stepping`), so what the
-guard measures on them is the structure's change along the path within a piece, beyond the
-first order the pieces carry.  The energy and Eq 58 do not read the samples either (the drives are
-sampled densely: ``EvaluatorSettings.drive_step``); Eq 57, the peaks and the settling time do.
+integrates them exactly over its pieces (:mod:`weld_robot.along_path.stepping`), and Eq 57 too
+where the samples would not give it (``ringing``), so what the guard measures on them is the
+structure's change along the path within a piece, beyond the first order the pieces carry.  The
+energy and Eq 58 do not read the samples either (the drives are sampled densely:
+``EvaluatorSettings.drive_step``); the peaks and the settling time do.
 """
 from __future__ import annotations
 
@@ -74,7 +75,11 @@ def choose_settings(ev: CandidateEvaluator, laws: list, keys=tuple(objective_nam
     (halving it changes no objective by more than ``tol``), and the fewest ``stepped`` Ritz
     coordinates that the reduced-versus-default check accepts with it (else the default: those up
     to :data:`weld_robot.along_path.stepping.STEPPED_CUTOFF_HZ`).  Pieces above
-    :func:`nyquist_step` are not tried.  Returns the settings and what was measured."""
+    :func:`nyquist_step` are not tried.  The halving is measured with the exact integrals over
+    the pieces (``ringing``, unless ``ev``'s settings turn them off); for Eq 57 alone they are then
+    turned off if Eq 57 from the samples is within ``tol`` of them at the chosen pieces (the
+    paper's regime; not the fast one, where 80 ms samples miss it by 2-3 %).  Returns the
+    settings and what was measured."""
     base = dc.replace(ev.settings, stepped=None)
     piece = start
     while piece > nyquist_step(ev):
@@ -97,6 +102,14 @@ def choose_settings(ev: CandidateEvaluator, laws: list, keys=tuple(objective_nam
         if change <= tol:
             chosen = dc.replace(chosen, stepped=m)
             break
+    if "Ob3_mm" in keys and not any(k in VANISHING for k in keys) and chosen.ringing:
+        # Eq 57 from the samples where they give it within tol of its exact integrals at the
+        # chosen pieces: the integrals cost (the paper's full run 8.0 s without, 11.2 s with them)
+        sampled = dc.replace(chosen, ringing=False)
+        change = worst_change(ev.with_settings(sampled), ev.with_settings(chosen), laws, ("Ob3_mm",))
+        measured["Eq 57 from the samples against its exact integrals"] = change
+        if change <= tol:
+            chosen = sampled
     return chosen, measured
 
 

@@ -17,7 +17,9 @@
   norm of eps's translation, mm: its deviation from the final static deflection) and the
   settling time.
 
-Integrals are trapezoidal over the record's samples; the energy and Eq 58 over its drives' dense
+Integrals are trapezoidal over the record's samples, except where the fast diagram integrates
+them exactly over its pieces: Eq 57 from ``motion_moments``, the cruise and residual RMS from
+``ringing`` (with ``EvaluatorSettings.ringing``); the energy and Eq 58 over its drives' dense
 samples when it has them (:class:`weld_robot.evaluation.record.DriveSamples`: every 40 ms, 16 times a piece and at
 the law's breakpoints, whatever the structure's pieces), else over its samples.
 """
@@ -72,6 +74,13 @@ def eq57_rms(eps: np.ndarray, t: np.ndarray, duration: float) -> np.ndarray:
     return np.sqrt(np.trapezoid((eps - np.trapezoid(eps, t, axis=0) / duration) ** 2, t, axis=0) / duration)
 
 
+def exact_eq57_rms(moments: np.ndarray, duration: float) -> np.ndarray:
+    """Eq 57's sqrt(1/T int_0^T (e - mean e)^2 dt) per component (6,) from the moments (2, 6)
+    [int e dt, int e^2 dt] over [0, T] (units of e)."""
+    mean = moments[0] / duration
+    return np.sqrt(np.maximum(moments[1] / duration - mean * mean, 0.0))
+
+
 def score(record: CandidateRecord, limits: JointLimits, correction: np.ndarray | None = None,
           dynamic: np.ndarray | None = None) -> Metrics:
     """Objectives, constraints, vibration metrics and the torch path error of a candidate's
@@ -84,7 +93,7 @@ def score(record: CandidateRecord, limits: JointLimits, correction: np.ndarray |
     td = t[during]
     eps = record.torch_vibration * UNIT
     total = record.torch_total * UNIT
-    rms = eq57_rms(eps[during], td, T)
+    rms = eq57_rms(eps[during], td, T) if record.motion_moments is None else exact_eq57_rms(record.motion_moments, T) * UNIT
     rms_total = eq57_rms(total[during], td, T)
     # the drives: densely sampled where the record has them, else its own samples
     drives = record.drives if record.drives is not None else record.drives_of(during)

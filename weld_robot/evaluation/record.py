@@ -44,7 +44,10 @@ class CandidateRecord:
     diagram's pieces (the windows of :meth:`LawBatch.ringing_windows`); None where the diagram
     does not integrate them (the reference diagram: the metrics then integrate the samples).
     ``drives``: the drives sampled densely over the motion (:class:`DriveSamples`), None where the
-    record's own samples are dense (the reference diagram's).
+    record's own samples are dense (the reference diagram's).  ``motion_moments`` (2, 6): [int e
+    dt, int e^2 dt] over the motion [0, T] per torch component, e = torch_vibration (m s, m^2 s;
+    rad s, rad^2 s), integrated exactly over the fast diagram's pieces; None where the diagram
+    does not (Eq 57 then integrates the samples).
     """
     t: np.ndarray
     s: np.ndarray
@@ -63,6 +66,7 @@ class CandidateRecord:
     end: float | None = None
     ringing: tuple[float, float] | None = None
     drives: DriveSamples | None = None
+    motion_moments: np.ndarray | None = None
 
     def drives_of(self, keep: np.ndarray) -> DriveSamples:
         """The record's own samples of the drives where ``keep`` (m,) holds."""
@@ -94,7 +98,7 @@ def records_from_logs(t: np.ndarray, logs: dict[str, np.ndarray], laws: list, t_
         samples = 1
     per = {name: logs[name].reshape(len(t), count, samples, -1).transpose(1, 0, 2, 3).reshape(count, len(t) * samples, -1)
            for name in QUANTITIES}
-    ringing = logs["ringing_integrals"][-1].reshape(count, 2) if "ringing_integrals" in logs else None
+    ringing = logs["ringing_integrals"][-1].reshape(count, -1) if "ringing_integrals" in logs else None
     out = []
     for c, (law, t_end) in enumerate(zip(laws, t_ends)):
         tc = times[c]
@@ -105,5 +109,6 @@ def records_from_logs(t: np.ndarray, logs: dict[str, np.ndarray], laws: list, t_
                   for name in QUANTITIES}
         out.append(CandidateRecord(t=np.maximum(tc[keep], 0.0), duration=float(law.duration), cruise=law.cruise(),
                                    end=float(t_end), **fields,
-                                   ringing=None if ringing is None else (float(ringing[c, 0]), float(ringing[c, 1]))))
+                                   ringing=None if ringing is None else (float(ringing[c, 0]), float(ringing[c, 1])),
+                                   motion_moments=None if ringing is None else ringing[c, 2:].reshape(2, 6)))
     return out

@@ -150,10 +150,9 @@ def prepare_problems(scenario: str | Path | Scenario = PAPER_TASK, *, laws=("dou
         ev = CandidateEvaluator(s, sim, EvaluatorSettings(log_every=1), hold=hold).compensated(
             compensate, plan_stiffness_scale)
         corners = [law for name in laws for law in corner_laws(ev, *bounds[name], name)]
+        # (the exact integrals over the pieces stay on unless Eq 57 alone is scored and its
+        # samples give it: choose_settings)
         settings, measured = choose_settings(ev, corners, keys=tuple(objective_names(vibration)))
-        # the exact ringing integrals only where an objective reads them (bench_evaluation: the
-        # paper's full run 11.2 s with them, where Eq 57 is scored)
-        settings = dc.replace(settings, ringing=vibration != "eq57")
         guard = {"measured_worst_change": measured, "nyquist_step_s": nyquist_step(ev)}
         if log is not None:
             log(f"fast diagram: {settings.describe()}; the guard measured " + ", ".join(f"{k}: {v:.2%}" for k, v in measured.items())

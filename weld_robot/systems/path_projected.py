@@ -55,13 +55,17 @@ class PathProjectedRobot(LeafSystem):
         output.SetFromVector(self.tables.motion_array(s, sd, sdd).transpose(1, 0, 2).ravel())
 
 
+RINGING = 14     # ringing integrals per candidate: cruise, residual, Eq 57's moments (2 x 6)
+
+
 class ReducedFlexibleStructure(LeafSystem):
     """The KED structure on the tabulated Ritz basis for N candidates, stepped together every
     ``tables.step`` s (from t = step; at initialisation every candidate rests in static
     equilibrium at its path state), exactly through each law's breakpoints
     (:meth:`FlexTables.advance`); it integrates each candidate's ringing exactly over its weld
-    window and over the ``hold`` s after its stop (:meth:`LawBatch.ringing_windows`; ``hold``
-    None: it does not, and ``ringing_integrals`` stays zero).
+    window and over the ``hold`` s after its stop (:meth:`LawBatch.ringing_windows`), and the
+    moments of the torch's motion-induced deviation over its motion [0, T] that Eq 57 takes
+    (``hold`` None: it does not, and ``ringing_integrals`` stays zero).
 
     Input ports:
         path_samples (4 N S,): [t; s; sdot; sddot] at the step's S sample instants.
@@ -73,11 +77,13 @@ class ReducedFlexibleStructure(LeafSystem):
             response of the torch to the motion's load (the part of torch_vibration that follows
             the load without ringing).
         elastic_coordinates (r N,): the motion-induced Ritz coordinates y now; U = basis @ y.
-        ringing_integrals (2 N,): per candidate [int |o|^2 dt over the weld window, int |o|^2 dt
-            over the hold] (m^2 s) so far, o the torch's oscillatory deviation (translation).
+        ringing_integrals (RINGING N,): per candidate [int |o|^2 dt over the weld window,
+            int |o|^2 dt over the hold] (m^2 s), o the torch's oscillatory deviation
+            (translation), then [int e_a dt (6), int e_a^2 dt (6)] over [0, T] (m s or rad s,
+            m^2 s or rad^2 s), e = torch_vibration, so far (:meth:`FlexTables.advance`).
     Discrete state: each candidate's (3r,) of :class:`FlexTables` ([d; v; y_s]) at the last
     update, y at that step's samples (N S r,), the time of that update (1,), and the ringing
-    integrals then (2 N,).
+    integrals then (RINGING N,).
 
     The outputs are the structure over the step that ends at the current time: at t_k before the
     update, the step the update will commit, computed once in a declared cache entry that the
@@ -96,7 +102,7 @@ class ReducedFlexibleStructure(LeafSystem):
         self._x = self.DeclareDiscreteState(3 * r * count)
         self._d = self.DeclareDiscreteState(r * count * samples)
         self._t = self.DeclareDiscreteState(1)
-        self._ring = self.DeclareDiscreteState(2 * count)
+        self._ring = self.DeclareDiscreteState(RINGING * count)
         self.DeclareInitializationDiscreteUpdateEvent(self.Initialize)
         self.DeclarePeriodicDiscreteUpdateEvent(tables.step, tables.step, self.Update)
         self._step = self.DeclareCacheEntry(
@@ -107,7 +113,7 @@ class ReducedFlexibleStructure(LeafSystem):
                                      prerequisites_of_calc=ticket)
         self.DeclareVectorOutputPort("elastic_coordinates", r * count, self.CalcElasticCoordinates,
                                      prerequisites_of_calc=ticket)
-        self.DeclareVectorOutputPort("ringing_integrals", 2 * count, self.CalcRingingIntegrals,
+        self.DeclareVectorOutputPort("ringing_integrals", RINGING * count, self.CalcRingingIntegrals,
                                      prerequisites_of_calc=ticket)
 
     def _samples(self, context) -> np.ndarray:
@@ -121,7 +127,7 @@ class ReducedFlexibleStructure(LeafSystem):
         y = np.repeat(self.tables.coordinates(x)[:, None, :], self.samples, axis=1)
         discrete_state.get_mutable_vector(self._d).SetFromVector(y.ravel())
         discrete_state.get_mutable_vector(self._t).SetFromVector([context.get_time()])
-        discrete_state.get_mutable_vector(self._ring).SetFromVector(np.zeros(2 * self.count))
+        discrete_state.get_mutable_vector(self._ring).SetFromVector(np.zeros(RINGING * self.count))
 
     def CalcStep(self, context, value) -> None:
         """(state now (N, 3r), y at the samples (N, S, r), path samples (4, N, S), ringing
@@ -136,8 +142,10 @@ class ReducedFlexibleStructure(LeafSystem):
             return
         t_last = context.get_discrete_state(self._t).get_value()[0]
         laws = self._laws.Eval(context)
-        windows = None if self.hold is None else laws.ringing_windows(self.hold)
-        x_new, y, add = self.tables.advance(x, t_last, context.get_time(), laws, path[0], windows)
+        windows = profile = None
+        if self.hold is not None:
+            windows, profile = laws.ringing_windows(self.hold), np.stack([np.zeros_like(laws.t1), laws.t1], axis=1)
+        x_new, y, add = self.tables.advance(x, t_last, context.get_time(), laws, path[0], windows, profile)
         value.set_value((x_new, y, path, ring + add.ravel() if windows is not None else ring.copy()))
 
     def CalcTorch(self, context, output: BasicVector) -> None:
