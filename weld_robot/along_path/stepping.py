@@ -51,7 +51,7 @@ beyond sigma's linear term, and the ringing integral's (taken at the frozen syst
 piece's end states).  Against an ODE solver for a mode stiffening 40 % along the path, at 80 ms
 pieces: 1.8e-5 of the peak (tests/along_path/test_stepping.py).  Against 1 ms pieces of the whole
 model, 12 random candidates, 8 coordinates stepped at 80 ms: the paper's regime cruise RMS
-0.021 %, residual 0.005 %; the fast regime 0.25 % and 0.05 % (benchmarks/bench_evaluation.py
+0.021 %, residual 0.005 %; the fast regime 0.25 % and 0.05 % (benchmarks/bench_stepping.py
 measures 100).  The step guard keeps measuring it (:mod:`weld_robot.evaluation.fidelity`).
 (Blending the two neighbouring grid points' solutions instead, which interpolates the transition
 maps, is smooth but projects coordinates that relax within a piece onto two different slow
@@ -373,18 +373,15 @@ class FlexTables:
         # the pieces' first-order correction for A varying within them (:meth:`_variation`)
         A = ((self.W * self.lam[:, None, :]) @ self.Winv).real
         object.__setattr__(self, "_A1", self.Winv @ np.gradient(A, self.dynamics_s, axis=0) @ self.W)
-        # the torch's translation per unit modal coordinate at the frozen systems' points, and its
-        # slope along the path: o = T(s) d, the oscillatory deviation the ringing integrals
-        # measure, T = T_f + T'_f (s_mid - s_f) at a piece's middle (kf, 2, 3, 2m)
-        T = smooth(self.s, self.torch[:, :3], self.dynamics_s)
+        # the torch per unit modal coordinate at the frozen systems' points, and its slope along
+        # the path, T = T_f + T'_f (s_mid - s_f) at a piece's middle (kf, 2, 6, 2m): o = T d, the
+        # oscillatory deviation the ringing integrals measure (its translation, ``_R``), and with
+        # the quasi-static map Q (u -> torch) and its slope (kf, 2, 6, 3) the motion-induced
+        # deviation T d + Q u that Eq 57 integrates (:meth:`FlexTables._profile`)
+        T = smooth(self.s, self.torch, self.dynamics_s)
         T = np.stack([T, np.gradient(T, self.dynamics_s, axis=0)], axis=1)
-        object.__setattr__(self, "_R", T @ self.W[:, None, :m, :])
-        # the same for all six torch components, and the quasi-static map Q (u -> torch) with its
-        # slope: the torch's motion-induced deviation T d + Q u that Eq 57 integrates
-        # (:meth:`FlexTables._profile`; (kf, 2, 6, 2m) and (kf, 2, 6, 3))
-        T6 = smooth(self.s, self.torch, self.dynamics_s)
-        T6 = np.stack([T6, np.gradient(T6, self.dynamics_s, axis=0)], axis=1)
-        object.__setattr__(self, "_R6", T6 @ self.W[:, None, :m, :])
+        object.__setattr__(self, "_R6", T @ self.W[:, None, :m, :])
+        object.__setattr__(self, "_R", self._R6[:, :, :3])
         Q6 = smooth(self.s, self.quasi_static, self.dynamics_s)
         object.__setattr__(self, "_Q6", np.stack([Q6, np.gradient(Q6, self.dynamics_s, axis=0)], axis=1))
         # the static map and the torch as segments' start values and changes (one product each)
@@ -485,8 +482,10 @@ class FlexTables:
         # from tables for the pieces of the common length (the samples' spacing), computed for
         # the others (those that end at a breakpoint)
         sd_taylor = polynomial_derivative(taylor)
-        sigma = np.stack([s_mid - sf, polynomial_value(sd_taylor, 0.5 * tau),   # s - s_f about the middle (N, E, R)
-                          0.5 * polynomial_value(polynomial_derivative(sd_taylor), 0.5 * tau)][:VARIATION_ORDER], axis=-1)
+        terms = [s_mid - sf, polynomial_value(sd_taylor, 0.5 * tau)]      # s - s_f about the middle (N, E, R)
+        if VARIATION_ORDER > 2:
+            terms.append(0.5 * polynomial_value(polynomial_derivative(sd_taylor), 0.5 * tau))
+        sigma = np.stack(terms[:VARIATION_ORDER], axis=-1)
         common = (t_end - t_start) / S
         Phi, c = np.empty((N, E, 2 * m, 2 * m)), np.empty((N, E, 2 * m))
         if abs(common * S - self.step) <= 1e-9 * self.step:            # a full step: tables for its pieces
@@ -541,11 +540,8 @@ class FlexTables:
         if not sel.any():
             return out
         m = self.r
-        start = np.concatenate([state[None, :, :2 * m], xs[:-1]], axis=0).transpose(1, 0, 2)   # (N, E, 2m)
-        start = start[sel]
-        start[:, :m] += jump[sel]
         gs = g[sel]
-        z0 = (self.Winv[gs] @ start[:, :, None])[:, :, 0]
+        z0 = self._modal_starts(state, xs, jump, gs, sel)
         delta = offset[sel]
         R = self._R[gs]                                                  # (M, 2, 3, 2m): T_f, T'_f
         R = R[:, 0] + R[:, 1] * delta[:, None, None]                     # T at the piece's middle
@@ -561,6 +557,15 @@ class FlexTables:
         val[sel] = ringing_integral(self.lam[gs], R, z0, self._modal_forcing(gs, rate[sel]), tau, gram)
         return np.einsum("ne,new->nw", val, inside)
 
+    def _modal_starts(self, state, xs, jump, gs, sel) -> np.ndarray:
+        """The modal state z0 (M, 2m) at the start of the pieces ``sel`` (N, E) (after their jump),
+        frozen at grid points gs (M,), from the state before the step (N, 3m) and after each
+        piece xs (E, N, 2m)."""
+        m = self.r
+        start = np.concatenate([state[None, :, :2 * m], xs[:-1]], axis=0).transpose(1, 0, 2)[sel]   # (M, 2m)
+        start[:, :m] += jump[sel]
+        return (self.Winv[gs] @ start[:, :, None])[:, :, 0]
+
     def _profile(self, state, xs, jump, a, b, g, offset, rate, inp, window, hit) -> np.ndarray:
         """[int e_a dt, int e_a^2 dt] (N, 2, 6) over the pieces [a, b] (N, E) inside each
         candidate's ``window`` (N, 2) s, e = T d + Q u (:meth:`advance`), from the state at each
@@ -573,10 +578,8 @@ class FlexTables:
         if not sel.any():
             return out
         m = self.r
-        start = np.concatenate([state[None, :, :2 * m], xs[:-1]], axis=0).transpose(1, 0, 2)[sel]
-        start[:, :m] += jump[sel]
         gs, delta = g[sel], offset[sel][:, None, None]
-        z0 = (self.Winv[gs] @ start[:, :, None])[:, :, 0]
+        z0 = self._modal_starts(state, xs, jump, gs, sel)
         R = self._R6[gs, 0] + self._R6[gs, 1] * delta                   # T at the piece's middle (M, 6, 2m)
         Q = self._Q6[gs, 0] + self._Q6[gs, 1] * delta                   # Q there (M, 6, 3)
         poly = np.swapaxes(Q @ inp[sel][:, :3], 1, 2)                   # Q u(t) (M, L, 6)
@@ -615,14 +618,14 @@ class FlexTables:
         lag = self._lag_variation(g, tau, particular_solution(self.lam[g], beta)[..., None], sigma, V)
         return Phi + V, c + lag[..., 0]
 
-    def _frozen(self, g: np.ndarray, tau: np.ndarray, beta: np.ndarray, free: bool = True):
+    def _frozen(self, g: np.ndarray, tau: np.ndarray, beta: np.ndarray):
         """The frozen systems' maps of pieces (M,) with modal forcing beta (M, P, 2m): Phi =
-        W e^(lambda tau) W^-1 (M, 2m, 2m; None unless ``free``) and c = W sum_p p! tau^(p+1)
-        phi_(p+1)(lambda tau) beta_p (M, 2m)."""
+        W e^(lambda tau) W^-1 (M, 2m, 2m) and c = W sum_p p! tau^(p+1) phi_(p+1)(lambda tau)
+        beta_p (M, 2m)."""
         P = beta.shape[1]
         phi = phi_functions(self.lam[g] * tau[:, None], P)              # (P + 1, M, 2m)
         W = self.W[g]
-        Phi = ((W * phi[0][:, None, :]) @ self.Winv[g]).real if free else None
+        Phi = ((W * phi[0][:, None, :]) @ self.Winv[g]).real
         scale = np.stack([math.factorial(p) * tau ** (p + 1) for p in range(P)], axis=1)   # (M, P)
         kick = (beta * scale[..., None] * np.moveaxis(phi[1:], 0, 1)).sum(axis=1)          # (M, 2m)
         return Phi, (W @ kick[..., None])[..., 0].real
@@ -732,9 +735,8 @@ class FlexTables:
         point, split by powers of the torch map's offset delta: T = T_f + delta T'_f gives
         R^H R = R_0^H R_0 + delta (R_0^H R_1 + R_1^H R_0) + delta^2 R_1^H R_1."""
         def make():
-            tau = np.full(len(self.lam), common)
             R0, R1 = self._R[:, 0], self._R[:, 1]
-            E = free_gram(self.lam, np.ones((len(self.lam), 1, 2 * self.r)), tau)   # the exponential integrals
+            E = self._pair_table(common)                                  # the exponential integrals
             H = lambda A, B: np.swapaxes(A.conj(), 1, 2) @ B
             return np.stack([H(R0, R0) * E, (H(R0, R1) + H(R1, R0)) * E, H(R1, R1) * E])
         return self._memoised(("gram", common), make)
