@@ -12,9 +12,13 @@ per-candidate relative error beside it.  Prints, last:
     stepping error at the optimiser's step, 100 candidates, paper and fast regimes: Ob3 X %, cruise Y %, residual Z %
     full 50x50 run with --compensate static: N s against M s uncompensated (xR)   (with --compensation-cost,
     full 50x50 run with --compensate dynamic: N s against M s uncompensated (xR)    measured in one run)
-    compare_laws fast regime 50x50: N s            (with --compare-laws)
+    compare_laws fast regime 50x50: N s (xR the paper's full 50x50 run, M s, around it)   (with --compare-laws)
 
-Usage: python benchmarks/bench_stepping.py [--candidates 100] [--compensation-cost] [--compare-laws] [--workers 2]
+The machines these run on are shared, and the same job's seconds vary by up to 1.8x from hour to
+hour: the ratio to the paper's full run, timed just before and just after, is what compares
+between sessions.  ``--no-errors`` skips the stepping errors (about 5 minutes).
+
+Usage: python benchmarks/bench_stepping.py [--candidates 100] [--compensation-cost] [--compare-laws] [--no-errors] [--workers 2]
 """
 from __future__ import annotations
 
@@ -65,6 +69,16 @@ def stepping_errors(regime: str, count: int, seed: int = 0) -> dict[str, tuple[f
     return out
 
 
+def paper_run_seconds(workers: int) -> float:
+    """Seconds of the paper's full 50 x 50 run (problem prepared beforehand, as bench_evaluation's)."""
+    from weld_robot.optimisation.run import RunSettings, run_optimisation
+    problem = prepare_problem()
+    with tempfile.TemporaryDirectory() as d:
+        t = time.perf_counter()
+        run_optimisation(RunSettings(problem, pop=50, gen=50, seed=1, workers=workers), d, log=lambda s: None)
+        return time.perf_counter() - t
+
+
 def compare_laws_seconds(workers: int) -> float:
     """Seconds of compare_laws' fast regime at population 50, 50 generations."""
     from weld_robot.optimisation.compare_laws import CompareSettings, compare_laws
@@ -99,21 +113,27 @@ def main() -> None:
     ap.add_argument("--compare-laws", action="store_true")
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--compensation-cost", action="store_true")
+    ap.add_argument("--no-errors", action="store_true", help="skip the stepping errors")
     args = ap.parse_args()
     print(f"machine: {machine()}")
-    worst: dict[str, float] = {}
-    for regime in REGIMES:
-        for vib, (own, scaled) in stepping_errors(regime, args.candidates).items():
-            worst[vib] = max(worst.get(vib, 0.0), own if vib == "eq57" else scaled)
-    print(f"stepping error at the optimiser's step, {args.candidates} candidates, paper and fast regimes: "
-          f"Ob3 {worst['eq57']:.2%}, cruise {worst['cruise']:.2%}, residual {worst['residual']:.2%}")
+    if not args.no_errors:
+        worst: dict[str, float] = {}
+        for regime in REGIMES:
+            for vib, (own, scaled) in stepping_errors(regime, args.candidates).items():
+                worst[vib] = max(worst.get(vib, 0.0), own if vib == "eq57" else scaled)
+        print(f"stepping error at the optimiser's step, {args.candidates} candidates, paper and fast regimes: "
+              f"Ob3 {worst['eq57']:.2%}, cruise {worst['cruise']:.2%}, residual {worst['residual']:.2%}")
     if args.compensation_cost:
         cost = compensation_cost(args.workers)
         for mode in ("static", "dynamic"):
             print(f"full 50x50 run with --compensate {mode}: {cost[mode]:.1f} s against {cost['none']:.1f} s "
                   f"uncompensated (x{cost[mode] / cost['none']:.2f})")
     if args.compare_laws:
-        print(f"compare_laws fast regime 50x50: {compare_laws_seconds(args.workers):.0f} s")
+        before = paper_run_seconds(args.workers)
+        seconds = compare_laws_seconds(args.workers)
+        paper = 0.5 * (before + paper_run_seconds(args.workers))
+        print(f"compare_laws fast regime 50x50: {seconds:.0f} s (x{seconds / paper:.1f} the paper's full 50x50 run, "
+              f"{paper:.1f} s, around it)")
 
 
 if __name__ == "__main__":

@@ -23,8 +23,10 @@ def test_halving_the_step_changes_every_objective_by_less_than_1_percent(evaluat
 def test_fast_diagrams_match_the_reference_diagram(evaluator):
     """The experiments' and the optimiser's diagrams against the full one (CLIK, plant, 132-DOF
     structure re-assembled every step, Newmark 0.5 ms), at schemes B and A.  The experiments'
-    diagram holds the tolerances README.md states (energy 1e-4, Eq 57 0.5 %, residual 15 %, peak
-    motor torque 1e-3); the optimiser's, the guard's 1 % on the objectives."""
+    diagram holds energy to 1e-4, Eq 57 to 0.5 %, the residual to 15 % and the peak motor torques
+    to 1e-3; the optimiser's, the guard's 1 % on the objectives.  Not the cruise: at these
+    corners it is nanometres, and the reference's is its own time discretisation's (docs/results.md,
+    "One servo"); the next test holds it where the arm rings."""
     from conftest import QUICK
     ev, opt = evaluator, evaluator.with_settings(QUICK)
     for x in CORNERS[:2]:
@@ -38,6 +40,29 @@ def test_fast_diagrams_match_the_reference_diagram(evaluator):
         np.testing.assert_allclose(fast.peak_motor_torque_Nm, ref.peak_motor_torque_Nm, rtol=1e-3)
         assert quick.Ob2_J == pytest.approx(ref.Ob2_J, rel=0.01)
         assert quick.Ob3_mm == pytest.approx(ref.Ob3_mm, rel=0.01)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("x", [(0.18, 0.8, 8.0), (0.1, 0.5, 5.0)])
+def test_fast_regime_ringing_matches_the_reference_diagram(evaluator, x):
+    """Where the arm rings (compare_laws' fast regime: cruise 73-217 um RMS, residual 44-273 um),
+    the cruise, the residual and Eq 57 of the experiments' diagram and of the setting the step
+    guard chooses for compare_laws' cruise objective (80 ms pieces, 8 coordinates stepped, the
+    RMS integrated over the pieces) are the full reference diagram's within the guard's 1 %
+    (measured 0.04-0.58 %), energy within 1e-4."""
+    from weld_robot.optimisation.compare_laws import FAST
+    from weld_robot.optimisation.config import prepare_problem
+    settings = prepare_problem(vibration="cruise", lower=FAST[0], upper=FAST[1]).settings
+    assert settings.ringing and settings.piece == pytest.approx(0.08)
+    law = evaluator.law("double_s", *x)
+    ref, _ = evaluator.evaluate(law, reference=True)
+    assert ref.cruise_vibration_rms_mm > 0.05 and ref.residual_rms_mm > 0.04      # the arm rings
+    (fast, _), = evaluator.evaluate_batch([law])
+    (opt, _), = evaluator.with_settings(settings).evaluate_batch([law])
+    for m in (fast, opt):
+        assert m.Ob2_J == pytest.approx(ref.Ob2_J, rel=1e-4)
+        for key in ("Ob3_mm", "cruise_vibration_rms_mm", "residual_rms_mm"):
+            assert getattr(m, key) == pytest.approx(getattr(ref, key), rel=0.01), key
 
 
 def test_the_guard_chooses_the_optimisers_settings_for_the_papers_problem():
@@ -86,7 +111,7 @@ def test_the_optimisers_settings_hold_the_ringing_to_one_millisecond_pieces(regi
     """At the settings the step guard chooses for each regime's weld-quality objective, six random
     candidates' cruise or residual vibration is that of 1 ms pieces (every default coordinate
     stepped) within 1 % of the largest value among them (the guard's scale for a metric a law can
-    drive to zero; benchmarks/bench_stepping.py measures 100 candidates: 0.52 % worst)."""
+    drive to zero; benchmarks/bench_stepping.py measures 100 candidates: 0.45 % worst)."""
     import dataclasses as dc
     from weld_robot.evaluation.fidelity import piece_settings
     from weld_robot.optimisation.compare_laws import FAST

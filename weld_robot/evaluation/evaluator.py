@@ -51,6 +51,9 @@ class EvaluatorSettings:
     ringing: bool = True         # the structure integrates the cruise and residual RMS and Eq 57 exactly
                                  # over its pieces (False: the trapezoid of the samples; a batch at 80 ms
                                  # pieces runs about 1.8x as fast, for a problem that scores none of them)
+    eq57_integrals: bool = True  # with ringing, Eq 57's too (False: Eq 57 from the samples; they are about
+                                 # 30 % of a fast-regime batch at 80 ms pieces: for scoring a problem whose
+                                 # objectives leave Eq 57 out, ProblemConfig.scoring_settings)
 
     @property
     def piece(self) -> float:
@@ -61,7 +64,8 @@ class EvaluatorSettings:
         """One phrase: the pieces, the Drake step, the stepped coordinates and the integrals."""
         return (f"{self.piece * 1e3:g} ms pieces ({self.samples} to a {self.flex_step * 1e3:g} ms step), "
                 f"{self.stepped or 'the default'} Ritz coordinates stepped, "
-                + ("RMS integrated exactly over the pieces" if self.ringing else "RMS from the samples"))
+                + ("RMS from the samples" if not self.ringing else "RMS integrated exactly over the pieces"
+                   + ("" if self.eq57_integrals else ", Eq 57 from the samples")))
 
 
 class CandidateEvaluator:
@@ -269,7 +273,8 @@ class CandidateEvaluator:
         quantity as an output port, for a diagram that embeds it)."""
         return build_candidate_diagram(laws=laws, tables=self.tables, hold=self.hold,
                                        log_every=self.settings.log_every, samples=self.settings.samples,
-                                       export_ports=export_ports, ringing=self.settings.ringing)
+                                       export_ports=export_ports, ringing=self.settings.ringing,
+                                       moments=self.settings.eq57_integrals)
 
     def reference_diagram(self, law: PiecewiseProfile):
         return build_reference_diagram(law=law, dyn=self.dyn, path=self.path, q_start=self.q_start,

@@ -110,5 +110,6 @@ def records_from_logs(t: np.ndarray, logs: dict[str, np.ndarray], laws: list, t_
         out.append(CandidateRecord(t=np.maximum(tc[keep], 0.0), duration=float(law.duration), cruise=law.cruise(),
                                    end=float(t_end), **fields,
                                    ringing=None if ringing is None else (float(ringing[c, 0]), float(ringing[c, 1])),
-                                   motion_moments=None if ringing is None else ringing[c, 2:].reshape(2, 6)))
+                                   motion_moments=(None if ringing is None or np.isnan(ringing[c, 2:]).any()
+                                                   else ringing[c, 2:].reshape(2, 6))))
     return out

@@ -67,9 +67,21 @@ class ProblemConfig:
         """(lower, upper) of x."""
         return np.array(self.lower), np.array(self.upper)
 
-    def evaluator(self) -> CandidateEvaluator:
-        """An evaluator of this problem (its settings, hold and compensation); builds the path tables."""
-        ev = CandidateEvaluator(self.scenario, self.simulation, self.settings, hold=self.hold)
+    @property
+    def scoring_settings(self) -> EvaluatorSettings:
+        """The settings the optimiser's workers score rows with: ``settings``, without Eq 57's
+        exact integrals when no objective is Eq 57 (a worker returns the objectives, Eq 58's
+        constraints and the path error, none of which reads them; in compare_laws' fast regime
+        they are about 30 % of a batch).  The objectives are the same either way."""
+        if "Ob3_mm" in self.objectives or not self.settings.ringing:
+            return self.settings
+        return dc.replace(self.settings, eq57_integrals=False)
+
+    def evaluator(self, scoring: bool = False) -> CandidateEvaluator:
+        """An evaluator of this problem (its settings, or with ``scoring`` its
+        :attr:`scoring_settings`; its hold and compensation); builds the path tables."""
+        settings = self.scoring_settings if scoring else self.settings
+        ev = CandidateEvaluator(self.scenario, self.simulation, settings, hold=self.hold)
         start = None if self.correction is None else np.array(self.correction)
         return ev.compensated(self.compensate, self.plan_stiffness_scale, start=start)
 

@@ -33,19 +33,20 @@ _SCALED: dict = {}       # per process: the same and the band -> the scaled stru
 
 def _evaluator_key(problem: ProblemConfig) -> tuple:
     """What an evaluator of ``problem`` depends on: scenario, settings, hold and compensation."""
-    return (problem.scenario_sha256, problem.settings, problem.hold, problem.compensate, problem.plan_stiffness_scale)
+    return (problem.scenario_sha256, problem.scoring_settings, problem.hold, problem.compensate,
+            problem.plan_stiffness_scale)
 
 
 def worker_evaluator(problem: ProblemConfig) -> CandidateEvaluator:
     """The evaluator of this process for ``problem``, built once per scenario, setting, hold and
     compensation (no Drake object crosses a process boundary: each worker builds its own path
-    tables)."""
+    tables), on the problem's scoring settings (:attr:`ProblemConfig.scoring_settings`)."""
     key = _evaluator_key(problem)
     ev = _EVALUATORS.pop(key, None)
     if ev is None:
         if len(_EVALUATORS) >= _KEPT:           # a worker kept between runs: drop the least recently used
             _EVALUATORS.pop(next(iter(_EVALUATORS)))
-        ev = problem.evaluator()
+        ev = problem.evaluator(scoring=True)
     _EVALUATORS[key] = ev                       # most recently used last
     return ev
 

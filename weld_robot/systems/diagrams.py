@@ -101,7 +101,7 @@ def log_end_time(duration: float, hold: float, period: float) -> float:
 
 # -- the fast candidate diagram ------------------------------------------------------------------
 def build_candidate_diagram(*, laws: list, tables, hold: float, log_every: int = 2, samples: int = 1,
-                            export_ports: bool = True, ringing: bool = True) -> LoggedDiagram:
+                            export_ports: bool = True, ringing: bool = True, moments: bool = True) -> LoggedDiagram:
     """Wire N candidates (``laws``) over the path tables: ``path_timing`` (``samples`` instants of
     each step) -> ``path_projected_robot`` and ``flexible_structure`` (the reduced structure,
     stepped every ``tables.flex.step`` s, exactly through the laws' breakpoints), their outputs
@@ -110,7 +110,8 @@ def build_candidate_diagram(*, laws: list, tables, hold: float, log_every: int =
     are recorded every ``log_every`` steps (:class:`BlockRecorder`, each recording the samples of
     the step that ends there), and so are the structure's exact ringing integrals over each
     candidate's weld window and ``hold`` (``ringing``; without, the records have none and the
-    metrics integrate the samples).  Runs to the longest law plus ``hold``.  With ``export_ports``,
+    metrics integrate the samples), and with ``moments`` those of Eq 57 (without, Eq 57 comes
+    from the samples).  Runs to the longest law plus ``hold``.  With ``export_ports``,
     every logged quantity, ``elastic_coordinates`` and ``ringing_integrals``, is also an output port of the diagram (for
     a diagram that embeds it); without, the Demultiplexers are left out: their Build costs about
     3 ms per candidate of a batch (150 ms of 167 ms at 50), which batch evaluation does not need."""
@@ -124,7 +125,7 @@ def build_candidate_diagram(*, laws: list, tables, hold: float, log_every: int =
     path = add_sampled_path_timing(builder, laws, step, samples, split=export_ports)
     robot = builder.AddNamedSystem("path_projected_robot", PathProjectedRobot(tables.rigid, count, samples))
     flex = builder.AddNamedSystem("flexible_structure", ReducedFlexibleStructure(tables.flex, count, samples,
-                                                                                  hold if ringing else None))
+                                                                                  hold if ringing else None, moments))
     builder.Connect(path["path_samples"], robot.GetInputPort("path_samples"))
     builder.Connect(path["path_samples"], flex.GetInputPort("path_samples"))
     builder.Connect(path["laws"], flex.GetInputPort("laws"))

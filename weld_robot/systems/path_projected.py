@@ -65,7 +65,8 @@ class ReducedFlexibleStructure(LeafSystem):
     (:meth:`FlexTables.advance`); it integrates each candidate's ringing exactly over its weld
     window and over the ``hold`` s after its stop (:meth:`LawBatch.ringing_windows`), and the
     moments of the torch's motion-induced deviation over its motion [0, T] that Eq 57 takes
-    (``hold`` None: it does not, and ``ringing_integrals`` stays zero).
+    (``hold`` None: it does not, and ``ringing_integrals`` stays zero; ``moments`` False: not
+    the moments, and their columns are NaN).
 
     Input ports:
         path_samples (4 N S,): [t; s; sdot; sddot] at the step's S sample instants.
@@ -92,10 +93,12 @@ class ReducedFlexibleStructure(LeafSystem):
     come first; the loggers see the same step either way.)
     """
 
-    def __init__(self, tables: FlexTables, count: int = 1, samples: int = 1, hold: float | None = 0.0) -> None:
+    def __init__(self, tables: FlexTables, count: int = 1, samples: int = 1, hold: float | None = 0.0,
+                 moments: bool = True) -> None:
         super().__init__()
         self.tables, self.count, self.samples = tables, count, samples
         self.hold = None if hold is None else float(hold)
+        self.moments = bool(moments)
         r = tables.r
         self._path = self.DeclareVectorInputPort("path_samples", len(SAMPLED_PARTS) * count * samples)
         self._laws = self.DeclareAbstractInputPort("laws", AbstractValue.Make(None))
@@ -144,8 +147,12 @@ class ReducedFlexibleStructure(LeafSystem):
         laws = self._laws.Eval(context)
         windows = profile = None
         if self.hold is not None:
-            windows, profile = laws.ringing_windows(self.hold), np.stack([np.zeros_like(laws.t1), laws.t1], axis=1)
+            windows = laws.ringing_windows(self.hold)
+            if self.moments:
+                profile = np.stack([np.zeros_like(laws.t1), laws.t1], axis=1)
         x_new, y, add = self.tables.advance(x, t_last, context.get_time(), laws, path[0], windows, profile)
+        if windows is not None and profile is None:          # the moments' columns: not computed
+            add = np.concatenate([add, np.full((self.count, RINGING - add.shape[1]), np.nan)], axis=1)
         value.set_value((x_new, y, path, ring + add.ravel() if windows is not None else ring.copy()))
 
     def CalcTorch(self, context, output: BasicVector) -> None:
