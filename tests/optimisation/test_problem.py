@@ -40,3 +40,15 @@ def test_workers_score_an_eq57_problem_on_its_own_settings():
     assert prepare_problem(settings=QUICK).scoring_settings == QUICK
     fast = prepare_problem(lower=FAST[0], upper=FAST[1], settings=EXACT)
     assert fast.scoring_settings.eq57_integrals and fast.scoring_settings == fast.settings
+
+
+def test_a_problem_recorded_before_eq57_integrals_existed_is_the_same_problem():
+    """A checkpoint's record of the problem written before the setting existed (no such key) is
+    the same problem as one with the integrals on; one with them off differs, by name."""
+    from weld_robot.optimisation.config import same_problem
+    problem = prepare_problem(settings=EXACT)
+    now = problem.identity()
+    assert "eq57_integrals" not in now["settings"]        # what a record from before holds
+    off = problem.with_settings(dc.replace(EXACT, eq57_integrals=False)).identity()
+    assert off["settings"]["eq57_integrals"] is False
+    assert any("settings" in d for d in same_problem(now, off))

@@ -52,8 +52,8 @@ class EvaluatorSettings:
                                  # over its pieces (False: the trapezoid of the samples; a batch at 80 ms
                                  # pieces runs about 1.8x as fast, for a problem that scores none of them)
     eq57_integrals: bool = True  # with ringing, Eq 57's too (False: Eq 57 from the samples; they are about
-                                 # 30 % of a fast-regime batch at 80 ms pieces: for scoring a problem whose
-                                 # objectives leave Eq 57 out, ProblemConfig.scoring_settings)
+                                 # a quarter of a fast-regime batch at 80 ms pieces: for scoring a problem
+                                 # whose objectives leave Eq 57 out, ProblemConfig.scoring_settings)
 
     @property
     def piece(self) -> float:
@@ -305,7 +305,8 @@ class CandidateEvaluator:
             return out
         ld = self.fast_diagram(laws, export_ports=False)      # the loggers are all a batch needs
         t, logs = simulate(ld)
-        records = records_from_logs(t, logs, laws, [law.duration + self.hold for law in laws], self.settings.samples)
+        records = records_from_logs(t, logs, laws, [law.duration + self.hold for law in laws], self.settings.samples,
+                                    moments=self.settings.eq57_integrals)
         if self.settings.drive_step > 0:         # the drives densely, whatever the structure's pieces
             td, motion = drive_samples(self.tables.rigid, LawBatch(laws), self.settings.drive_step)
             records = [dc.replace(rec, drives=DriveSamples(td[c], *np.moveaxis(motion[c], 1, 0)))

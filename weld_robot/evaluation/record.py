@@ -78,18 +78,22 @@ class CandidateRecord:
         for name in QUANTITIES:
             if not np.all(np.isfinite(getattr(self, name))):
                 raise RuntimeError(f"simulation produced non-finite {name}")
+        if self.motion_moments is not None and not np.all(np.isfinite(self.motion_moments)):
+            raise RuntimeError("simulation produced non-finite motion_moments (Eq 57's integrals)")
         if self.drives is not None and not all(np.all(np.isfinite(getattr(self.drives, f.name)))
                                                for f in dc.fields(self.drives)):
             raise RuntimeError("the drives' dense samples have non-finite values")
 
 
 def records_from_logs(t: np.ndarray, logs: dict[str, np.ndarray], laws: list, t_ends: list[float],
-                      samples: int = 1) -> list[CandidateRecord]:
+                      samples: int = 1, moments: bool = True) -> list[CandidateRecord]:
     """Split a batch's logs (each (m, N S k), candidate by candidate, then sample by sample) into
     one record per candidate (its law: duration and constant-speed phase), each kept up to its own
     ``t_end`` (its motion plus the hold).  With a ``t`` log (the fast diagram's sample instants),
     the samples within each logged step become the record's time base: those before 0 (the
-    first step's, at rest) and repeated instants are dropped."""
+    first step's, at rest) and repeated instants are dropped.  With a ``ringing_integrals`` log,
+    each record carries its ringing integrals, and with ``moments`` (the diagram computed them)
+    Eq 57's moments."""
     count = len(laws)
     if "t" in logs:
         times = logs["t"].reshape(len(t), count, samples).transpose(1, 0, 2).reshape(count, -1)
@@ -110,6 +114,5 @@ def records_from_logs(t: np.ndarray, logs: dict[str, np.ndarray], laws: list, t_
         out.append(CandidateRecord(t=np.maximum(tc[keep], 0.0), duration=float(law.duration), cruise=law.cruise(),
                                    end=float(t_end), **fields,
                                    ringing=None if ringing is None else (float(ringing[c, 0]), float(ringing[c, 1])),
-                                   motion_moments=(None if ringing is None or np.isnan(ringing[c, 2:]).any()
-                                                   else ringing[c, 2:].reshape(2, 6))))
+                                   motion_moments=None if ringing is None or not moments else ringing[c, 2:].reshape(2, 6)))
     return out

@@ -70,9 +70,10 @@ class ProblemConfig:
     @property
     def scoring_settings(self) -> EvaluatorSettings:
         """The settings the optimiser's workers score rows with: ``settings``, without Eq 57's
-        exact integrals when no objective is Eq 57 (a worker returns the objectives, Eq 58's
-        constraints and the path error, none of which reads them; in compare_laws' fast regime
-        they are about 30 % of a batch).  The objectives are the same either way."""
+        exact integrals when no objective is Eq 57 (cruise, residual, path_error: a worker returns
+        the objectives, Eq 58's constraints and the path error, none of which reads them; in
+        compare_laws' fast regime they are about a quarter of a batch).  The objectives are the
+        same either way."""
         if "Ob3_mm" in self.objectives or not self.settings.ringing:
             return self.settings
         return dc.replace(self.settings, eq57_integrals=False)
@@ -88,10 +89,14 @@ class ProblemConfig:
     def identity(self) -> dict:
         """What makes two problems the same, as plain values: the scenario's digest (its file, its
         overrides and every file it names), the bounds, the law, the vibration objective, the
-        fidelity settings and the hold."""
+        fidelity settings and the hold.  ``eq57_integrals`` is recorded only when off: a record
+        without it (written before it existed) is the same problem as one with it on."""
+        settings = dc.asdict(self.settings)
+        if settings["eq57_integrals"]:
+            del settings["eq57_integrals"]
         return {"scenario": self.scenario.source, "scenario_sha256": self.scenario_sha256,
                 "lower": list(self.lower), "upper": list(self.upper), "law": self.law,
-                "vibration": self.vibration, "settings": dc.asdict(self.settings), "hold_s": self.hold,
+                "vibration": self.vibration, "settings": settings, "hold_s": self.hold,
                 "compensate": self.compensate, "plan_stiffness_scale": self.plan_stiffness_scale,
                 "uncertainty": self.uncertainty}
 

@@ -81,7 +81,8 @@ class ReducedFlexibleStructure(LeafSystem):
         ringing_integrals (RINGING N,): per candidate [int |o|^2 dt over the weld window,
             int |o|^2 dt over the hold] (m^2 s), o the torch's oscillatory deviation
             (translation), then [int e_a dt (6), int e_a^2 dt (6)] over [0, T] (m s or rad s,
-            m^2 s or rad^2 s), e = torch_vibration, so far (:meth:`FlexTables.advance`).
+            m^2 s or rad^2 s), e = torch_vibration, so far (:meth:`FlexTables.advance`); NaN
+            without ``moments``.
     Discrete state: each candidate's (3r,) of :class:`FlexTables` ([d; v; y_s]) at the last
     update, y at that step's samples (N S r,), the time of that update (1,), and the ringing
     integrals then (RINGING N,).
@@ -134,7 +135,7 @@ class ReducedFlexibleStructure(LeafSystem):
 
     def CalcStep(self, context, value) -> None:
         """(state now (N, 3r), y at the samples (N, S, r), path samples (4, N, S), ringing
-        integrals (2N,)): the state as committed at this instant, or the step to it."""
+        integrals (RINGING N,)): the state as committed at this instant, or the step to it."""
         r = self.tables.r
         x = context.get_discrete_state(self._x).get_value().reshape(self.count, 3 * r)
         ring = context.get_discrete_state(self._ring).get_value()
@@ -148,7 +149,7 @@ class ReducedFlexibleStructure(LeafSystem):
         windows = profile = None
         if self.hold is not None:
             windows = laws.ringing_windows(self.hold)
-            if self.moments:
+            if self.moments:     # [0, T]: cuts no piece the windows do not (T starts the hold window)
                 profile = np.stack([np.zeros_like(laws.t1), laws.t1], axis=1)
         x_new, y, add = self.tables.advance(x, t_last, context.get_time(), laws, path[0], windows, profile)
         if windows is not None and profile is None:          # the moments' columns: not computed
