@@ -305,8 +305,7 @@ class CandidateEvaluator:
             return out
         ld = self.fast_diagram(laws, export_ports=False)      # the loggers are all a batch needs
         t, logs = simulate(ld)
-        records = records_from_logs(t, logs, laws, [law.duration + self.hold for law in laws], self.settings.samples,
-                                    moments=self.settings.eq57_integrals)
+        records = records_from_logs(t, logs, laws, [law.duration + self.hold for law in laws], self.settings.samples)
         if self.settings.drive_step > 0:         # the drives densely, whatever the structure's pieces
             td, motion = drive_samples(self.tables.rigid, LawBatch(laws), self.settings.drive_step)
             records = [dc.replace(rec, drives=DriveSamples(td[c], *np.moveaxis(motion[c], 1, 0)))

@@ -86,14 +86,14 @@ class CandidateRecord:
 
 
 def records_from_logs(t: np.ndarray, logs: dict[str, np.ndarray], laws: list, t_ends: list[float],
-                      samples: int = 1, moments: bool = True) -> list[CandidateRecord]:
+                      samples: int = 1) -> list[CandidateRecord]:
     """Split a batch's logs (each (m, N S k), candidate by candidate, then sample by sample) into
     one record per candidate (its law: duration and constant-speed phase), each kept up to its own
     ``t_end`` (its motion plus the hold).  With a ``t`` log (the fast diagram's sample instants),
     the samples within each logged step become the record's time base: those before 0 (the
     first step's, at rest) and repeated instants are dropped.  With a ``ringing_integrals`` log,
-    each record carries its ringing integrals, and with ``moments`` (the diagram computed them)
-    Eq 57's moments."""
+    each record carries its ringing integrals, and Eq 57's moments where the log has them (more
+    than the two ringing integrals per candidate)."""
     count = len(laws)
     if "t" in logs:
         times = logs["t"].reshape(len(t), count, samples).transpose(1, 0, 2).reshape(count, -1)
@@ -103,6 +103,7 @@ def records_from_logs(t: np.ndarray, logs: dict[str, np.ndarray], laws: list, t_
     per = {name: logs[name].reshape(len(t), count, samples, -1).transpose(1, 0, 2, 3).reshape(count, len(t) * samples, -1)
            for name in QUANTITIES}
     ringing = logs["ringing_integrals"][-1].reshape(count, -1) if "ringing_integrals" in logs else None
+    moments = ringing is not None and ringing.shape[1] > 2
     out = []
     for c, (law, t_end) in enumerate(zip(laws, t_ends)):
         tc = times[c]
@@ -114,5 +115,5 @@ def records_from_logs(t: np.ndarray, logs: dict[str, np.ndarray], laws: list, t_
         out.append(CandidateRecord(t=np.maximum(tc[keep], 0.0), duration=float(law.duration), cruise=law.cruise(),
                                    end=float(t_end), **fields,
                                    ringing=None if ringing is None else (float(ringing[c, 0]), float(ringing[c, 1])),
-                                   motion_moments=None if ringing is None or not moments else ringing[c, 2:].reshape(2, 6)))
+                                   motion_moments=ringing[c, 2:].reshape(2, 6) if moments else None))
     return out

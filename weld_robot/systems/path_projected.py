@@ -55,7 +55,8 @@ class PathProjectedRobot(LeafSystem):
         output.SetFromVector(self.tables.motion_array(s, sd, sdd).transpose(1, 0, 2).ravel())
 
 
-RINGING = 14     # ringing integrals per candidate: cruise, residual, Eq 57's moments (2 x 6)
+RINGING = 2      # ringing integrals per candidate: cruise, residual
+MOMENTS = 12     # and then, with ``moments``, Eq 57's (2 x 6)
 
 
 class ReducedFlexibleStructure(LeafSystem):
@@ -66,7 +67,7 @@ class ReducedFlexibleStructure(LeafSystem):
     window and over the ``hold`` s after its stop (:meth:`LawBatch.ringing_windows`), and the
     moments of the torch's motion-induced deviation over its motion [0, T] that Eq 57 takes
     (``hold`` None: it does not, and ``ringing_integrals`` stays zero; ``moments`` False: not
-    the moments, and their columns are NaN).
+    the moments, and ``ringing_integrals`` has only the two ringing integrals per candidate).
 
     Input ports:
         path_samples (4 N S,): [t; s; sdot; sddot] at the step's S sample instants.
@@ -78,14 +79,14 @@ class ReducedFlexibleStructure(LeafSystem):
             response of the torch to the motion's load (the part of torch_vibration that follows
             the load without ringing).
         elastic_coordinates (r N,): the motion-induced Ritz coordinates y now; U = basis @ y.
-        ringing_integrals (RINGING N,): per candidate [int |o|^2 dt over the weld window,
+        ringing_integrals (w N,): per candidate [int |o|^2 dt over the weld window,
             int |o|^2 dt over the hold] (m^2 s), o the torch's oscillatory deviation
-            (translation), then [int e_a dt (6), int e_a^2 dt (6)] over [0, T] (m s or rad s,
-            m^2 s or rad^2 s), e = torch_vibration, so far (:meth:`FlexTables.advance`); NaN
-            without ``moments``.
+            (translation), then with ``moments`` [int e_a dt (6), int e_a^2 dt (6)] over [0, T]
+            (m s or rad s, m^2 s or rad^2 s), e = torch_vibration, so far
+            (:meth:`FlexTables.advance`); w = RINGING (+ MOMENTS with ``moments``).
     Discrete state: each candidate's (3r,) of :class:`FlexTables` ([d; v; y_s]) at the last
     update, y at that step's samples (N S r,), the time of that update (1,), and the ringing
-    integrals then (RINGING N,).
+    integrals then (w N,).
 
     The outputs are the structure over the step that ends at the current time: at t_k before the
     update, the step the update will commit, computed once in a declared cache entry that the
@@ -100,13 +101,14 @@ class ReducedFlexibleStructure(LeafSystem):
         self.tables, self.count, self.samples = tables, count, samples
         self.hold = None if hold is None else float(hold)
         self.moments = bool(moments)
+        self.width = RINGING + MOMENTS * self.moments          # ringing integrals per candidate
         r = tables.r
         self._path = self.DeclareVectorInputPort("path_samples", len(SAMPLED_PARTS) * count * samples)
         self._laws = self.DeclareAbstractInputPort("laws", AbstractValue.Make(None))
         self._x = self.DeclareDiscreteState(3 * r * count)
         self._d = self.DeclareDiscreteState(r * count * samples)
         self._t = self.DeclareDiscreteState(1)
-        self._ring = self.DeclareDiscreteState(RINGING * count)
+        self._ring = self.DeclareDiscreteState(self.width * count)
         self.DeclareInitializationDiscreteUpdateEvent(self.Initialize)
         self.DeclarePeriodicDiscreteUpdateEvent(tables.step, tables.step, self.Update)
         self._step = self.DeclareCacheEntry(
@@ -117,7 +119,7 @@ class ReducedFlexibleStructure(LeafSystem):
                                      prerequisites_of_calc=ticket)
         self.DeclareVectorOutputPort("elastic_coordinates", r * count, self.CalcElasticCoordinates,
                                      prerequisites_of_calc=ticket)
-        self.DeclareVectorOutputPort("ringing_integrals", RINGING * count, self.CalcRingingIntegrals,
+        self.DeclareVectorOutputPort("ringing_integrals", self.width * count, self.CalcRingingIntegrals,
                                      prerequisites_of_calc=ticket)
 
     def _samples(self, context) -> np.ndarray:
@@ -131,11 +133,11 @@ class ReducedFlexibleStructure(LeafSystem):
         y = np.repeat(self.tables.coordinates(x)[:, None, :], self.samples, axis=1)
         discrete_state.get_mutable_vector(self._d).SetFromVector(y.ravel())
         discrete_state.get_mutable_vector(self._t).SetFromVector([context.get_time()])
-        discrete_state.get_mutable_vector(self._ring).SetFromVector(np.zeros(RINGING * self.count))
+        discrete_state.get_mutable_vector(self._ring).SetFromVector(np.zeros(self.width * self.count))
 
     def CalcStep(self, context, value) -> None:
         """(state now (N, 3r), y at the samples (N, S, r), path samples (4, N, S), ringing
-        integrals (RINGING N,)): the state as committed at this instant, or the step to it."""
+        integrals (w N,)): the state as committed at this instant, or the step to it."""
         r = self.tables.r
         x = context.get_discrete_state(self._x).get_value().reshape(self.count, 3 * r)
         ring = context.get_discrete_state(self._ring).get_value()
@@ -152,8 +154,6 @@ class ReducedFlexibleStructure(LeafSystem):
             if self.moments:     # [0, T]: cuts no piece the windows do not (T starts the hold window)
                 profile = np.stack([np.zeros_like(laws.t1), laws.t1], axis=1)
         x_new, y, add = self.tables.advance(x, t_last, context.get_time(), laws, path[0], windows, profile)
-        if windows is not None and profile is None:          # the moments' columns: not computed
-            add = np.concatenate([add, np.full((self.count, RINGING - add.shape[1]), np.nan)], axis=1)
         value.set_value((x_new, y, path, ring + add.ravel() if windows is not None else ring.copy()))
 
     def CalcTorch(self, context, output: BasicVector) -> None:
