@@ -69,10 +69,9 @@ def stepping_errors(regime: str, count: int, seed: int = 0) -> dict[str, tuple[f
     return out
 
 
-def paper_run_seconds(workers: int) -> float:
-    """Seconds of the paper's full 50 x 50 run (problem prepared beforehand, as bench_evaluation's)."""
+def full_run_seconds(problem, workers: int) -> float:
+    """Seconds of a full 50 x 50 run of a prepared ``problem`` (as bench_evaluation's)."""
     from weld_robot.optimisation.run import RunSettings, run_optimisation
-    problem = prepare_problem()
     with tempfile.TemporaryDirectory() as d:
         t = time.perf_counter()
         run_optimisation(RunSettings(problem, pop=50, gen=50, seed=1, workers=workers), d, log=lambda s: None)
@@ -95,15 +94,11 @@ def compare_laws_seconds(workers: int) -> float:
 def compensation_cost(workers: int, repeats: int = 2) -> dict[str, float]:
     """Median seconds of the paper's full 50 x 50 run without and with --compensate static and
     dynamic, alternated ``repeats`` times (each run builds its workers' compensated path tables)."""
-    from weld_robot.optimisation.run import RunSettings, run_optimisation
     problems = {mode: prepare_problem(compensate=mode) for mode in ("none", "static", "dynamic")}
     times: dict[str, list[float]] = {mode: [] for mode in problems}
     for _ in range(repeats):
         for name, problem in problems.items():
-            with tempfile.TemporaryDirectory() as d:
-                t = time.perf_counter()
-                run_optimisation(RunSettings(problem, pop=50, gen=50, seed=1, workers=workers), d, log=lambda s: None)
-                times[name].append(time.perf_counter() - t)
+            times[name].append(full_run_seconds(problem, workers))
     return {mode: float(np.median(x)) for mode, x in times.items()}
 
 
@@ -129,9 +124,10 @@ def main() -> None:
             print(f"full 50x50 run with --compensate {mode}: {cost[mode]:.1f} s against {cost['none']:.1f} s "
                   f"uncompensated (x{cost[mode] / cost['none']:.2f})")
     if args.compare_laws:
-        before = paper_run_seconds(args.workers)
+        paper_problem = prepare_problem()
+        before = full_run_seconds(paper_problem, args.workers)
         seconds = compare_laws_seconds(args.workers)
-        paper = 0.5 * (before + paper_run_seconds(args.workers))
+        paper = 0.5 * (before + full_run_seconds(paper_problem, args.workers))
         print(f"compare_laws fast regime 50x50: {seconds:.0f} s (x{seconds / paper:.1f} the paper's full 50x50 run, "
               f"{paper:.1f} s, around it)")
 
