@@ -30,13 +30,15 @@ from pathlib import Path
 
 import numpy as np
 
-from weld_robot.evaluation.evaluator import CandidateEvaluator
+from weld_robot.evaluation.paper_plan import CandidateEvaluator
 from weld_robot.optimisation.algorithms import ALGORITHMS
 from weld_robot.optimisation.config import prepare_problem
 from weld_robot.optimisation.exhaustive import exhaustive_front
 from weld_robot.optimisation.run import RunSettings, run_optimisation
 from weld_robot.optimisation.runner import BatchRunner
 from weld_robot.reports.exhaustive import against_exhaustive, write_exhaustive
+from weld_robot.evaluation.plan import law_on
+from weld_robot.evaluation.simulate import evaluate
 
 
 def machine() -> str:
@@ -49,22 +51,22 @@ def experiments_diagram(skip_reference: bool) -> None:
     """Seconds per candidate of the experiments' diagram (5 ms pieces) and of the reference one."""
     t = time.perf_counter()
     ev = CandidateEvaluator()
-    print(f"evaluator set-up (path tables, reduced structure): {time.perf_counter() - t:.2f} s")
+    print(f"paper_plan set-up (path tables, reduced structure): {time.perf_counter() - t:.2f} s")
     rng = np.random.default_rng(0)
-    laws = [ev.law("double_s", *x) for x in rng.uniform(ev.task.lower, ev.task.upper, size=(25, 3))]
-    ev.evaluate(laws[0])
+    laws = [law_on(ev, "double_s", *x) for x in rng.uniform(ev.task.bounds[0], ev.task.bounds[1], size=(25, 3))]
+    evaluate(ev, [laws[0]])[0]
     t = time.perf_counter()
     for law in laws:
-        ev.evaluate(law)
+        evaluate(ev, [law])[0]
     single = (time.perf_counter() - t) / len(laws)
     print(f"experiments' candidate diagram, one at a time: {single:.4f} s per candidate")
     t = time.perf_counter()
-    ev.evaluate_batch(laws)
+    evaluate(ev, laws)
     print(f"experiments' candidate diagram, a batch of {len(laws)}: "
           f"{len(laws) / (time.perf_counter() - t):.1f} candidates/s")
     if not skip_reference:
         t = time.perf_counter()
-        ev.evaluate(ev.law("double_s", 0.035, 0.036, 0.016), reference=True)
+        evaluate(ev, [law_on(ev, "double_s", 0.035, 0.036, 0.016)], reference=True)[0]
         print(f"reference candidate diagram (CLIK, plant, 132-DOF structure): "
               f"{time.perf_counter() - t:.1f} s per candidate")
 
@@ -87,7 +89,7 @@ def main() -> None:
     t = time.perf_counter()
     problem = prepare_problem()                      # the paper's problem, the guard's settings
     print(f"problem prepared (path tables, step guard): {time.perf_counter() - t:.1f} s; "
-          f"{problem.settings.describe()}")
+          f"{problem.stepping.describe()}")
     out = Path(tempfile.mkdtemp()) if args.out is None else args.out
     try:
         with BatchRunner(problem, args.workers, batch=25) as runner:
@@ -113,7 +115,7 @@ def main() -> None:
         if args.out is None:
             shutil.rmtree(out)
     print(f"full run ({args.algorithm}): {res['n_eval']} evaluations on {args.workers} workers, "
-          f"settings {problem.settings}")
+          f"settings {problem.stepping}")
     sub = held["grid_subset_of_final_size"]
     print(f"exhaustive front: {held['grid_front_size']} points; the run's final front {held['final_front']['points']} "
           f"points; every evaluation's front {held['every_evaluation']['points']} points, "

@@ -34,6 +34,8 @@ import numpy as np
 from weld_robot.evaluation.fidelity import piece_settings
 from weld_robot.optimisation.compare_laws import FAST
 from weld_robot.optimisation.config import prepare_problem
+from weld_robot.evaluation.plan import law_at, restep
+from weld_robot.evaluation.simulate import evaluate
 
 REGIMES = {"paper": {}, "fast": {"lower": FAST[0], "upper": FAST[1]}}
 OBJECTIVES = {"paper": ("eq57", "cruise", "residual"), "fast": ("eq57", "cruise", "residual")}
@@ -53,17 +55,17 @@ def stepping_errors(regime: str, count: int, seed: int = 0) -> dict[str, tuple[f
     for vib in OBJECTIVES[regime]:
         t = time.perf_counter()
         problem = prepare_problem(vibration=vib, **REGIMES[regime])
-        ev = problem.evaluator()
-        reference = ev.with_settings(dc.replace(piece_settings(problem.settings, 1e-3), stepped=None))
+        ev = problem.plan()
+        reference = restep(ev, dc.replace(piece_settings(problem.stepping, 1e-3), stepped=None))
         lower, upper = problem.bounds()
         x = np.random.default_rng(seed).uniform(lower, upper, size=(count, 3))
-        laws = [ev.law_at("double_s", xi) for xi in x]
+        laws = [law_at(ev, "double_s", xi) for xi in x]
         key = METRIC[vib]
-        a = np.array([m.value(key) for m, _ in ev.evaluate_batch(laws)])
+        a = np.array([m.value(key) for m, _ in evaluate(ev, laws)])
         b = np.array([m.value(key) for m, _ in reference.evaluate_batch(laws)])
         own, scaled = np.abs(a - b) / np.abs(b), np.abs(a - b) / np.abs(b).max()
         out[vib] = (float(own.max()), float(scaled.max()))
-        print(f"{regime} / {vib}: guard's {problem.settings.describe()}; {key} worst error "
+        print(f"{regime} / {vib}: guard's {problem.stepping.describe()}; {key} worst error "
               f"{own.max():.2%} of its own value, {scaled.max():.2%} of the largest "
               f"({time.perf_counter() - t:.0f} s)", flush=True)
     return out

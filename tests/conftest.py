@@ -7,7 +7,7 @@ import pytest
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))   # `from conftest import ...` in subfolders
 
-from weld_robot.evaluation.evaluator import EvaluatorSettings  # noqa: E402
+from weld_robot.evaluation.paper_plan import SteppingSettings  # noqa: E402
 from weld_robot.robot.dynamics import RobotDynamics, weld_robot_dynamics  # noqa: E402
 from weld_robot.robot.params import load_params  # noqa: E402
 
@@ -19,7 +19,7 @@ PF = np.radians([5.0, 45.0, 12.0, 15.0, -67.0, 0.0])       # and end pose
 #: the fast diagram's fidelity that the step guard chooses for the paper's problem (80 ms, 8 Ritz
 #: coordinates stepped; tests/evaluation/test_fidelity.py holds the guard to it): tests that run
 #: the optimiser on the paper's problem take it rather than running the guard each time
-QUICK = EvaluatorSettings(flex_step=1.28, log_every=1, samples=16, stepped=8, ringing=False)   # 80 ms pieces, Eq 57's
+QUICK = SteppingSettings(flex_step=1.28, log_every=1, samples=16, stepped=8, ringing=False)   # 80 ms pieces, Eq 57's
 
 
 @pytest.fixture(scope="session")
@@ -40,9 +40,9 @@ def paper_task():
 
 
 @pytest.fixture(scope="session")
-def evaluator():
-    """The default evaluator (path tables of the paper's task); built once per session."""
-    from weld_robot.evaluation.evaluator import CandidateEvaluator
+def paper_plan():
+    """The default paper_plan (path tables of the paper's task); built once per session."""
+    from weld_robot.evaluation.paper_plan import CandidateEvaluator
     return CandidateEvaluator()
 
 

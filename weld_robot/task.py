@@ -27,16 +27,22 @@ class JointLimits:
     torque: np.ndarray
 
 
-@dc.dataclass
+@dc.dataclass(frozen=True, eq=False)
 class Task:
+    """A scenario built: its robot's dynamics, structure, seam (a pose path from the torch at
+    ``q_start``) and Eq 58's limits.  The optimiser's bounds stay the scenario's (``bounds``)."""
     scenario: Scenario
     dyn: RobotDynamics
     structure: Structure
     path: PosePath
     q_start: np.ndarray
     limits: JointLimits
-    lower: np.ndarray        # bounds of (v_max, a_max, j_max)
-    upper: np.ndarray
+
+    @property
+    def bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        """The scenario's bounds (lower, upper) of (v_max m/s, a_max m/s^2, j_max m/s^3)."""
+        b = self.scenario.bounds
+        return np.array(b.lower, float), np.array(b.upper, float)
 
 
 def robot_dynamics(s: Scenario) -> RobotDynamics:
@@ -163,6 +169,6 @@ def build_task(scenario: Scenario | str) -> Task:
         check_measurements(s, dyn, structure, path)
     except (ValueError, IKError) as err:
         raise ValueError(f"{s.source}: {err}") from None
-    limits = JointLimits(lo, hi, np.array(s.limits.velocity), np.array(s.limits.acceleration),
-                         np.array(s.limits.torque))
-    return Task(s, dyn, structure, path, q0, limits, np.array(s.bounds.lower), np.array(s.bounds.upper))
+    limits = JointLimits(lo, hi, np.array(s.limits.velocity, float), np.array(s.limits.acceleration, float),
+                         np.array(s.limits.torque, float))
+    return Task(s, dyn, structure, path, q0, limits)

@@ -12,8 +12,12 @@ from, say): a file that names one is refused like an unknown field.
 before it is checked, so that an override is held to the same schema as the file.
 
 Which fields must be present: a field whose type is ``Optional[...]`` may be absent (None), and so
-may a field with a real default; a field whose default is NaN, "" or an empty list must be given,
-and so must a nested dataclass with such a field.
+may a field with a real default; a field whose default is NaN, "", an empty list or an empty tuple
+must be given, and so must a nested dataclass with such a field.
+
+A frozen schema (``@dataclass(frozen=True)``, lists as ``tuple[X, ...]``) is built by this module's
+own walk (:func:`build`) instead: Drake's loader sets each field on a default instance, which a
+frozen dataclass refuses.  The walk is the one that checked the file, so the two cannot disagree.
 """
 from __future__ import annotations
 
@@ -47,7 +51,7 @@ def _required(f: dc.Field, hint) -> bool:
         return any(_required(g, inner[g.name]) for g in dc.fields(hint))
     if f.default is not dc.MISSING:
         d = f.default
-        return (isinstance(d, float) and math.isnan(d)) or d == ""
+        return (isinstance(d, float) and math.isnan(d)) or d == "" or d == ()
     if f.default_factory is not dc.MISSING:
         d = f.default_factory()
         return isinstance(d, (list, dict)) and len(d) == 0
@@ -78,10 +82,10 @@ def _check(hint, value, name: str) -> None:
         return
     if dc.is_dataclass(hint):
         check_mapping(hint, value, name)
-    elif typing.get_origin(hint) is list:
-        if not isinstance(value, list):
+    elif typing.get_origin(hint) in (list, tuple):
+        if not isinstance(value, (list, tuple)):
             raise ValueError(f"{name} = {value!r} must be a list")
-        (item,) = typing.get_args(hint)
+        item = typing.get_args(hint)[0]
         for i, v in enumerate(value):
             _check(item, v, f"{name}[{i}]")
     elif typing.get_origin(hint) is dict:
@@ -138,8 +142,10 @@ def _key_parts(key: str) -> list[str | int]:
 
 
 def apply_overrides(raw: dict, overrides: dict) -> dict:
-    """A copy of the raw mapping with each ``"dotted.key[i]": value`` set (the parents must
-    exist, the last key may be new).  ValueError names a key that cannot be set."""
+    """A copy of the raw mapping with each ``"dotted.key[i]": value`` set (a missing mapping on
+    the way is made, so that a section the file leaves at its defaults can be set; a list
+    element must exist; the schema's check then refuses a name it does not know).  ValueError
+    names a key that cannot be set."""
     import copy
     out = copy.deepcopy(raw)
     for key, value in overrides.items():
@@ -149,6 +155,9 @@ def apply_overrides(raw: dict, overrides: dict) -> dict:
             raise ValueError(f"override {key!r}: not a dotted key (like limits.torque or seam.segments[0].arc.radius)") from None
         node = out
         for k, part in enumerate(parts[:-1]):
+            if isinstance(part, str) and isinstance(node, dict) and node.get(part) is None \
+                    and isinstance(parts[k + 1], str):
+                node[part] = {}
             try:
                 node = node[part]
             except (KeyError, IndexError, TypeError):
@@ -182,6 +191,58 @@ def read_yaml(path: str | Path, what: str = "file") -> object:
         raise ValueError(f"{path}: not valid YAML{where}: {problem}") from None
 
 
+def _value(hint, value):
+    """``value`` (raw YAML, checked) as the type ``hint`` names: tuples for tuple[X, ...], frozen
+    dataclasses built field by field."""
+    inner = _optional_inner(hint)
+    if inner is not None:
+        return None if value is None else _value(inner, value)
+    if dc.is_dataclass(hint):
+        return build(hint, value)
+    origin = typing.get_origin(hint)
+    if origin in (list, tuple):
+        items = [_value(typing.get_args(hint)[0], v) for v in value]
+        return tuple(items) if origin is tuple else items
+    if origin is dict:
+        return {k: _value(typing.get_args(hint)[1], v) for k, v in value.items()}
+    if hint is float:
+        return number("value", value)
+    return value
+
+
+def build(schema: type, raw: dict):
+    """An instance of the dataclass ``schema`` from a raw mapping that :func:`check_mapping`
+    accepted: the fields it gives, the rest at their defaults."""
+    hints = typing.get_type_hints(schema)
+    return schema(**{f.name: _value(hints[f.name], raw[f.name]) for f in dc.fields(schema)
+                     if f.metadata.get("yaml", True) and f.name in raw})
+
+
+def raw_of(value):
+    """A dataclass tree as the raw YAML it would be read from (mappings, lists and scalars; the
+    fields not read from a file left out): :func:`build` of it gives it back."""
+    if dc.is_dataclass(value):
+        return {f.name: raw_of(getattr(value, f.name)) for f in dc.fields(value) if f.metadata.get("yaml", True)}
+    if isinstance(value, (list, tuple)):
+        return [raw_of(v) for v in value]
+    if isinstance(value, dict):
+        return {k: raw_of(v) for k, v in value.items()}
+    return value
+
+
+def rebuild(value, overrides: dict):
+    """The frozen dataclass tree ``value`` with ``overrides`` (see :func:`apply_overrides`) set:
+    a new tree, checked against its schema like a file."""
+    raw = apply_overrides(raw_of(value), overrides)
+    check_mapping(type(value), raw)
+    return build(type(value), raw)
+
+
+def is_frozen(schema: type) -> bool:
+    """Whether ``schema`` is a frozen dataclass."""
+    return dc.is_dataclass(schema) and schema.__dataclass_params__.frozen
+
+
 def load_typed(schema: type, path: str | Path, what: str = "file", overrides: dict | None = None):
     """Load the YAML file ``path`` into the dataclass ``schema``, with ``overrides`` (see
     :func:`apply_overrides`) applied first.
@@ -200,6 +261,8 @@ def load_typed(schema: type, path: str | Path, what: str = "file", overrides: di
         check_mapping(schema, raw)
     except ValueError as err:
         raise ValueError(f"{path}: {err}") from None
+    if is_frozen(schema):
+        return build(schema, raw if raw is not None else {})
     if not overrides:
         return yaml_load_typed(schema=schema, filename=str(path), allow_schema_with_no_yaml=True)
     return yaml_load_typed(schema=schema, data=yaml.safe_dump(raw), allow_schema_with_no_yaml=True)

@@ -27,8 +27,8 @@ def rigid(paper_task):
 
 
 @pytest.fixture(scope="module")
-def tables(evaluator):
-    return evaluator.tables
+def tables(paper_plan):
+    return paper_plan.tables
 
 
 def test_q_of_s_follows_the_arc(dyn, rigid, paper_task):
@@ -68,10 +68,10 @@ def test_reduced_static_deflection_equals_the_full_models_along_the_path(tables)
     assert scale > 1e-5        # a real sag (tens of micrometres)
 
 
-def test_reduced_frequencies_equal_the_full_models(evaluator, tables):
+def test_reduced_frequencies_equal_the_full_models(paper_plan, tables):
     """At the path's start, middle and end the Ritz model's first five frequencies match the full
     model's to 0.1 % (the basis holds those modes at those points)."""
-    ft, model = tables.flex, evaluator.flex_model
+    ft, model = tables.flex, paper_plan.flex_model
     V = ft.reduced.basis
     for k in (0, len(ft.s) // 2, len(ft.s) - 1):
         q = lerp(tables.rigid.s, tables.rigid.q, ft.s[k])[0]
@@ -82,10 +82,10 @@ def test_reduced_frequencies_equal_the_full_models(evaluator, tables):
         np.testing.assert_allclose(ft.frequencies_hz[k, :5], f_full, rtol=1e-6)   # two eigensolvers' rounding
 
 
-def reduced_model(evaluator, tables, k):
+def reduced_model(paper_plan, tables, k):
     """M_r, C_r, K_r of the full model at grid point k, projected on the tables' basis."""
     q = lerp(tables.rigid.s, tables.rigid.q, tables.flex.s[k])[0]
-    S = evaluator.flex_model.matrices(q)
+    S = paper_plan.flex_model.matrices(q)
     V = tables.flex.reduced.basis
     return V.T @ S.M @ V, V.T @ S.C @ V, V.T @ S.K @ V
 
@@ -99,7 +99,7 @@ class Cubic(PiecewiseProfile):
         self.breaks, self.coeffs = np.array([0.0, T]), np.array([[s0, v0, 0.0, c]])
 
 
-def test_a_piece_is_the_solution_of_the_reduced_model_varying_along_the_path(evaluator, tables):
+def test_a_piece_is_the_solution_of_the_reduced_model_varying_along_the_path(paper_plan, tables):
     """One 80 ms piece at a dynamics grid point (the motion stays nearest to it), from a non-zero
     state, with an input polynomial in time: y and y' at its end are an ODE solver's on the
     reduced model's own M, C, K and loads there (assembled again from the full model), M^-1 K and

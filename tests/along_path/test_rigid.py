@@ -16,16 +16,16 @@ def brute_force(rigid, law, dt: float = 1e-4):
 
 
 @pytest.fixture(scope="module")
-def laws(evaluator):
-    length = evaluator.tables.rigid.s[-1]
+def laws(paper_plan):
+    length = paper_plan.tables.rigid.s[-1]
     return [DoubleS(0.0, length, *FAST), DoubleS(0.0, length, *PAPER)]
 
 
-def test_the_samples_hold_every_breakpoint_from_both_sides(evaluator, laws):
+def test_the_samples_hold_every_breakpoint_from_both_sides(paper_plan, laws):
     """Sorted times in [0, T] of each law, no further apart than the spacing, every breakpoint
     twice; the motion at a time is the law's own (its path state from ``evaluate``), and at a
     breakpoint's two copies the path acceleration of the piece before and of the piece after."""
-    rigid = evaluator.tables.rigid
+    rigid = paper_plan.tables.rigid
     t, motion = drive_samples(rigid, LawBatch(laws), 0.04)
     for c, law in enumerate(laws):
         tc = t[c]
@@ -49,14 +49,14 @@ def test_the_samples_hold_every_breakpoint_from_both_sides(evaluator, laws):
 
 
 @pytest.mark.parametrize("limits, energy_tol", [(FAST, 1e-3), (PAPER, 1e-5)])
-def test_energy_and_peaks_against_a_tenth_of_a_millisecond(evaluator, limits, energy_tol):
+def test_energy_and_peaks_against_a_tenth_of_a_millisecond(paper_plan, limits, energy_tol):
     """The drives' energy int |P| dt (Eq 56) by the trapezoid of the samples, 40 ms apart and 16
     to a law piece, against the trapezoid every 0.1 ms (measured 2e-5 fast, 1e-7 in the paper's
     bounds).  The peak joint acceleration is at least the fine sampling's (it peaks at the
     breakpoints, which are sampled exactly, and the fine sampling falls up to 0.05 ms beside
     them); the peak joint speed and motor torque, which peak within pieces, within 0.1 % of the
     fine sampling's (measured 5e-4 and 4e-4 at most)."""
-    rigid = evaluator.tables.rigid
+    rigid = paper_plan.tables.rigid
     law = DoubleS(0.0, rigid.s[-1], *limits)
     t, motion = drive_samples(rigid, LawBatch([law]), 0.04)
     tf, fine = brute_force(rigid, law)
@@ -70,6 +70,6 @@ def test_energy_and_peaks_against_a_tenth_of_a_millisecond(evaluator, limits, en
 
 
 @pytest.mark.parametrize("spacing, per_piece", [(0.0, 16), (-0.04, 16), (np.nan, 16), (0.04, 0)])
-def test_a_bad_sampling_is_refused_by_value(evaluator, laws, spacing, per_piece):
+def test_a_bad_sampling_is_refused_by_value(paper_plan, laws, spacing, per_piece):
     with pytest.raises(ValueError, match="spacing"):
-        drive_samples(evaluator.tables.rigid, LawBatch(laws), spacing, per_piece)
+        drive_samples(paper_plan.tables.rigid, LawBatch(laws), spacing, per_piece)

@@ -29,6 +29,7 @@ from scipy.interpolate import CubicSpline
 from scipy.optimize import brentq
 
 from weld_robot.along_path.time_optimal import TimeOptimalBound, time_optimal_bound
+from weld_robot.evaluation.plan import time_optimal_bound
 
 N = 401
 BIG = 1e6     # a limit that never binds
@@ -266,7 +267,7 @@ def test_importing_the_module_loads_neither_toppra_nor_matplotlib():
 
 @pytest.fixture(scope="module")
 def paper():
-    from weld_robot.evaluation.evaluator import CandidateEvaluator
+    from weld_robot.evaluation.paper_plan import CandidateEvaluator
     ev = CandidateEvaluator()
     r, lim = ev.tables.rigid, ev.task.limits
     tables = (r.s, r.q1, r.q2, r.tau_a, r.tau_b, r.tau_d, r.tau_g)

@@ -1,4 +1,4 @@
-"""The evaluator: scheme B through the experiment a user runs, and batches."""
+"""The paper_plan: scheme B through the experiment a user runs, and batches."""
 import json
 import subprocess
 import sys
@@ -7,6 +7,8 @@ import numpy as np
 import pytest
 
 from conftest import ROOT
+from weld_robot.evaluation.plan import law_on, restep
+from weld_robot.evaluation.simulate import evaluate
 
 # Scheme B (0.035, 0.036, 0.016) through experiments/simulate_candidate.py, held to what other
 # methods give: its duration to Ruckig's time-optimal jerk-limited profile over the same seam
@@ -33,25 +35,25 @@ def test_scheme_B_through_the_experiment_matches_independent_methods(tmp_path, p
     assert c["feasible"] is True
 
 
-def test_a_batch_of_five_scores_as_five_single_runs(evaluator):
+def test_a_batch_of_five_scores_as_five_single_runs(paper_plan):
     """Five random candidates of different durations in one diagram: every objective and metric
     as in five single-candidate runs, to 1e-9."""
-    ev = evaluator
+    ev = paper_plan
     rng = np.random.default_rng(11)
-    lo, hi = ev.task.lower, ev.task.upper
-    laws = [ev.law("double_s", *x) for x in rng.uniform(lo, hi, size=(5, 3))]
+    lo, hi = ev.task.bounds[0], ev.task.bounds[1]
+    laws = [law_on(ev, "double_s", *x) for x in rng.uniform(lo, hi, size=(5, 3))]
     assert np.ptp([law.duration for law in laws]) > 0.5
-    batch = ev.evaluate_batch(laws)
+    batch = evaluate(ev, laws)
     for law, (m, rec) in zip(laws, batch):
-        alone, _ = ev.evaluate(law)
-        assert rec.t[-1] == pytest.approx(law.duration + ev.hold, abs=ev.settings.flex_step * ev.settings.log_every)
+        alone, _ = evaluate(ev, [law])[0]
+        assert rec.t[-1] == pytest.approx(law.duration + ev.hold, abs=ev.stepping.flex_step * ev.stepping.log_every)
         for key in ("Ob1_s", "Ob2_J", "Ob3_mm", "Ob3_total_mm", "residual_rms_mm", "residual_peak_mm"):
             assert getattr(m, key) == pytest.approx(getattr(alone, key), rel=1e-9), key
         for key, value in alone.constraints.items():
             assert m.constraints[key] == pytest.approx(value, rel=1e-9, abs=1e-12), key
 
 
-def test_the_energy_and_eq58_do_not_depend_on_the_structures_pieces(evaluator):
+def test_the_energy_and_eq58_do_not_depend_on_the_structures_pieces(paper_plan):
     """A fast candidate (0.18 m/s, 0.8 m/s^2, 8 m/s^3) at 80 and 10 ms pieces: its energy and its
     constraint values are the same to 1e-12 (the drives are sampled on their own, every 40 ms,
     16 times a law piece and at its breakpoints), and its energy is within 1e-3 of the trapezoid
@@ -59,15 +61,15 @@ def test_the_energy_and_eq58_do_not_depend_on_the_structures_pieces(evaluator):
     80 ms samples miss by more."""
     from weld_robot.evaluation.fidelity import piece_settings
     import dataclasses as dc
-    law = evaluator.law("double_s", 0.18, 0.8, 8.0)
-    st = evaluator.settings
-    coarse, fine = (evaluator.with_settings(piece_settings(st, h)) for h in (0.08, 0.01))
-    (a, _), = coarse.evaluate_batch([law])
-    (b, _), = fine.evaluate_batch([law])
+    law = law_on(paper_plan, "double_s", 0.18, 0.8, 8.0)
+    st = paper_plan.stepping
+    coarse, fine = (restep(paper_plan, piece_settings(st, h)) for h in (0.08, 0.01))
+    (a, _), = evaluate(coarse, [law])
+    (b, _), = evaluate(fine, [law])
     assert a.Ob2_J == pytest.approx(b.Ob2_J, rel=1e-12)
     for key, value in b.constraints.items():
         assert a.constraints[key] == pytest.approx(value, rel=1e-12, abs=1e-12), key
-    (sampled, _), = fine.with_settings(dc.replace(fine.settings, drive_step=0.0)).evaluate_batch([law])
-    (sampled80, _), = coarse.with_settings(dc.replace(coarse.settings, drive_step=0.0)).evaluate_batch([law])
+    (sampled, _), = restep(fine, dc.replace(fine.stepping, drive_step=0.0)).evaluate_batch([law])
+    (sampled80, _), = restep(coarse, dc.replace(coarse.stepping, drive_step=0.0)).evaluate_batch([law])
     assert a.Ob2_J == pytest.approx(sampled.Ob2_J, rel=1e-3)
     assert abs(sampled80.Ob2_J / a.Ob2_J - 1) > abs(sampled.Ob2_J / a.Ob2_J - 1)

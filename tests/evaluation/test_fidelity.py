@@ -2,25 +2,27 @@
 import numpy as np
 import pytest
 
-from weld_robot.evaluation.evaluator import CandidateEvaluator, EvaluatorSettings
+from weld_robot.evaluation.paper_plan import CandidateEvaluator, SteppingSettings
+from weld_robot.evaluation.plan import law_at, law_on, restep, with_stiffness_scaled
+from weld_robot.evaluation.simulate import evaluate
 
 CORNERS = [(0.035, 0.036, 0.016), (0.0445, 0.0376, 0.0454), (0.0281, 0.0157, 0.0136)]
 
 
-def test_halving_the_step_changes_every_objective_by_less_than_1_percent(evaluator):
+def test_halving_the_step_changes_every_objective_by_less_than_1_percent(paper_plan):
     from weld_robot.evaluation.fidelity import piece_settings
-    coarse = evaluator                                                   # the default pieces
-    st = coarse.settings
-    fine = coarse.with_settings(piece_settings(st, st.flex_step / st.samples / 2))
-    a = coarse.evaluate_batch([coarse.law("double_s", *x) for x in CORNERS])
-    b = fine.evaluate_batch([fine.law("double_s", *x) for x in CORNERS])
+    coarse = paper_plan                                                   # the default pieces
+    st = coarse.stepping
+    fine = restep(coarse, piece_settings(st, st.flex_step / st.samples / 2))
+    a = evaluate(coarse, [law_on(coarse, "double_s", *x) for x in CORNERS])
+    b = evaluate(fine, [law_on(fine, "double_s", *x) for x in CORNERS])
     for (ma, _), (mb, _) in zip(a, b):
         for key in ("Ob1_s", "Ob2_J", "Ob3_mm"):
             assert getattr(ma, key) == pytest.approx(getattr(mb, key), rel=0.01), key
 
 
 @pytest.mark.slow
-def test_fast_diagrams_match_the_reference_diagram(evaluator):
+def test_fast_diagrams_match_the_reference_diagram(paper_plan):
     """The experiments' and the optimiser's diagrams against the full one (CLIK, plant, 132-DOF
     structure re-assembled every step, Newmark 0.5 ms), at schemes B and A.  The experiments'
     diagram holds energy to 1e-4, Eq 57 to 0.5 %, the residual to 15 % and the peak motor torques
@@ -28,11 +30,11 @@ def test_fast_diagrams_match_the_reference_diagram(evaluator):
     corners it is nanometres, and the reference's is its own time discretisation's (docs/results.md,
     "One servo"); the next test holds it where the arm rings."""
     from conftest import QUICK
-    ev, opt = evaluator, evaluator.with_settings(QUICK)
+    ev, opt = paper_plan, restep(paper_plan, QUICK)
     for x in CORNERS[:2]:
-        law = ev.law("double_s", *x)
-        ref, _ = ev.evaluate(law, reference=True)
-        (fast, _), (quick, _) = ev.evaluate_batch([law]) + opt.evaluate_batch([law])
+        law = law_on(ev, "double_s", *x)
+        ref, _ = evaluate(ev, [law], reference=True)[0]
+        (fast, _), (quick, _) = evaluate(ev, [law]) + evaluate(opt, [law])
         assert fast.Ob1_s == ref.Ob1_s == quick.Ob1_s
         assert fast.Ob2_J == pytest.approx(ref.Ob2_J, rel=1e-4)
         assert fast.Ob3_mm == pytest.approx(ref.Ob3_mm, rel=0.005)
@@ -44,7 +46,7 @@ def test_fast_diagrams_match_the_reference_diagram(evaluator):
 
 @pytest.mark.slow
 @pytest.mark.parametrize("x", [(0.18, 0.8, 8.0), (0.1, 0.5, 5.0)])
-def test_fast_regime_ringing_matches_the_reference_diagram(evaluator, x):
+def test_fast_regime_ringing_matches_the_reference_diagram(paper_plan, x):
     """Where the arm rings (compare_laws' fast regime: cruise 73-217 um RMS, residual 44-273 um),
     the cruise, the residual and Eq 57 of the experiments' diagram and of the setting the step
     guard chooses for compare_laws' cruise objective (80 ms pieces, 8 coordinates stepped, the
@@ -54,11 +56,11 @@ def test_fast_regime_ringing_matches_the_reference_diagram(evaluator, x):
     from weld_robot.optimisation.config import prepare_problem
     settings = prepare_problem(vibration="cruise", lower=FAST[0], upper=FAST[1]).settings
     assert settings.ringing and settings.piece == pytest.approx(0.08)
-    law = evaluator.law("double_s", *x)
-    ref, _ = evaluator.evaluate(law, reference=True)
+    law = law_on(paper_plan, "double_s", *x)
+    ref, _ = evaluate(paper_plan, [law], reference=True)[0]
     assert ref.cruise_vibration_rms_mm > 0.05 and ref.residual_rms_mm > 0.04      # the arm rings
-    (fast, _), = evaluator.evaluate_batch([law])
-    (opt, _), = evaluator.with_settings(settings).evaluate_batch([law])
+    (fast, _), = evaluate(paper_plan, [law])
+    (opt, _), = restep(paper_plan, settings).evaluate_batch([law])
     for m in (fast, opt):
         assert m.Ob2_J == pytest.approx(ref.Ob2_J, rel=1e-4)
         for key in ("Ob3_mm", "cruise_vibration_rms_mm", "residual_rms_mm"):
@@ -71,7 +73,7 @@ def test_the_guard_chooses_the_optimisers_settings_for_the_papers_problem():
     from conftest import QUICK
     from weld_robot.optimisation.config import prepare_problem
     problem = prepare_problem()
-    assert problem.settings == QUICK
+    assert problem.stepping == QUICK
     measured = problem.guard["measured_worst_change"]
     assert measured and all(0 <= change <= 0.005 for change in measured.values())
 
@@ -88,17 +90,17 @@ def first_mode_hz(ev, s: float) -> float:
     return float(np.min(w[w > 1.0]) / (2 * np.pi))
 
 
-def test_the_guard_never_tries_a_step_that_would_alias_the_first_mode(evaluator):
+def test_the_guard_never_tries_a_step_that_would_alias_the_first_mode(paper_plan):
     """Whatever step it starts from, the guard first halves it to sample the structure's first
     mode at least twice a period all along the path: every step it measured samples the first
     mode (from an independent eigensolution at the seam's ends and middle) at 2 or more points
     per period, for the paper's structure and for one four times as stiff (f_1 doubled)."""
     from weld_robot.evaluation.fidelity import choose_settings
-    laws = [evaluator.law("double_s", *x) for x in CORNERS[1:]]
-    L = evaluator.length
-    f1 = max(first_mode_hz(evaluator, s) for s in (0.0, L / 2, L))
+    laws = [law_on(paper_plan, "double_s", *x) for x in CORNERS[1:]]
+    L = paper_plan.length
+    f1 = max(first_mode_hz(paper_plan, s) for s in (0.0, L / 2, L))
     assert 5 < f1 < 7                                       # README: f_1 6.1 -> 5.2 Hz along the arc
-    for ev, scale in ((evaluator, 1.0), (evaluator.with_stiffness_scaled(4.0), 2.0)):
+    for ev, scale in ((paper_plan, 1.0), (with_stiffness_scaled(paper_plan, 4.0), 2.0)):
         _, measured = choose_settings(ev, laws, start=0.32)
         tried = [float(k.split()[1]) * 1e-3 for k in measured if k.startswith("halving")]
         assert tried and all(h * f1 * scale <= 0.5 for h in tried)
@@ -118,27 +120,27 @@ def test_the_optimisers_settings_hold_the_ringing_to_one_millisecond_pieces(regi
     from weld_robot.optimisation.config import prepare_problem
     bounds = {} if regime == "paper" else {"lower": FAST[0], "upper": FAST[1]}
     problem = prepare_problem(vibration=vibration, **bounds)
-    ev = problem.evaluator()
-    fine = ev.with_settings(dc.replace(piece_settings(problem.settings, 1e-3), stepped=None))
+    ev = problem.plan()
+    fine = restep(ev, dc.replace(piece_settings(problem.stepping, 1e-3), stepped=None))
     x = np.random.default_rng(7).uniform(*problem.bounds(), size=(6, 3))
-    laws = [ev.law_at("double_s", xi) for xi in x]
+    laws = [law_at(ev, "double_s", xi) for xi in x]
     key = problem.objectives[2]
-    a = np.array([m.value(key) for m, _ in ev.evaluate_batch(laws)])
-    b = np.array([m.value(key) for m, _ in fine.evaluate_batch(laws)])
+    a = np.array([m.value(key) for m, _ in evaluate(ev, laws)])
+    b = np.array([m.value(key) for m, _ in evaluate(fine, laws)])
     assert np.abs(a - b).max() <= 0.01 * np.abs(b).max()
 
 
-def test_eq57_integrated_over_80_ms_pieces_is_the_1_ms_samples(evaluator):
+def test_eq57_integrated_over_80_ms_pieces_is_the_1_ms_samples(paper_plan):
     """Eq 57 from the exact integrals over 80 ms pieces against the trapezoid of 1 ms samples
     (an independent quadrature of the same structure), for fast candidates where 80 ms samples
     miss it by 2-3 % (measured 0.04-0.06 %, 2-3.4 % from the samples): within 0.2 %."""
     import dataclasses as dc
     from weld_robot.evaluation.fidelity import piece_settings
-    base = dc.replace(evaluator.settings, stepped=8)
-    laws = [evaluator.law("double_s", *x) for x in [(0.18, 0.8, 8.0), (0.4, 4.0, 40.0), (0.05, 0.1, 1.0)]]
-    exact = evaluator.with_settings(dc.replace(piece_settings(base, 0.08), ringing=True)).evaluate_batch(laws)
-    sampled = evaluator.with_settings(dc.replace(piece_settings(base, 0.08), ringing=False)).evaluate_batch(laws)
-    fine = evaluator.with_settings(dc.replace(piece_settings(base, 0.001), ringing=False)).evaluate_batch(laws)
+    base = dc.replace(paper_plan.stepping, stepped=8)
+    laws = [law_on(paper_plan, "double_s", *x) for x in [(0.18, 0.8, 8.0), (0.4, 4.0, 40.0), (0.05, 0.1, 1.0)]]
+    exact = restep(paper_plan, dc.replace(piece_settings(base, 0.08), ringing=True)).evaluate_batch(laws)
+    sampled = restep(paper_plan, dc.replace(piece_settings(base, 0.08), ringing=False)).evaluate_batch(laws)
+    fine = restep(paper_plan, dc.replace(piece_settings(base, 0.001), ringing=False)).evaluate_batch(laws)
     for (e, _), (s, _), (f, _) in zip(exact, sampled, fine):
         assert e.Ob3_mm == pytest.approx(f.Ob3_mm, rel=0.002)
         assert abs(s.Ob3_mm / f.Ob3_mm - 1) > abs(e.Ob3_mm / f.Ob3_mm - 1)

@@ -6,6 +6,8 @@ from scipy.optimize import brentq
 from sdof import phasor, simulate, sine_rms
 from weld_robot.evaluation.weld_quality import cruise_window, settling_time, weld_quality
 from weld_robot.trajectory.profiles import DoubleS, Quintic
+from weld_robot.evaluation.plan import law_on, restep
+from weld_robot.evaluation.simulate import simulate
 
 F = 6.37                     # Hz (not a multiple of 1 / (Ta + Tv) = 1 Hz: the move's own zeros)
 W = 2 * np.pi * F
@@ -93,7 +95,7 @@ def test_the_window_needs_a_law_phase_longer_than_zero():
     assert cruise_window((0.5, 2.0), 3.0) == {"start_s": 0.5, "end_s": 2.0, "definition": "the constant-speed phase"}
 
 
-def test_the_exact_ringing_integrals_are_the_records_samples_integrated_finely(evaluator):
+def test_the_exact_ringing_integrals_are_the_records_samples_integrated_finely(paper_plan):
     """The fast diagram's exact ringing integrals (the structure's closed form per piece) against
     the trapezoid of its own record, sampled at 0.5 ms pieces (the record's o comes through the
     torch tables at each sample's position, not the modal closed form): within 0.1 % on the
@@ -101,10 +103,10 @@ def test_the_exact_ringing_integrals_are_the_records_samples_integrated_finely(e
     by several % (so the comparison discriminates)."""
     import dataclasses as dc
     from weld_robot.evaluation.fidelity import piece_settings
-    laws = [evaluator.law("double_s", 0.0445, 0.0376, 0.0454), evaluator.law("double_s", 0.3, 3.0, 30.0)]
+    laws = [law_on(paper_plan, "double_s", 0.0445, 0.0376, 0.0454), law_on(paper_plan, "double_s", 0.3, 3.0, 30.0)]
     for piece, tol in ((5e-4, 1e-3), (0.08, None)):
-        ev = evaluator.with_settings(dc.replace(piece_settings(evaluator.settings, piece), stepped=None), hold=1.0)
-        for rec in ev.simulate(laws):
+        ev = restep(paper_plan, dc.replace(piece_settings(paper_plan.stepping, piece), stepped=None), hold=1.0)
+        for rec in simulate(ev, laws):
             eps = rec.torch_vibration[:, :3] * 1e3
             qs = rec.torch_quasi_static[:, :3] * 1e3
             exact = weld_quality(rec.t, eps, qs, rec.duration, rec.cruise, end=rec.end, ringing=rec.ringing)

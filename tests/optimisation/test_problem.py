@@ -16,7 +16,7 @@ EXACT = dc.replace(QUICK, ringing=True)          # compare_laws' fast-regime set
 @pytest.mark.parametrize("vibration", ["cruise", "residual"])
 def test_workers_leave_out_eq57s_integrals_only_where_no_objective_reads_them(vibration):
     """A cruise or residual problem's workers skip Eq 57's exact integrals: their rows' objectives
-    and constraints are those of the problem's own evaluator (which integrates Eq 57 too) to
+    and constraints are those of the problem's own paper_plan (which integrates Eq 57 too) to
     1e-12, their records carry no Eq 57 moments; an Eq 57 problem's workers keep them."""
     eq57 = prepare_problem(lower=FAST[0], upper=FAST[1], settings=EXACT)
     assert eq57.scoring_settings == EXACT
@@ -24,12 +24,12 @@ def test_workers_leave_out_eq57s_integrals_only_where_no_objective_reads_them(vi
     assert problem.scoring_settings == dc.replace(EXACT, eq57_integrals=False)
     X = np.random.default_rng(11).uniform(*problem.bounds(), size=(5, 3))
     rows = problem_module.evaluate_rows(problem, X)
-    full = problem.evaluator()
+    full = problem.plan()
     for row, (m, rec) in zip(rows, full.evaluate_batch([full.law_at("double_s", x) for x in X])):
         assert rec.motion_moments is not None
         np.testing.assert_allclose(row["F"], [m.value(k) for k in problem.objectives], rtol=1e-12)
         np.testing.assert_allclose(row["G"], m.constraint_vector(), rtol=1e-12, atol=1e-15)
-    scoring = problem_module.worker_evaluator(problem)
+    scoring = problem_module.worker_plan(problem)
     rec = scoring.simulate([scoring.law_at("double_s", X[0])])[0]
     assert rec.ringing is not None and rec.motion_moments is None
 

@@ -17,6 +17,8 @@ from weld_robot.reports.optimisation import optimise
 
 from conftest import QUICK
 from hypervolume import frame_hypervolume
+from weld_robot.evaluation.plan import law_at
+from weld_robot.evaluation.simulate import score, simulate
 
 PAPER = prepare_problem(settings=QUICK)       # the paper's problem at the optimiser's fidelity
 
@@ -108,10 +110,10 @@ def test_resume_after_a_kill(tmp_path):
     out = tmp_path / "run"
     script = ("import sys\nfrom weld_robot.optimisation.run import RunSettings\n"
               "from weld_robot.optimisation.config import prepare_problem\n"
-              "from weld_robot.evaluation.evaluator import EvaluatorSettings\n"
+              "from weld_robot.evaluation.paper_plan import SteppingSettings\n"
               "from weld_robot.reports.optimisation import optimise\n"
               "if __name__ == '__main__':\n"
-              f"    problem = prepare_problem(settings=EvaluatorSettings(**{dc.asdict(QUICK)!r}))\n"
+              f"    problem = prepare_problem(settings=SteppingSettings(**{dc.asdict(QUICK)!r}))\n"
               "    optimise(RunSettings(problem, pop=8, gen=4, seed=3, workers=1), sys.argv[1])\n")
     (tmp_path / "go.py").write_text(script)
     p = subprocess.Popen([sys.executable, str(tmp_path / "go.py"), str(out)], cwd=tmp_path,
@@ -188,7 +190,7 @@ def test_infeasible_candidates_keep_their_constraint_values(tmp_path):
 def test_a_failing_candidate_is_marked_and_its_batch_goes_on(tmp_path, monkeypatch):
     """Candidates whose simulation turns non-finite are scored failed with the reason; the others
     of the same batch keep their scores."""
-    real = problem_module.worker_evaluator
+    real = problem_module.worker_plan
 
     class Broken:
         def __init__(self, ev):
@@ -205,7 +207,7 @@ def test_a_failing_candidate_is_marked_and_its_batch_goes_on(tmp_path, monkeypat
             return [dc.replace(r, torch_vibration=r.torch_vibration * np.nan) if law.v_max > 0.036 else r
                     for law, r in zip(laws, recs)]
 
-    monkeypatch.setattr(problem_module, "worker_evaluator", lambda spec: Broken(real(spec)))
+    monkeypatch.setattr(problem_module, "worker_plan", lambda spec: Broken(real(spec)))
     X = np.array([[0.030, 0.02, 0.02], [0.040, 0.02, 0.02], [0.032, 0.03, 0.03]])
     res = problem_module.evaluate_rows(PAPER, X)
     assert [r["status"] for r in res] == ["ok", "failed: simulation produced non-finite torch_vibration", "ok"]

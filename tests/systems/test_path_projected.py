@@ -12,6 +12,7 @@ from weld_robot.systems.diagrams import add_parts
 from weld_robot.systems.path_projected import RIGID_PARTS, TORCH_PARTS, PathProjectedRobot, ReducedFlexibleStructure
 from weld_robot.systems.path_timing import add_sampled_path_timing
 from weld_robot.trajectory.profiles import DoubleS, PiecewiseProfile
+from weld_robot.evaluation.simulate import simulate
 
 
 class Held(PiecewiseProfile):
@@ -22,10 +23,10 @@ class Held(PiecewiseProfile):
         self.breaks, self.coeffs = np.array([0.0, T]), np.array([[s0, 0.0, 0.0, 0.0]])
 
 
-def test_path_projected_robot_is_the_robot_on_the_path(evaluator):
+def test_path_projected_robot_is_the_robot_on_the_path(paper_plan):
     """At logged instants: q puts the torch on the path at s(t); J v is the path's twist; the
     motor torques and power are RobotDynamics' inverse dynamics at (q, v, a)."""
-    ev = evaluator
+    ev = paper_plan
     law = DoubleS(0.0, ev.length, 0.044, 0.037, 0.045)
     b = DiagramBuilder()
     path = add_sampled_path_timing(b, [law], 0.25, 1)
@@ -50,11 +51,11 @@ def test_path_projected_robot_is_the_robot_on_the_path(evaluator):
         np.testing.assert_allclose(dyn.arm.jacobian(ctx) @ v, V, atol=1e-5 * max(1e-3, np.abs(V).max()))
 
 
-def test_reduced_structure_rings_at_the_full_models_first_mode(evaluator):
+def test_reduced_structure_rings_at_the_full_models_first_mode(paper_plan):
     """Released from the Ritz model's first mode at the path's end and held there, the reduced
     structure's torch rings at the full 132-DOF model's first frequency and decays at its modal
     damping ratio (phi^T C phi / 2 omega)."""
-    ev = evaluator
+    ev = paper_plan
     ft = tabulate(ev.tables.flex.reduced, 0.005)                 # logged every 5 ms
     L = ev.length
     S = ev.flex_model.matrices(ev.tables.rigid.q[-1])
@@ -88,15 +89,15 @@ def test_reduced_structure_rings_at_the_full_models_first_mode(evaluator):
     assert zeta_meas == pytest.approx(zeta_full, rel=0.05)
 
 
-def test_a_batch_steps_each_candidate_as_alone(evaluator):
+def test_a_batch_steps_each_candidate_as_alone(paper_plan):
     """Three candidates in one structure give, sample for sample and bit for bit, what each
     gives alone (each has its own timing source; the batched products are per candidate)."""
-    ev = evaluator
+    ev = paper_plan
     laws = [DoubleS(0.0, ev.length, *x) for x in ((0.035, 0.036, 0.016), (0.044, 0.037, 0.045),
                                                    (0.029, 0.016, 0.014))]
-    batch = ev.simulate(laws)
+    batch = simulate(ev, laws)
     for law, rec in zip(laws, batch):
-        alone = ev.simulate([law])[0]
+        alone = simulate(ev, [law])[0]
         assert len(rec.t) == len(alone.t)
         for name in ("q", "motor_power", "torch_total", "torch_vibration", "torch_quasi_static"):
             np.testing.assert_array_equal(getattr(rec, name), getattr(alone, name))

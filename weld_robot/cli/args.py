@@ -202,8 +202,9 @@ def add_task_arguments(ap) -> None:
     g.add_argument("--scenario", default=None, metavar="FILE",
                    help="a scenario file (README.md: the schema); default the --task")
     ap.add_argument("--set", action="append", default=None, metavar="KEY=VALUE",
-                    help="override a field of the scenario, e.g. --set limits.torque=[25,12,7.1,16,3,5] "
-                         "(repeatable; checked like the file)")
+                    help="override a field of the scenario's tree, e.g. --set limits.torque=[25,12,7.1,16,3,5], "
+                         "--set simulation.hold=0.5 or --set fidelity.stepping.samples=16 (repeatable; checked "
+                         "like the file; weld_robot/scenario/schema.py lists every field)")
 
 
 def scenario_file(args):
@@ -229,33 +230,45 @@ def overrides_of(args) -> dict:
 
 
 def scenario_of(args):
-    """The scenario the --task / --scenario / --set arguments describe, loaded and checked
-    (ValueError in one line naming the file and the field)."""
+    """The scenario the --task / --scenario / --set arguments describe, with the options that set
+    its fields (--compensate, --plan-stiffness-scale, --lower, --upper) applied after --set,
+    loaded and checked (ValueError in one line naming the file and the field)."""
     from weld_robot.scenario import load_scenario
-    return load_scenario(scenario_file(args), overrides_of(args) or None)
+    overrides = overrides_of(args) | compensation_overrides(args) | bounds_overrides_of(args)
+    return load_scenario(scenario_file(args), overrides or None)
 
 
 def add_compensation_arguments(ap) -> None:
-    """--compensate none|static|dynamic and --plan-stiffness-scale K: the deflection compensation
-    (CandidateEvaluator.compensated)."""
-    ap.add_argument("--compensate", choices=["none", "static", "dynamic"], default="none",
+    """--compensate none|static|dynamic and --plan-stiffness-scale K: the scenario's
+    ``compensation`` (weld_robot.evaluation.plan.compensated)."""
+    ap.add_argument("--compensate", choices=["none", "static", "dynamic"], default=None,
                     help="static: command the seam minus the torch's predicted gravity sag, so that it lands on the "
                          "seam (the motion's own deflection and ringing are left); dynamic: also move the joints "
                          "against the torch's quasi-static deflection under the motion's load, which cancels most "
-                         "of the ringing too")
-    ap.add_argument("--plan-stiffness-scale", type=positive_float, default=1.0, metavar="K",
+                         "of the ringing too (default: the scenario's compensation.mode, none unless it says)")
+    ap.add_argument("--plan-stiffness-scale", type=positive_float, default=None, metavar="K",
                     help="plan the compensation on the structure's stiffness times K, evaluate on the nominal "
-                         "(what a model K times too stiff leaves), dimensionless")
+                         "(what a model K times too stiff leaves), dimensionless (default: the scenario's, 1)")
+
+
+def compensation_overrides(args) -> dict:
+    """The scenario overrides the --compensate / --plan-stiffness-scale arguments give."""
+    out = {}
+    if getattr(args, "compensate", None) is not None:
+        out["compensation.mode"] = args.compensate
+    if getattr(args, "plan_stiffness_scale", None) is not None:
+        out["compensation.plan_stiffness_scale"] = args.plan_stiffness_scale
+    return out
 
 
 def add_bounds_arguments(ap) -> None:
-    """--lower V A J / --upper V A J: the optimisation's bounds (default the scenario's)."""
+    """--lower V A J / --upper V A J: the optimisation's bounds (the scenario's ``bounds``)."""
     for side in ("lower", "upper"):
         ap.add_argument(f"--{side}", type=positive_float, nargs=3, default=None, metavar=("V", "A", "J"),
                         help=f"{side} bounds of v_max m/s, a_max m/s^2, j_max m/s^3; default the scenario's")
 
 
-def bounds_of(args) -> dict:
-    """prepare_problem keyword arguments for the --lower / --upper arguments."""
-    return {side: None if getattr(args, side) is None else tuple(getattr(args, side))
-            for side in ("lower", "upper")}
+def bounds_overrides_of(args) -> dict:
+    """The scenario overrides the --lower / --upper arguments give."""
+    return {f"bounds.{side}": list(getattr(args, side)) for side in ("lower", "upper")
+            if getattr(args, side, None) is not None}

@@ -18,7 +18,7 @@ integrates them exactly over its pieces (:mod:`weld_robot.along_path.stepping`),
 where the samples would not give it (``ringing``), so what the guard measures on them is the
 structure's change along the path within a piece, beyond the first order the pieces carry.  The
 energy and Eq 58 do not read the samples either (the drives are sampled densely:
-``EvaluatorSettings.drive_step``); the peaks and the settling time do.
+``fidelity.stepping.drive_step``); the peaks and the settling time do.
 """
 from __future__ import annotations
 
@@ -27,13 +27,15 @@ import itertools
 
 import numpy as np
 
-from weld_robot.evaluation.evaluator import CandidateEvaluator, EvaluatorSettings
 from weld_robot.evaluation.metrics import objective_names
+from weld_robot.evaluation.plan import Plan, law_at, restep
+from weld_robot.evaluation.simulate import evaluate
+from weld_robot.scenario import SteppingSettings
 
 
-def corner_laws(ev: CandidateEvaluator, lower, upper, law: str = "double_s") -> list:
+def corner_laws(plan: Plan, lower, upper, law: str = "double_s") -> list:
     """The law family's candidates at the 2^n corners of the bounds."""
-    return [ev.law_at(law, x) for x in itertools.product(*zip(lower, upper))]
+    return [law_at(plan, law, x) for x in itertools.product(*zip(lower, upper))]
 
 
 # metrics that a structure-aware law can drive to (nearly) zero: their change is measured against
@@ -41,11 +43,11 @@ def corner_laws(ev: CandidateEvaluator, lower, upper, law: str = "double_s") -> 
 VANISHING = ("cruise_vibration_rms_mm", "residual_rms_mm")
 
 
-def worst_change(ev_a: CandidateEvaluator, ev_b: CandidateEvaluator, laws: list, keys) -> float:
-    """The largest relative change of any of ``keys`` (metric names) between two evaluators over
+def worst_change(plan_a: Plan, plan_b: Plan, laws: list, keys, hold: float | None = None) -> float:
+    """The largest relative change of any of ``keys`` (metric names) between two plans over
     ``laws`` (for a ``VANISHING`` key: relative to its largest value over the laws)."""
-    a = [m for m, _ in ev_a.evaluate_batch(laws)]
-    b = [m for m, _ in ev_b.evaluate_batch(laws)]
+    a = [m for m, _ in evaluate(plan_a, laws, hold=hold)]
+    b = [m for m, _ in evaluate(plan_b, laws, hold=hold)]
     worst = 0.0
     for k in keys:
         x, y = np.array([m.value(k) for m in a]), np.array([m.value(k) for m in b])
@@ -55,12 +57,11 @@ def worst_change(ev_a: CandidateEvaluator, ev_b: CandidateEvaluator, laws: list,
 
 
 STEP = 1.28    # s: the fast diagram's Drake step, made of pieces (samples) when these are shorter (a longer
-               # step only makes fewer Python calls: a batch of 50 at 80 ms pieces runs 0.118 s at 1.28 s
-               # steps against 0.142 s at 0.32 s, fast bounds)
+               # step only makes fewer Python calls)
 MAX_PIECES = 64  # pieces to a step at most (the arrays of a step grow with them)
 
 
-def piece_settings(base: EvaluatorSettings, piece: float, step: float = STEP) -> EvaluatorSettings:
+def piece_settings(base: SteppingSettings, piece: float, step: float = STEP) -> SteppingSettings:
     """``base`` with pieces (and samples) of ``piece`` s, as many to a Drake step as make it about
     ``step`` s, at most MAX_PIECES (the Drake step only sets the Python calls per simulated
     second; the physics and the sampling are the pieces')."""
@@ -68,27 +69,28 @@ def piece_settings(base: EvaluatorSettings, piece: float, step: float = STEP) ->
     return dc.replace(base, flex_step=piece * samples, samples=samples, log_every=1)
 
 
-def choose_settings(ev: CandidateEvaluator, laws: list, keys=tuple(objective_names("eq57")),
+def choose_settings(plan: Plan, laws: list, keys=tuple(objective_names("eq57")),
                     tol: float = 0.005, start: float = 0.08, smallest: float = 0.625e-3,
-                    stepped=(8,)) -> tuple[EvaluatorSettings, dict]:
+                    stepped=(8,), hold: float | None = None) -> tuple[SteppingSettings, dict]:
     """The longest piece (start, start/2, ...) that the guard accepts for ``laws`` on ``keys``
     (halving it changes no objective by more than ``tol``), and the fewest ``stepped`` Ritz
     coordinates that the reduced-versus-default check accepts with it (else the default: those up
     to :data:`weld_robot.along_path.stepping.STEPPED_CUTOFF_HZ`).  Pieces above
     :func:`nyquist_step` are not tried.  The halving is measured with the exact integrals over
-    the pieces (``ringing``, unless ``ev``'s settings turn them off); for Eq 57 alone they are then
-    turned off if Eq 57 from the samples is within ``tol`` of them at the chosen pieces (the
-    paper's regime; not the fast one, where 80 ms samples miss it by 2-3 %).  Returns the
-    settings and what was measured."""
-    base = dc.replace(ev.settings, stepped=None)
+    the pieces (``ringing``, unless ``plan``'s stepping turns them off); for Eq 57 alone they are
+    then turned off if Eq 57 from the samples is within ``tol`` of them at the chosen pieces (the
+    paper's regime; not the fast one, where 80 ms samples miss it).  ``hold``: the hold after the
+    stop the problem simulates (default the scenario's).  Returns the settings and what was
+    measured."""
+    base = dc.replace(plan.stepping, stepped=None)
     piece = start
-    while piece > nyquist_step(ev):
+    while piece > nyquist_step(plan):
         piece /= 2
     measured = {}
     while True:
-        coarse = ev.with_settings(piece_settings(base, piece))
-        fine = ev.with_settings(piece_settings(base, piece / 2))
-        change = worst_change(coarse, fine, laws, keys)
+        coarse = restep(plan, piece_settings(base, piece))
+        fine = restep(plan, piece_settings(base, piece / 2))
+        change = worst_change(coarse, fine, laws, keys, hold)
         measured[f"halving {piece * 1e3:g} ms"] = change
         if change <= tol or piece / 2 < smallest:
             break
@@ -97,23 +99,23 @@ def choose_settings(ev: CandidateEvaluator, laws: list, keys=tuple(objective_nam
     for m in stepped:
         if m >= coarse.tables.flex.r:
             break
-        change = worst_change(ev.with_settings(dc.replace(chosen, stepped=m)), coarse, laws, keys)
+        change = worst_change(restep(plan, dc.replace(chosen, stepped=m)), coarse, laws, keys, hold)
         measured[f"{m} stepped coordinates against {coarse.tables.flex.r}"] = change
         if change <= tol:
             chosen = dc.replace(chosen, stepped=m)
             break
     if "Ob3_mm" in keys and not any(k in VANISHING for k in keys) and chosen.ringing:
         # Eq 57 from the samples where they give it within tol of its exact integrals at the
-        # chosen pieces: the integrals cost (the paper's full run 8.0 s without, 11.2 s with them)
+        # chosen pieces: the integrals cost time
         sampled = dc.replace(chosen, ringing=False)
-        change = worst_change(ev.with_settings(sampled), ev.with_settings(chosen), laws, ("Ob3_mm",))
+        change = worst_change(restep(plan, sampled), restep(plan, chosen), laws, ("Ob3_mm",), hold)
         measured["Eq 57 from the samples against its exact integrals"] = change
         if change <= tol:
             chosen = sampled
     return chosen, measured
 
 
-def nyquist_step(ev: CandidateEvaluator) -> float:
+def nyquist_step(plan: Plan) -> float:
     """The longest sampling interval (s) that resolves the structure's first mode everywhere along
     the path: half its shortest period, 1 / (2 max f_1)."""
-    return 0.5 / float(np.max(ev.tables.flex.frequencies_hz[:, 0]))
+    return 0.5 / float(np.max(plan.tables.flex.frequencies_hz[:, 0]))

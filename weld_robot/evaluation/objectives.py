@@ -81,7 +81,7 @@ def exact_eq57_rms(moments: np.ndarray, duration: float) -> np.ndarray:
     return np.sqrt(np.maximum(moments[1] / duration - mean * mean, 0.0))
 
 
-def score(record: CandidateRecord, limits: JointLimits, correction: np.ndarray | None = None,
+def metrics_of(record: CandidateRecord, limits: JointLimits, correction: np.ndarray | None = None,
           dynamic: np.ndarray | None = None) -> Metrics:
     """Objectives, constraints, vibration metrics and the torch path error of a candidate's
     record; ``correction`` (m, 6) [m; rad]: the deflection the plan compensated at each sample

@@ -1,15 +1,14 @@
 """One optimisation problem, fixed once: :class:`ProblemConfig`, built by :func:`prepare_problem`
-from the scenario, the simulation settings and the fast diagram's fidelity (the step guard's
-choice), and never changed afterwards.  Every experiment, the benchmark and the optimiser's
-workers take one.
+from a scenario (its bounds, limits, compensation, simulation and table settings) with the fast
+diagram's stepping replaced by the step guard's choice, and never changed afterwards.  Every
+experiment, the benchmark and the optimiser's workers take one.
 
 A problem's variables x are its law family's (:mod:`weld_robot.trajectory.families`): the three
-limits along the seam, with the scenario's bounds by default, or a duration, bounded by the
-dual-S's durations at the scenario's fastest and slowest corner.
+limits along the seam, bounded by the scenario's bounds, or a duration, bounded by the dual-S's
+durations at the scenario's fastest and slowest corner.
 """
 from __future__ import annotations
 
-import copy
 import dataclasses as dc
 import json
 from pathlib import Path
@@ -17,12 +16,11 @@ from typing import Callable
 
 import numpy as np
 
-from weld_robot.evaluation.evaluator import COMPENSATION, CandidateEvaluator, EvaluatorSettings
 from weld_robot.evaluation.fidelity import choose_settings, corner_laws, nyquist_step
 from weld_robot.evaluation.metrics import objective_names, vibration_objective
-from weld_robot.evaluation.robustness import frequency_errors
-from weld_robot.scenario import PAPER_TASK, Scenario, load_scenario
-from weld_robot.systems.config import SimulationConfig, load_simulation_config
+from weld_robot.evaluation.plan import Plan, law_at, make_plan
+from weld_robot.evaluation.robust import frequency_errors
+from weld_robot.scenario import PAPER_TASK, Scenario, SteppingSettings, load_scenario, with_overrides
 from weld_robot.trajectory.families import DURATION, family
 from weld_robot.trajectory.profiles import DoubleS
 
@@ -32,27 +30,30 @@ class ProblemConfig:
     """Everything that defines one optimisation problem and what a worker needs to score rows x
     of it (picklable; nothing in it changes after :func:`prepare_problem` built it).
 
-    ``guard``: what the step guard measured when it chose ``settings`` (empty when they were
-    given), and the longest step it could try (the first mode's Nyquist limit)."""
+    ``scenario`` holds every setting (its ``fidelity.stepping`` the step guard's choice);
+    ``lower`` and ``upper`` are the bounds of the law family's variables derived from the
+    scenario's bounds; ``guard`` what the step guard measured when it chose the stepping (empty
+    when it was given), and the longest piece it could try (the first mode's Nyquist limit);
+    ``correction`` the compensation's static fixed point (k, 6), where each worker's starts."""
     scenario: Scenario
-    simulation: SimulationConfig
-    settings: EvaluatorSettings
     law: str
     vibration: str
     lower: tuple[float, ...]
     upper: tuple[float, ...]
     scenario_sha256: str
     guard: dict = dc.field(default_factory=dict, compare=False)
-    compensate: str = "none"          # deflection compensation (CandidateEvaluator.compensated)
-    plan_stiffness_scale: float = 1.0  # the compensation planned on the structure's stiffness times this
     uncertainty: float = 0.0          # robust objective: the vibration's worst case over +-this frequency error (0: nominal)
-    correction: tuple | None = dc.field(default=None, compare=False)   # the compensation's fixed point (k, 6), a start
+    correction: tuple | None = dc.field(default=None, compare=False)
+
+    @property
+    def stepping(self) -> SteppingSettings:
+        return self.scenario.fidelity.stepping
 
     @property
     def hold(self) -> float:
-        """s simulated after the stop: the simulation settings' when the vibration objective reads
-        the residual, else 0."""
-        return self.simulation.hold if vibration_objective(self.vibration).needs_hold else 0.0
+        """s simulated after the stop: the scenario's when the vibration objective reads the
+        residual, else 0."""
+        return self.scenario.simulation.hold if vibration_objective(self.vibration).needs_hold else 0.0
 
     @property
     def objectives(self) -> list[str]:
@@ -68,41 +69,40 @@ class ProblemConfig:
         return np.array(self.lower), np.array(self.upper)
 
     @property
-    def scoring_settings(self) -> EvaluatorSettings:
-        """The settings the optimiser's workers score rows with: ``settings``, without Eq 57's
+    def scoring_stepping(self) -> SteppingSettings:
+        """The stepping the optimiser's workers score rows with: ``stepping``, without Eq 57's
         exact integrals when no objective is Eq 57 (cruise, residual, path_error: a worker returns
-        the objectives, Eq 58's constraints and the path error, none of which reads them; in
-        compare_laws' fast regime they are about a quarter of a batch).  The objectives are the
-        same either way."""
-        if "Ob3_mm" in self.objectives or not self.settings.ringing:
-            return self.settings
-        return dc.replace(self.settings, eq57_integrals=False)
+        the objectives, Eq 58's constraints and the path error, none of which reads them).  The
+        objectives are the same either way."""
+        if "Ob3_mm" in self.objectives or not self.stepping.ringing:
+            return self.stepping
+        return dc.replace(self.stepping, eq57_integrals=False)
 
-    def evaluator(self, scoring: bool = False) -> CandidateEvaluator:
-        """An evaluator of this problem (its settings, or with ``scoring`` its
-        :attr:`scoring_settings`; its hold and compensation); builds the path tables."""
-        settings = self.scoring_settings if scoring else self.settings
-        ev = CandidateEvaluator(self.scenario, self.simulation, settings, hold=self.hold)
+    def plan(self, scoring: bool = False) -> Plan:
+        """A plan of this problem (its stepping, or with ``scoring`` its :attr:`scoring_stepping`;
+        its compensation, from the fixed point found once); builds the path tables."""
         start = None if self.correction is None else np.array(self.correction)
-        return ev.compensated(self.compensate, self.plan_stiffness_scale, start=start)
+        return make_plan(self.scenario, stepping=self.scoring_stepping if scoring else None, start=start)
 
     def identity(self) -> dict:
         """What makes two problems the same, as plain values: the scenario's digest (its file, its
-        overrides and every file it names), the bounds, the law, the vibration objective, the
-        fidelity settings and the hold.  ``eq57_integrals`` is recorded only when off: a record
-        without it (written before it existed) is the same problem as one with it on."""
-        settings = dc.asdict(self.settings)
-        if settings["eq57_integrals"]:
-            del settings["eq57_integrals"]
-        return {"scenario": self.scenario.source, "scenario_sha256": self.scenario_sha256,
+        overrides and every file it names), its settings (compensation, simulation, fidelity),
+        the bounds, the law, the vibration objective, the hold and the uncertainty."""
+        s = self.scenario
+        return {"scenario": s.source, "scenario_sha256": self.scenario_sha256,
                 "lower": list(self.lower), "upper": list(self.upper), "law": self.law,
-                "vibration": self.vibration, "settings": settings, "hold_s": self.hold,
-                "compensate": self.compensate, "plan_stiffness_scale": self.plan_stiffness_scale,
+                "vibration": self.vibration, "fidelity": dc.asdict(s.fidelity), "hold_s": self.hold,
+                "simulation": dc.asdict(s.simulation), "compensation": dc.asdict(s.compensation),
                 "uncertainty": self.uncertainty}
 
-    def with_settings(self, settings: EvaluatorSettings) -> "ProblemConfig":
-        """The same problem on other fidelity settings (a new config)."""
-        return dc.replace(self, settings=settings, guard={})
+    def with_stepping(self, stepping: SteppingSettings) -> "ProblemConfig":
+        """The same problem on another stepping (a new config)."""
+        return dc.replace(self, scenario=_with_stepping(self.scenario, stepping), guard={})
+
+
+def _with_stepping(s: Scenario, stepping: SteppingSettings) -> Scenario:
+    """The scenario with its fast diagram's stepping replaced (a new tree)."""
+    return dc.replace(s, fidelity=dc.replace(s.fidelity, stepping=stepping))
 
 
 def _durations_of_corners(scenario: Scenario, lower, upper) -> tuple[float, float]:
@@ -113,77 +113,79 @@ def _durations_of_corners(scenario: Scenario, lower, upper) -> tuple[float, floa
     return DoubleS(0, L, *upper).duration, DoubleS(0, L, *lower).duration
 
 
-def _bounds(scenario: Scenario, law: str, lower, upper) -> tuple[tuple, tuple]:
-    b = scenario.bounds
-    lo = np.array(b.lower if lower is None else lower, float)
-    hi = np.array(b.upper if upper is None else upper, float)
+def _bounds(scenario: Scenario, law: str) -> tuple[tuple, tuple]:
+    """The bounds of the law family's variables: the scenario's, or for a duration the dual-S's
+    at their corners."""
+    lo, hi = np.array(scenario.bounds.lower, float), np.array(scenario.bounds.upper, float)
     fam = family(law)
-    n = len(fam.variables)
-    if fam.variables == DURATION and lo.shape == hi.shape == (3,) and np.all(lo > 0) and np.all(lo < hi):
+    if fam.variables == DURATION:
         lo, hi = (np.array([T]) for T in _durations_of_corners(scenario, tuple(lo), tuple(hi)))
-    what = ("a duration (s)" if fam.variables == DURATION
-            else "three values (v_max m/s, a_max m/s^2, j_max m/s^3)")
-    if lo.shape != (n,) or hi.shape != (n,) or np.any(lo <= 0) or np.any(lo >= hi):
-        raise ValueError(f"bounds lower {lo.tolist()} and upper {hi.tolist()} of law {law}: "
-                         f"each must be {what}, positive, lower < upper")
     return tuple(map(float, lo)), tuple(map(float, hi))
 
 
+def bounds_overrides(lower=None, upper=None) -> dict:
+    """The scenario overrides for bounds given apart from the file (``--lower``/``--upper``),
+    checked like the file (three positive values each, lower < upper)."""
+    out = {}
+    for name, v in (("lower", lower), ("upper", upper)):
+        if v is not None:
+            if np.shape(v) != (3,):
+                raise ValueError(f"bounds.{name} = {list(np.ravel(v))}: three values (v_max m/s, a_max m/s^2, "
+                                 "j_max m/s^3) expected")
+            out[f"bounds.{name}"] = [float(x) for x in v]
+    return out
+
+
 def prepare_problems(scenario: str | Path | Scenario = PAPER_TASK, *, laws=("double_s",),
-                     vibration: str = "eq57", lower=None, upper=None, overrides: dict | None = None,
-                     simulation: SimulationConfig | None = None, settings: EvaluatorSettings | None = None,
-                     log: Callable[[str], None] | None = None, compensate: str = "none",
-                     plan_stiffness_scale: float = 1.0, uncertainty: float = 0.0) -> list[ProblemConfig]:
-    """The problems of several law families on one scenario, bounds and vibration objective,
-    sharing one fidelity setting: the step guard's choice at all their bounds' corners
-    (:func:`weld_robot.evaluation.fidelity.choose_settings`, on the compensated plan when
-    ``compensate`` is not "none"), or ``settings`` when given.
+                     vibration: str = "eq57", overrides: dict | None = None,
+                     stepping: SteppingSettings | None = None, log: Callable[[str], None] | None = None,
+                     uncertainty: float = 0.0) -> list[ProblemConfig]:
+    """The problems of several law families on one scenario (``overrides`` applied to it:
+    bounds, compensation, anything of the tree), one vibration objective and one stepping: the
+    step guard's choice at all their bounds' corners
+    (:func:`weld_robot.evaluation.fidelity.choose_settings`, on the compensated plan when the
+    scenario compensates), or ``stepping`` when given.
 
     Raises:
         ValueError: a bad scenario, law, objective or bounds (one line naming it), before any
             simulation.
     """
-    s = scenario if isinstance(scenario, Scenario) else load_scenario(scenario, overrides)
-    if isinstance(scenario, Scenario) and overrides:
-        raise ValueError("overrides apply to a scenario file, not to a loaded Scenario")
-    s = copy.deepcopy(s)
-    sim = copy.deepcopy(load_simulation_config() if simulation is None else simulation)
+    if isinstance(scenario, Scenario):
+        s = with_overrides(scenario, overrides or {})
+    else:
+        s = load_scenario(scenario, overrides)
     objective = vibration_objective(vibration)
     for law in laws:
         family(law)
-    if compensate not in COMPENSATION:
-        raise ValueError(f"compensate = {compensate!r}: choose one of {', '.join(COMPENSATION)}")
-    if not (np.isfinite(plan_stiffness_scale) and plan_stiffness_scale > 0):
-        raise ValueError(f"plan_stiffness_scale = {plan_stiffness_scale} must be a finite number > 0")
     if uncertainty:
         frequency_errors(uncertainty)                       # ValueError for a bad band
         if vibration == "eq57":
             raise ValueError("uncertainty: the robust objective is the worst case of cruise, residual or path_error; "
                              "give --vibration cruise|residual|path_error")
-    bounds = {law: _bounds(s, law, lower, upper) for law in laws}
+    bounds = {law: _bounds(s, law) for law in laws}
     guard: dict = {}
-    if settings is None:
-        hold = sim.hold if objective.needs_hold else 0.0
-        ev = CandidateEvaluator(s, sim, EvaluatorSettings(log_every=1), hold=hold).compensated(
-            compensate, plan_stiffness_scale)
-        corners = [law for name in laws for law in corner_laws(ev, *bounds[name], name)]
+    if stepping is None:
+        hold = s.simulation.hold if objective.needs_hold else 0.0
+        plan = make_plan(s, stepping=dc.replace(s.fidelity.stepping, log_every=1))
+        corners = [law for name in laws for law in corner_laws(plan, *bounds[name], name)]
         # (the exact integrals over the pieces stay on unless Eq 57 alone is scored and its
         # samples give it: choose_settings)
-        settings, measured = choose_settings(ev, corners, keys=tuple(objective_names(vibration)))
-        guard = {"measured_worst_change": measured, "nyquist_step_s": nyquist_step(ev)}
+        stepping, measured = choose_settings(plan, corners, keys=tuple(objective_names(vibration)), hold=hold)
+        guard = {"measured_worst_change": measured, "nyquist_step_s": nyquist_step(plan)}
         if log is not None:
-            log(f"fast diagram: {settings.describe()}; the guard measured " + ", ".join(f"{k}: {v:.2%}" for k, v in measured.items())
+            log(f"fast diagram: {stepping.describe()}; the guard measured " + ", ".join(f"{k}: {v:.2%}" for k, v in measured.items())
                 + f" (no piece above {guard['nyquist_step_s'] * 1e3:.1f} ms, the first mode's Nyquist limit)")
-    digest = s.digest()
+    s = _with_stepping(s, stepping)
     correction = None
-    if compensate != "none":           # the fixed point once here; each worker starts from it
-        ev = CandidateEvaluator(s, sim, settings).compensated(compensate, plan_stiffness_scale)
-        correction = tuple(map(tuple, getattr(ev.path, "base", ev.path).table))   # the static fixed point
-        if ev.feedforward is not None:                  # a law family the feed-forward cannot follow: refused now
+    if s.compensation.mode != "none":           # the fixed point once here; each worker starts from it
+        plan = make_plan(s)
+        correction = tuple(map(tuple, getattr(plan.path, "base", plan.path).table))   # the static fixed point
+        if plan.feedforward is not None:                  # a law family the feed-forward cannot follow: refused now
             for law in laws:
-                ev.feedforward.check_law(ev.law_at(law, np.array(bounds[law][0])))
-    return [ProblemConfig(s, sim, settings, law, vibration, *bounds[law], digest, guard, compensate,
-                          float(plan_stiffness_scale), float(uncertainty), correction) for law in laws]
+                plan.feedforward.check_law(law_at(plan, law, np.array(bounds[law][0])))
+    digest = s.digest()
+    return [ProblemConfig(s, law, vibration, *bounds[law], digest, guard, float(uncertainty), correction)
+            for law in laws]
 
 
 def prepare_problem(scenario: str | Path | Scenario = PAPER_TASK, *, law: str = "double_s", **kwargs

@@ -17,85 +17,88 @@ from typing import Callable
 import numpy as np
 from pymoo.core.problem import Problem
 
-from weld_robot.evaluation.evaluator import CandidateEvaluator
-from weld_robot.evaluation.robustness import frequency_errors, scaled_evaluators
 from weld_robot.evaluation.metrics import CONSTRAINTS, Metrics
+from weld_robot.evaluation.plan import Plan, law_at
+from weld_robot.evaluation.robust import frequency_errors, scaled_plans
+from weld_robot.evaluation.simulate import score, simulate
 from weld_robot.optimisation.config import ProblemConfig
 
 FAILED_F = 1e6           # objective value given to a failed candidate
 #: the torch path error kept with every evaluation (evaluations.csv), beside the objectives
 PATH_ERROR_COLUMNS = ("path_error_max_mm", "path_error_max_mrad")
 
-_EVALUATORS: dict = {}   # per process: _evaluator_key -> CandidateEvaluator
-_KEPT = 4                # evaluators a process keeps (a shared pool's worker serves many runs)
-_SCALED: dict = {}       # per process: the same and the band -> the scaled structures' evaluators
+_PLANS: dict = {}        # per process: _plan_key -> Plan
+_KEPT = 4                # plans a process keeps (a shared pool's worker serves many runs)
+_SCALED: dict = {}       # per process: the same and the band -> the scaled structures' plans
 
 
-def _evaluator_key(problem: ProblemConfig) -> tuple:
-    """What an evaluator of ``problem`` depends on: scenario, settings, hold and compensation."""
-    return (problem.scenario_sha256, problem.scoring_settings, problem.hold, problem.compensate,
-            problem.plan_stiffness_scale)
+def _plan_key(problem: ProblemConfig) -> tuple:
+    """What a worker's plan of ``problem`` depends on: the scenario (its digest and settings) and
+    the scoring stepping."""
+    s = problem.scenario
+    return (problem.scenario_sha256, s.compensation, s.fidelity.tables, problem.scoring_stepping)
 
 
-def worker_evaluator(problem: ProblemConfig) -> CandidateEvaluator:
-    """The evaluator of this process for ``problem``, built once per scenario, setting, hold and
+def worker_plan(problem: ProblemConfig) -> Plan:
+    """The plan of this process for ``problem``, built once per scenario, settings and
     compensation (no Drake object crosses a process boundary: each worker builds its own path
-    tables), on the problem's scoring settings (:attr:`ProblemConfig.scoring_settings`)."""
-    key = _evaluator_key(problem)
-    ev = _EVALUATORS.pop(key, None)
-    if ev is None:
-        if len(_EVALUATORS) >= _KEPT:           # a worker kept between runs: drop the least recently used
-            _EVALUATORS.pop(next(iter(_EVALUATORS)))
-        ev = problem.evaluator(scoring=True)
-    _EVALUATORS[key] = ev                       # most recently used last
-    return ev
+    tables), on the problem's scoring stepping (:attr:`ProblemConfig.scoring_stepping`)."""
+    key = _plan_key(problem)
+    plan = _PLANS.pop(key, None)
+    if plan is None:
+        if len(_PLANS) >= _KEPT:                # a worker kept between runs: drop the least recently used
+            _PLANS.pop(next(iter(_PLANS)))
+        plan = problem.plan(scoring=True)
+    _PLANS[key] = plan                          # most recently used last
+    return plan
 
 
 def evaluate_rows(problem: ProblemConfig, X: np.ndarray) -> list[dict]:
     """Score the rows of X (m, n_var) in one batch: per row ``F`` (3,), ``G`` (4,), ``status``."""
-    ev = worker_evaluator(problem)
+    plan = worker_plan(problem)
+    hold = problem.hold
     out: list[dict | None] = [None] * len(X)
     laws, rows = [], []
     for k, x in enumerate(np.atleast_2d(X)):
         try:
-            laws.append(ev.law_at(problem.law, x))
+            laws.append(law_at(plan, problem.law, x))
             rows.append(k)
         except ValueError as err:
             out[k] = _failed(err)
     if laws:
         try:
-            records = ev.simulate(laws)
+            records = simulate(plan, laws, hold=hold)
         except Exception:                   # a failure of the batch's simulation: one at a time
             records = [None] * len(laws)
         for k, law, rec in zip(rows, laws, records):
             try:
-                rec = ev.simulate([law])[0] if rec is None else rec
+                rec = simulate(plan, [law], hold=hold)[0] if rec is None else rec
                 rec.check_finite()
-                out[k] = _scored(problem, ev.score(rec))
+                out[k] = _scored(problem, score(rec, plan))
             except (ValueError, RuntimeError, np.linalg.LinAlgError) as err:
                 out[k] = _failed(err)
         if problem.uncertainty:
-            _worst_over_band(problem, ev, laws, rows, out)
+            _worst_over_band(problem, plan, laws, rows, out)
     return out
 
 
-def _worst_over_band(problem: ProblemConfig, ev: CandidateEvaluator, laws: list, rows: list[int],
+def _worst_over_band(problem: ProblemConfig, plan: Plan, laws: list, rows: list[int],
                      out: list[dict]) -> None:
     """The robust objective: replace each scored row's vibration objective by its worst case over
     the structure with its frequencies off by up to +-``problem.uncertainty`` (the same batch on
-    each scaled structure; weld_robot.evaluation.robustness)."""
-    key = _evaluator_key(problem) + (problem.uncertainty,)
+    each scaled structure; weld_robot.evaluation.robust)."""
+    key = _plan_key(problem) + (problem.uncertainty,)
     if key not in _SCALED:
         errors = frequency_errors(problem.uncertainty)
-        _SCALED[key] = scaled_evaluators(ev, errors[errors != 0])     # the nominal is scored already
+        _SCALED[key] = scaled_plans(plan, errors[errors != 0])     # the nominal is scored already
     metric = problem.objectives[2]
     for scaled in _SCALED[key]:
-        for k, rec in zip(rows, scaled.simulate(laws)):
+        for k, rec in zip(rows, simulate(scaled, laws, hold=problem.hold)):
             if out[k]["status"] != "ok":
                 continue
             try:
                 rec.check_finite()
-                out[k]["F"][2] = max(out[k]["F"][2], scaled.score(rec).value(metric))
+                out[k]["F"][2] = max(out[k]["F"][2], score(rec, scaled).value(metric))
             except (ValueError, RuntimeError) as err:
                 out[k] = _failed(err)
 

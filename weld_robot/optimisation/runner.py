@@ -1,5 +1,5 @@
 """Scoring rows x of a problem in batches: a local process pool (default 2 workers, each building
-its evaluator once), a Dask cluster (``scheduler``), or this process (``workers=1``).  A
+its plan once), a Dask cluster (``scheduler``), or this process (``workers=1``).  A
 candidate's result does not depend on the batch it ran in, so a front does not depend on the
 worker count or the batch size."""
 from __future__ import annotations
@@ -13,13 +13,13 @@ from functools import partial
 import numpy as np
 
 from weld_robot.optimisation.config import ProblemConfig
-from weld_robot.optimisation.problem import evaluate_rows, worker_evaluator
+from weld_robot.optimisation.problem import evaluate_rows, worker_plan
 
 _THREAD_VARS = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")
 
 
 def _warm(problem: ProblemConfig) -> None:
-    worker_evaluator(problem)
+    worker_plan(problem)
 
 
 _SHARED: dict[int, object] = {}      # workers -> the pool of an open shared_pool context
@@ -28,9 +28,9 @@ _SHARED: dict[int, object] = {}      # workers -> the pool of an open shared_poo
 @contextlib.contextmanager
 def shared_pool(workers: int = 2):
     """Within this context, every local :class:`BatchRunner` of ``workers`` processes runs on one
-    pool (started here, each worker keeping its evaluators between runs), instead of starting a
+    pool (started here, each worker keeping its plans between runs), instead of starting a
     pool per run: a driver of many runs (compare_laws: 11 in a regime) saves each worker's start
-    and its evaluator's path tables per run.  A runner on a Dask scheduler or in this process
+    and its plan's path tables per run.  A runner on a Dask scheduler or in this process
     is not affected."""
     if workers <= 1 or workers in _SHARED:
         yield

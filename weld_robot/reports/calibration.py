@@ -11,7 +11,7 @@ from pathlib import Path
 import yaml
 
 from weld_robot.atomic import write_atomic
-from weld_robot.evaluation.calibration import Calibration
+from weld_robot.studies.calibration import Calibration
 from weld_robot.flex.fit import SENSITIVE
 from weld_robot.reports.files import plain
 from weld_robot.reports.model_files import structure_text

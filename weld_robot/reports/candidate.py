@@ -5,8 +5,7 @@ from pathlib import Path
 
 import numpy as np
 
-from weld_robot.evaluation.evaluator import CandidateEvaluator
-from weld_robot.evaluation.metrics import COMPONENTS, Metrics
+from weld_robot.evaluation.metrics import COMPONENTS
 from weld_robot.evaluation.objectives import UNIT
 from weld_robot.evaluation.record import CandidateRecord
 from weld_robot.reports.files import write_json
@@ -32,41 +31,9 @@ def plot_candidate(rec: CandidateRecord, out_dir: Path, title: str) -> None:
     save(fig, out_dir / "torch_vibration.png")
 
 
-def candidate_summary(ev: CandidateEvaluator, law, metrics: Metrics, reference: bool = False,
-                      extra: dict | None = None) -> dict:
-    """What candidate.json holds: the law, the path, the fidelity, whether Eq 58 holds and which
-    constraint binds, the duration against the seam's time-optimal bound, and the metrics."""
-    bound = ev.time_optimal_bound()
-    return ({"law": type(law).__name__, "duration_s": law.duration, "arc_length_m": ev.length,
-             "fidelity": "reference" if reference else "fast",
-             "feasible_under_eq58": metrics.feasible, "binding_constraint": metrics.binding(),
-             "time_optimal_bound_s": bound.duration_s, "duration_over_time_optimal_bound": law.duration / bound.duration_s,
-             "time_optimal_binding": list(bound.binding), "compensation": ev.compensation_of(law)}
-            | law_details(law) | (extra or {}) | metrics.as_dict())
-
-
-def law_details(law) -> dict:
-    """What a structure-aware law was tuned to (empty for the others)."""
-    base = getattr(law, "base", None)
-    out = {}
-    if hasattr(law, "periods"):
-        out["synchronised_jerk_phases"] = {
-            "durations_s": law.phases, "whole_periods": law.periods, "sync_error_periods": law.sync_error,
-            "frequencies_hz": law.periods / law.phases, "peak_speed_m_s": law.v_lim, "peak_acceleration_m_s2": law.a_lim}
-    if hasattr(law, "width"):
-        out["averaged_over_s"] = law.width
-        out |= law_details(base)
-    if hasattr(law, "amplitudes"):
-        out["shaper"] = {"amplitudes": law.amplitudes, "delays_s": law.delays}
-    return out
-
-
-def evaluate_and_report(ev: CandidateEvaluator, law, out_dir: str | Path, title: str,
-                        reference: bool = False, extra: dict | None = None) -> tuple[dict, CandidateRecord]:
-    """Simulate ``law``; write candidate.json, joints.png and torch_vibration.png under ``out_dir``."""
-    metrics, rec = ev.evaluate(law, reference=reference)
-    summary = candidate_summary(ev, law, metrics, reference, extra)
+def write_candidate(summary: dict, rec: CandidateRecord, out_dir: str | Path, title: str) -> Path:
+    """candidate.json, joints.png and torch_vibration.png under ``out_dir``."""
     out_dir = Path(out_dir)
-    write_json(summary, out_dir / "candidate.json")
+    path = write_json(summary, out_dir / "candidate.json")
     plot_candidate(rec, out_dir, title)
-    return summary, rec
+    return path

@@ -6,20 +6,16 @@ from pathlib import Path
 import numpy as np
 
 from weld_robot import paper
-from weld_robot.evaluation.compare import compare
-from weld_robot.evaluation.evaluator import CandidateEvaluator
 from weld_robot.reports.files import write_json
 from weld_robot.reports.plotting import plt, save
 
 
-def write_compare(ev: CandidateEvaluator, scheme_b: dict, upper, out_dir: str | Path, **kwargs) -> dict:
-    """Run :func:`weld_robot.evaluation.compare.compare`; write compare.json and the figure;
-    return compare.json's content."""
+def write_compare(out: dict, records: dict, out_dir: str | Path) -> Path:
+    """compare.json and fig18_compare.png of :func:`weld_robot.studies.compare.compare`'s result."""
     out_dir = Path(out_dir)
-    out, records = compare(ev, scheme_b, upper, **kwargs)
-    write_json(out, out_dir / "compare.json")
+    path = write_json(out, out_dir / "compare.json")
     plot_compare(out, records, out_dir / "fig18_compare.png")
-    return out
+    return path
 
 
 def plot_compare(out: dict, records: dict, path: Path) -> None:

@@ -6,7 +6,6 @@ import subprocess
 from pathlib import Path
 
 from weld_robot.atomic import write_atomic
-from weld_robot.evaluation.evaluator import CandidateEvaluator
 
 
 def write_graph(dot_text: str, stem: Path) -> list[Path]:
@@ -19,14 +18,7 @@ def write_graph(dot_text: str, stem: Path) -> list[Path]:
     return out
 
 
-def render_candidate_diagrams(ev: CandidateEvaluator, out_dir: str | Path) -> list[Path]:
-    """The fast and the reference candidate diagrams, and the reference's tracking subsystems."""
+def write_graphs(graphs: dict[str, str], out_dir: str | Path) -> list[Path]:
+    """Each named Graphviz text as ``out_dir/NAME.dot`` (and ``.svg``)."""
     out_dir = Path(out_dir)
-    law = ev.law("double_s", 0.035, 0.036, 0.016)
-    written = write_graph(ev.fast_diagram([law]).diagram.GetGraphvizString(max_depth=1), out_dir / "candidate")
-    d = ev.reference_diagram(law).diagram
-    written += write_graph(d.GetGraphvizString(max_depth=1), out_dir / "candidate_reference")
-    for sub in d.GetSystems():
-        if sub.get_name() in ("plant", "synchronous_controller", "inverse_dynamics_controller"):
-            written += write_graph(sub.GetGraphvizString(max_depth=1), out_dir / f"candidate_reference_{sub.get_name()}")
-    return written
+    return [p for name, text in graphs.items() for p in write_graph(text, out_dir / name)]

@@ -1,26 +1,21 @@
-"""modes.json and psd.png of a tap test's recording (:mod:`weld_robot.identification.modes`)."""
+"""modes.json and psd.png of a tap test's recording (:func:`weld_robot.studies.identification.identify_recording`)."""
 from __future__ import annotations
 
 import dataclasses as dc
 from pathlib import Path
 
-from weld_robot.identification.modes import identify_modes, read_recording, welch_psd
 from weld_robot.reports.files import write_json
 from weld_robot.reports.plotting import plt, save
 
 
-def write_identification(recording: str | Path, out_dir: str | Path, max_modes: int = 4,
-                         band: tuple[float, float] | None = None) -> list[dict]:
-    """Identify the recording's dominant modes; write ``modes.json`` (a list of
-    ``{frequency_hz, damping_ratio, amplitude, direction}``, strongest first, amplitude in m/s^2 at
-    the start of the free decay) and ``psd.png`` (the Welch PSD summed over the axes, the modes
-    marked); return the list."""
-    rec = read_recording(recording)
-    modes = identify_modes(rec.t, rec.acceleration, max_modes=max_modes, band=band)
+def write_identification(recording: str | Path, modes: list, psd: tuple, out_dir: str | Path) -> list[dict]:
+    """``modes.json`` (a list of ``{frequency_hz, damping_ratio, amplitude, direction}``, strongest
+    first, amplitude in m/s^2 at the start of the free decay) and ``psd.png`` (the Welch PSD
+    summed over the axes, the modes marked); returns the list."""
     rows = [dc.asdict(m) for m in modes]
     out_dir = Path(out_dir)
     write_json(rows, out_dir / "modes.json")
-    f, p = welch_psd(rec)
+    f, p = psd
     fig, ax = plt.subplots(figsize=(8.5, 4))
     ax.semilogy(f[1:], p[1:], color="0.3", lw=1, label="Welch PSD, sum of x, y, z")
     for k, m in enumerate(modes):

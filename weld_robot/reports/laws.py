@@ -6,7 +6,7 @@ from pathlib import Path
 
 import numpy as np
 
-from weld_robot.optimisation.compare_laws import METRICS
+from weld_robot.studies.compare_laws import METRICS
 from weld_robot.reports.files import write_json
 from weld_robot.reports.plotting import plt, save
 
@@ -46,7 +46,7 @@ def plot_laws(result: dict, path: Path) -> None:
 
 
 def write_laws(result: dict, out_dir: str | Path) -> dict:
-    """laws.json and laws.png of a :func:`weld_robot.optimisation.compare_laws.compare_laws`
+    """laws.json and laws.png of a :func:`weld_robot.studies.compare_laws.compare_laws`
     result; returns it."""
     out_dir = Path(out_dir)
     write_json(result, out_dir / "laws.json")

@@ -7,8 +7,6 @@ from pathlib import Path
 import numpy as np
 
 from weld_robot import paper
-from weld_robot.along_path.tables import PathTables
-from weld_robot.evaluation.modal import modal_validation
 from weld_robot.flex.modal import VISIBLE
 from weld_robot.flex.model import FlexModel
 from weld_robot.reports.files import write_json
@@ -42,15 +40,15 @@ def plot_mode_shapes(model: FlexModel, q: np.ndarray, phi: np.ndarray, freqs: np
     return save(fig, path)
 
 
-def write_modal(model: FlexModel, tables: PathTables, out_dir: str | Path, q: np.ndarray | None = None,
-                count: int = 10) -> dict:
-    """Run the modal validation; write modal.json and the figures; return modal.json's content."""
+def write_modal(result: dict, extra: dict, model: FlexModel, out_dir: str | Path) -> Path:
+    """modal.json and the figures of :func:`weld_robot.studies.modal.modal_validation`'s result
+    (``extra``: the pose, the mode shapes, the modes shown and the hammer test) on ``model``."""
     out_dir = Path(out_dir)
-    result, extra = modal_validation(model, tables, q, count)
+    count = len(result["modes"])
     q, phi, shown, hammer = extra["q"], extra["phi"], extra["shown"], extra["hammer"]
     f, part = result["frequencies_hz"], result["torch_participation"]
     welding = "paired_modes" in result
-    write_json(result, out_dir / "modal.json")
+    path = write_json(result, out_dir / "modal.json")
     pose = "q = [0, 90, 0, 0, 0, 0] deg" if welding else "the scenario's start"
     plot_mode_shapes(model, q, phi, f, shown, out_dir / "mode_shapes.png", pose)
     s, f_path = result["frequencies_along_path"]["s_m"], result["frequencies_along_path"]["frequencies_hz"]
@@ -74,4 +72,4 @@ def write_modal(model: FlexModel, tables: PathTables, out_dir: str | Path, q: np
     ax.set_title("virtual hammer test at the torch (grey dotted: modes not seen there; black: Table 4)")
     ax.legend(fontsize=8)
     save(fig, out_dir / "hammer_frf.png")
-    return result
+    return path

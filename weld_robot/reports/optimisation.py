@@ -1,20 +1,16 @@
-"""The optimisation's files (Fig 11, Table 6): history.csv and evaluations.csv every generation,
-then pareto.csv, schemes.json, frame.json, fig11_pareto.png and hypervolume.png."""
+"""The optimisation's files (Fig 11, Table 6): history.csv and evaluations.csv every generation
+(:class:`GenerationWriter`, the run's ``on_generation``), then pareto.csv, schemes.json,
+frame.json, fig11_pareto.png and hypervolume.png."""
 from __future__ import annotations
 
 from pathlib import Path
 
 import numpy as np
 
-from weld_robot import paper
-from weld_robot.evaluation.evaluator import CandidateEvaluator
 from weld_robot.evaluation.metrics import CONSTRAINTS, VIBRATION, objective_names
 from weld_robot.optimisation.problem import PATH_ERROR_COLUMNS
 from weld_robot.optimisation.algorithms import ALGORITHM_NAMES
 from weld_robot.optimisation.frame import HV_REFERENCE, ObjectiveFrame
-from weld_robot.optimisation.run import RunSettings, run_optimisation
-from weld_robot.optimisation.schemes import pick_schemes
-from weld_robot.reports.candidate import candidate_summary
 from weld_robot.trajectory.families import DURATION, family
 from weld_robot.atomic import write_atomic
 from weld_robot.reports.files import csv_text, write_csv, write_json
@@ -27,8 +23,8 @@ class GenerationWriter:
     """Writes history.csv (with the fixed hypervolume frame in its last columns) and
     evaluations.csv after each generation, each whole and atomically.  The evaluations only grow,
     so their rows are formatted once: each generation formats its new rows and writes the text
-    kept so far (re-formatting every row every generation made the writing quadratic in the
-    generations: 7 % of a 50 x 20 run)."""
+    kept so far (re-formatting every row every generation would make the writing quadratic in
+    the generations)."""
 
     def __init__(self, out_dir: Path, variables: list[str], objectives: list[str]) -> None:
         self.out_dir = Path(out_dir)
@@ -53,17 +49,6 @@ class GenerationWriter:
         write_atomic(self.out_dir / "evaluations.csv", self._text)
 
 
-def optimise(run: RunSettings, out_dir: str | Path, log=print) -> dict:
-    """Run (or resume) the optimisation (NSGA-II, or the run's algorithm) writing history.csv and
-    evaluations.csv after every generation."""
-    out_dir = Path(out_dir)
-    variables = variable_names(run.problem.law)
-    objectives = run.problem.objectives
-    res = run_optimisation(run, out_dir, log=log, on_generation=GenerationWriter(out_dir, variables, objectives))
-    write_json(frame_record(res["frame"], objectives), out_dir / "frame.json")
-    return res
-
-
 def frame_record(frame: ObjectiveFrame, objectives: list[str]) -> dict:
     """frame.json's content (the same for an optimisation and an exhaustive grid of one problem)."""
     return {"ideal": frame.ideal, "nadir": frame.nadir, "reference": HV_REFERENCE,
@@ -77,6 +62,7 @@ def variable_names(law: str) -> list[str]:
 
 
 def write_pareto(res: dict, path: Path, variables: list[str], objectives: list[str]) -> None:
+    """pareto.csv: the front's variables, objectives, Eq 58's constraints and feasibility."""
     names = ([v + u for v, u in zip(variables, ("_m_s", "_m_s2", "_m_s3"))] if len(variables) == 3
              else variables)
     write_csv(path, [*names, *objectives, *[f"g_{c}" for c in CONSTRAINTS], "feasible", "status"],
@@ -132,28 +118,14 @@ def plot_history(history: list[dict], path: Path) -> None:
     save(fig, path)
 
 
-def optimisation_outputs(res: dict, ev: CandidateEvaluator, out_dir: Path, law: str = "double_s",
-                         vibration: str = "eq57", overlay: np.ndarray | None = None) -> dict:
-    """pareto.csv, schemes.json (every metric of A, B, C beside Table 6), fig11_pareto.png and
-    hypervolume.png."""
+def write_optimisation_outputs(res: dict, schemes: dict, idx: dict[str, int], out_dir: Path,
+                               vibration: str = "eq57", overlay: np.ndarray | None = None) -> None:
+    """schemes.json (every metric of A, B, C beside Table 6:
+    :func:`weld_robot.studies.schemes.scheme_summaries`), fig11_pareto.png and hypervolume.png
+    (pareto.csv: :func:`write_pareto`, written first, also when no point is feasible)."""
     out_dir = Path(out_dir)
-    variables, objectives = variable_names(law), objective_names(vibration)
-    write_pareto(res, out_dir / "pareto.csv", variables, objectives)
-    if not np.any(np.all(res["G"] <= 0, axis=1)):
-        i = int(np.argmin(res["G"].max(axis=1)))
-        m, _ = ev.evaluate(ev.law_at(law, res["X"][i]))
-        raise RuntimeError(f"no feasible candidate among the {len(res['F'])} of the front; the least violating, "
-                           f"x = {np.round(res['X'][i], 6).tolist()}, breaks Eq 58: {m.binding()}")
-    idx = pick_schemes(res)
-    schemes = {}
-    for name, i in idx.items():
-        x = res["X"][i]
-        the_law = ev.law_at(law, x)
-        m, _ = ev.evaluate(the_law)
-        limits = {"v_max_m_s": x[0], "a_max_m_s2": x[1], "j_max_m_s3": x[2]} if len(x) == 3 else {"duration_s": x[0]}
-        schemes[name] = limits | candidate_summary(ev, the_law, m) | {"paper": paper.TABLE6[name]}
+    objectives = objective_names(vibration)
     write_json(schemes, out_dir / "schemes.json")
     bound = next(iter(schemes.values()))["time_optimal_bound_s"]
     plot_front(res, idx, out_dir / "fig11_pareto.png", objectives, overlay, "exhaustive grid front", bound_s=bound)
     plot_history(res["history"], out_dir / "hypervolume.png")
-    return schemes

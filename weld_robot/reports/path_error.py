@@ -1,13 +1,11 @@
 """path_error.json and path_error.png: the torch path error along the seam, without and with the
-static and the dynamic deflection compensation (:mod:`weld_robot.evaluation.on_seam`)."""
+static and the dynamic deflection compensation (:mod:`weld_robot.studies.on_seam`)."""
 from __future__ import annotations
 
 from pathlib import Path
 
 import numpy as np
 
-from weld_robot.evaluation.evaluator import CandidateEvaluator
-from weld_robot.evaluation.on_seam import torch_on_seam
 from weld_robot.reports.files import write_json
 from weld_robot.reports.plotting import plt, save
 
@@ -33,11 +31,11 @@ def plot_path_error(records: dict, sag: tuple[np.ndarray, np.ndarray], path: Pat
     return save(fig, path)
 
 
-def write_path_error(ev: CandidateEvaluator, points: dict, out_dir: str | Path) -> dict:
-    """Evaluate the points without and with compensation; write path_error.json and
-    path_error.png under ``out_dir``; return the json's content."""
+def write_path_error(result: dict, records: dict, corrections: dict, sag: tuple[np.ndarray, np.ndarray],
+                     out_dir: str | Path) -> Path:
+    """path_error.json and path_error.png of :func:`weld_robot.studies.on_seam.torch_on_seam`'s
+    result; ``sag``: the structure tables' arc lengths (k,) m and static sag (k, 6)."""
     out_dir = Path(out_dir)
-    result, records, corrections = torch_on_seam(ev, points)
-    write_json(result, out_dir / "path_error.json")
-    plot_path_error(records, (ev.tables.flex.s, ev.tables.flex.static_full), out_dir / "path_error.png", corrections)
-    return result
+    path = write_json(result, out_dir / "path_error.json")
+    plot_path_error(records, sag, out_dir / "path_error.png", corrections)
+    return path

@@ -10,7 +10,7 @@ from weld_robot.reports.plotting import plot_joint_curves, plot_torch_motion
 
 
 def write_tracking(result: tuple[dict, dict], out_dir: str | Path) -> dict:
-    """Write a :func:`weld_robot.evaluation.tracking.track_path` result; returns its summary."""
+    """Write a :func:`weld_robot.studies.tracking.track_path` result; returns its summary."""
     summary, series = result
     t, p, euler, q, v, qdd_cmd = (series[k] for k in ("t", "p", "euler", "q", "v", "qdd_cmd"))
     duration = summary["duration_s"]

@@ -1,6 +1,6 @@
 """The Meshcat overlay of a weld replay: a LeafSystem drawing the beams (passive links included)
 deformed by the motion-induced elastic displacement magnified K times, and the torch tip
-(:mod:`weld_robot.reports.animation` builds the replay and writes its HTML)."""
+(:mod:`weld_robot.studies.replay` builds the replay; :mod:`weld_robot.reports.animation` writes its HTML)."""
 from __future__ import annotations
 
 

@@ -23,7 +23,7 @@ from pydrake.systems.primitives import Demultiplexer, LogVectorOutput, VectorLog
 
 from weld_robot.robot.dynamics import RobotDynamics
 from weld_robot.robot.kinematics import Arm, load_arm_plant
-from weld_robot.systems.config import SimulationConfig
+from weld_robot.scenario.schema import SimulationConfig
 from weld_robot.systems.drive_torques import DriveTorques
 from weld_robot.systems.flexible_structure import FlexibleStructure
 from weld_robot.systems.path_projected import (RIGID_PARTS, TORCH_PARTS, PathProjectedRobot,
@@ -65,7 +65,7 @@ class LoggedDiagram:
     initial_positions: tuple | None = None
 
 
-def simulate(ld: LoggedDiagram, monitor: Callable[[float], None] | None = None
+def run_diagram(ld: LoggedDiagram, monitor: Callable[[float], None] | None = None
              ) -> tuple[np.ndarray, dict[str, np.ndarray]]:
     """Run the diagram to ``t_end``; returns the sample times (m,) and each logger's data (m, size).
     ``monitor`` is called with the simulated time after every step (a progress bar)."""

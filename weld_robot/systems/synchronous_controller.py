@@ -7,7 +7,7 @@ from pydrake.math import RigidTransform
 from pydrake.systems.framework import BasicVector, LeafSystem, ValueProducer
 
 from weld_robot.robot.kinematics import Arm, pose_error
-from weld_robot.systems.config import ControllerConfig
+from weld_robot.scenario.schema import ControllerConfig
 from weld_robot.trajectory.clik import clik_rates, damped_pinv
 
 

@@ -52,20 +52,28 @@ def main(argv: list[str] | None = None, prog: str = "animate") -> int:
     elif None in limits:
         ap.error("--vmax, --amax and --jmax go together")
     check_before_work(ap, args)
-    from weld_robot.evaluation.evaluator import CandidateEvaluator
-    from weld_robot.reports.animation import default_magnification, plot_side_by_side, record_weld
+    from pydrake.geometry import StartMeshcat
+
+    from weld_robot.evaluation.plan import law_on, make_plan
+    from weld_robot.evaluation.simulate import evaluate
+    from weld_robot.reports.animation import plot_side_by_side, write_replay
+    from weld_robot.studies.replay import default_magnification, record_weld
     from weld_robot.trajectory.profiles import Quintic
     try:
-        ev = CandidateEvaluator(scenario_of(args)).compensated(args.compensate, args.plan_stiffness_scale)
-        law = ev.law(args.law, *limits)
-        k = args.magnify or default_magnification(ev, law)
-        r = record_weld(ev, law, k, args.out / "weld.html", title=f"{name}, {args.law}")
-        plot_side_by_side(ev, {name: law, "quintic, same duration": Quintic(0.0, ev.length, law.duration)},
-                          args.out / "scheme_vs_quintic.png")
+        plan = make_plan(scenario_of(args))
+        the_law = law_on(plan, args.law, *limits)
+        laws = {name: the_law, "quintic, same duration": Quintic(0.0, plan.length, the_law.duration)}
+        records = [rec for _, rec in evaluate(plan, list(laws.values()))]
+        k = args.magnify or default_magnification(records[0])
+        meshcat = StartMeshcat()
+        record_weld(plan, the_law, k, meshcat)
+        title = f"weld replay: {name}, {args.law} (elastic displacement magnified {k:g}x)"
+        html = write_replay(meshcat, args.out / "weld.html", title)
+        plot_side_by_side(laws, records, args.out / "scheme_vs_quintic.png")
     except (ValueError, RuntimeError) as err:
         return fail(prog, err)
     if args.live:
-        print(f"live Meshcat: {r['url']} (open it now; closing in 10 s)")
+        print(f"live Meshcat: {meshcat.web_url()} (open it now; closing in 10 s)")
         time.sleep(10)
-    print(f"{r['title']}: wrote {r['html']} and {args.out / 'scheme_vs_quintic.png'}")
+    print(f"{title}: wrote {html} and {args.out / 'scheme_vs_quintic.png'}")
     return 0

@@ -26,7 +26,7 @@ def main(argv: list[str] | None = None, prog: str = "calibrate") -> int:
     ap.add_argument("--seed", type=int, default=0, help="seed of the drawn starts")
     args = ap.parse_args(argv)
     check_before_work(ap, args)
-    from weld_robot.evaluation.calibration import calibrate_task
+    from weld_robot.studies.calibration import calibrate_task
     from weld_robot.reports.calibration import summary_lines, write_calibration
     from weld_robot.task import build_task
     try:

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 from weld_robot.cli.args import (OneLineParser, add_out_argument, add_run_arguments, add_task_arguments,
                                  check_before_work, fail, positive_float, scenario_of)
-from weld_robot.optimisation.compare_laws import ALLOWED, COMPARED
+from weld_robot.studies.compare_laws import ALLOWED, COMPARED
 
 
 def main(argv: list[str] | None = None, prog: str = "compare_laws") -> int:
@@ -31,9 +31,9 @@ def main(argv: list[str] | None = None, prog: str = "compare_laws") -> int:
     add_out_argument(ap, "results/laws")
     args = ap.parse_args(argv)
     check_before_work(ap, args)
-    from weld_robot.optimisation.compare_laws import CompareSettings, compare_laws
+    from weld_robot.cli.jobs import optimise
     from weld_robot.reports.laws import write_laws
-    from weld_robot.reports.optimisation import optimise
+    from weld_robot.studies.compare_laws import CompareSettings, compare_laws
     try:
         cs = CompareSettings(scenario=scenario_of(args), pop=args.pop, gen=args.gen, seed=args.seed,
                              workers=args.workers, families=tuple(args.families), regimes=tuple(args.regimes),

@@ -13,8 +13,9 @@ def main(argv: list[str] | None = None, prog: str = "render_diagrams") -> int:
     add_out_argument(ap, "diagrams")
     args = ap.parse_args(argv)
     check_before_work(ap, args)
-    from weld_robot.evaluation.evaluator import CandidateEvaluator
-    from weld_robot.reports.graphviz import render_candidate_diagrams
-    for p in render_candidate_diagrams(CandidateEvaluator(), args.out):
+    from weld_robot.evaluation.plan import make_plan
+    from weld_robot.reports.graphviz import write_graphs
+    from weld_robot.studies.diagrams import diagram_graphs
+    for p in write_graphs(diagram_graphs(make_plan()), args.out):
         print(p)
     return 0

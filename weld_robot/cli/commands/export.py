@@ -1,5 +1,5 @@
 """Export a chosen plan for a controller: the trajectory at a fixed rate, the planned torch pose
-with the predicted elastic deviation, and a summary (issue: any arm, any seam).
+with the predicted elastic deviation, and a summary.
 
 The plan is a scheme of an optimisation (--scheme A|B|C from --schemes schemes.json; for the
 paper's tasks Table 6 when no file is given) or explicit limits (--vmax --amax --jmax).  Writes
@@ -47,18 +47,20 @@ def main(argv: list[str] | None = None, prog: str = "export_plan") -> int:
         else:
             ap.error("argument --scheme: this scenario's schemes come from its optimisation: give --schemes FILE")
     check_before_work(ap, args)
-    from weld_robot.reports.export import export_plan
+    from weld_robot.reports.export import write_export
+    from weld_robot.studies.export import export_plan
     try:
-        plan = export_plan(scenario_of(args), args.law, explicit, args.rate, args.out,
-                           allow_infeasible=args.allow_infeasible, compensate=args.compensate,
-                           plan_stiffness_scale=args.plan_stiffness_scale)
+        scenario = scenario_of(args)
+        export = export_plan(scenario, args.law, explicit, args.rate, allow_infeasible=args.allow_infeasible)
+        write_export(export, args.out)
     except (ValueError, RuntimeError) as err:
         return fail(prog, err)
+    plan = export["plan"]
     m = plan["objectives"]
     print(f"{args.law} over {plan['seam_length_m']:.4f} m: T = {plan['duration_s']:.3f} s, {plan['samples']} samples at "
           f"{args.rate:g} Hz, energy {m['Ob2_J']:.2f} J, Ob3 {m['Ob3_mm']:.3g} mm, feasible {m['feasible']}"
           + ("" if m["feasible"] else f" ({plan['binding_constraint']})")
           + f"; torch path error max {plan['torch_path_error']['without_compensation']['path_error_max_mm']:.3g} mm "
           f"without compensation, {plan['torch_path_error']['with_this_plan']['path_error_max_mm']:.3g} mm with "
-          f"{args.compensate}; wrote {args.out / 'trajectory.csv'}, torch.csv, plan.json")
+          f"{scenario.compensation.mode}; wrote {args.out / 'trajectory.csv'}, torch.csv, plan.json")
     return 0

@@ -14,7 +14,7 @@ from __future__ import annotations
 import numpy as np
 
 from weld_robot.cli.args import (OneLineParser, add_bounds_arguments, add_out_argument, add_scheduler_argument,
-                                 add_task_arguments, add_workers_argument, bounds_of, check_before_work, fail,
+                                 add_task_arguments, add_workers_argument, check_before_work, fail,
                                  positive_int, scenario_of)
 
 
@@ -30,11 +30,11 @@ def main(argv: list[str] | None = None, prog: str = "exhaustive_front") -> int:
     args = ap.parse_args(argv)
     check_before_work(ap, args)
     from weld_robot.optimisation.config import prepare_problem
-    from weld_robot.optimisation.exhaustive import exhaustive_front
     from weld_robot.reports.exhaustive import write_exhaustive
     from weld_robot.reports.optimisation import plot_front
+    from weld_robot.studies.exhaustive import exhaustive_front
     try:
-        problem = prepare_problem(scenario_of(args), **bounds_of(args), log=print)   # as the optimisation
+        problem = prepare_problem(scenario_of(args), log=print)   # as the optimisation
         res = exhaustive_front(problem, args.grid, args.out, workers=args.workers, scheduler=args.scheduler)
         summary = write_exhaustive(res, args.out, args.grid, problem)
     except (ValueError, RuntimeError) as err:

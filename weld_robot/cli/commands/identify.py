@@ -26,9 +26,10 @@ def main(argv: list[str] | None = None, prog: str = "identify_modes") -> int:
     args = ap.parse_args(argv)
     check_before_work(ap, args)
     from weld_robot.reports.identification import write_identification
+    from weld_robot.studies.identification import identify_recording
     try:
-        modes = write_identification(args.recording, args.out, args.max_modes,
-                                     None if args.band is None else tuple(args.band))
+        found, psd = identify_recording(args.recording, args.max_modes, None if args.band is None else tuple(args.band))
+        modes = write_identification(args.recording, found, psd, args.out)
     except (ValueError, RuntimeError) as err:
         return fail(prog, err)
     for m in modes:

@@ -35,6 +35,7 @@ def main(argv: list[str] | None = None, prog: str = "modal_validation") -> int:
     from weld_robot.flex.model import FlexModel
     from weld_robot.reports.modal import write_modal
     from weld_robot.robot.dynamics import weld_robot_dynamics
+    from weld_robot.studies.modal import modal_validation
     from weld_robot.robot.params import load_params
     from weld_robot.task import build_task
     try:
@@ -52,7 +53,8 @@ def main(argv: list[str] | None = None, prog: str = "modal_validation") -> int:
             q = None
         else:
             dyn, model, q = task.dyn, FlexModel(task.dyn, task.structure), task.q_start
-        r = write_modal(model, path_tables(dyn, task.path, task.q_start, model), args.out, q=q)
+        r, extra = modal_validation(model, path_tables(dyn, task.path, task.q_start, model), q)
+        write_modal(r, extra, model, args.out)
     except (ValueError, RuntimeError) as err:
         return fail(prog, err)
     print("f (Hz):", np.round(r["frequencies_hz"][:6], 3), " seen at the torch:",
@@ -69,7 +71,7 @@ def main(argv: list[str] | None = None, prog: str = "modal_validation") -> int:
 def calibrate_params(task, params_path: str | Path) -> None:
     """Fit the welding robot's open parameters to the task's measurements (Table 4's when it has
     none) and write them back to ``params_path`` (the model files too for models/params.yaml)."""
-    from weld_robot.evaluation.calibration import measurements_of
+    from weld_robot.studies.calibration import measurements_of
     from weld_robot.flex.calibration import calibrate
     from weld_robot.reports.model_files import write_model_files
     from weld_robot.reports.params_file import write_values

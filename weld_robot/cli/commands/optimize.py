@@ -20,8 +20,7 @@ import dataclasses as dc
 from pathlib import Path
 
 from weld_robot.cli.args import (OneLineParser, add_bounds_arguments, add_compensation_arguments, add_out_argument,
-                                 add_run_arguments,
-                                 add_scheduler_argument, add_task_arguments, bounds_of, check_before_work, fail,
+                                 add_run_arguments, add_scheduler_argument, add_task_arguments, check_before_work, fail,
                                  positive_float, positive_int, scenario_of)
 from weld_robot.evaluation.metrics import VIBRATION
 from weld_robot.optimisation.algorithms import ALGORITHMS
@@ -54,22 +53,21 @@ def main(argv: list[str] | None = None, prog: str = "optimize_trajectory") -> in
     add_out_argument(ap, "results/optimize")
     args = ap.parse_args(argv)
     check_before_work(ap, args)
+    from weld_robot.cli.jobs import optimisation_outputs, optimise
     from weld_robot.optimisation.config import prepare_problem
     from weld_robot.optimisation.run import RunSettings, precheck_checkpoint
-    from weld_robot.reports.exhaustive import check_same_problem, write_front_quality
+    from weld_robot.reports.exhaustive import check_same_problem, read_front, write_front_quality
     from weld_robot.reports.files import write_json
-    from weld_robot.reports.optimisation import optimisation_outputs, optimise
+    from weld_robot.studies.exhaustive import against_exhaustive
     try:
         scenario = scenario_of(args)
         precheck_checkpoint(args.out, {"pop": args.pop, "seed": args.seed, "gen": args.gen, "algorithm": args.algorithm},
                             {"scenario": scenario.source, "scenario_sha256": scenario.digest(), "law": args.law,
-                             "vibration": args.vibration, "compensate": args.compensate,
-                             "plan_stiffness_scale": args.plan_stiffness_scale, "uncertainty": args.uncertainty or 0.0})
-        problem = prepare_problem(scenario, law=args.law, vibration=args.vibration, **bounds_of(args),
-                                  compensate=args.compensate, plan_stiffness_scale=args.plan_stiffness_scale,
-                                  uncertainty=args.uncertainty or 0.0,
+                             "vibration": args.vibration, "compensation": dc.asdict(scenario.compensation),
+                             "uncertainty": args.uncertainty or 0.0})
+        problem = prepare_problem(scenario, law=args.law, vibration=args.vibration, uncertainty=args.uncertainty or 0.0,
                                   log=print)                    # a bad scenario is refused before the run
-        if args.compensate == "dynamic" and args.vibration != "path_error":
+        if scenario.compensation.mode == "dynamic" and args.vibration != "path_error":
             print(f"note: with --compensate dynamic the {args.vibration} objective measures the structure's deflection "
                   "relative to the commanded pose, which the feed-forward leaves; --vibration path_error scores the "
                   "torch's distance from the seam, which it reduces")
@@ -78,13 +76,14 @@ def main(argv: list[str] | None = None, prog: str = "optimize_trajectory") -> in
         run = RunSettings(problem, pop=args.pop, gen=args.gen, seed=args.seed, workers=args.workers,
                           scheduler=args.scheduler, batch=args.batch, algorithm=args.algorithm)
         res = optimise(run, args.out)
-        write_json({"settings": dc.asdict(problem.settings), **problem.guard, "objectives": problem.objectives,
-                    "compensate": problem.compensate, "plan_stiffness_scale": problem.plan_stiffness_scale,
-                    "uncertainty": problem.uncertainty},
+        write_json({"stepping": dc.asdict(problem.stepping), **problem.guard, "objectives": problem.objectives,
+                    "compensation": dc.asdict(problem.scenario.compensation), "uncertainty": problem.uncertainty},
                    args.out / "fidelity.json")
-        quality = (None if args.exhaustive is None
-                   else write_front_quality(res, args.exhaustive, args.out, problem.vibration))
-        schemes = optimisation_outputs(res, problem.evaluator(), args.out, problem.law, problem.vibration,
+        quality = None
+        if args.exhaustive is not None:
+            quality = against_exhaustive(res, read_front(args.exhaustive), args.exhaustive, problem.vibration)
+            write_front_quality(quality, args.out)
+        schemes = optimisation_outputs(res, problem.plan(), args.out, problem.law, problem.vibration,
                                        overlay=None if quality is None else quality["front"])
     except (ValueError, RuntimeError) as err:
         return fail(prog, err)

@@ -26,11 +26,13 @@ def main(argv: list[str] | None = None, prog: str = "compare_quintic") -> int:
         p = paper.TABLE6["B"]
         v, a, j = p["v_max"], p["a_max"], p["j_max"]
     check_before_work(ap, args)
-    from weld_robot.evaluation.evaluator import CandidateEvaluator
+    from weld_robot.evaluation.plan import make_plan
     from weld_robot.reports.compare import write_compare
+    from weld_robot.studies.compare import compare
     try:
-        ev = CandidateEvaluator(scenario_of(args))
-        out = write_compare(ev, {"v_max_m_s": v, "a_max_m_s2": a, "j_max_m_s3": j}, ev.task.upper, args.out)
+        plan = make_plan(scenario_of(args))
+        out, records = compare(plan, {"v_max_m_s": v, "a_max_m_s2": a, "j_max_m_s3": j}, plan.task.bounds[1])
+        write_compare(out, records, args.out)
     except (ValueError, RuntimeError) as err:
         return fail(prog, err)
     for name, row in out["laws"].items():

@@ -13,6 +13,7 @@ the optimisations and the grid resume from their checkpoints when run again.
 from __future__ import annotations
 
 import time
+from pathlib import Path
 
 from weld_robot.cli.args import OneLineParser, add_out_argument, add_run_arguments, check_before_work, fail
 
@@ -58,39 +59,60 @@ def stage_labels(tasks: list[str], grid: bool, laws: bool) -> list[str]:
 
 def reproduce(args) -> int:
     """Every stage of the main job (see the module docstring), into ``args.out``."""
-    from weld_robot import paper
-    from weld_robot.evaluation.evaluator import CandidateEvaluator
-    from weld_robot.evaluation.tracking import track_path
-    from weld_robot.optimisation.compare_laws import CompareSettings, compare_laws
+    from weld_robot.evaluation.plan import make_plan
     from weld_robot.optimisation.config import prepare_problem
-    from weld_robot.optimisation.exhaustive import exhaustive_front
-    from weld_robot.optimisation.run import RunSettings
-    from weld_robot.reports.candidate import evaluate_and_report
-    from weld_robot.reports.compare import write_compare
-    from weld_robot.reports.exhaustive import without_front, write_exhaustive, write_front_quality
     from weld_robot.reports.files import write_json
-    from weld_robot.reports.laws import write_laws
-    from weld_robot.reports.modal import write_modal
-    from weld_robot.reports.model import model_summary
-    from weld_robot.reports.optimisation import optimisation_outputs, optimise
     from weld_robot.reports.summary import write_summary
-    from weld_robot.evaluation.compare import FAST_HEADLINE
-    from weld_robot.reports.path_error import write_path_error
-    from weld_robot.reports.robustness import write_insensitivity
-    from weld_robot.reports.tracking import write_tracking
-    from weld_robot.scenario import TASKS
-    pop, gen, out = args.pop, args.gen, args.out
+    from weld_robot.scenario import TASKS, load_scenario
     t0 = time.time()
     stage = Stages(stage_labels(list(TASKS), bool(args.grid), args.laws))
-    problems = {name: prepare_problem(path, log=lambda s, n=name: print(f"[{n}] {s}")) for name, path in TASKS.items()}
-    evs = {name: CandidateEvaluator(p.scenario) for name, p in problems.items()}   # the experiments' diagram
-    ev = evs["reconstructed"]
+    scenarios = {name: load_scenario(path) for name, path in TASKS.items()}
+    problems = {name: prepare_problem(s, log=lambda text, n=name: print(f"[{n}] {text}")) for name, s in scenarios.items()}
+    plans = {name: make_plan(s) for name, s in scenarios.items()}       # the experiments' diagram
+    plan = plans["reconstructed"]
+    modal = _model_and_modes(plans, args.out, stage)
+    tasks, run, exhaustive = _optimisations(args, problems, plans, stage)
+    b = tasks["reconstructed"]["schemes"]["B"]
+    cmp, tracking, on_seam, robust = _studies(plan, b, tasks["reconstructed"]["schemes"], args.out, stage)
+    laws = _laws(args, problems["reconstructed"], stage) if args.laws else None
+    stage("summary")
+    path = write_summary(args.out, modal, tasks, cmp, tracking, run, exhaustive, laws, on_seam, robust)
+    write_json(run, args.out / "run.json")
+    print(cmp["verdict"])
+    print(f"wrote {path} in {time.time() - t0:.0f} s")
+    return 0
+
+
+def _model_and_modes(plans: dict, out: Path, stage: Stages) -> dict:
+    """The robot model of each task (model.json, arm_poses.png) and the modal validation
+    (Table 4); returns modal.json's content."""
+    from weld_robot.reports.modal import write_modal
+    from weld_robot.reports.model import write_model
+    from weld_robot.studies.modal import modal_validation
+    from weld_robot.studies.model import model_summary
     stage("robot model")
-    models = {name: model_summary(e.task, out if name == "reconstructed" else out / name) for name, e in evs.items()}
+    for name, p in plans.items():
+        write_model(*model_summary(p.task), out if name == "reconstructed" else out / name)
     stage("modal validation")
-    modal = write_modal(ev.flex_model, ev.tables, out / "modal")
+    plan = plans["reconstructed"]
+    modal, extra = modal_validation(plan.flex_model, plan.tables)
+    write_modal(modal, extra, plan.flex_model, out / "modal")
+    return modal
+
+
+def _optimisations(args, problems: dict, plans: dict, stage: Stages) -> tuple[dict, dict, dict | None]:
+    """NSGA-II on each task (Fig 11, Table 6), with the exhaustive grid and SMS-EMOA on the
+    reconstructed one; returns each task's model, schemes and Table 6's limits evaluated, the
+    run's totals and the grid's summary."""
+    from weld_robot import paper
+    from weld_robot.cli.jobs import optimisation_outputs, optimise
+    from weld_robot.evaluation.plan import law_on
+    from weld_robot.evaluation.simulate import evaluate
+    from weld_robot.optimisation.run import RunSettings
+    from weld_robot.studies.model import model_summary
+    pop, gen, out = args.pop, args.gen, args.out
     tasks, seconds, evaluations, exhaustive = {}, 0.0, 0, None
-    for name, e in evs.items():
+    for name, plan in plans.items():
         where = "optimize" if name == "reconstructed" else f"{name}/optimize"
         problem = problems[name]
         stage(f"NSGA-II on the {name} task: population {pop}, {gen} generations, {args.workers} workers")
@@ -100,51 +122,81 @@ def reproduce(args) -> int:
         evaluations += res["n_eval"]
         overlay = None
         if name == "reconstructed" and args.grid:
-            stage(f"exhaustive {args.grid}^3 grid on the {name} task")
-            grid = exhaustive_front(problem, args.grid, out / "exhaustive", workers=args.workers)
-            exhaustive = write_exhaustive(grid, out / "exhaustive", args.grid, problem)
-            quality = write_front_quality(res, out / "exhaustive", out / where)
-            exhaustive |= without_front(quality) | {"evaluations": res["n_eval"]}
-            overlay = quality["front"]
-            stage(f"SMS-EMOA on the {name} task (beyond the paper): the same operators and budget")
-            sms = optimise(RunSettings(problem, pop=pop, gen=gen, seed=args.seed, workers=args.workers,
-                                       algorithm="sms-emoa"), out / "optimize_sms_emoa")
-            sms_quality = write_front_quality(sms, out / "exhaustive", out / "optimize_sms_emoa")
-            exhaustive["sms_emoa"] = without_front(sms_quality)
-        schemes = optimisation_outputs(res, e, out / where, overlay=overlay)
-        limits = {s: e.evaluate(e.law("double_s", p["v_max"], p["a_max"], p["j_max"]))[0].as_dict()
+            exhaustive, overlay = _grid_and_sms_emoa(args, problem, res, out / where, stage)
+        schemes = optimisation_outputs(res, plan, out / where, overlay=overlay)
+        limits = {s: evaluate(plan, [law_on(plan, "double_s", p["v_max"], p["a_max"], p["j_max"])])[0][0].as_dict()
                   for s, p in paper.TABLE6.items()}
-        tasks[name] = {"model": models[name], "schemes": schemes, "table6_limits": limits,
+        tasks[name] = {"model": model_summary(plan.task)[0], "schemes": schemes, "table6_limits": limits,
                        "dir": "." if name == "reconstructed" else name}
-    b = tasks["reconstructed"]["schemes"]["B"]
-    stage("scheme B: candidate figures and tracking")
-    evaluate_and_report(ev, ev.law("double_s", b["v_max_m_s"], b["a_max_m_s2"], b["j_max_m_s3"]),
-                        out / "scheme_B", "scheme B")
-    dyn = ev.dyn
-    tracking = write_tracking(track_path(model_file=dyn.model_file, frame=dyn.frame_name, path=ev.path,
-                                         q_start=ev.q_start, v_max=b["v_max_m_s"], a_max=b["a_max_m_s2"],
-                                         j_max=b["j_max_m_s3"], config=ev.simulation, gravity=dyn.gravity),
-                              out / "track_B")
-    stage("quintic comparison")
-    cmp = write_compare(ev, b, ev.task.upper, out / "compare")
-    stage("the torch on the seam: path error without and with the static and the dynamic compensation")
-    points = {f"scheme {k}": (v["v_max_m_s"], v["a_max_m_s2"], v["j_max_m_s3"])
-              for k, v in tasks["reconstructed"]["schemes"].items()}
-    points[f"fast {FAST_HEADLINE}"] = FAST_HEADLINE
-    on_seam = write_path_error(ev, points, out / "path_error")
-    stage(f"the laws with the model's frequencies off by up to 10 % at {FAST_HEADLINE}")
-    robust = write_insensitivity(ev, FAST_HEADLINE, out / "robustness")
-    laws = None
-    if args.laws:
-        stage("the families of laws (compare_laws)")
-        laws = write_laws(compare_laws(CompareSettings(scenario=problems["reconstructed"].scenario, seed=args.seed,
-                                                       workers=args.workers), out / "laws", optimise=optimise),
-                          out / "laws")
-    stage("summary")
     run = {"pop": pop, "gen": gen, "seed": args.seed, "evaluations": evaluations, "seconds": seconds,
            "workers": args.workers}
-    path = write_summary(out, modal, tasks, cmp, tracking, run, exhaustive, laws, on_seam, robust)
-    write_json(run, out / "run.json")
-    print(cmp["verdict"])
-    print(f"wrote {path} in {time.time() - t0:.0f} s")
-    return 0
+    return tasks, run, exhaustive
+
+
+def _grid_and_sms_emoa(args, problem, res: dict, where: Path, stage: Stages) -> tuple[dict, object]:
+    """The exhaustive grid front the NSGA-II run is held to, and SMS-EMOA's run with the same
+    operators and budget held to it too; returns the grid's summary and its front (Fig 11's overlay)."""
+    from weld_robot.cli.jobs import optimise
+    from weld_robot.optimisation.run import RunSettings
+    from weld_robot.reports.exhaustive import read_front, write_exhaustive, write_front_quality
+    from weld_robot.studies.exhaustive import against_exhaustive, exhaustive_front, without_front
+    out = args.out
+    stage(f"exhaustive {args.grid}^3 grid on the reconstructed task")
+    grid = exhaustive_front(problem, args.grid, out / "exhaustive", workers=args.workers)
+    exhaustive = write_exhaustive(grid, out / "exhaustive", args.grid, problem)
+    front = read_front(out / "exhaustive")
+    quality = against_exhaustive(res, front, out / "exhaustive")
+    write_front_quality(quality, where)
+    exhaustive |= without_front(quality) | {"evaluations": res["n_eval"]}
+    stage("SMS-EMOA on the reconstructed task (beyond the paper): the same operators and budget")
+    sms = optimise(RunSettings(problem, pop=args.pop, gen=args.gen, seed=args.seed, workers=args.workers,
+                               algorithm="sms-emoa"), out / "optimize_sms_emoa")
+    sms_quality = against_exhaustive(sms, front, out / "exhaustive")
+    write_front_quality(sms_quality, out / "optimize_sms_emoa")
+    exhaustive["sms_emoa"] = without_front(sms_quality)
+    return exhaustive, quality["front"]
+
+
+def _studies(plan, b: dict, schemes: dict, out: Path, stage: Stages) -> tuple[dict, dict, dict, dict]:
+    """Scheme B's candidate and tracking (Fig 12-17), the quintic comparison (Fig 18), the torch
+    on the seam and the laws' insensitivity at the fast point."""
+    from weld_robot.evaluation.plan import law_on
+    from weld_robot.reports.candidate import write_candidate
+    from weld_robot.reports.compare import write_compare
+    from weld_robot.reports.path_error import write_path_error
+    from weld_robot.reports.robustness import write_insensitivity
+    from weld_robot.reports.tracking import write_tracking
+    from weld_robot.studies.candidate import evaluate_candidate
+    from weld_robot.studies.compare import FAST_HEADLINE, compare
+    from weld_robot.studies.on_seam import torch_on_seam
+    from weld_robot.studies.robustness import insensitivity_at
+    from weld_robot.studies.tracking import track_path
+    x_b = (b["v_max_m_s"], b["a_max_m_s2"], b["j_max_m_s3"])
+    stage("scheme B: candidate figures and tracking")
+    write_candidate(*evaluate_candidate(plan, law_on(plan, "double_s", *x_b)), out / "scheme_B", "scheme B")
+    dyn = plan.dyn
+    tracking = write_tracking(track_path(model_file=dyn.model_file, frame=dyn.frame_name, path=plan.path,
+                                         q_start=plan.q_start, v_max=x_b[0], a_max=x_b[1], j_max=x_b[2],
+                                         config=plan.scenario.simulation, gravity=dyn.gravity), out / "track_B")
+    stage("quintic comparison")
+    cmp, records = compare(plan, b, plan.task.bounds[1])
+    write_compare(cmp, records, out / "compare")
+    stage("the torch on the seam: path error without and with the static and the dynamic compensation")
+    points = {f"scheme {k}": (v["v_max_m_s"], v["a_max_m_s2"], v["j_max_m_s3"]) for k, v in schemes.items()}
+    points[f"fast {FAST_HEADLINE}"] = FAST_HEADLINE
+    on_seam, recs, corrections = torch_on_seam(plan, points)
+    write_path_error(on_seam, recs, corrections, (plan.tables.flex.s, plan.tables.flex.static_full), out / "path_error")
+    stage(f"the laws with the model's frequencies off by up to 10 % at {FAST_HEADLINE}")
+    robust = insensitivity_at(plan, FAST_HEADLINE)
+    write_insensitivity(robust, out / "robustness")
+    return cmp, tracking, on_seam, robust
+
+
+def _laws(args, problem, stage: Stages) -> dict:
+    """The families of laws compared (compare_laws' quick settings, both regimes)."""
+    from weld_robot.cli.jobs import optimise
+    from weld_robot.reports.laws import write_laws
+    from weld_robot.studies.compare_laws import CompareSettings, compare_laws
+    stage("the families of laws (compare_laws)")
+    cs = CompareSettings(scenario=problem.scenario, seed=args.seed, workers=args.workers)
+    return write_laws(compare_laws(cs, args.out / "laws", optimise=optimise), args.out / "laws")

@@ -20,13 +20,14 @@ from weld_robot.cli.args import (OneLineParser, add_compensation_arguments, add_
 COMPARED = ("double_s", "synced_double_s", "zv_double_s", "zvd_double_s", "robust_double_s")
 
 
-def robust_summary(ev, law, args, ap) -> dict:
+def robust_summary(plan, the_law, args) -> dict:
     """The law's worst cases over the uncertainty band (candidate.json's robust_* keys) and
     insensitivity.png with the compared families at the same limits."""
-    from weld_robot.evaluation.robustness import insensitivity
+    from weld_robot.evaluation.plan import law_on
     from weld_robot.reports.robustness import plot_insensitivity
-    laws = {args.law: law} | {f: ev.law(f, args.vmax, args.amax, args.jmax) for f in COMPARED if f != args.law}
-    result = insensitivity(ev, laws, args.uncertainty)
+    from weld_robot.studies.robustness import insensitivity
+    laws = {args.law: the_law} | {f: law_on(plan, f, args.vmax, args.amax, args.jmax) for f in COMPARED if f != args.law}
+    result = insensitivity(plan, laws, args.uncertainty)
     plot_insensitivity(result, args.out / "insensitivity.png", highlight=args.law)
     mine = result["laws"][args.law]
     return ({k: mine[k] for k in ("robust_cruise_worst_mm", "robust_residual_worst_mm", "robust_path_error_worst_mm")}
@@ -55,17 +56,20 @@ def main(argv: list[str] | None = None, prog: str = "simulate_candidate") -> int
     if args.uncertainty is not None and not args.uncertainty < 0.5:
         ap.error(f"argument --uncertainty: {args.uncertainty} must be < 0.5 (a fraction: 0.1 is 10 %)")
     check_before_work(ap, args)
-    from weld_robot.evaluation.evaluator import CandidateEvaluator
-    from weld_robot.reports.candidate import evaluate_and_report
+    from weld_robot.evaluation.plan import law_on, make_plan
+    from weld_robot.reports.candidate import write_candidate
+    from weld_robot.studies.candidate import evaluate_candidate
     try:
-        ev = CandidateEvaluator(scenario_of(args)).compensated(args.compensate, args.plan_stiffness_scale)
-        law = ev.law(args.law, args.vmax, args.amax, args.jmax, args.duration)
+        plan = make_plan(scenario_of(args))
+        the_law = law_on(plan, args.law, args.vmax, args.amax, args.jmax, args.duration)
         extra = {"limits": {"v_max": args.vmax, "a_max": args.amax, "j_max": args.jmax}}
         if args.uncertainty is not None:
-            extra |= robust_summary(ev, law, args, ap)
-        r, _ = evaluate_and_report(ev, law, args.out, args.law, reference=args.reference, extra=extra)
+            extra |= robust_summary(plan, the_law, args)
+        r, rec = evaluate_candidate(plan, the_law, reference=args.reference, extra=extra)
+        write_candidate(r, rec, args.out, args.law)
     except (ValueError, RuntimeError) as err:
         return fail(prog, err)
+    compensate = plan.compensation.mode
     settle = r.get("settling_time_s")
     print(f"{args.law}: T = {r['Ob1_s']:.3f} s, energy {r['Ob2_J']:.2f} J, Ob3 (Eq 57, mm + rad) {r['Ob3_mm']:.3g}, "
           f"cruise {r['cruise_vibration_rms_mm']:.3g} mm RMS, residual {r['residual_rms_mm']:.3g} mm, settles "
@@ -73,7 +77,7 @@ def main(argv: list[str] | None = None, prog: str = "simulate_candidate") -> int
           + (f", feasible under Eq 58 (nearest limit: {r['binding_constraint']}); " if r["feasible"]
              else f", INFEASIBLE under Eq 58 (binding: {r['binding_constraint']}); ")
           + f"{r['duration_over_time_optimal_bound']:.2f} x the time-optimal bound {r['time_optimal_bound_s']:.3f} s")
-    print(f"torch path error over the weld, compensation {args.compensate}: max {r['path_error_max_mm']:.4g} mm "
+    print(f"torch path error over the weld, compensation {compensate}: max {r['path_error_max_mm']:.4g} mm "
           f"(static {r['path_error_static_max_mm']:.3g}, quasi-static {r['path_error_quasi_static_max_mm']:.3g}, "
           f"oscillation {r['path_error_oscillation_max_mm']:.3g} mm), {r['path_error_max_mrad']:.3g} mrad; "
           f"wrote {args.out / 'candidate.json'}")

@@ -37,17 +37,16 @@ def main(argv: list[str] | None = None, prog: str = "track_arc") -> int:
     if (args.task or args.scenario or args.set) and arc_flags:
         ap.error(f"give either --task/--scenario or --{arc_flags[0].replace('_', '-')} (an arc on a model)")
     check_before_work(ap, args)
-    from weld_robot.evaluation.tracking import track_arc, track_path
     from weld_robot.reports.tracking import write_tracking
     from weld_robot.scenario import PAPER_TASK, load_scenario
-    from weld_robot.systems.config import load_simulation_config
+    from weld_robot.studies.tracking import track_arc, track_path
     from weld_robot.task import build_task
     limits = dict(v_max=args.vmax, a_max=args.amax, j_max=args.jmax)
     try:
         if args.task or args.scenario or args.set:
             task = build_task(scenario_of(args))
             result = track_path(model_file=task.dyn.model_file, frame=task.dyn.frame_name, path=task.path,
-                                q_start=task.q_start, config=load_simulation_config(),
+                                q_start=task.q_start, config=task.scenario.simulation,
                                 gravity=task.dyn.gravity, **limits)
         else:
             paper = load_scenario(PAPER_TASK)
@@ -58,7 +57,7 @@ def main(argv: list[str] | None = None, prog: str = "track_arc") -> int:
                                q_end=np.array(args.q_end if args.q_end is not None else arc.to_joints),
                                radius=args.radius if args.radius is not None else arc.radius,
                                centre=np.array(args.centre if args.centre is not None else arc.centre_hint),
-                               config=load_simulation_config(),
+                               config=paper.simulation,
                                gravity=args.gravity if args.gravity is not None else paper.robot.gravity,
                                **limits)
         s = write_tracking(result, args.out)

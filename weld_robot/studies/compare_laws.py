@@ -25,9 +25,10 @@ from typing import Callable
 
 import numpy as np
 
-from weld_robot.evaluation.evaluator import CandidateEvaluator
 from weld_robot.evaluation.metrics import objective_names
-from weld_robot.optimisation.config import prepare_problem, prepare_problems
+from weld_robot.evaluation.plan import Plan, law_at, make_plan, restep, time_optimal_bound
+from weld_robot.evaluation.simulate import evaluate
+from weld_robot.optimisation.config import bounds_overrides, prepare_problem, prepare_problems
 from weld_robot.optimisation.frame import ObjectiveFrame
 from weld_robot.optimisation.run import RunSettings, run_optimisation
 from weld_robot.optimisation.runner import shared_pool
@@ -67,8 +68,9 @@ class CompareSettings:
         if bad or not self.regimes:
             raise ValueError(f"regimes {list(self.regimes)}: choose among paper, fast")
 
-    def bounds(self, regime: str) -> dict:
-        return {} if regime == "paper" else {"lower": FAST[0], "upper": FAST[1]}
+    def overrides(self, regime: str) -> dict:
+        """The scenario overrides of a regime: none for the paper's, the fast bounds."""
+        return {} if regime == "paper" else bounds_overrides(*FAST)
 
 
 FLOOR_MM = 1e-9          # 1 pm: the log axis's floor (a synchronised or shaped law can reach ~0)
@@ -101,12 +103,12 @@ def common_frame(frames: list[ObjectiveFrame]) -> ObjectiveFrame:
                           tuple(np.max([f.nadir for f in frames], axis=0)))
 
 
-def at_scheme_b(ev: CandidateEvaluator, families, x_B) -> dict:
+def at_scheme_b(plan: Plan, families, x_B) -> dict:
     """Every family at scheme B's limits (the quintic at B's duration): their metrics."""
-    b = ev.law_at("double_s", x_B)
-    laws = {f: ev.law_at(f, [b.duration] if FAMILIES[f].variables == DURATION else x_B) for f in families}
+    b = law_at(plan, "double_s", x_B)
+    laws = {f: law_at(plan, f, [b.duration] if FAMILIES[f].variables == DURATION else x_B) for f in families}
     out = {}
-    for f, (m, _) in zip(laws, ev.evaluate_batch(list(laws.values()))):
+    for f, (m, _) in zip(laws, evaluate(plan, list(laws.values()))):
         d = m.as_dict()
         out[f] = {k: d.get(k) for k in REPORTED}
     base = out["double_s"]
@@ -138,27 +140,27 @@ def _compare_laws(cs: CompareSettings, out_dir, log, optimise) -> dict:
 
     settings = {f.name: getattr(cs, f.name) for f in dc.fields(cs)} | {"scenario": cs.scenario.source,
                                                                         "scenario_overrides": cs.scenario.overrides}
-    base = CandidateEvaluator(cs.scenario)           # the path tables, once; each setting re-tabulates
-    bound = base.time_optimal_bound()                # the same seam and limits in every regime
+    base = make_plan(cs.scenario)                    # the path tables, once; each stepping re-tabulates
+    bound = time_optimal_bound(base)                 # the same seam and limits in every regime
     result = {"settings": settings, "window": WINDOW, "regimes": {},
               "time_optimal_bound": {"duration_s": bound.duration_s, "binding": list(bound.binding),
                                      "definition": "the seam's minimum rest-to-rest time under Eq 58's joint speed, "
                                                    "acceleration and motor torque limits, no jerk limit (TOPP-RA)"}}
     for regime in cs.regimes:
-        bounds = cs.bounds(regime)
+        overrides = cs.overrides(regime)
         # scheme B: the paper's rule on the dual-S's Eq 57 front
-        problem = prepare_problem(cs.scenario, **bounds)
+        problem = prepare_problem(cs.scenario, overrides=overrides)
         runs = out_dir / "runs" / regime
         log(f"{regime}: the dual-S on Eq 57 (scheme B)")
         res = optimise(RunSettings(problem, pop=cs.pop, gen=cs.gen, seed=cs.seed, workers=cs.workers),
                        runs / "double_s-eq57")
         x_B = res["X"][pick_schemes(res)["B"]].tolist()
-        T_B = base.law_at("double_s", x_B).duration
+        T_B = law_at(base, "double_s", x_B).duration
         reg = {"bounds": [b.tolist() for b in problem.bounds()], "scheme_B": {"x": x_B, "duration_s": T_B},
                "objectives": {}}
         for vib in METRICS:
-            problems = prepare_problems(cs.scenario, laws=cs.families, vibration=vib, **bounds)
-            settings, measured = problems[0].settings, problems[0].guard["measured_worst_change"]
+            problems = prepare_problems(cs.scenario, laws=cs.families, vibration=vib, overrides=overrides)
+            settings, measured = problems[0].stepping, problems[0].guard["measured_worst_change"]
             log(f"{regime} / {vib}: {settings.describe()}")
             runs_v = _run_families(cs, problems, runs, vib, optimise, lambda fam: log(f"{regime} / {vib}: {fam}"))
             frame = common_frame([r["frame"] for r in runs_v.values()])
@@ -177,10 +179,10 @@ def _compare_laws(cs: CompareSettings, out_dir, log, optimise) -> dict:
                                       "frame": {"ideal": frame.ideal, "nadir": frame.nadir},
                                       "families": fams}
             if cs.uncertainty:
-                reg["objectives"][vib]["robust"] = _robust_fronts(cs, vib, bounds, settings, runs, T_B, optimise, log)
+                reg["objectives"][vib]["robust"] = _robust_fronts(cs, vib, overrides, settings, runs, T_B, optimise, log)
         # every family at B, on the last objective's evaluator (the residual's: it simulates the hold)
         reg["scheme_B"]["evaluator"] = dc.asdict(settings)
-        reg["at_scheme_B"] = at_scheme_b(base.with_settings(settings), cs.families, x_B)
+        reg["at_scheme_B"] = at_scheme_b(restep(base, settings), cs.families, x_B)
         reg["verdict"] = verdict(regime, reg)
         result["regimes"][regime] = reg
         log(reg["verdict"])
@@ -188,12 +190,12 @@ def _compare_laws(cs: CompareSettings, out_dir, log, optimise) -> dict:
     return result
 
 
-def _robust_fronts(cs: CompareSettings, vib: str, bounds: dict, settings, runs: Path, T_B: float,
+def _robust_fronts(cs: CompareSettings, vib: str, overrides: dict, settings, runs: Path, T_B: float,
                    optimise, log) -> dict:
     """Each family's robust front: NSGA-II on the worst case of ``vib`` over +-cs.uncertainty
     frequency error (the nominal run's fidelity), on one frame of (time, log10 worst vibration)."""
-    problems = prepare_problems(cs.scenario, laws=cs.families, vibration=vib, settings=settings,
-                                uncertainty=cs.uncertainty, **bounds)
+    problems = prepare_problems(cs.scenario, laws=cs.families, vibration=vib, stepping=settings,
+                                uncertainty=cs.uncertainty, overrides=overrides)
     results = _run_families(cs, problems, runs, f"{vib}-robust", optimise,
                             lambda fam: log(f"{vib}, robust over +-{cs.uncertainty:.0%}: {fam}"))
     frame_log = _log_frame(common_frame([r["frame"] for r in results.values()]))

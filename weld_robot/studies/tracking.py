@@ -8,8 +8,8 @@ import numpy as np
 from pydrake.math import RollPitchYaw
 
 from weld_robot.robot.kinematics import Arm, rotation_error
-from weld_robot.systems.config import SimulationConfig
-from weld_robot.systems.diagrams import build_tracking_diagram, simulate
+from weld_robot.scenario import SimulationConfig
+from weld_robot.systems.diagrams import build_tracking_diagram, run_diagram
 from weld_robot.trajectory.path import ArcPath
 from weld_robot.trajectory.profiles import DoubleS
 
@@ -40,7 +40,7 @@ def track_path(*, model_file: str | Path, frame: str, path, q_start: np.ndarray,
     (t, p, euler, q, v, qdd_cmd)."""
     arm = Arm(model_file, frame, gravity=gravity)
     law = DoubleS(0.0, path.length, v_max, a_max, j_max)
-    t, logs = simulate(build_tracking_diagram(model_file=model_file, frame=frame, law=law, path=path,
+    t, logs = run_diagram(build_tracking_diagram(model_file=model_file, frame=frame, law=law, path=path,
                                               q_start=np.asarray(q_start, float), config=config,
                                               gravity=gravity))
     q, v = logs["q"], logs["v"]

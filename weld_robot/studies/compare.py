@@ -6,7 +6,8 @@ from __future__ import annotations
 import numpy as np
 
 from weld_robot import paper
-from weld_robot.evaluation.evaluator import CandidateEvaluator
+from weld_robot.evaluation.plan import Plan, law_on, time_optimal_bound, with_stiffness_scaled
+from weld_robot.evaluation.simulate import evaluate
 from weld_robot.trajectory.profiles import DoubleS, Quintic
 
 
@@ -15,17 +16,17 @@ SWEEP_HZ = tuple(np.round(np.arange(3.0, 12.01, 0.25), 2))   # first modes of th
 # coarser grid would alias it
 
 
-def first_mode_sweep(ev: CandidateEvaluator, b: DoubleS, targets_hz=SWEEP_HZ) -> list[dict]:
+def first_mode_sweep(plan: Plan, b: DoubleS, targets_hz=SWEEP_HZ) -> list[dict]:
     """Scheme B against the quintic of its duration on the structure with every stiffness scaled
     (damping kept) so that the first mode (mid-path) sits at each target: the ratios
     dual-S / quintic of Eq 57 and of the residual vibration after the stop."""
-    f1 = ev.tables.flex.first_mode_hz
+    f1 = plan.tables.flex.first_mode_hz
     out = []
     for target in targets_hz:
         scale = (target / f1) ** 2
-        e = ev.with_stiffness_scaled(scale)
-        (md, _), (mq, _) = e.evaluate_batch([b, Quintic(0.0, ev.length, b.duration)])
-        out.append({"first_mode_hz": e.tables.flex.first_mode_hz, "stiffness_scale": scale,
+        scaled = with_stiffness_scaled(plan, scale)
+        (md, _), (mq, _) = evaluate(scaled, [b, Quintic(0.0, plan.length, b.duration)])
+        out.append({"first_mode_hz": scaled.tables.flex.first_mode_hz, "stiffness_scale": scale,
                     "Ob3_ratio": md.Ob3_mm / mq.Ob3_mm,
                     "residual_ratio": md.residual_rms_mm / mq.residual_rms_mm})
     return out
@@ -36,39 +37,40 @@ def first_mode_sweep(ev: CandidateEvaluator, b: DoubleS, targets_hz=SWEEP_HZ) ->
 FAST_HEADLINE = (0.18, 0.8, 8.0)
 
 
-def fast_headline(ev: CandidateEvaluator, x=FAST_HEADLINE) -> dict:
+def fast_headline(plan: Plan, x=FAST_HEADLINE) -> dict:
     """The dual-S and the mode-synchronised dual-S at a fast-regime point: duration, cruise and
     residual RMS (mm), whether Eq 58 holds and the constraint nearest its limit, and the duration
     over the seam's time-optimal bound."""
-    bound = ev.time_optimal_bound().duration_s
-    laws = {"double_s": ev.law("double_s", *x), "synced_double_s": ev.law("synced_double_s", *x)}
+    bound = time_optimal_bound(plan).duration_s
+    laws = {"double_s": law_on(plan, "double_s", *x), "synced_double_s": law_on(plan, "synced_double_s", *x)}
     out = {"limits": list(x), "time_optimal_bound_s": bound}
-    for name, (m, _) in zip(laws, ev.evaluate_batch(list(laws.values()))):
+    for name, (m, _) in zip(laws, evaluate(plan, list(laws.values()))):
         out[name] = {"duration_s": m.Ob1_s, "energy_J": m.Ob2_J, "cruise_vibration_rms_mm": m.cruise_vibration_rms_mm,
                      "residual_rms_mm": m.residual_rms_mm, "feasible": m.feasible, "binding_constraint": m.binding(),
                      "duration_over_time_optimal_bound": m.Ob1_s / bound}
     return out
 
 
-def compare(ev: CandidateEvaluator, scheme_b: dict, upper: list[float], sweep_hz=SWEEP_HZ) -> tuple[dict, dict]:
+def compare(plan: Plan, scheme_b: dict, upper: list[float], sweep_hz=SWEEP_HZ) -> tuple[dict, dict]:
     """Evaluate the laws: what compare.json holds (with the verdict on the 43 % claim, on Eq 57 and
     on the residual vibration, and the first-mode sweep), and the records of the dual-S B and the
     quintic (for the figure)."""
     x = [scheme_b["v_max_m_s"], scheme_b["a_max_m_s2"], scheme_b["j_max_m_s3"]]
-    b = DoubleS(0.0, ev.length, *x)
-    flex = ev.tables.flex
+    L = plan.length
+    b = DoubleS(0.0, L, *x)
+    flex = plan.tables.flex
     f1, zeta = flex.first_mode_hz, flex.first_mode_damping
     laws = {
         "dual_s_B": b,
-        "quintic": Quintic(0.0, ev.length, b.duration),
-        "dual_s_B_zv": ev.law("zv_double_s", *x),
-        "dual_s_B_zvd": ev.law("zvd_double_s", *x),
-        "time_optimal_upper_bounds": DoubleS(0.0, ev.length, *upper),
-        "synced_B_limits": ev.law("synced_double_s", *x),
-        "synced_at_B_duration": at_duration(lambda k: ev.law("synced_double_s", *(k * np.array(x))), b.duration),
-        "zvd_at_B_duration": at_duration(lambda k: ev.law("zvd_double_s", *(k * np.array(x))), b.duration),
+        "quintic": Quintic(0.0, L, b.duration),
+        "dual_s_B_zv": law_on(plan, "zv_double_s", *x),
+        "dual_s_B_zvd": law_on(plan, "zvd_double_s", *x),
+        "time_optimal_upper_bounds": DoubleS(0.0, L, *upper),
+        "synced_B_limits": law_on(plan, "synced_double_s", *x),
+        "synced_at_B_duration": at_duration(lambda k: law_on(plan, "synced_double_s", *(k * np.array(x))), b.duration),
+        "zvd_at_B_duration": at_duration(lambda k: law_on(plan, "zvd_double_s", *(k * np.array(x))), b.duration),
     }
-    results = dict(zip(laws, ev.evaluate_batch(list(laws.values()))))
+    results = dict(zip(laws, evaluate(plan, list(laws.values()))))
     rows = {}
     for name, (m, _) in results.items():
         rows[name] = {"duration_s": laws[name].duration, "energy_J": m.Ob2_J, "Ob3_mm": m.Ob3_mm,
@@ -87,14 +89,14 @@ def compare(ev: CandidateEvaluator, scheme_b: dict, upper: list[float], sweep_hz
     tt = np.linspace(0.0, b.duration, 4001)
     rms_acc = {n: float(np.sqrt(np.mean(laws[n].evaluate(tt)[2] ** 2))) for n in ("dual_s_B", "quintic")}
     claim = paper.QUINTIC["Ob3_change"]
-    sweep = first_mode_sweep(ev, b, sweep_hz)
-    verdict = _verdict(change, residual_change, claim, f1, rms_acc, b, ev.length, sweep)
-    out = {"arc_length_m": ev.length, "first_mode_hz": f1, "first_mode_damping": zeta, "scheme_B": x, "laws": rows,
+    sweep = first_mode_sweep(plan, b, sweep_hz)
+    verdict = _verdict(change, residual_change, claim, f1, rms_acc, b, L, sweep)
+    out = {"arc_length_m": L, "first_mode_hz": f1, "first_mode_damping": zeta, "scheme_B": x, "laws": rows,
            "energy_change_dual_s_vs_quintic": d["energy_J"] / q["energy_J"] - 1,
            "Ob3_change_dual_s_vs_quintic": change, "residual_change_dual_s_vs_quintic": residual_change,
            "claim_reproduced": bool(change <= claim), "claim_reproduced_on_residual": bool(residual_change <= claim),
            "first_mode_sweep": sweep, "rms_path_acceleration_m_s2": rms_acc, "paper": paper.QUINTIC,
-           "verdict": verdict, "structure_aware_verdict": structure_verdict(rows), "fast_headline": fast_headline(ev)}
+           "verdict": verdict, "structure_aware_verdict": structure_verdict(rows), "fast_headline": fast_headline(plan)}
     return out, {n: results[n][1] for n in ("dual_s_B", "quintic")}
 
 

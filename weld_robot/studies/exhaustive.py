@@ -20,6 +20,7 @@ from weld_robot.progress import progress_bar
 
 from weld_robot.atomic import write_atomic
 from weld_robot.optimisation.config import ProblemConfig, same_problem
+from weld_robot.evaluation.metrics import objective_names
 from weld_robot.optimisation.frame import ObjectiveFrame, objective_frame
 from weld_robot.optimisation.runner import BatchRunner
 
@@ -117,3 +118,41 @@ def exhaustive_front(problem: ProblemConfig, n: int, out_dir: str | Path, worker
             log(f"grid {done}/{m} points, ~{(m - done) / rate:.0f} s left")
     return {"X": X, "F": F, "G": G, "status": status.tolist(), "front": front_indices(F, G),
             "frame": frame, "elapsed_s": time.perf_counter() - t0}
+
+
+def against_exhaustive(res: dict, grid: tuple[np.ndarray, ObjectiveFrame, list[str]], grid_dir: str | Path,
+                       vibration: str = "eq57") -> dict:
+    """The NSGA-II run held to the exhaustive grid front, in the optimisation's frame (which must
+    be the grid's: the same problem): the hypervolume of its final front (the final population's
+    non-dominated feasible points) and of every evaluation's non-dominated feasible points, each
+    also as a fraction of the grid front's; and, as the scale a front of the final front's size
+    is held to, the fraction that as many points of the grid front reach (greedy subset).
+    ``grid``: the grid front's objectives, frame and objective names, as read from ``grid_dir``;
+    ``front`` holds the grid front's objectives."""
+    F_grid, frame, objectives = grid
+    mine = res["frame"]
+    if objectives != objective_names(vibration) or not (
+            np.allclose(frame.ideal, mine.ideal, rtol=1e-9) and np.allclose(frame.nadir, mine.nadir, rtol=1e-9)):
+        raise ValueError(f"{grid_dir} is the grid of another problem (objectives {objectives}, ideal "
+                         f"{list(frame.ideal)}, nadir {list(frame.nadir)}; this run: "
+                         f"{objective_names(vibration)}, {list(mine.ideal)}, {list(mine.nadir)})")
+    hv_grid = mine.hypervolume(F_grid)
+    final = res["F"][np.all(res["G"] <= 0, axis=1)]
+    F_all = np.array([e["F"] for e in res["evaluations"]]).reshape(-1, 3)
+    G_all = np.array([e["G"] for e in res["evaluations"]]).reshape(len(F_all), -1)
+    archive = F_all[front_indices(F_all, G_all)]
+    out = {"grid_dir": str(grid_dir), "grid_front_size": len(F_grid), "hypervolume_exhaustive": hv_grid}
+    for name, F in (("final_front", final), ("every_evaluation", archive)):
+        hv = mine.hypervolume(F)
+        out[name] = {"points": len(F), "hypervolume": hv, "fraction": hv / hv_grid if hv_grid > 0 else float("nan")}
+    k = min(len(final), len(F_grid))
+    if k and hv_grid > 0:
+        hv = greedy_subset(F_grid, mine, k)[1]
+        out["grid_subset_of_final_size"] = {"points": k, "hypervolume": hv, "fraction": hv / hv_grid}
+    return out | {"front": F_grid}
+
+
+def without_front(quality: dict) -> dict:
+    """An :func:`against_exhaustive` result without the grid front's objectives: what
+    exhaustive.json and summaries keep."""
+    return {k: v for k, v in quality.items() if k != "front"}
