@@ -16,7 +16,7 @@ import yaml
 
 from weld_robot.flex.modal import VISIBLE, natural_modes, torch_participation
 from weld_robot.flex.model import FlexModel
-from weld_robot.identification.modes import synthetic_recording, write_recording
+from weld_robot.identification.recording import synthetic_recording, write_recording
 
 
 def torch_modes(model: FlexModel, q, count: int = 3) -> list[tuple[float, float, float, np.ndarray]]:

@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from weld_robot.identification.modes import synthetic_recording, write_recording
+from weld_robot.identification.recording import synthetic_recording, write_recording
 
 ROOT = Path(__file__).resolve().parents[2]
 MODES = [(6.2, 0.02, 1.0, np.array([1.0, 0.2, 0.1])), (17.5, 0.03, 0.4, np.array([0.1, 1.0, 0.3]))]

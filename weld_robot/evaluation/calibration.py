@@ -17,7 +17,8 @@ import numpy as np
 
 from weld_robot.flex.fit import MeasuredModes, StructureFit, fit_structure, structure_parameter
 from weld_robot.flex.structure import Structure
-from weld_robot.identification.modes import IdentifiedMode, identify_modes, read_recording
+from weld_robot.identification.modes import IdentifiedMode, identify_modes
+from weld_robot.identification.recording import read_recording
 from weld_robot.robot.dynamics import RobotDynamics
 from weld_robot.robot.kinematics import IKError
 from weld_robot.scenario import MeasurementPose, Scenario

@@ -4,7 +4,9 @@ from __future__ import annotations
 import dataclasses as dc
 from pathlib import Path
 
-from weld_robot.identification.modes import identify_modes, read_recording, welch_psd
+from weld_robot.identification.modes import identify_modes
+from weld_robot.identification.recording import read_recording
+from weld_robot.identification.spectrum import welch_psd
 from weld_robot.reports.files import write_json
 from weld_robot.reports.plotting import plt, save
 

@@ -1,0 +1,108 @@
+"""Spectral estimates of a recording's free decay: where it starts, its Welch PSD, and the PSD's
+peaks, from which weld_robot.identification.modes starts its fit.
+
+Start of the free decay
+-----------------------
+``t0`` is ``CONTACT_GUARD`` (5 ms) after the tap's onset, the first sample where
+``|a - median(a)|`` (norm over the axes) reaches half its largest value (:func:`free_decay_start`):
+a hammer's contact (0.5-5 ms, steel to rubber tip) is over by then.  The onset rather than the
+largest value, because the largest value of a lightly damped response can come several cycles
+after the tap, and the cycles before it are the ones that hold the well-damped modes.
+
+Peaks (step 1 of weld_robot.identification.modes)
+-------------------------------------------------
+The Welch PSD (Hann; :func:`welch_psd`) of the free decay, summed over the axes, and
+``scipy.signal.find_peaks`` in ``band`` with a prominence of at least ``min_prominence`` times the
+largest PSD value there and a height of at least ``OVER_FLOOR`` times the band's median PSD (the
+noise floor: a white noise's Welch PSD seldom reaches 3 times its mean, so noise wiggles are not
+taken for modes).  The default band is ``(4 df, 0.8 f_Nyquist)`` with ``df`` the PSD's
+resolution: the lowest frequency clear of the Hann window's zero-frequency main lobe (a fraction
+of the Nyquist frequency would exclude a robot's first mode at a high sampling rate), and below an
+accelerometer's anti-alias roll-off.  No peak: ``ValueError``.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy import signal
+
+from weld_robot.identification.recording import Recording
+
+OVER_FLOOR = 10.0             # a PSD peak's least height over the band's median PSD (the noise floor)
+CONTACT_GUARD = 0.005         # s after the tap's onset: a hammer's contact (0.5-5 ms) is over
+
+
+def _as_arrays(rec_or_t: Recording | np.ndarray, acc: np.ndarray | None) -> tuple[np.ndarray, np.ndarray]:
+    if isinstance(rec_or_t, Recording):
+        return rec_or_t.t, rec_or_t.acceleration
+    if acc is None:
+        raise ValueError("welch_psd: acc (m, 3) is needed with a time array; or pass a Recording")
+    rec = Recording(rec_or_t, acc, "welch_psd")
+    return rec.t, rec.acceleration
+
+
+def welch_psd(rec_or_t: Recording | np.ndarray, acc: np.ndarray | None = None,
+              nperseg: int | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """Welch PSD (Hann window, half overlap, mean removed per segment) summed over the three axes.
+
+    ``rec_or_t``: a Recording, or t (m,) s with ``acc`` (m, 3) m/s^2.  ``nperseg`` defaults to
+    the largest power of two not above m / 2.  Returns f (k,) Hz and psd (k,) (m/s^2)^2/Hz.
+    """
+    t, a = _as_arrays(rec_or_t, acc)
+    if nperseg is None:
+        nperseg = 2 ** int(np.floor(np.log2(max(t.size // 2, 8))))
+    fs = 1.0 / float(np.median(np.diff(t)))
+    f, p = signal.welch(a, fs=fs, window="hann", nperseg=min(nperseg, t.size), axis=0,
+                        detrend="constant", scaling="density")
+    return f, p.sum(axis=1)
+
+
+def free_decay_start(t: np.ndarray, acc: np.ndarray, guard: float = CONTACT_GUARD) -> float:
+    """The start of the free decay (s): the first sample ``guard`` s or more after the tap's onset,
+    the first sample where ``|a - median(a)|`` (norm over the three axes) reaches half its
+    largest value.  t (m,) s, acc (m, 3) m/s^2."""
+    t = np.asarray(t, dtype=float)
+    a = np.asarray(acc, dtype=float)
+    size = np.linalg.norm(a - np.median(a, axis=0), axis=1)
+    onset = t[np.argmax(size >= 0.5 * size.max())]
+    return float(t[min(int(np.searchsorted(t, onset + guard - 1e-6 * (t[1] - t[0]))), t.size - 1)])
+
+
+@dataclass(frozen=True)
+class Peak:
+    """A peak of the PSD: where it is, how wide, and the damping its width suggests."""
+    frequency: float      # Hz
+    lower: float          # Hz, the half-prominence width widened by two PSD bins
+    upper: float
+    damping: float        # from the half-prominence width, a starting value only
+
+
+def spectral_peaks(t: np.ndarray, acc: np.ndarray, band: tuple[float, float] | None,
+                   min_prominence: float, count: int) -> tuple[list[Peak], tuple[float, float]]:
+    """The ``count`` most prominent PSD peaks of the free decay in band, and the band used."""
+    fs = 1.0 / float(np.median(np.diff(t)))
+    nperseg = 2 ** int(np.floor(np.log2(max(t.size // 2, 8))))
+    f, psd = welch_psd(t, acc, nperseg=nperseg)
+    df = fs / nperseg
+    lo, hi = (4 * df, 0.8 * fs / 2) if band is None else band
+    inside = np.flatnonzero((f >= lo) & (f <= hi))
+    if inside.size < 3:
+        raise ValueError(f"band ({lo:.4g}, {hi:.4g}) Hz holds {inside.size} PSD bins of {df:.3g} Hz; "
+                         "a band of at least 3 bins expected (a wider band or a longer decay)")
+    p = psd[inside]
+    idx, props = signal.find_peaks(p, prominence=min_prominence * p.max(), height=OVER_FLOOR * np.median(p))
+    if idx.size == 0:
+        raise ValueError(f"no PSD peak in the band ({lo:.4g}, {hi:.4g}) Hz with a prominence of at least "
+                         f"min_prominence = {min_prominence:g} times the largest PSD value and a "
+                         f"height of {OVER_FLOOR:g} times the median (the noise floor); a recording "
+                         "with a resonance in band (or a smaller min_prominence) expected")
+    keep = np.argsort(props["prominences"])[::-1][:count]
+    idx = idx[keep]
+    width, _, left, right = signal.peak_widths(p, idx, rel_height=0.5)
+    base = f[inside[0]]
+    peaks = [Peak(frequency=float(f[inside[i]]), lower=float(base + (left[k] - 2) * df),
+                  upper=float(base + (right[k] + 2) * df),
+                  damping=float(np.clip(width[k] * df / (2 * f[inside[i]]), 0.002, 0.1)))
+             for k, i in enumerate(idx)]
+    return peaks, (lo, hi)
