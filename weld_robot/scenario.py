@@ -60,6 +60,7 @@ from pathlib import Path
 import numpy as np
 
 from weld_robot import MODELS_DIR
+from weld_robot.flex.parameter_names import parameter_syntax
 from weld_robot.typed_yaml import load_typed
 
 _NAN = math.nan
@@ -352,7 +353,6 @@ def _validate_measurements(s: Scenario, m: Measurements) -> None:
     if fitted == 0:
         raise ValueError("measurements.held_out holds out every measured frequency; at least one left "
                          "in the fit expected")
-    from weld_robot.flex.fit import parameter_syntax
     names: dict[str, int] = {}
     for n, name in enumerate(m.fit or []):
         try:

@@ -8,6 +8,7 @@ import dataclasses as dc
 import numpy as np
 
 from weld_robot.flex.generate import generate_structure
+from weld_robot.flex.parameters import check_disjoint, structure_parameter
 from weld_robot.flex.structure import Structure, load_structure
 from weld_robot.robot.dynamics import RobotDynamics, arm_dynamics, weld_robot_dynamics
 from weld_robot.robot.kinematics import IKError
@@ -99,7 +100,6 @@ def check_measurements(s: Scenario, dyn: RobotDynamics, structure: Structure, pa
     """What load_scenario cannot check of the measurements section without the robot: each
     pose's joint count and limits, each s within the seam, each fitted parameter in the
     structure and no two on one component.  ValueError naming the field."""
-    from weld_robot.flex.fit import check_disjoint, structure_parameter
     m = s.measurements
     if m is None:
         return

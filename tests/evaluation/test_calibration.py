@@ -10,8 +10,8 @@ from taps import scenario_with, tap_file, torch_modes
 
 from weld_robot.evaluation.calibration import calibrate_task, configuration_at, measurements_of
 from weld_robot.flex.calibration import calibrate, table4_measurement
-from weld_robot.flex.fit import apply_parameters, structure_parameter
 from weld_robot.flex.model import FlexModel
+from weld_robot.flex.parameters import apply_parameters, structure_parameter
 from weld_robot.scenario import PAPER_TASK, TABLE4_MEASUREMENTS, load_scenario
 from weld_robot.task import build_task
 

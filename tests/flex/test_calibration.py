@@ -7,7 +7,7 @@ import pytest
 from weld_robot import paper
 from weld_robot.flex.calibration import (DENSITY_RANGE, FIT_PARAMETERS, FITTED_TARGETS, calibrate,
                                          fitted_parameters, implied_densities, paired_frequencies, with_values)
-from weld_robot.flex.fit import TRANSLATION_BOUNDS
+from weld_robot.flex.parameters import TRANSLATION_BOUNDS
 
 
 def test_the_committed_calibration(dyn, params):

@@ -15,7 +15,9 @@ import dataclasses as dc
 
 import numpy as np
 
-from weld_robot.flex.fit import MeasuredModes, StructureFit, fit_structure, structure_parameter
+from weld_robot.flex.fit import StructureFit, fit_structure
+from weld_robot.flex.pairing import MeasuredModes
+from weld_robot.flex.parameters import structure_parameter
 from weld_robot.flex.structure import Structure
 from weld_robot.identification.modes import IdentifiedMode, identify_modes
 from weld_robot.identification.recording import read_recording

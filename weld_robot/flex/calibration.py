@@ -29,10 +29,12 @@ import numpy as np
 
 from weld_robot import paper
 from weld_robot.flex.beam import tube_section
-from weld_robot.flex.fit import MeasuredModes, StructureFit, fit_structure, structure_parameter
+from weld_robot.flex.fit import StructureFit, fit_structure
 from weld_robot.flex.layout import LEFT_PINS, RIGHT_PINS, weld_robot_structure
 from weld_robot.flex.modal import natural_modes, pair_modes, torch_participation
 from weld_robot.flex.model import FlexModel
+from weld_robot.flex.pairing import MeasuredModes
+from weld_robot.flex.parameters import structure_parameter
 from weld_robot.robot.dynamics import RobotDynamics
 from weld_robot.robot.params import PinStiffness, RobotParams
 
