@@ -1,8 +1,7 @@
-"""Calibrate a scenario's flexible structure (auto or a file) to its measurements (issue 20, "your
-robot, measured"): the modes of each tap-test recording identified (weld_robot.identification),
-its modal tables taken as they are, a few physical parameters fitted within their bounds
-(weld_robot.flex.fit: the ones measurements.fit names, else chosen by the misfit), held-out modes
-predicted.
+"""Calibrate a scenario's flexible structure (auto or a file) to its measurements: the modes of
+each tap-test recording identified (weld_robot.identification), its modal tables taken as they
+are, a few physical parameters fitted within their bounds (weld_robot.flex.fit: the ones
+measurements.fit names, else chosen by the misfit), held-out modes predicted.
 
 Writes OUT/calibration.json (per measured mode: measured, fitted or predicted, relative error,
 which parameter at a bound it depends on; the fitted parameters with their bounds; the pose of

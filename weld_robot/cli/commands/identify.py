@@ -1,7 +1,6 @@
-"""Identify the modes of a tap test (issue 20, "your robot, measured"): the dominant modes of an
-accelerometer recording at the torch (CSV with the header t,ax,ay,az in s and m/s^2), from its
-Welch PSD's peaks, ESPRIT guesses and a joint damped-sinusoid least-squares fit
-(weld_robot.identification.modes).
+"""Identify the modes of a tap test: the dominant modes of an accelerometer recording at the torch
+(CSV with the header t,ax,ay,az in s and m/s^2), from its Welch PSD's peaks, ESPRIT guesses and a
+joint damped-sinusoid least-squares fit (weld_robot.identification.modes).
 
 Writes OUT/modes.json (a list of {frequency_hz, damping_ratio, amplitude, direction}, strongest
 first: the undamped natural frequency in Hz, the damping ratio, the envelope in m/s^2 at the start
