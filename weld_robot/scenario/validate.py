@@ -37,7 +37,7 @@ import re
 
 import numpy as np
 
-from weld_robot.flex.fit import parameter_syntax
+from weld_robot.flex.parameter_names import parameter_syntax
 from weld_robot.scenario.schema import (COMPENSATION, STRUCTURE_ACCELERATION, TRACKING_GAINS, BearingDefaults,
                                         DriveDefaults, MeasurementPose, Measurements, Scenario)
 

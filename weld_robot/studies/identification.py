@@ -6,7 +6,9 @@ from pathlib import Path
 
 import numpy as np
 
-from weld_robot.identification.modes import IdentifiedMode, identify_modes, read_recording, welch_psd
+from weld_robot.identification.modes import IdentifiedMode, identify_modes
+from weld_robot.identification.recording import read_recording
+from weld_robot.identification.spectrum import welch_psd
 
 
 def identify_recording(recording: str | Path, max_modes: int = 4, band: tuple[float, float] | None = None
