@@ -30,15 +30,14 @@ from pathlib import Path
 
 import numpy as np
 
-from weld_robot.evaluation.paper_plan import CandidateEvaluator
+from weld_robot.evaluation.plan import law_on, make_plan
+from weld_robot.evaluation.simulate import evaluate
 from weld_robot.optimisation.algorithms import ALGORITHMS
 from weld_robot.optimisation.config import prepare_problem
-from weld_robot.optimisation.exhaustive import exhaustive_front
 from weld_robot.optimisation.run import RunSettings, run_optimisation
 from weld_robot.optimisation.runner import BatchRunner
-from weld_robot.reports.exhaustive import against_exhaustive, write_exhaustive
-from weld_robot.evaluation.plan import law_on
-from weld_robot.evaluation.simulate import evaluate
+from weld_robot.reports.exhaustive import read_front, write_exhaustive
+from weld_robot.studies.exhaustive import against_exhaustive, exhaustive_front
 
 
 def machine() -> str:
@@ -50,8 +49,8 @@ def machine() -> str:
 def experiments_diagram(skip_reference: bool) -> None:
     """Seconds per candidate of the experiments' diagram (5 ms pieces) and of the reference one."""
     t = time.perf_counter()
-    ev = CandidateEvaluator()
-    print(f"paper_plan set-up (path tables, reduced structure): {time.perf_counter() - t:.2f} s")
+    ev = make_plan()
+    print(f"plan set-up (path tables, reduced structure): {time.perf_counter() - t:.2f} s")
     rng = np.random.default_rng(0)
     laws = [law_on(ev, "double_s", *x) for x in rng.uniform(ev.task.bounds[0], ev.task.bounds[1], size=(25, 3))]
     evaluate(ev, [laws[0]])[0]
@@ -108,8 +107,9 @@ def main() -> None:
         t = time.perf_counter()
         res = full_run(1, "optimize")
         full_s = time.perf_counter() - t
-        held = against_exhaustive(res, out / "exhaustive")
-        others = {seed: against_exhaustive(full_run(seed, f"optimize_seed{seed}"), out / "exhaustive")
+        front = read_front(out / "exhaustive")
+        held = against_exhaustive(res, front, out / "exhaustive")
+        others = {seed: against_exhaustive(full_run(seed, f"optimize_seed{seed}"), front, out / "exhaustive")
                   ["final_front"]["fraction"] for seed in range(2, args.seeds + 1)}
     finally:
         if args.out is None:

@@ -32,12 +32,12 @@ import time
 import numpy as np
 
 from weld_robot.evaluation.fidelity import piece_settings
-from weld_robot.optimisation.compare_laws import FAST
-from weld_robot.optimisation.config import prepare_problem
 from weld_robot.evaluation.plan import law_at, restep
 from weld_robot.evaluation.simulate import evaluate
+from weld_robot.optimisation.config import bounds_overrides, prepare_problem
+from weld_robot.studies.compare_laws import FAST
 
-REGIMES = {"paper": {}, "fast": {"lower": FAST[0], "upper": FAST[1]}}
+REGIMES = {"paper": {}, "fast": {"overrides": bounds_overrides(*FAST)}}
 OBJECTIVES = {"paper": ("eq57", "cruise", "residual"), "fast": ("eq57", "cruise", "residual")}
 METRIC = {"eq57": "Ob3_mm", "cruise": "cruise_vibration_rms_mm", "residual": "residual_rms_mm"}
 
@@ -62,7 +62,7 @@ def stepping_errors(regime: str, count: int, seed: int = 0) -> dict[str, tuple[f
         laws = [law_at(ev, "double_s", xi) for xi in x]
         key = METRIC[vib]
         a = np.array([m.value(key) for m, _ in evaluate(ev, laws)])
-        b = np.array([m.value(key) for m, _ in reference.evaluate_batch(laws)])
+        b = np.array([m.value(key) for m, _ in evaluate(reference, laws)])
         own, scaled = np.abs(a - b) / np.abs(b), np.abs(a - b) / np.abs(b).max()
         out[vib] = (float(own.max()), float(scaled.max()))
         print(f"{regime} / {vib}: guard's {problem.stepping.describe()}; {key} worst error "
@@ -82,7 +82,7 @@ def full_run_seconds(problem, workers: int) -> float:
 
 def compare_laws_seconds(workers: int) -> float:
     """Seconds of compare_laws' fast regime at population 50, 50 generations."""
-    from weld_robot.optimisation.compare_laws import CompareSettings, compare_laws
+    from weld_robot.studies.compare_laws import CompareSettings, compare_laws
     from weld_robot.reports.optimisation import optimise
     from weld_robot.scenario import load_scenario
     from weld_robot.scenario import PAPER_TASK
@@ -96,7 +96,7 @@ def compare_laws_seconds(workers: int) -> float:
 def compensation_cost(workers: int, repeats: int = 2) -> dict[str, float]:
     """Median seconds of the paper's full 50 x 50 run without and with --compensate static and
     dynamic, alternated ``repeats`` times (each run builds its workers' compensated path tables)."""
-    problems = {mode: prepare_problem(compensate=mode) for mode in ("none", "static", "dynamic")}
+    problems = {mode: prepare_problem(overrides={"compensation.mode": mode}) for mode in ("none", "static", "dynamic")}
     times: dict[str, list[float]] = {mode: [] for mode in problems}
     for _ in range(repeats):
         for name, problem in problems.items():

@@ -1,6 +1,6 @@
 """The time-optimal bound of the paper's seam and how long it takes, on this machine.
 
-Builds the paper task's paper_plan (its path tables), then computes the minimum rest-to-rest time
+Builds the paper task's plan (its path tables), then computes the minimum rest-to-rest time
 of the seam under the joint speed, joint acceleration and motor torque limits (Eq 58) with
 :func:`weld_robot.along_path.time_optimal.time_optimal_bound`.  Prints, with the binding limits,
 the viscous term's effect and the machine:
@@ -18,7 +18,7 @@ import time
 import numpy as np
 
 from weld_robot.along_path.time_optimal import time_optimal_bound
-from weld_robot.evaluation.paper_plan import CandidateEvaluator
+from weld_robot.evaluation.plan import make_plan
 from weld_robot.evaluation.plan import time_optimal_bound
 
 
@@ -30,9 +30,9 @@ def machine() -> str:
 
 def main() -> None:
     t = time.perf_counter()
-    ev = CandidateEvaluator()
-    print(f"paper_plan set-up (path tables): {time.perf_counter() - t:.2f} s")
-    r, lim = ev.tables.rigid, ev.task.limits
+    plan = make_plan()
+    print(f"plan set-up (path tables): {time.perf_counter() - t:.2f} s")
+    r, lim = plan.tables.rigid, plan.limits
     bound = time_optimal_bound(r.s, r.q1, r.q2, r.tau_a, r.tau_b, r.tau_d, r.tau_g,
                                *(np.asarray(x, float) for x in (lim.velocity, lim.acceleration, lim.torque)))
     print(f"method: {bound.method}")

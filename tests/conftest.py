@@ -7,7 +7,7 @@ import pytest
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))   # `from conftest import ...` in subfolders
 
-from weld_robot.evaluation.paper_plan import SteppingSettings  # noqa: E402
+from weld_robot.scenario import SteppingSettings  # noqa: E402
 from weld_robot.robot.dynamics import RobotDynamics, weld_robot_dynamics  # noqa: E402
 from weld_robot.robot.params import load_params  # noqa: E402
 
@@ -41,9 +41,10 @@ def paper_task():
 
 @pytest.fixture(scope="session")
 def paper_plan():
-    """The default paper_plan (path tables of the paper's task); built once per session."""
-    from weld_robot.evaluation.paper_plan import CandidateEvaluator
-    return CandidateEvaluator()
+    """The paper's task planned with the experiments' defaults (its path tables built once per
+    session)."""
+    from weld_robot.evaluation.plan import make_plan
+    return make_plan()
 
 
 @pytest.fixture

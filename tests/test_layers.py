@@ -7,7 +7,7 @@ import pytest
 
 
 @pytest.mark.parametrize("module", ["weld_robot.optimisation.problem", "weld_robot.optimisation.run",
-                                    "weld_robot.evaluation.paper_plan", "weld_robot.systems.diagrams"])
+                                    "weld_robot.evaluation.plan", "weld_robot.evaluation.simulate", "weld_robot.systems.diagrams"])
 def test_no_plotting_or_output_code_below_the_reports(module):
     """A fresh interpreter importing the module (what every NSGA-II worker does) loads neither
     matplotlib nor anything from weld_robot.reports."""

@@ -29,7 +29,6 @@ from scipy.interpolate import CubicSpline
 from scipy.optimize import brentq
 
 from weld_robot.along_path.time_optimal import TimeOptimalBound, time_optimal_bound
-from weld_robot.evaluation.plan import time_optimal_bound
 
 N = 401
 BIG = 1e6     # a limit that never binds
@@ -267,9 +266,9 @@ def test_importing_the_module_loads_neither_toppra_nor_matplotlib():
 
 @pytest.fixture(scope="module")
 def paper():
-    from weld_robot.evaluation.paper_plan import CandidateEvaluator
-    ev = CandidateEvaluator()
-    r, lim = ev.tables.rigid, ev.task.limits
+    from weld_robot.evaluation.plan import make_plan
+    plan = make_plan()
+    r, lim = plan.tables.rigid, plan.limits
     tables = (r.s, r.q1, r.q2, r.tau_a, r.tau_b, r.tau_d, r.tau_g)
     limits = tuple(np.asarray(x, float) for x in (lim.velocity, lim.acceleration, lim.torque))
     return tables, limits, time_optimal_bound(*tables, *limits)

@@ -3,7 +3,7 @@ stdout carries only the log lines."""
 import io
 import sys
 
-from weld_robot.optimisation.exhaustive import grid_bar as progress_bar
+from weld_robot.studies.exhaustive import grid_bar as progress_bar
 
 
 def test_the_bar_is_off_when_stderr_is_not_a_terminal(monkeypatch):

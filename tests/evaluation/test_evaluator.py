@@ -69,7 +69,7 @@ def test_the_energy_and_eq58_do_not_depend_on_the_structures_pieces(paper_plan):
     assert a.Ob2_J == pytest.approx(b.Ob2_J, rel=1e-12)
     for key, value in b.constraints.items():
         assert a.constraints[key] == pytest.approx(value, rel=1e-12, abs=1e-12), key
-    (sampled, _), = restep(fine, dc.replace(fine.stepping, drive_step=0.0)).evaluate_batch([law])
-    (sampled80, _), = restep(coarse, dc.replace(coarse.stepping, drive_step=0.0)).evaluate_batch([law])
+    (sampled, _), = evaluate(restep(fine, dc.replace(fine.stepping, drive_step=0.0)), [law])
+    (sampled80, _), = evaluate(restep(coarse, dc.replace(coarse.stepping, drive_step=0.0)), [law])
     assert a.Ob2_J == pytest.approx(sampled.Ob2_J, rel=1e-3)
     assert abs(sampled80.Ob2_J / a.Ob2_J - 1) > abs(sampled.Ob2_J / a.Ob2_J - 1)

@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from weld_robot.evaluation.paper_plan import CandidateEvaluator, SteppingSettings
+from weld_robot.scenario import SteppingSettings
 from weld_robot.evaluation.plan import law_at, law_on, restep, with_stiffness_scaled
 from weld_robot.evaluation.simulate import evaluate
 
@@ -52,15 +52,15 @@ def test_fast_regime_ringing_matches_the_reference_diagram(paper_plan, x):
     guard chooses for compare_laws' cruise objective (80 ms pieces, 8 coordinates stepped, the
     RMS integrated over the pieces) are the full reference diagram's within the guard's 1 %
     (measured 0.04-0.58 %), energy within 1e-4."""
-    from weld_robot.optimisation.compare_laws import FAST
-    from weld_robot.optimisation.config import prepare_problem
-    settings = prepare_problem(vibration="cruise", lower=FAST[0], upper=FAST[1]).settings
+    from weld_robot.studies.compare_laws import FAST
+    from weld_robot.optimisation.config import bounds_overrides, prepare_problem
+    settings = prepare_problem(vibration="cruise", overrides=bounds_overrides(*FAST)).stepping
     assert settings.ringing and settings.piece == pytest.approx(0.08)
     law = law_on(paper_plan, "double_s", *x)
     ref, _ = evaluate(paper_plan, [law], reference=True)[0]
     assert ref.cruise_vibration_rms_mm > 0.05 and ref.residual_rms_mm > 0.04      # the arm rings
     (fast, _), = evaluate(paper_plan, [law])
-    (opt, _), = restep(paper_plan, settings).evaluate_batch([law])
+    (opt, _), = evaluate(restep(paper_plan, settings), [law])
     for m in (fast, opt):
         assert m.Ob2_J == pytest.approx(ref.Ob2_J, rel=1e-4)
         for key in ("Ob3_mm", "cruise_vibration_rms_mm", "residual_rms_mm"):
@@ -71,7 +71,7 @@ def test_the_guard_chooses_the_optimisers_settings_for_the_papers_problem():
     """The step guard and the reduced-versus-full check choose QUICK (what the tests that run the
     optimiser on the paper's problem take) for it, and what they measured is within 0.5 %."""
     from conftest import QUICK
-    from weld_robot.optimisation.config import prepare_problem
+    from weld_robot.optimisation.config import bounds_overrides, prepare_problem
     problem = prepare_problem()
     assert problem.stepping == QUICK
     measured = problem.guard["measured_worst_change"]
@@ -116,9 +116,9 @@ def test_the_optimisers_settings_hold_the_ringing_to_one_millisecond_pieces(regi
     drive to zero; benchmarks/bench_stepping.py measures 100 candidates: 0.45 % worst)."""
     import dataclasses as dc
     from weld_robot.evaluation.fidelity import piece_settings
-    from weld_robot.optimisation.compare_laws import FAST
-    from weld_robot.optimisation.config import prepare_problem
-    bounds = {} if regime == "paper" else {"lower": FAST[0], "upper": FAST[1]}
+    from weld_robot.studies.compare_laws import FAST
+    from weld_robot.optimisation.config import bounds_overrides, prepare_problem
+    bounds = {} if regime == "paper" else {"overrides": bounds_overrides(*FAST)}
     problem = prepare_problem(vibration=vibration, **bounds)
     ev = problem.plan()
     fine = restep(ev, dc.replace(piece_settings(problem.stepping, 1e-3), stepped=None))
@@ -138,9 +138,9 @@ def test_eq57_integrated_over_80_ms_pieces_is_the_1_ms_samples(paper_plan):
     from weld_robot.evaluation.fidelity import piece_settings
     base = dc.replace(paper_plan.stepping, stepped=8)
     laws = [law_on(paper_plan, "double_s", *x) for x in [(0.18, 0.8, 8.0), (0.4, 4.0, 40.0), (0.05, 0.1, 1.0)]]
-    exact = restep(paper_plan, dc.replace(piece_settings(base, 0.08), ringing=True)).evaluate_batch(laws)
-    sampled = restep(paper_plan, dc.replace(piece_settings(base, 0.08), ringing=False)).evaluate_batch(laws)
-    fine = restep(paper_plan, dc.replace(piece_settings(base, 0.001), ringing=False)).evaluate_batch(laws)
+    exact = evaluate(restep(paper_plan, dc.replace(piece_settings(base, 0.08), ringing=True)), laws)
+    sampled = evaluate(restep(paper_plan, dc.replace(piece_settings(base, 0.08), ringing=False)), laws)
+    fine = evaluate(restep(paper_plan, dc.replace(piece_settings(base, 0.001), ringing=False)), laws)
     for (e, _), (s, _), (f, _) in zip(exact, sampled, fine):
         assert e.Ob3_mm == pytest.approx(f.Ob3_mm, rel=0.002)
         assert abs(s.Ob3_mm / f.Ob3_mm - 1) > abs(e.Ob3_mm / f.Ob3_mm - 1)
@@ -150,10 +150,10 @@ def test_the_guard_integrates_eq57_exactly_only_where_its_samples_miss_it():
     """For Eq 57 the guard takes 80 ms pieces in both regimes; in the paper's it scores Eq 57 from
     the samples (within 0.5 % of the exact integrals there, and cheaper), in compare_laws' fast
     regime from the exact integrals (its 80 ms samples miss them by more than 0.5 %)."""
-    from weld_robot.optimisation.compare_laws import FAST
-    from weld_robot.optimisation.config import prepare_problem
-    paper, fast = prepare_problem(), prepare_problem(lower=FAST[0], upper=FAST[1])
+    from weld_robot.studies.compare_laws import FAST
+    from weld_robot.optimisation.config import bounds_overrides, prepare_problem
+    paper, fast = prepare_problem(), prepare_problem(overrides=bounds_overrides(*FAST))
     key = "Eq 57 from the samples against its exact integrals"
-    assert paper.settings.piece == pytest.approx(0.08) and fast.settings.piece == pytest.approx(0.08)
-    assert not paper.settings.ringing and paper.guard["measured_worst_change"][key] <= 0.005
-    assert fast.settings.ringing and fast.guard["measured_worst_change"][key] > 0.005
+    assert paper.stepping.piece == pytest.approx(0.08) and fast.stepping.piece == pytest.approx(0.08)
+    assert not paper.stepping.ringing and paper.guard["measured_worst_change"][key] <= 0.005
+    assert fast.stepping.ringing and fast.guard["measured_worst_change"][key] > 0.005

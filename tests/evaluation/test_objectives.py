@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from weld_robot.evaluation.objectives import score
+from weld_robot.evaluation.objectives import metrics_of as score
 from weld_robot.task import JointLimits
 from weld_robot.evaluation.record import CandidateRecord
 

@@ -6,7 +6,7 @@ from weld_robot.flex.generate import generate_structure
 from weld_robot.flex.modal import base_influence, effective_mass, natural_modes
 from weld_robot.flex.model import FlexModel
 from weld_robot.robot.dynamics import arm_dynamics
-from weld_robot.scenario import BearingDefaults, DriveDefaults, Material
+from weld_robot.scenario.schema import BearingDefaults, DriveDefaults, Material
 
 from conftest import ROOT
 

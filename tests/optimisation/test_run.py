@@ -13,14 +13,14 @@ from weld_robot.optimisation.frame import objective_frame
 from weld_robot.optimisation.problem import WeldTrajectoryProblem
 from weld_robot.optimisation.run import RunSettings, run_optimisation
 from weld_robot.optimisation.runner import BatchRunner, shared_pool
-from weld_robot.reports.optimisation import optimise
+from weld_robot.cli.jobs import optimise
 
 from conftest import QUICK
 from hypervolume import frame_hypervolume
 from weld_robot.evaluation.plan import law_at
 from weld_robot.evaluation.simulate import score, simulate
 
-PAPER = prepare_problem(settings=QUICK)       # the paper's problem at the optimiser's fidelity
+PAPER = prepare_problem(stepping=QUICK)       # the paper's problem at the optimiser's fidelity
 
 
 def tiny(**kw) -> RunSettings:
@@ -70,7 +70,7 @@ def test_runners_in_a_shared_pool_use_one_pool_and_score_as_alone():
     """Two runners of two different problems inside one ``shared_pool`` run on the same worker
     pool, which outlives each runner's close and is closed when the context ends; each scores as
     a runner in this process does (to rounding: the workers run single-threaded BLAS)."""
-    other = prepare_problem(settings=QUICK, overrides={"limits.torque": [25.0, 1.0, 7.1, 16.0, 3.0, 5.0]})
+    other = prepare_problem(stepping=QUICK, overrides={"limits.torque": [25.0, 1.0, 7.1, 16.0, 3.0, 5.0]})
     X = np.array([[0.035, 0.036, 0.016], [0.0445, 0.0376, 0.0454], [0.03, 0.02, 0.02]])
     with BatchRunner(PAPER, workers=1) as a, BatchRunner(other, workers=1) as b:
         alone = [a(X), b(X)]
@@ -110,10 +110,10 @@ def test_resume_after_a_kill(tmp_path):
     out = tmp_path / "run"
     script = ("import sys\nfrom weld_robot.optimisation.run import RunSettings\n"
               "from weld_robot.optimisation.config import prepare_problem\n"
-              "from weld_robot.evaluation.paper_plan import SteppingSettings\n"
-              "from weld_robot.reports.optimisation import optimise\n"
+              "from weld_robot.scenario import SteppingSettings\n"
+              "from weld_robot.cli.jobs import optimise\n"
               "if __name__ == '__main__':\n"
-              f"    problem = prepare_problem(settings=SteppingSettings(**{dc.asdict(QUICK)!r}))\n"
+              f"    problem = prepare_problem(stepping=SteppingSettings(**{dc.asdict(QUICK)!r}))\n"
               "    optimise(RunSettings(problem, pop=8, gen=4, seed=3, workers=1), sys.argv[1])\n")
     (tmp_path / "go.py").write_text(script)
     p = subprocess.Popen([sys.executable, str(tmp_path / "go.py"), str(out)], cwd=tmp_path,
@@ -146,7 +146,7 @@ def test_resume_refuses_a_checkpoint_of_another_scenario_and_says_so(tmp_path):
     """The same settings on a changed scenario (here: an override of its torque limits) is
     another problem: refused, naming the scenario as what differs."""
     run_optimisation(RunSettings(PAPER, pop=6, gen=1, seed=1, workers=1), tmp_path, log=quiet)
-    other = prepare_problem(settings=QUICK, overrides={"limits.torque": [25.0, 12.0, 7.1, 16.0, 3.0, 6.0]})
+    other = prepare_problem(stepping=QUICK, overrides={"limits.torque": [25.0, 12.0, 7.1, 16.0, 3.0, 6.0]})
     with pytest.raises(ValueError, match="is another run: the scenario differs"):
         run_optimisation(RunSettings(other, pop=6, gen=1, seed=1, workers=1), tmp_path, log=quiet)
 
@@ -178,7 +178,7 @@ def test_dask_runner_against_a_local_cluster(tmp_path):
 
 
 def test_infeasible_candidates_keep_their_constraint_values(tmp_path):
-    tight = prepare_problem(settings=QUICK, overrides={"limits.torque": [25.0, 1.0, 7.1, 16.0, 3.0, 5.0]})
+    tight = prepare_problem(stepping=QUICK, overrides={"limits.torque": [25.0, 1.0, 7.1, 16.0, 3.0, 5.0]})
     problem = WeldTrajectoryProblem(tight)
     out = problem.evaluate(np.array([[0.035, 0.036, 0.016]]), return_as_dictionary=True)
     g = out["G"][0]
@@ -224,9 +224,9 @@ def test_a_failing_candidate_is_marked_and_its_batch_goes_on(tmp_path, monkeypat
 
 def test_bad_law_or_vibration_name_is_refused():
     with pytest.raises(ValueError, match="law 'cubic' does not exist; choose one of double_s"):
-        prepare_problem(law="cubic", settings=QUICK)
+        prepare_problem(law="cubic", stepping=QUICK)
     with pytest.raises(ValueError, match="vibration objective 'rms' does not exist"):
-        prepare_problem(vibration="rms", settings=QUICK)
+        prepare_problem(vibration="rms", stepping=QUICK)
 
 
 def test_an_unknown_algorithm_is_refused_by_name():

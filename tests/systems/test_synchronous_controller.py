@@ -5,7 +5,7 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import LogVectorOutput
 
-from weld_robot.systems.config import ControllerConfig
+from weld_robot.scenario.schema import ControllerConfig
 from weld_robot.systems.path_timing import add_path_timing
 from weld_robot.systems.pose_path import PosePath
 from weld_robot.systems.synchronous_controller import SynchronousController

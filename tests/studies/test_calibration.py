@@ -1,4 +1,4 @@
-"""A scenario's structure calibrated to its measurements (weld_robot.evaluation.calibration):
+"""A scenario's structure calibrated to its measurements (weld_robot.studies.calibration):
 tap tests synthesised from a structure with a stiffness change the calibration is not told,
 identified and calibrated back; Table 4 as a scenario's measurements; poses along the seam."""
 from pathlib import Path
@@ -8,7 +8,7 @@ import pytest
 import yaml
 from taps import scenario_with, tap_file, torch_modes
 
-from weld_robot.evaluation.calibration import calibrate_task, configuration_at, measurements_of
+from weld_robot.studies.calibration import calibrate_task, configuration_at, measurements_of
 from weld_robot.flex.calibration import calibrate, table4_measurement
 from weld_robot.flex.model import FlexModel
 from weld_robot.flex.parameters import apply_parameters, structure_parameter

@@ -4,7 +4,7 @@ import itertools
 import numpy as np
 import pytest
 
-from weld_robot.optimisation.exhaustive import greedy_subset
+from weld_robot.studies.exhaustive import greedy_subset
 from weld_robot.optimisation.frame import ObjectiveFrame
 
 

@@ -9,7 +9,7 @@ import yaml
 
 from weld_robot.scenario import load_scenario
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 DATA = ROOT / "tests" / "data"
 SIX_R = DATA / "six_r_seam.yaml"
 
