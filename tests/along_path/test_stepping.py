@@ -1,31 +1,11 @@
 """The exact stepping of the reduced structure (weld_robot.along_path.stepping) against closed
 forms: a single-mode oscillator driven by dual-S laws with breakpoints anywhere, at any step."""
-import math
-
 import numpy as np
 import pytest
 from scipy.linalg import expm
 
-from weld_robot.along_path.reduced import ReducedPath
-from weld_robot.along_path.stepping import pair_kernels, phi_functions, tabulate
+from oscillator import oscillator_tables
 from weld_robot.trajectory.profiles import DoubleS, LawBatch, Quintic
-
-
-def oscillator_tables(f_hz: float, zeta: float, c: float, step: float, length: float = 1.0,
-                      stiffening: float = 0.0, points: int = 3):
-    """FlexTables of one mode x'' + 2 zeta w x' + w^2 (1 + stiffening s / length) x = -c sddot
-    (the torch's dx is x) on ``points`` path positions: time-invariant without ``stiffening``."""
-    w = 2 * np.pi * f_hz
-    k = points
-    one = np.ones((k, 1, 1))
-    s = np.linspace(0.0, length, k)
-    K = (w * w * (1 + stiffening * s / length))[:, None, None]
-    red = ReducedPath(s=s, M=one, C=2 * zeta * w * one, K=K,
-                      inertial=np.concatenate([-c * np.ones((k, 1, 1)), np.zeros((k, 1, 1))], axis=1),
-                      gravity=np.zeros((k, 1)), torch=np.tile(np.eye(6, 1)[None], (k, 1, 1)),
-                      static_full=np.zeros((k, 6)), frequencies_hz=np.full((k, 1), f_hz),
-                      basis=np.eye(1), first_mode_hz=f_hz, first_mode_damping=zeta)
-    return tabulate(red, step)
 
 
 def exact_response(law, f_hz: float, zeta: float, c: float, times: np.ndarray) -> np.ndarray:
@@ -65,21 +45,6 @@ def stepped_response(ft, law, samples: int, t_end: float) -> tuple[np.ndarray, n
     return np.array(ts), np.array(xs)
 
 
-@pytest.mark.parametrize("order", [6, 13])
-def test_phi_functions_against_their_integral_definition(order):
-    """phi_k(z) = int_0^1 e^((1 - x) z) x^(k-1) / (k-1)! dx, by quadrature, across the series and
-    the recursion's ranges of |z| (13: a quintic's piece input, where the series reaches 4.7)."""
-    from scipy.integrate import quad
-    for z in (1e-6, 0.3 + 0.4j, -1.9 + 0.1j, 2.5j, -3.0 + 20j, -40.0, 4.5 - 1.0j, -4.8, 5.2j):
-        ph = phi_functions(np.array([z]), order)[:, 0]
-        assert ph[0] == pytest.approx(np.exp(z), rel=1e-14)
-        for k in range(1, order + 1):
-            f = lambda x, part: getattr(np.exp((1 - x) * z) * x ** (k - 1) / math.factorial(k - 1), part)
-            ref = quad(f, 0, 1, args=("real",), epsabs=1e-16, epsrel=1e-13, limit=200)[0] + \
-                1j * quad(f, 0, 1, args=("imag",), epsabs=1e-16, epsrel=1e-13, limit=200)[0]
-            assert abs(ph[k] - ref) <= 1e-11 * max(abs(ref), 1e-300), (z, k)
-
-
 @pytest.mark.parametrize("step", [0.0025, 0.011, 0.08, 0.16])
 @pytest.mark.parametrize("limits", [(0.2, 1.0, 10.0), (0.18, 0.8, 8.0), (0.035, 0.036, 0.016)])
 def test_a_single_mode_oscillator_is_stepped_exactly_at_any_step(step, limits):
@@ -116,9 +81,10 @@ def test_a_mode_stiffening_along_the_path_is_followed_within_each_piece(limits):
     40 ms pieces, the response is an ODE solver's with K(s(t)) to 3e-5 of its peak.  Where the
     path position moves far within a piece (the two fast laws) it is at least 5 times closer than
     pieces frozen at the nearest grid point (the same tables with the change within a piece, A',
-    zeroed; measured 6.7-17 times).  What is left: the second order in A' times the offset from
-    the grid point (the step-independent floor of 3.6e-6 the slow law shows, 129 grid points) and
-    the path position's curvature within a piece (it is taken linear about the middle)."""
+    zeroed for the pieces computed on their own; the common-length pieces' tables, memoised by
+    the first run, keep it).  What is left: the second order in A' times the offset from the grid
+    point (the step-independent floor the slow law shows) and the path position's curvature
+    within a piece (it is taken linear about the middle)."""
     from scipy.integrate import solve_ivp
     f, zeta, c, L, stiff = 5.66, 0.02, 1e-3, 0.2076, 0.4
     w = 2 * np.pi * f
@@ -133,56 +99,12 @@ def test_a_mode_stiffening_along_the_path_is_followed_within_each_piece(limits):
         ts, xs = stepped_response(ft, law, 8, t_end)
         ref = solve_ivp(rhs, (0, t_end), [0.0, 0.0], t_eval=ts, rtol=1e-12, atol=1e-16, method="DOP853",
                         max_step=1e-3).y[0]
-        object.__setattr__(ft, "_A1", np.zeros_like(ft._A1))
+        object.__setattr__(ft.pieces, "A1", np.zeros_like(ft.pieces.A1))
         _, frozen = stepped_response(ft, law, 8, t_end)
         err, err_frozen = (np.abs(x - ref).max() / np.abs(ref).max() for x in (xs, frozen))
         assert err < 3e-5, (step, err, err_frozen)
         if limits[0] >= 0.2:
             assert err < err_frozen / 5, (step, err, err_frozen)
-
-
-@pytest.mark.parametrize("tau", [1e-4, 1e-3, 0.08, 0.5])
-def test_the_pair_kernels_against_quadrature(tau):
-    """int_0^1 e^(x_i (1 - th) + x_j th) (th - 1/2)^r d th for modes from 30 to 1000 rad/s, a
-    near-double pair (1e-3 apart) and one 0.3 rad/s apart, against composite Gauss-Legendre
-    quadrature (256 intervals of 20 nodes), relative to the larger of the result and the two
-    modes' e^x: 1e-14."""
-    rng = np.random.default_rng(0)
-    w = rng.uniform(30, 1000, 8)
-    lam = -rng.uniform(0.01, 0.5, 8) * w + 1j * w
-    lam = np.concatenate([lam, lam.conj()])
-    lam[3], lam[5] = lam[2] + 1e-3, lam[4] + 0.3j
-    x = lam * tau
-    got = pair_kernels(x[None])[:, 0]
-    u, wt = np.polynomial.legendre.leggauss(20)
-    cuts = np.linspace(0, 1, 257)
-    th = (0.5 * np.diff(cuts)[:, None] * (u + 1) + cuts[:-1, None]).ravel()
-    wts = (0.5 * np.diff(cuts)[:, None] * wt).ravel()
-    E = np.exp(x[:, None, None] * (1 - th) + x[None, :, None] * th)
-    ex = np.abs(np.exp(x))
-    for r in range(len(got)):
-        ref = (E * (th - 0.5) ** r * wts).sum(-1)
-        scale = np.maximum(np.abs(ref), np.maximum(ex[:, None], ex[None, :]))
-        assert np.max(np.abs(got[r] - ref) / scale) < 1e-14
-
-
-def test_the_tables_are_the_computed_pieces():
-    """A piece of the common length from the tables (frozen maps and their change per unit
-    offset and speed) is the same map as one computed on its own (:meth:`_pieces`), at grid
-    points along an oscillator stiffening along the path, to 1e-12."""
-    ft = oscillator_tables(5.66, 0.02, 1e-3, 0.08, 0.2076, stiffening=0.4, points=17)
-    P, tau = 7, 0.02
-    Phi_c, Gam_c = ft._transition(tau, P)
-    rng = np.random.default_rng(4)
-    g = rng.integers(0, len(ft.lam), 6)
-    rate = rng.normal(size=(6, 6, P))
-    sigma = rng.normal(size=(6, Phi_c.shape[1] - 1)) * [1e-3, 0.3][:Phi_c.shape[1] - 1]
-    weights = np.concatenate([np.ones((6, 1)), sigma], axis=1)
-    Phi = np.einsum("mk,mkij->mij", weights, Phi_c[g])
-    c = np.einsum("mk,mkij,mj->mi", weights, Gam_c[g], rate.reshape(6, -1))
-    Phi_p, c_p = ft._pieces(g, np.full(6, tau), rate, sigma)
-    np.testing.assert_allclose(Phi, Phi_p, rtol=0, atol=1e-12 * np.abs(Phi_p).max())
-    np.testing.assert_allclose(c, c_p, rtol=0, atol=1e-12 * np.abs(c_p).max())
 
 
 def ringing_integrals(ft, law, hold: float, samples: int = 1) -> np.ndarray:
@@ -253,37 +175,6 @@ def test_the_ringing_integral_of_a_quintic_against_an_ode_solver():
         y = solve_ivp(rhs, (t0, t1), y, rtol=1e-12, atol=[1e-18, 1e-16, 1e-28, 1e-28], method="DOP853",
                       max_step=1e-3).y[:, -1]
     np.testing.assert_allclose(got, y[2:], rtol=1e-9)
-
-
-@pytest.mark.parametrize("tau", [1e-3, 0.08, 0.5])
-def test_profile_moments_against_an_ode_solver(tau):
-    """int o_a and int o_a^2 per component over a piece, o = R x + p(t) for a damped two-mode
-    system x' = A x + sum_p b_p t^p (4 and 11 Hz, 2 and 5 % damping) from a generic state, R a
-    6 x 4 map and p a cubic: against the ODE solver's quadrature of the same integrands, to 1e-9
-    of the largest."""
-    from scipy.integrate import solve_ivp
-    from weld_robot.along_path.stepping import profile_moments
-    rng = np.random.default_rng(3)
-    w = 2 * np.pi * np.array([4.0, 11.0])
-    Kd, Cd = np.diag(w ** 2), np.diag(2 * np.array([0.02, 0.05]) * w)
-    Q = np.linalg.qr(rng.normal(size=(2, 2)))[0]                      # coupled modes
-    A = np.block([[np.zeros((2, 2)), np.eye(2)], [-Q @ Kd @ Q.T, -Q @ Cd @ Q.T]])
-    lam, W = np.linalg.eig(A)
-    Winv = np.linalg.inv(W)
-    Rp = rng.normal(size=(6, 4))
-    b = rng.normal(size=(3, 4))                                       # forcing b_0 + b_1 t + b_2 t^2
-    poly = rng.normal(size=(4, 6)) * [[1.0], [1 / tau], [1 / tau ** 2], [1 / tau ** 3]]
-    x0 = rng.normal(size=4)
-    got = profile_moments(lam[None], (Rp @ W)[None], (Winv @ x0)[None], (b @ Winv.T)[None], np.array([tau]),
-                          poly[None])[0]
-
-    def rhs(t, y):
-        x = y[:4]
-        o = Rp @ x + sum(poly[k] * t ** k for k in range(4))
-        return np.concatenate([A @ x + sum(b[p] * t ** p for p in range(3)), o, o * o])
-    sol = solve_ivp(rhs, (0, tau), np.concatenate([x0, np.zeros(12)]), rtol=1e-12, atol=1e-14, method="DOP853")
-    ref = sol.y[4:, -1].reshape(2, 6)
-    np.testing.assert_allclose(got, ref, rtol=0, atol=1e-9 * np.abs(ref).max())
 
 
 @pytest.mark.parametrize("step", [0.011, 0.08, 0.16])
