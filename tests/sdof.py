@@ -43,3 +43,9 @@ def sine_rms(amplitude: float, phase: float, w: float, t0: float, t1: float) -> 
     """RMS of amplitude sin(w t + phase) over [t0, t1] (closed form)."""
     mean_sq = 0.5 - (np.sin(2 * (w * t1 + phase)) - np.sin(2 * (w * t0 + phase))) / (4 * w * (t1 - t0))
     return float(amplitude * np.sqrt(mean_sq))
+
+
+def residual_amplitude(law, f: float) -> float:
+    """Amplitude of the undamped mode's free oscillation after the law's stop (ODE solver)."""
+    t, x, xd, _ = simulate(law, f, hold=0.0)
+    return float(np.hypot(x[-1], xd[-1] / (2 * np.pi * f)))

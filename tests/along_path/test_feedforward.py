@@ -11,7 +11,9 @@ from weld_robot.along_path.reduced import ReducedPath
 from weld_robot.along_path.stepping import tabulate
 from weld_robot.trajectory.corrected import FeedforwardPath
 from weld_robot.trajectory.path import ArcPath
-from weld_robot.trajectory.profiles import DoubleS, LawBatch, Quintic
+from weld_robot.trajectory.batch import LawBatch
+from weld_robot.trajectory.double_s import DoubleS
+from weld_robot.trajectory.polynomial import Quintic
 
 F_HZ, C, PSI = 5.66, 0.7, 0.45      # the mode, its load per unit sddot, the joint's rigid field on it
 

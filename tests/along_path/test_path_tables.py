@@ -7,7 +7,9 @@ from scipy.linalg import eigh
 
 from weld_robot.along_path.grid import lerp
 from weld_robot.along_path.rigid import rigid_tables
-from weld_robot.trajectory.profiles import DoubleS, LawBatch, PiecewiseProfile
+from weld_robot.trajectory.batch import LawBatch
+from weld_robot.trajectory.double_s import DoubleS
+from weld_robot.trajectory.profile import PiecewiseProfile
 
 
 def frequencies_of_state_matrix(M: np.ndarray, K: np.ndarray, count: int) -> np.ndarray:

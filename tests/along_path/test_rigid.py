@@ -3,7 +3,8 @@ import numpy as np
 import pytest
 
 from weld_robot.along_path.rigid import drive_samples
-from weld_robot.trajectory.profiles import DoubleS, LawBatch
+from weld_robot.trajectory.batch import LawBatch
+from weld_robot.trajectory.double_s import DoubleS
 
 FAST, PAPER = (0.4, 4.0, 40.0), (0.035, 0.036, 0.016)     # m/s, m/s^2, m/s^3
 

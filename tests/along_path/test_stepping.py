@@ -5,7 +5,9 @@ import pytest
 from scipy.linalg import expm
 
 from oscillator import oscillator_tables
-from weld_robot.trajectory.profiles import DoubleS, LawBatch, Quintic
+from weld_robot.trajectory.batch import LawBatch
+from weld_robot.trajectory.double_s import DoubleS
+from weld_robot.trajectory.polynomial import Quintic
 
 
 def exact_response(law, f_hz: float, zeta: float, c: float, times: np.ndarray) -> np.ndarray:

@@ -47,7 +47,7 @@ def test_a_dynamic_plan_carries_the_feedforward_joints(tmp_path):
     t, q, qd = dyn[:, 0], dyn[:, 1:1 + n], dyn[:, 1 + n:1 + 2 * n]
     fd = (q[2:] - q[:-2]) / (t[2:] - t[:-2])[:, None]
     steps = np.array(plan["compensation"]["feedforward_rate_steps"]["max_rad_s"])
-    from weld_robot.trajectory.profiles import DoubleS
+    from weld_robot.trajectory.double_s import DoubleS
     breaks = DoubleS(0.0, plan["seam_length_m"], 0.05, 0.1, 0.3).breaks
     smooth = np.abs(t[1:-1, None] - breaks[None, :]).min(axis=1) > 2.5e-3      # no jerk switch next to the sample
     assert smooth.mean() > 0.9

@@ -5,7 +5,8 @@ from scipy.optimize import brentq
 
 from sdof import phasor, simulate, sine_rms
 from weld_robot.evaluation.weld_quality import cruise_window, settling_time, weld_quality
-from weld_robot.trajectory.profiles import DoubleS, Quintic
+from weld_robot.trajectory.double_s import DoubleS
+from weld_robot.trajectory.polynomial import Quintic
 
 F = 6.37                     # Hz (not a multiple of 1 / (Ta + Tv) = 1 Hz: the move's own zeros)
 W = 2 * np.pi * F

@@ -271,7 +271,7 @@ def test_compare_quintic(tmp_path):
     assert q["duration_s"] == pytest.approx(d["duration_s"])
     # quasi-static: Eq 57's ratio follows the ratio of the two laws' RMS path accelerations, here
     # computed on their own (the quintic's in closed form, sqrt(120/7) L / T^2)
-    from weld_robot.trajectory.profiles import DoubleS
+    from weld_robot.trajectory.double_s import DoubleS
     L, T = c["arc_length_m"], d["duration_s"]
     tt = np.linspace(0.0, T, 20001)
     rms_d = np.sqrt(np.trapezoid(DoubleS(0.0, L, *c["scheme_B"]).evaluate(tt)[2] ** 2, tt) / T)

@@ -9,7 +9,7 @@ from pydrake.trajectories import PiecewisePolynomial
 from weld_robot.flex.model import FlexModel
 from weld_robot.flex.response import elastic_response
 from weld_robot.systems.flexible_structure import FlexibleStructure
-from weld_robot.trajectory.profiles import Quintic
+from weld_robot.trajectory.polynomial import Quintic
 
 from conftest import P0, PF
 

@@ -11,7 +11,8 @@ from weld_robot.flex.modal import natural_modes
 from weld_robot.systems.diagrams import add_parts
 from weld_robot.systems.path_projected import RIGID_PARTS, TORCH_PARTS, PathProjectedRobot, ReducedFlexibleStructure
 from weld_robot.systems.path_timing import add_sampled_path_timing
-from weld_robot.trajectory.profiles import DoubleS, PiecewiseProfile
+from weld_robot.trajectory.double_s import DoubleS
+from weld_robot.trajectory.profile import PiecewiseProfile
 
 
 class Held(PiecewiseProfile):

@@ -9,7 +9,7 @@ from weld_robot.systems.config import ControllerConfig
 from weld_robot.systems.path_timing import add_path_timing
 from weld_robot.systems.pose_path import PosePath
 from weld_robot.systems.synchronous_controller import SynchronousController
-from weld_robot.trajectory.profiles import DoubleS
+from weld_robot.trajectory.double_s import DoubleS
 
 from conftest import P0, PF
 

@@ -13,7 +13,8 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from weld_robot.trajectory.profiles import DoubleS, Shaped, zv_shaper
+from weld_robot.trajectory.double_s import DoubleS
+from weld_robot.trajectory.shapers import Shaped, zv_shaper
 from weld_robot.trajectory.robust import RobustSyncedDoubleS
 from weld_robot.trajectory.synced import SyncedDoubleS
 

@@ -1,21 +1,16 @@
-"""The structure-aware laws: the mode-synchronised dual-S, the moving average, the families."""
+"""The structure-aware laws: the mode-synchronised dual-S, the families."""
 import numpy as np
 import pytest
 
-from sdof import simulate
+from sdof import residual_amplitude, simulate
+from weld_robot.trajectory.double_s import DoubleS
 from weld_robot.trajectory.families import LAWS, ModesAlongPath, make_law
-from weld_robot.trajectory.profiles import Averaged, DoubleS
 from weld_robot.trajectory.synced import SyncedDoubleS
 
 
-def residual_amplitude(law, f: float) -> float:
-    """Amplitude of the undamped mode's free oscillation after the law's stop (ODE solver)."""
-    t, x, xd, _ = simulate(law, f, hold=0.0)
-    return float(np.hypot(x[-1], xd[-1] / (2 * np.pi * f)))
-
-
 def cruise_amplitude(law, f: float) -> float:
-    """The same at the start of the constant-speed phase (deviation from the quasi-static x)."""
+    """Amplitude of the undamped mode's oscillation at the start of the constant-speed phase
+    (deviation from the quasi-static x; ODE solver, as :func:`sdof.residual_amplitude`)."""
     t0 = law.cruise()[0]
     t, x, xd, x_qs = simulate(law, f, hold=0.0, dt=1e-4)
     k = np.searchsorted(t, t0)
@@ -72,25 +67,6 @@ def test_the_synchronised_law_refuses_bad_input_by_name():
         SyncedDoubleS(0.2, 0.0, 0.1, 1.0, 1.0, frequency=lambda s: 6.0)
     with pytest.raises(ValueError, match="frequency at s"):
         SyncedDoubleS(0.0, 0.2, 0.1, 1.0, 1.0, frequency=lambda s: -6.0)
-
-
-def test_a_moving_average_over_one_period_leaves_that_mode_at_rest():
-    """Averaged over W = 1/f the law's spectrum vanishes at f: the residual <= 1e-3 of the
-    base's; it lasts W longer, ends at q1 at rest and never exceeds the base's peaks."""
-    f = 9.37
-    base = DoubleS(0.0, 0.2, 0.2, 1.0, 10.0)
-    avg = Averaged(base, 1.0 / f)
-    assert avg.duration == pytest.approx(base.duration + 1.0 / f)
-    assert residual_amplitude(avg, f) <= 1e-3 * residual_amplitude(base, f)
-    q, qd, qdd, qddd = dense(avg)
-    _, bqd, bqdd, bqddd = dense(base)
-    assert q[-1] == pytest.approx(0.2, abs=1e-12) and abs(qd[-1]) < 1e-9
-    assert np.abs(qd).max() <= np.abs(bqd).max() * (1 + 1e-9)
-    assert np.abs(qdd).max() <= np.abs(bqdd).max() * (1 + 1e-9)
-    # the average is the integral of the base over the window (trapezoid on a fine grid)
-    t = 0.71
-    tau = np.linspace(t - 1.0 / f, t, 20001)
-    assert avg.evaluate(t)[0] == pytest.approx(np.trapezoid(base.evaluate(tau)[0], tau) * f, rel=1e-9)
 
 
 MODES = ModesAlongPath(np.linspace(0, 0.2, 5), np.linspace(6.1, 5.2, 5), np.linspace(17.0, 16.0, 5), 0.03)

@@ -70,7 +70,7 @@ class RigidTables:
 
 
 def drive_samples(tables: RigidTables, laws, spacing: float, per_piece: int = 16) -> tuple[np.ndarray, np.ndarray]:
-    """The rigid motion of a batch of laws (a :class:`weld_robot.trajectory.profiles.LawBatch`)
+    """The rigid motion of a batch of laws (a :class:`weld_robot.trajectory.batch.LawBatch`)
     over their motion [0, T], independent of any simulation step: at most ``spacing`` s apart
     and ``per_piece`` intervals in each of the law's polynomial pieces at least (so the short
     jerk phases are resolved), each breakpoint from both sides (a trapezoid's acceleration

@@ -7,7 +7,8 @@ import numpy as np
 
 from weld_robot import paper
 from weld_robot.evaluation.evaluator import CandidateEvaluator
-from weld_robot.trajectory.profiles import DoubleS, Quintic
+from weld_robot.trajectory.double_s import DoubleS
+from weld_robot.trajectory.polynomial import Quintic
 
 
 SWEEP_HZ = tuple(np.round(np.arange(3.0, 12.01, 0.25), 2))   # first modes of the stiffness sweep: the

@@ -25,7 +25,8 @@ from weld_robot.systems.diagrams import build_candidate_diagram, build_reference
 from weld_robot.task import Task, build_task
 from weld_robot.trajectory.corrected import CorrectedPath, FeedforwardPath
 from weld_robot.trajectory.families import ModesAlongPath, family, make_law
-from weld_robot.trajectory.profiles import LawBatch, PiecewiseProfile
+from weld_robot.trajectory.batch import LawBatch
+from weld_robot.trajectory.profile import PiecewiseProfile
 
 
 #: deflection compensation modes (CandidateEvaluator.compensated)

@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from weld_robot.evaluation.evaluator import CandidateEvaluator
-from weld_robot.trajectory.profiles import PiecewiseProfile
+from weld_robot.trajectory.profile import PiecewiseProfile
 
 #: the metrics reported against the frequency error, and their robust (worst-case) names
 ROBUST = {"cruise_vibration_rms_mm": "robust_cruise_worst_mm", "residual_rms_mm": "robust_residual_worst_mm",

@@ -11,7 +11,7 @@ from weld_robot.robot.kinematics import Arm, rotation_error
 from weld_robot.systems.config import SimulationConfig
 from weld_robot.systems.diagrams import build_tracking_diagram, simulate
 from weld_robot.trajectory.path import ArcPath
-from weld_robot.trajectory.profiles import DoubleS
+from weld_robot.trajectory.double_s import DoubleS
 
 
 def track_arc(*, model_file: str | Path, frame: str, q_start: np.ndarray, q_end: np.ndarray,

@@ -28,7 +28,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from weld_robot.trajectory.profiles import weld_window
+from weld_robot.trajectory.profile import weld_window
 
 SETTLING_TOLERANCE_MM = 1e-3        # 1 um
 
@@ -51,7 +51,7 @@ def exact_rms(integral: float, t0: float, t1: float) -> float:
 
 def cruise_window(cruise: tuple[float, float] | None, duration: float) -> dict:
     """The cruise metrics' window: the law's constant-speed phase, else the middle third
-    (:func:`weld_robot.trajectory.profiles.weld_window`)."""
+    (:func:`weld_robot.trajectory.profile.weld_window`)."""
     t0, t1 = weld_window(cruise, duration)
     phase = cruise is not None and cruise[1] > cruise[0]
     return {"start_s": t0, "end_s": t1, "definition": "the constant-speed phase" if phase else

@@ -24,7 +24,7 @@ from weld_robot.evaluation.robustness import frequency_errors
 from weld_robot.scenario import PAPER_TASK, Scenario, load_scenario
 from weld_robot.systems.config import SimulationConfig, load_simulation_config
 from weld_robot.trajectory.families import DURATION, family
-from weld_robot.trajectory.profiles import DoubleS
+from weld_robot.trajectory.double_s import DoubleS
 
 
 @dc.dataclass(frozen=True)

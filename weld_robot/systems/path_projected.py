@@ -71,7 +71,7 @@ class ReducedFlexibleStructure(LeafSystem):
 
     Input ports:
         path_samples (4 N S,): [t; s; sdot; sddot] at the step's S sample instants.
-        laws: the candidates' :class:`~weld_robot.trajectory.profiles.LawBatch` (abstract).
+        laws: the candidates' :class:`~weld_robot.trajectory.batch.LawBatch` (abstract).
     Output ports, candidate by candidate and sample by sample:
         torch (18 N S,): [torch_total; torch_vibration; torch_quasi_static] (``TORCH_PARTS``),
             each (6 N S,) [dx, dy, dz (m); rx, ry, rz (rad)]: the torch's elastic displacement;

@@ -6,7 +6,8 @@ from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import DiagramBuilder, LeafSystem, OutputPort
 from pydrake.systems.primitives import Demultiplexer
 
-from weld_robot.trajectory.profiles import LawBatch, PiecewiseProfile
+from weld_robot.trajectory.batch import LawBatch
+from weld_robot.trajectory.profile import PiecewiseProfile
 
 #: the parts of ``path_state``, in order, each (N,)
 PATH_PARTS = ("s", "sdot", "sddot")
@@ -14,7 +15,7 @@ PATH_PARTS = ("s", "sdot", "sddot")
 
 class PathTiming(LeafSystem):
     """The path state of N timing laws at the context's time, each law held at its end values
-    after its duration (:class:`weld_robot.trajectory.profiles.LawBatch`: each law's own exact
+    after its duration (:class:`weld_robot.trajectory.batch.LawBatch`: each law's own exact
     polynomial, so what a candidate sees does not depend on the batch it runs in).
 
     Output port path_state (3N,): [s (N) m; sdot (N) m/s; sddot (N) m/s^2], computed from the

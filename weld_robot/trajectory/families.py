@@ -8,7 +8,7 @@ the structure need its modes along the path (:class:`ModesAlongPath`, from the p
 * ``synced_double_s``: jerk phases of whole periods of the local first mode
   (:class:`weld_robot.trajectory.synced.SyncedDoubleS`);
 * ``synced2_double_s``: the same, averaged over one period of the second mode at mid-path (zeros
-  at both modes' frequencies; :class:`weld_robot.trajectory.profiles.Averaged`);
+  at both modes' frequencies; :class:`weld_robot.trajectory.shapers.Averaged`);
 * ``zv_double_s`` / ``zvd_double_s``: the dual-S convolved with a ZV / ZVD input shaper tuned to
   the first mode at mid-path (its frequency and damping ratio);
 * ``robust_double_s``: each ramp the fastest one under the limits that leaves the local first mode
@@ -26,8 +26,10 @@ from typing import Callable
 
 import numpy as np
 
-from weld_robot.trajectory.profiles import (Averaged, DoubleS, PiecewiseProfile, Quintic, Shaped, Trapezoid,
-                                            zv_shaper)
+from weld_robot.trajectory.double_s import DoubleS
+from weld_robot.trajectory.polynomial import Quintic, Trapezoid
+from weld_robot.trajectory.profile import PiecewiseProfile
+from weld_robot.trajectory.shapers import Averaged, Shaped, zv_shaper
 from weld_robot.trajectory.robust import RobustSyncedDoubleS
 from weld_robot.trajectory.synced import SyncedDoubleS
 

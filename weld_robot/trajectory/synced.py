@@ -28,7 +28,8 @@ from typing import Callable
 
 import numpy as np
 
-from weld_robot.trajectory.profiles import DoubleS, PiecewiseProfile, _check_positive, _segments_from_jerk
+from weld_robot.trajectory.double_s import DoubleS
+from weld_robot.trajectory.profile import PiecewiseProfile, _check_positive, _segments_from_jerk
 
 FrequencyAlongPath = Callable[[float], float]     # f(s) Hz at path position s m
 

@@ -54,7 +54,7 @@ def main(argv: list[str] | None = None, prog: str = "animate") -> int:
     check_before_work(ap, args)
     from weld_robot.evaluation.evaluator import CandidateEvaluator
     from weld_robot.reports.animation import default_magnification, plot_side_by_side, record_weld
-    from weld_robot.trajectory.profiles import Quintic
+    from weld_robot.trajectory.polynomial import Quintic
     try:
         ev = CandidateEvaluator(scenario_of(args)).compensated(args.compensate, args.plan_stiffness_scale)
         law = ev.law(args.law, *limits)

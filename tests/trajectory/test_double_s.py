@@ -1,11 +1,13 @@
+"""The dual-S (weld_robot.trajectory.double_s): Table 6, every phase case, the limits, time-optimality
+against Ruckig, the refusals."""
 import numpy as np
 import pytest
 
-from weld_robot.trajectory.profiles import DoubleS, LawBatch, Quintic, Shaped, Trapezoid
+from weld_robot.trajectory.double_s import DoubleS
 
 ruckig = pytest.importorskip("ruckig")
 
-PAPER_L = 0.2913   # m, the arc length Table 6 implies (NOTES.md item 1)
+PAPER_L = 0.2913   # m, the arc length Table 6 implies (docs/paper.md item 1)
 
 
 def ruckig_duration(h, v, a, j, v0=0.0, v1=0.0):
@@ -120,37 +122,3 @@ def test_refusals(kwargs, message):
     args = dict(q0=0.0, q1=1.0, v_max=2, a_max=1, j_max=1) | kwargs
     with pytest.raises(ValueError, match=message):
         DoubleS(**args)
-
-
-def test_quintic_boundary_conditions():
-    p = Quintic(1.0, 3.0, 4.0)
-    q, v, a, _ = p.evaluate(np.array([0.0, 4.0]))
-    np.testing.assert_allclose(q, [1, 3]); np.testing.assert_allclose(v, 0, atol=1e-15)
-    np.testing.assert_allclose(a, 0, atol=1e-15)
-    qi, vi, ai, _ = p.evaluate(np.array([1e-9, 4 - 1e-9]))
-    np.testing.assert_allclose(vi, 0, atol=1e-12); np.testing.assert_allclose(ai, 0, atol=1e-7)
-    assert p.evaluate(2.0)[1] == pytest.approx(1.875 * 2 / 4)   # peak 15 h / 8 T
-    assert p.peak()[1] == pytest.approx(10 / np.sqrt(3) * 2 / 16, rel=1e-4)  # 5.77 h / T^2
-
-
-def test_trapezoid():
-    p = Trapezoid(0, 10, v_max=2, a_max=1)
-    assert p.duration == pytest.approx(10 / 2 + 2)
-    tri = Trapezoid(0, 1, v_max=2, a_max=1)
-    assert tri.duration == pytest.approx(2.0) and tri.peak()[0] == pytest.approx(1.0, rel=1e-3)
-    assert p.evaluate(p.duration)[0] == 10
-
-
-def test_a_batch_of_laws_reproduces_every_law():
-    """Laws of different families and durations evaluated together: each as alone, held at its
-    end values before 0 and after its duration."""
-    laws = [DoubleS(0, 0.2913, 0.035, 0.036, 0.016), DoubleS(0, 0.2913, 0.044, 0.037, 0.045),
-            Trapezoid(0, 0.2913, 0.04, 0.03), Quintic(0, 0.2913, 9.0),
-            Shaped(DoubleS(0, 0.2913, 0.035, 0.036, 0.016), [0.5, 0.5], [0, 0.07])]
-    batch = LawBatch(laws)
-    for t in np.linspace(-1.0, 15.0, 641):
-        s, sd, sdd = batch.evaluate(t)
-        for k, law in enumerate(laws):
-            np.testing.assert_allclose([s[k], sd[k], sdd[k]], law.evaluate(t)[:3], atol=1e-13)
-    alone = LawBatch(laws[3:4]).evaluate(4.2)
-    np.testing.assert_array_equal([x[3] for x in batch.evaluate(4.2)], [x[0] for x in alone])   # bit for bit
