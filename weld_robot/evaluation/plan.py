@@ -26,7 +26,7 @@ from weld_robot.scenario import COMPENSATION, PAPER_TASK, Scenario, SteppingSett
 from weld_robot.task import JointLimits, Task, build_task
 from weld_robot.trajectory.corrected import CorrectedPath, FeedforwardPath
 from weld_robot.trajectory.families import ModesAlongPath, family, make_law
-from weld_robot.trajectory.profiles import PiecewiseProfile
+from weld_robot.trajectory.profile import PiecewiseProfile
 
 
 @dc.dataclass(frozen=True, eq=False)

@@ -21,7 +21,8 @@ from weld_robot.evaluation.plan import Plan, correction, dynamic_correction
 from weld_robot.evaluation.record import CandidateRecord, DriveSamples, records_from_logs
 from weld_robot.progress import progress_bar
 from weld_robot.systems.diagrams import LoggedDiagram, build_candidate_diagram, build_reference_diagram, run_diagram
-from weld_robot.trajectory.profiles import LawBatch, PiecewiseProfile
+from weld_robot.trajectory.batch import LawBatch
+from weld_robot.trajectory.profile import PiecewiseProfile
 
 def _hold(plan: Plan, hold: float | None) -> float:
     hold = plan.scenario.simulation.hold if hold is None else float(hold)

@@ -22,7 +22,7 @@ from weld_robot.evaluation.plan import Plan, law_at, make_plan
 from weld_robot.evaluation.robust import frequency_errors
 from weld_robot.scenario import PAPER_TASK, Scenario, SteppingSettings, load_scenario, with_overrides
 from weld_robot.trajectory.families import DURATION, family
-from weld_robot.trajectory.profiles import DoubleS
+from weld_robot.trajectory.double_s import DoubleS
 
 
 @dc.dataclass(frozen=True)

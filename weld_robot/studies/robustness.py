@@ -10,7 +10,7 @@ import numpy as np
 from weld_robot.evaluation.plan import Plan, law_on
 from weld_robot.evaluation.robust import frequency_errors, scaled_plans
 from weld_robot.evaluation.simulate import evaluate
-from weld_robot.trajectory.profiles import PiecewiseProfile
+from weld_robot.trajectory.profile import PiecewiseProfile
 
 #: the metrics reported against the frequency error, and their robust (worst-case) names
 ROBUST = {"cruise_vibration_rms_mm": "robust_cruise_worst_mm", "residual_rms_mm": "robust_residual_worst_mm",

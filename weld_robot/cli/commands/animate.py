@@ -58,7 +58,7 @@ def main(argv: list[str] | None = None, prog: str = "animate") -> int:
     from weld_robot.evaluation.simulate import evaluate
     from weld_robot.reports.animation import plot_side_by_side, write_replay
     from weld_robot.studies.replay import default_magnification, record_weld
-    from weld_robot.trajectory.profiles import Quintic
+    from weld_robot.trajectory.polynomial import Quintic
     try:
         plan = make_plan(scenario_of(args))
         the_law = law_on(plan, args.law, *limits)
