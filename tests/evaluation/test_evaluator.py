@@ -46,7 +46,7 @@ def test_a_batch_of_five_scores_as_five_single_runs(paper_plan):
     batch = evaluate(ev, laws)
     for law, (m, rec) in zip(laws, batch):
         alone, _ = evaluate(ev, [law])[0]
-        assert rec.t[-1] == pytest.approx(law.duration + ev.hold, abs=ev.stepping.flex_step * ev.stepping.log_every)
+        assert rec.t[-1] == pytest.approx(law.duration + ev.scenario.simulation.hold, abs=ev.stepping.flex_step * ev.stepping.log_every)
         for key in ("Ob1_s", "Ob2_J", "Ob3_mm", "Ob3_total_mm", "residual_rms_mm", "residual_peak_mm"):
             assert getattr(m, key) == pytest.approx(getattr(alone, key), rel=1e-9), key
         for key, value in alone.constraints.items():

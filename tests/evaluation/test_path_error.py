@@ -12,7 +12,7 @@ FASTEST = (0.0445, 0.0376, 0.0454)   # the paper bounds' fastest corner (our sch
 
 
 @pytest.fixture(scope="module")
-def compensated(paper_plan):
+def static_plan(paper_plan):
     return compensated(paper_plan, "static")
 
 
@@ -36,11 +36,11 @@ def test_the_metric_on_a_record_with_known_parts():
     assert out["path_error_oscillation_max_mm"] == pytest.approx(3e-2 * np.abs(np.sin(2 * np.pi * 6 * t[w])).max(), rel=1e-9)
 
 
-def test_the_compensated_torch_lands_on_the_seam(paper_plan, compensated):
+def test_the_compensated_torch_lands_on_the_seam(paper_plan, static_plan):
     """At the tables' grid points: forward kinematics of the compensated joints q(s) (the plant's
     own) plus the full 132-DOF model's static deflection there (solved again here) is the seam's
     pose, to well under 1 % of the sag the uncompensated torch has."""
-    ev, evc = paper_plan, compensated
+    ev, evc = paper_plan, static_plan
     rigid, flex = evc.tables.rigid, evc.tables.flex
     sag0 = np.linalg.norm(ev.tables.flex.static_full[:, :3], axis=1)
     ctx = evc.dyn.plant.CreateDefaultContext()
@@ -54,16 +54,16 @@ def test_the_compensated_torch_lands_on_the_seam(paper_plan, compensated):
         p = evc.dyn.arm.pose(ctx).translation() + d[:3]
         worst = max(worst, float(np.linalg.norm(p - ev.path.position(np.array(s)))))
     assert worst < 5e-3 * sag0.min()                      # < 0.5 % of the smallest sag (3.6 mm)
-    assert evc.compensation["converged"] and evc.compensation["iterations"] <= 6
+    assert evc.compensation.static.converged and evc.compensation.static.iterations <= 6
 
 
-def test_static_compensation_leaves_a_small_fraction_of_the_error_at_the_fastest_corner(paper_plan, compensated):
+def test_static_compensation_leaves_a_small_fraction_of_the_error_at_the_fastest_corner(paper_plan, static_plan):
     """Issue 19's target on the fast diagram: the maximum torch position error over the weld with
     static compensation is at most 2 % of the uncompensated (what is left is the motion's
     quasi-static deflection and ringing, micrometres), and the compensated plan stays feasible."""
     law = law_on(paper_plan, "double_s", *FASTEST)
     m0, _ = evaluate(paper_plan, [law])[0]
-    m1, _ = evaluate(compensated, [law_on(compensated, "double_s", *FASTEST)])[0]
+    m1, _ = evaluate(static_plan, [law_on(static_plan, "double_s", *FASTEST)])[0]
     assert m0.path_error["path_error_max_mm"] > 3.0                     # the sag: millimetres
     assert m1.path_error["path_error_max_mm"] <= 0.02 * m0.path_error["path_error_max_mm"]
     assert m1.feasible and m1.Ob1_s == m0.Ob1_s
@@ -82,11 +82,11 @@ def test_a_wrong_stiffness_leaves_its_share_of_the_sag(paper_plan, scale):
 
 
 @pytest.fixture(scope="module")
-def dynamic(paper_plan):
+def dynamic_plan(paper_plan):
     return compensated(paper_plan, "dynamic")
 
 
-def test_the_dynamic_feedforward_cancels_the_ringing_at_the_fast_point(paper_plan, compensated, dynamic):
+def test_the_dynamic_feedforward_cancels_the_ringing_at_the_fast_point(paper_plan, static_plan, dynamic_plan):
     """Issue 19's fast-regime target on the fast diagram, at (0.18, 0.8, 8): with the dynamic
     compensation the dual-S's maximum error over the weld is at most 5 % of the uncompensated
     (measured 0.51 %), where the static one leaves 5.8 %, mostly ringing.  The quasi-static part
@@ -97,41 +97,41 @@ def test_the_dynamic_feedforward_cancels_the_ringing_at_the_fast_point(paper_pla
     Eq 58."""
     x = (0.18, 0.8, 8.0)
     m0, _ = evaluate(paper_plan, [law_on(paper_plan, "double_s", *x)])[0]
-    ms, _ = evaluate(compensated, [law_on(compensated, "double_s", *x)])[0]
-    md, rec = evaluate(dynamic, [law_on(dynamic, "double_s", *x)])[0]
+    ms, _ = evaluate(static_plan, [law_on(static_plan, "double_s", *x)])[0]
+    md, rec = evaluate(dynamic_plan, [law_on(dynamic_plan, "double_s", *x)])[0]
     e0, es, ed = (m.path_error for m in (m0, ms, md))
     assert ed["path_error_max_mm"] <= 0.05 * e0["path_error_max_mm"] < es["path_error_max_mm"]
     assert ed["path_error_quasi_static_max_mm"] <= 1e-3 * es["path_error_quasi_static_max_mm"]
     assert ed["path_error_oscillation_max_mm"] <= 0.15 * es["path_error_oscillation_max_mm"]
     assert md.feasible
     # the record's joints are the static plan's plus D u
-    _, rec_s = evaluate(compensated, [law_on(compensated, "double_s", *x)])[0]
+    _, rec_s = evaluate(static_plan, [law_on(static_plan, "double_s", *x)])[0]
     from weld_robot.along_path.feedforward import law_derivatives
-    dq = dynamic.feedforward.motion(law_derivatives(law_on(dynamic, "double_s", *x), rec.t))[0]
+    dq = dynamic_plan.feedforward.motion(law_derivatives(law_on(dynamic_plan, "double_s", *x), rec.t))[0]
     np.testing.assert_allclose(rec.q - rec_s.q, dq, atol=1e-12)
     assert np.abs(dq).max() > 1e-4
 
 
-def test_the_dynamic_compensation_refuses_a_law_whose_acceleration_jumps(dynamic):
+def test_the_dynamic_compensation_refuses_a_law_whose_acceleration_jumps(dynamic_plan):
     """A trapezoid's acceleration jumps, so D u would step the commanded joints: refused, naming the
     jump and what would do."""
     with pytest.raises(ValueError, match=r"acceleration is continuous: Trapezoid's jumps by 0.8 m/s\^2 at t = 0 s"):
-        evaluate(dynamic, [law_on(dynamic, "trapezoid", 0.18, 0.8, 8.0)])[0]
+        evaluate(dynamic_plan, [law_on(dynamic_plan, "trapezoid", 0.18, 0.8, 8.0)])[0]
 
 
-def test_bad_compensation_is_refused(paper_plan, compensated):
+def test_bad_compensation_is_refused(paper_plan, static_plan):
     with pytest.raises(ValueError, match="compensation 'quasi': choose one of none, static, dynamic"):
         compensated(paper_plan, "quasi")
     with pytest.raises(ValueError, match=r"already compensated \(static\)"):
-        compensated(compensated, "dynamic")
-    with pytest.raises(ValueError, match="the joint feed-forward goes on the static compensation; this paper_plan's is 'none'"):
+        compensated(static_plan, "dynamic")
+    with pytest.raises(ValueError, match="the joint feed-forward goes on the static compensation; this plan's is 'none'"):
         with_feedforward(paper_plan)
     with pytest.raises(ValueError, match="plan_stiffness_scale = 0 must be a finite number > 0"):
         compensated(paper_plan, "static", 0)
 
 
 @pytest.mark.slow
-def test_the_reference_diagram_confirms_the_compensation(paper_plan, compensated):
+def test_the_reference_diagram_confirms_the_compensation(paper_plan, static_plan):
     """The full reference diagram (CLIK on the commanded path, plant, 132-DOF structure, Newmark
     0.5 ms) at the paper bounds' fastest corner: uncompensated, its torch path error is the fast diagram's
     within 0.5 %; compensated, it keeps at most 2 % of it (issue 19's targets: measured 0.03 %)."""
@@ -139,12 +139,12 @@ def test_the_reference_diagram_confirms_the_compensation(paper_plan, compensated
     fast, _ = evaluate(paper_plan, [law])[0]
     ref, _ = evaluate(paper_plan, [law], reference=True)[0]
     assert fast.path_error["path_error_max_mm"] == pytest.approx(ref.path_error["path_error_max_mm"], rel=0.005)
-    ref_c, _ = evaluate(compensated, [law_on(compensated, "double_s", *FASTEST)], reference=True)[0]
+    ref_c, _ = evaluate(static_plan, [law_on(static_plan, "double_s", *FASTEST)], reference=True)[0]
     assert ref_c.path_error["path_error_max_mm"] <= 0.02 * ref.path_error["path_error_max_mm"]
 
 
 @pytest.mark.slow
-def test_the_reference_diagram_confirms_the_dynamic_compensation(paper_plan, dynamic):
+def test_the_reference_diagram_confirms_the_dynamic_compensation(paper_plan, dynamic_plan):
     """At the fast point (0.18, 0.8, 8) the reference diagram (the plant's drives following the
     feed-forward's rate steps through their loop, the structure riding on the plant's own
     acceleration) keeps at most 5 % of its uncompensated error with the dynamic compensation
@@ -152,6 +152,6 @@ def test_the_reference_diagram_confirms_the_dynamic_compensation(paper_plan, dyn
     realises each rate step through its tracking loop, a filter the fast diagram has not)."""
     x = (0.18, 0.8, 8.0)
     ref, _ = evaluate(paper_plan, [law_on(paper_plan, "double_s", *x)], reference=True)[0]
-    ref_d, _ = evaluate(dynamic, [law_on(dynamic, "double_s", *x)], reference=True)[0]
+    ref_d, _ = evaluate(dynamic_plan, [law_on(dynamic_plan, "double_s", *x)], reference=True)[0]
     assert ref_d.path_error["path_error_max_mm"] <= 0.05 * ref.path_error["path_error_max_mm"]
     assert ref_d.feasible

@@ -6,7 +6,7 @@ from scipy.optimize import brentq
 from sdof import phasor, simulate, sine_rms
 from weld_robot.evaluation.weld_quality import cruise_window, settling_time, weld_quality
 from weld_robot.evaluation.plan import law_on, restep
-from weld_robot.evaluation.simulate import simulate
+from weld_robot.evaluation import simulate as candidate
 from weld_robot.trajectory.double_s import DoubleS
 from weld_robot.trajectory.polynomial import Quintic
 
@@ -106,8 +106,8 @@ def test_the_exact_ringing_integrals_are_the_records_samples_integrated_finely(p
     from weld_robot.evaluation.fidelity import piece_settings
     laws = [law_on(paper_plan, "double_s", 0.0445, 0.0376, 0.0454), law_on(paper_plan, "double_s", 0.3, 3.0, 30.0)]
     for piece, tol in ((5e-4, 1e-3), (0.08, None)):
-        ev = restep(paper_plan, dc.replace(piece_settings(paper_plan.stepping, piece), stepped=None), hold=1.0)
-        for rec in simulate(ev, laws):
+        ev = restep(paper_plan, dc.replace(piece_settings(paper_plan.stepping, piece), stepped=None))
+        for rec in candidate.simulate(ev, laws, hold=1.0):
             eps = rec.torch_vibration[:, :3] * 1e3
             qs = rec.torch_quasi_static[:, :3] * 1e3
             exact = weld_quality(rec.t, eps, qs, rec.duration, rec.cruise, end=rec.end, ringing=rec.ringing)

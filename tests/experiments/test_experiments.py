@@ -174,7 +174,7 @@ def test_optimize_trajectory_small(tmp_path, algorithm):
     assert "gen   2/2" in r.stdout
     # the guard's step (80 ms on the paper's task) within the first mode's Nyquist limit (f1 up to 6.1 Hz)
     fid = json.loads((o / "fidelity.json").read_text())
-    piece = fid["settings"]["flex_step"] / fid["settings"]["samples"]
+    piece = fid["stepping"]["flex_step"] / fid["stepping"]["samples"]
     assert piece <= fid["nyquist_step_s"] < 1 / (2 * 5.5)
     assert f"no piece above {fid['nyquist_step_s'] * 1e3:.1f} ms, the first mode's Nyquist limit" in r.stdout
 
@@ -191,7 +191,7 @@ def test_optimize_trajectory_other_families_and_objectives(tmp_path):
     assert header.startswith("v_max_m_s,a_max_m_s2,j_max_m_s3,Ob1_s,Ob2_J,cruise_vibration_rms_mm,g_position")
     fid = json.loads((tmp_path / "s" / "fidelity.json").read_text())
     assert fid["objectives"][2] == "cruise_vibration_rms_mm"
-    s = fid["settings"]
+    s = fid["stepping"]
     assert f"{s['flex_step'] / s['samples'] * 1e3:g} ms pieces ({s['samples']} to a {s['flex_step'] * 1e3:g} ms step)" in r.stdout
     B = json.loads((tmp_path / "s" / "schemes.json").read_text())["B"]
     assert B["synchronised_jerk_phases"]["whole_periods"] and B["cruise_window"]["definition"] == "the constant-speed phase"

@@ -190,24 +190,14 @@ def test_infeasible_candidates_keep_their_constraint_values(tmp_path):
 def test_a_failing_candidate_is_marked_and_its_batch_goes_on(tmp_path, monkeypatch):
     """Candidates whose simulation turns non-finite are scored failed with the reason; the others
     of the same batch keep their scores."""
-    real = problem_module.worker_plan
+    real = problem_module.simulate
 
-    class Broken:
-        def __init__(self, ev):
-            self.ev = ev
+    def broken(plan, laws, **kwargs):
+        recs = real(plan, laws, **kwargs)
+        return [dc.replace(r, torch_vibration=r.torch_vibration * np.nan) if law.v_max > 0.036 else r
+                for law, r in zip(laws, recs)]
 
-        def law_at(self, *a):
-            return self.ev.law_at(*a)
-
-        def score(self, rec):
-            return self.ev.score(rec)
-
-        def simulate(self, laws):
-            recs = self.ev.simulate(laws)
-            return [dc.replace(r, torch_vibration=r.torch_vibration * np.nan) if law.v_max > 0.036 else r
-                    for law, r in zip(laws, recs)]
-
-    monkeypatch.setattr(problem_module, "worker_plan", lambda spec: Broken(real(spec)))
+    monkeypatch.setattr(problem_module, "simulate", broken)
     X = np.array([[0.030, 0.02, 0.02], [0.040, 0.02, 0.02], [0.032, 0.03, 0.03]])
     res = problem_module.evaluate_rows(PAPER, X)
     assert [r["status"] for r in res] == ["ok", "failed: simulation produced non-finite torch_vibration", "ok"]
