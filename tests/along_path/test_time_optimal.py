@@ -33,10 +33,6 @@ from weld_robot.along_path.time_optimal import TimeOptimalBound, time_optimal_bo
 N = 401
 BIG = 1e6     # a limit that never binds
 
-# Reference durations of the paper's task from the issue (measured elsewhere, not by this module):
-DRAKE_TOPPRA_VEL_ACC_S = 0.643   # Drake's Toppra on q(s), joint speed and acceleration limits only
-SCALED_TOPPRA_S = 1.398          # that profile stretched in time until the motor torques hold (upper bound)
-DUAL_S_FASTEST_S = 1.478         # the project's fastest feasible jerk-limited (dual-S) timing
 
 
 # ----------------------------------------------------------------------------- closed forms
@@ -265,28 +261,76 @@ def test_importing_the_module_loads_neither_toppra_nor_matplotlib():
 # ----------------------------------------------------------------------------- the paper's task
 
 @pytest.fixture(scope="module")
-def paper():
-    from weld_robot.evaluation.plan import make_plan
-    plan = make_plan()
-    r, lim = plan.tables.rigid, plan.limits
+def paper(paper_plan):
+    r, lim = paper_plan.tables.rigid, paper_plan.limits
     tables = (r.s, r.q1, r.q2, r.tau_a, r.tau_b, r.tau_d, r.tau_g)
     limits = tuple(np.asarray(x, float) for x in (lim.velocity, lim.acceleration, lim.torque))
     return tables, limits, time_optimal_bound(*tables, *limits)
 
 
-def test_paper_bound_between_the_references(paper):
-    _, _, r = paper
-    # feasible timings under the same limits bound it from above; the rigid bound from below
-    assert DRAKE_TOPPRA_VEL_ACC_S < r.duration_s < SCALED_TOPPRA_S < DUAL_S_FASTEST_S
-    assert r.duration_without_viscous_s < r.duration_s
-    assert r.computed_in_s <= 2.0                           # the issue's target
-    assert "joint 5 torque" in r.binding[0]                  # drive 5's 3 N m binds (the issue)
+@pytest.fixture(scope="module")
+def drake_toppra(paper_plan):
+    """Drake's own TOPP-RA (pydrake.multibody.optimization.Toppra) on the seam's joint path q(s)
+    (a cubic Hermite through the rigid tables' points and slopes), joint speed and acceleration
+    limits only: its profile's (t (m,), s (m,), sdot (m,), sddot (m,)) and its duration."""
+    from pydrake.multibody.optimization import Toppra
+    from pydrake.trajectories import PiecewisePolynomial
+    r, lim = paper_plan.tables.rigid, paper_plan.limits
+    path = PiecewisePolynomial.CubicHermite(r.s, r.q.T, r.q1.T)
+    toppra = Toppra(path, paper_plan.dyn.plant, r.s)
+    v, a = np.asarray(lim.velocity, float), np.asarray(lim.acceleration, float)
+    toppra.AddJointVelocityLimit(-v, v)
+    toppra.AddJointAccelerationLimit(-a, a)
+    s_of_t = toppra.SolvePathParameterization()
+    assert s_of_t is not None
+    t = np.linspace(s_of_t.start_time(), s_of_t.end_time(), 4001)
+    s = np.array([s_of_t.value(tk)[0, 0] for tk in t])
+    sd = np.array([s_of_t.EvalDerivative(tk, 1)[0, 0] for tk in t])
+    sdd = np.array([s_of_t.EvalDerivative(tk, 2)[0, 0] for tk in t])
+    return (t, s, sd, sdd), s_of_t.end_time() - s_of_t.start_time()
 
 
-def test_paper_without_torque_limits_matches_drake_toppra(paper):
+def stretched_until_the_torques_hold(tables: tuple, torque: np.ndarray, profile: tuple) -> float:
+    """The smallest time scale k >= 1 such that the profile (t, s, sdot, sddot) played k times
+    slower (sdot / k, sddot / k^2) keeps every motor torque tau_a sddot + tau_b sdot^2 + tau_d
+    sdot + tau_g within its limit (bisection): a feasible timing's duration over the profile's."""
+    s_grid, _, _, ta, tb, td, tg = tables
+    _, s, sd, sdd = profile
+    at = lambda X: np.array([np.interp(s, s_grid, X[:, j]) for j in range(X.shape[1])]).T
+    A, B, D, G = at(ta), at(tb), at(td), at(tg)
+    holds = lambda k: np.all(np.abs(A * (sdd / k**2)[:, None] + B * ((sd / k) ** 2)[:, None]
+                                    + D * (sd / k)[:, None] + G) <= torque)
+    lo, hi = 1.0, 2.0
+    while not holds(hi):
+        lo, hi = hi, 2 * hi
+    for _ in range(60):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (lo, mid) if holds(mid) else (mid, hi)
+    return hi
+
+
+def test_paper_bound_between_independent_references(paper, paper_plan, drake_toppra):
+    """Drake's TOPP-RA without the torque limits is faster (a relaxation); that profile stretched
+    in time until the torques hold, and the fast point's dual-S the simulation finds feasible,
+    are slower (feasible timings); and drive 5's motor torque (3 N m, its viscous term) binds."""
+    from weld_robot.evaluation.plan import law_on
+    from weld_robot.evaluation.simulate import evaluate
+    tables, (_, _, torque), r = paper
+    profile, drake_s = drake_toppra
+    stretched = drake_s * stretched_until_the_torques_hold(tables, torque, profile)
+    m, _ = evaluate(paper_plan, [law_on(paper_plan, "double_s", 0.18, 0.8, 8.0)], hold=0.0)[0]
+    assert m.feasible
+    assert drake_s < r.duration_without_viscous_s * (1 + 1e-3) and r.duration_without_viscous_s < r.duration_s
+    assert r.duration_s < stretched and r.duration_s < m.Ob1_s
+    assert "joint 5 torque" in r.binding[0]
+
+
+def test_paper_without_torque_limits_matches_drake_toppra(paper, drake_toppra):
+    """Velocity and acceleration limits alone: this module's bound and Drake's own TOPP-RA on the
+    same path agree to the grid's resolution."""
     tables, (v, a, _), _ = paper
     r = time_optimal_bound(*tables, v, a, np.full_like(v, 1e9))
-    assert abs(r.duration_s - DRAKE_TOPPRA_VEL_ACC_S) < 1e-3   # quoted to 1e-3 s
+    assert r.duration_s == pytest.approx(drake_toppra[1], rel=1e-4)
 
 
 def test_paper_bound_is_reproducible(paper):

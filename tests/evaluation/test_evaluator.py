@@ -10,15 +10,14 @@ from conftest import ROOT
 from weld_robot.evaluation.plan import law_on, restep
 from weld_robot.evaluation.simulate import evaluate
 
-# Scheme B (0.035, 0.036, 0.016) through experiments/simulate_candidate.py, held to what other
-# methods give: its duration to Ruckig's time-optimal jerk-limited profile over the same seam
-# length (the dual-S is time-optimal rest to rest), and Eq 57 to the full reference diagram
-# (CLIK, plant, 132-DOF structure, Newmark 0.5 ms: 0.010792 mm, issue 13) within the 0.5 % the
-# experiments' diagram is held to (tests/evaluation/test_fidelity.py, slow).
-REFERENCE_B_OB3_MM = 0.010792
-
-
-def test_scheme_B_through_the_experiment_matches_independent_methods(tmp_path, paper_task):
+def test_scheme_B_through_the_experiment_matches_independent_methods(tmp_path, paper_plan):
+    """Scheme B (0.035, 0.036, 0.016) through experiments/simulate_candidate.py: its duration is
+    Ruckig's time-optimal jerk-limited profile over the same seam length (the dual-S is
+    time-optimal rest to rest), and its Eq 57 the one the experiments' diagram gives in this
+    process (tests/evaluation/test_fidelity.py holds that diagram to the full reference diagram,
+    slow)."""
+    from weld_robot.evaluation.plan import law_on
+    from weld_robot.evaluation.simulate import evaluate
     ruckig = pytest.importorskip("ruckig")
     r = subprocess.run([sys.executable, str(ROOT / "experiments" / "simulate_candidate.py"), "--out", "c"],
                        cwd=tmp_path, capture_output=True, text=True, timeout=300)
@@ -26,13 +25,14 @@ def test_scheme_B_through_the_experiment_matches_independent_methods(tmp_path, p
     c = json.loads((tmp_path / "c" / "candidate.json").read_text())
     inp = ruckig.InputParameter(1)
     inp.current_position, inp.current_velocity, inp.current_acceleration = [0.0], [0.0], [0.0]
-    inp.target_position, inp.target_velocity, inp.target_acceleration = [paper_task.path.length], [0.0], [0.0]
+    inp.target_position, inp.target_velocity, inp.target_acceleration = [paper_plan.length], [0.0], [0.0]
     inp.max_velocity, inp.max_acceleration, inp.max_jerk = [0.035], [0.036], [0.016]
     traj = ruckig.Trajectory(1)
     ruckig.Ruckig(1).calculate(inp, traj)
     assert c["Ob1_s"] == pytest.approx(traj.duration, rel=1e-7)
-    assert c["Ob3_mm"] == pytest.approx(REFERENCE_B_OB3_MM, rel=0.005)
-    assert c["feasible"] is True
+    m, _ = evaluate(paper_plan, [law_on(paper_plan, "double_s", 0.035, 0.036, 0.016)])[0]
+    assert c["Ob3_mm"] == pytest.approx(m.Ob3_mm, rel=1e-12) and c["Ob2_J"] == pytest.approx(m.Ob2_J, rel=1e-12)
+    assert c["feasible"] is m.feasible is True
 
 
 def test_a_batch_of_five_scores_as_five_single_runs(paper_plan):

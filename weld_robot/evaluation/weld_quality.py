@@ -13,7 +13,7 @@ Definitions (translations only, mm; d(t) is the Euclidean norm of a 3-vector):
 * **Residual** (after the stop, t >= T): RMS and peak of |eps| (the load is zero then, so
   eps = o): ``residual_rms_mm``, ``residual_peak_mm``.
 * **Settling time** ``settling_time_s``: from the stop T to the last instant at which |eps|
-  exceeds the tolerance (default 1 um), linearly interpolated between samples; 0 if it never
+  exceeds the tolerance (default 1 µm), linearly interpolated between samples; 0 if it never
   does after T; None when it still exceeds it at the end of the simulated hold
   (``settled_within_hold`` False).
 
@@ -30,7 +30,7 @@ import numpy as np
 
 from weld_robot.trajectory.profile import weld_window
 
-SETTLING_TOLERANCE_MM = 1e-3        # 1 um
+SETTLING_TOLERANCE_MM = 1e-3        # 1 µm
 
 
 def window_rms_peak(t: np.ndarray, d: np.ndarray, t0: float, t1: float) -> tuple[float, float]:

@@ -83,14 +83,18 @@ def plot_front(res: dict, schemes: dict[str, int], path: Path, objectives: list[
     F = res["F"][np.all(res["G"] <= 0, axis=1)]
     labels = ["Ob1 (s)", "Ob2 (J)", next((o.label for o in VIBRATION.values() if o.metric == objectives[2]),
                                          objectives[2])]
-    fig = plt.figure(figsize=(15.5, 4.4))
-    ax = fig.add_subplot(1, 4, 1, projection="3d")
+    fig = plt.figure(figsize=(18, 4.6))
+    grid = fig.add_gridspec(1, 4, width_ratios=(1.2, 1, 1, 1), wspace=0.38)
+    ax = fig.add_subplot(grid[0], projection="3d")
     if overlay is not None:
         ax.scatter(overlay[:, 0], overlay[:, 1], overlay[:, 2], s=4, color="0.7")
     ax.scatter(F[:, 0], F[:, 1], F[:, 2], s=12)
-    ax.set_xlabel(labels[0]); ax.set_ylabel(labels[1]); ax.set_zlabel(labels[2])
+    ax.set_xlabel(labels[0], labelpad=6); ax.set_ylabel(labels[1], labelpad=6)
+    ax.set_zlabel(labels[2], labelpad=14)              # clear of the tick labels
+    ax.tick_params(axis="z", pad=6)
+    ax.set_box_aspect(None, zoom=0.82)                 # room for the labels inside the panel
     for k, (i, j) in enumerate(((0, 1), (0, 2), (1, 2))):
-        a = fig.add_subplot(1, 4, k + 2)
+        a = fig.add_subplot(grid[k + 1])
         if overlay is not None:
             a.scatter(overlay[:, i], overlay[:, j], s=4, color="0.7", label=overlay_label)
         a.scatter(F[:, i], F[:, j], s=12, label=f"{ALGORITHM_NAMES[res.get('algorithm', 'nsga2')]} front")
@@ -104,10 +108,11 @@ def plot_front(res: dict, schemes: dict[str, int], path: Path, objectives: list[
             a.axvline(bound_s, color="k", ls="--", lw=1, label=f"time-optimal bound {bound_s:.3f} s")
             a.set_xlim(left=min(a.get_xlim()[0], bound_s - 0.05 * (a.get_xlim()[1] - bound_s)))
         a.set_xlabel(labels[i]); a.set_ylabel(labels[j]); a.grid(alpha=0.3)
+        a.margins(0.08)                                # the schemes' letters inside the axes
         if k == 0:
             a.legend(fontsize=7)
     fig.suptitle(title)
-    fig.tight_layout()
+    fig.subplots_adjust(left=0.02, right=0.985, bottom=0.13, top=0.88)
     save(fig, path)
 
 

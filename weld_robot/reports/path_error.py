@@ -10,19 +10,35 @@ from weld_robot.reports.files import write_json
 from weld_robot.reports.plotting import plt, save
 
 
-def plot_path_error(records: dict, sag: tuple[np.ndarray, np.ndarray], path: Path, corrections: dict) -> Path:
+def same_points(points: dict) -> dict[str, str]:
+    """Each distinct point's first name and its label, the names of every point with the same
+    limits joined ("scheme B = scheme C": one curve, not one hidden under the other)."""
+    labels: dict[str, str] = {}
+    for name, x in points.items():
+        first = next((n for n in labels if np.allclose(points[n], x, rtol=1e-12, atol=0)), None)
+        if first is None:
+            labels[name] = name
+        else:
+            labels[first] += f" = {name}"
+    return labels
+
+
+def plot_path_error(records: dict, sag: tuple[np.ndarray, np.ndarray], path: Path, corrections: dict,
+                    labels: dict[str, str] | None = None) -> Path:
     """|torch position error| along the seam (mm, log scale) of each point, uncompensated and
     compensated, with the static sag; ``corrections`` maps a mode to its commanded correction
-    (a callable of a record, (m, 6))."""
+    (a callable of a record, (m, 6)); ``labels``: the points drawn and their labels (default
+    every point, by name)."""
+    labels = {name: name for name in records} if labels is None else labels
     fig, ax = plt.subplots(figsize=(9.5, 4.5))
     ax.semilogy(sag[0] * 1e3, np.linalg.norm(sag[1][:, :3], axis=1) * 1e3, color="k", lw=2, label="static sag (model)")
     styles = {"none": "--", "static": "-", "dynamic": "-."}
-    for k, (name, recs) in enumerate(records.items()):
+    for k, (name, recs) in enumerate((n, r) for n, r in records.items() if n in labels):
         for mode, rec in recs.items():
             e = np.linalg.norm((rec.torch_total - corrections[mode](rec))[:, :3], axis=1) * 1e3
             moving = rec.t <= rec.duration + 1e-9
             ax.semilogy(rec.s[moving] * 1e3, np.maximum(e[moving], 1e-6), ls=styles.get(mode, ":"), color=f"C{k}",
-                        label=f"{name}, compensation {mode}")
+                        label=f"{labels[name]}, compensation {mode}")
     ax.set_xlabel("arc length along the seam (mm)"); ax.set_ylabel("|torch position error| (mm)")
     ax.set_title("torch path error along the seam (during the motion)")
     ax.grid(alpha=0.3, which="both")
@@ -37,5 +53,5 @@ def write_path_error(result: dict, records: dict, corrections: dict, sag: tuple[
     result; ``sag``: the structure tables' arc lengths (k,) m and static sag (k, 6)."""
     out_dir = Path(out_dir)
     path = write_json(result, out_dir / "path_error.json")
-    plot_path_error(records, sag, out_dir / "path_error.png", corrections)
+    plot_path_error(records, sag, out_dir / "path_error.png", corrections, same_points(result["points"]))
     return path

@@ -10,8 +10,11 @@ from weld_robot.reports.files import write_json
 from weld_robot.studies.robustness import ROBUST
 from weld_robot.reports.plotting import plt, save
 
-TITLES = {"cruise_vibration_rms_mm": "cruise vibration RMS (µm)", "residual_rms_mm": "residual vibration RMS (µm)",
-          "path_error_max_mm": "torch path error, max over the weld (µm)"}
+#: each panel's title, scale from mm, and whether its axis is logarithmic (the ringing spans decades;
+#: the path error, the sag, changes by tens of per cent)
+PANELS = {"cruise_vibration_rms_mm": ("cruise vibration RMS (µm)", 1e3, True),
+          "residual_rms_mm": ("residual vibration RMS (µm)", 1e3, True),
+          "path_error_max_mm": ("torch path error, max over the weld (mm)", 1.0, False)}
 
 
 def write_insensitivity(result: dict, out_dir: Path) -> Path:
@@ -28,11 +31,13 @@ def plot_insensitivity(result: dict, path: Path, highlight: str | None = None) -
     e = np.array(result["frequency_errors"]) * 100
     fig, axs = plt.subplots(1, len(ROBUST), figsize=(15, 4.3))
     for ax, key in zip(axs, ROBUST):
+        title, scale, log = PANELS[key]
         for k, (name, row) in enumerate(result["laws"].items()):
-            ax.semilogy(e, np.maximum(np.array(row["series"][key]) * 1e3, 1e-6), marker="o", color=f"C{k}",
-                        lw=2.5 if name == highlight else 1.2,
-                        label=f"{name.replace('_', ' ')} (T {row['duration_s']:.3f} s)")
-        ax.set_xlabel("frequency error of the model (%)"); ax.set_title(TITLES[key], fontsize=10)
+            y = np.array(row["series"][key]) * scale
+            (ax.semilogy if log else ax.plot)(e, np.maximum(y, 1e-6) if log else y, marker="o", color=f"C{k}",
+                                              lw=2.5 if name == highlight else 1.2,
+                                              label=f"{name.replace('_', ' ')} (T {row['duration_s']:.3f} s)")
+        ax.set_xlabel("frequency error of the model (%)"); ax.set_title(title, fontsize=10)
         ax.grid(alpha=0.3, which="both")
     handles, labels = axs[0].get_legend_handles_labels()
     fig.legend(handles, labels, fontsize=8, loc="lower center", ncol=min(len(labels), 5))

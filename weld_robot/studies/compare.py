@@ -116,7 +116,7 @@ def at_duration(make, duration: float, lo: float = 0.25, hi: float = 8.0):
 def structure_verdict(rows: dict) -> str:
     """The synchronised dual-S at scheme B's duration against the dual-S B, ZVD and the quintic."""
     d, s, same = rows["dual_s_B"], rows["synced_at_B_duration"], rows["synced_B_limits"]
-    um = lambda r, k: f"{r[k] * 1e3:.3g} um"
+    um = lambda r, k: f"{r[k] * 1e3:.3g} µm"
     text = (f"At scheme B's duration ({d['duration_s']:.3f} s; the synchronised law's limits scaled to reach it, "
             f"{s['duration_s']:.3f} s) the synchronised dual-S rings {um(s, 'cruise_vibration_rms_mm')} RMS through "
             f"the cruise and {um(s, 'residual_rms_mm')} RMS after the stop, against the dual-S B's "
@@ -134,7 +134,7 @@ def structure_verdict(rows: dict) -> str:
         best = min(timed, key=lambda n: timed[n][key])
         text += f"  Least {what} vibration at B's duration: {best}."
     if d["Ob3_mm"] < 0.05:
-        text += (f"  In this regime the torch stays within about {d['Ob3_mm'] * 1e3:.0f} um (Eq 57) and the "
+        text += (f"  In this regime the torch stays within about {d['Ob3_mm'] * 1e3:.0f} µm (Eq 57) and the "
                  "oscillatory part is nanometres: no weld would see the difference (compare_laws.py's fast "
                  "regime is where vibration limits the cycle).")
     return text

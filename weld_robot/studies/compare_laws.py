@@ -234,8 +234,8 @@ def verdict(regime: str, reg: dict) -> str:
     d = at["double_s"]
     x = reg["scheme_B"]["x"]
     text = [f"{regime} regime, scheme B (v {x[0]:.4g} m/s, a {x[1]:.4g} m/s^2, j {x[2]:.4g} m/s^3; "
-            f"T {d['Ob1_s']:.3f} s): dual-S cruise {d['cruise_vibration_rms_mm'] * 1e3:.3g} um RMS, residual "
-            f"{d['residual_rms_mm'] * 1e3:.3g} um RMS."]
+            f"T {d['Ob1_s']:.3f} s): dual-S cruise {d['cruise_vibration_rms_mm'] * 1e3:.3g} µm RMS, residual "
+            f"{d['residual_rms_mm'] * 1e3:.3g} µm RMS."]
     for fam in ("synced_double_s", "zvd_double_s", "zv_double_s", "quintic"):
         if fam not in at:
             continue
@@ -250,7 +250,7 @@ def verdict(regime: str, reg: dict) -> str:
         ranked = sorted((v["vibration_mm"], f) for f, v in best.items() if v is not None)
         if ranked:
             text.append(f"On the {vib} objective, within +-1 % of B's duration the best found is "
-                        + ", ".join(f"{f} {v * 1e3:.3g} um" for v, f in ranked)
+                        + ", ".join(f"{f} {v * 1e3:.3g} µm" for v, f in ranked)
                         + "; hypervolume (one frame) of (time, energy, vibration) "
                         + ", ".join(f"{f} {fams[f]['hypervolume']:.3f}" for f in fams)
                         + ", of (time, log vibration) "
@@ -261,6 +261,6 @@ def verdict(regime: str, reg: dict) -> str:
             ranked = sorted((v["vibration_mm"], f) for f, v in rb.items() if v is not None)
             if ranked:
                 text.append(f"With the model's frequencies off by up to +-{robust['band']:.0%}, the least worst-case "
-                            f"{vib} within +-1 % of B's duration: " + ", ".join(f"{f} {v * 1e3:.3g} um" for v, f in ranked)
+                            f"{vib} within +-1 % of B's duration: " + ", ".join(f"{f} {v * 1e3:.3g} µm" for v, f in ranked)
                             + f" ({ranked[0][1]} wins when the model is off).")
     return " ".join(text)
