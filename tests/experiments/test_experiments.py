@@ -267,7 +267,7 @@ def test_compare_quintic(tmp_path):
     s = c["laws"]["synced_B_limits"]
     assert s["duration_s"] >= d["duration_s"]
     assert f"x{s['residual_rms_mm'] / d['residual_rms_mm']:.3f}" in c["structure_aware_verdict"]
-    assert f"{c['laws']['synced_at_B_duration']['cruise_vibration_rms_mm'] * 1e3:.3g} um" in c["structure_aware_verdict"]
+    assert f"{c['laws']['synced_at_B_duration']['cruise_vibration_rms_mm'] * 1e3:.3g} µm" in c["structure_aware_verdict"]
     assert q["duration_s"] == pytest.approx(d["duration_s"])
     # quasi-static: Eq 57's ratio follows the ratio of the two laws' RMS path accelerations, here
     # computed on their own (the quintic's in closed form, sqrt(120/7) L / T^2)
