@@ -1,4 +1,4 @@
-"""Calibrate a scenario's flexible structure to its measurements (issue 20): calibration.json,
+"""Calibrate a scenario's flexible structure to its measurements: calibration.json,
 structure.yaml and calibrated_scenario.yaml.
 
 `weld-robot calibrate` is the same command.

@@ -1,4 +1,4 @@
-"""Identify the modes of a tap test at the torch (issue 20): modes.json and psd.png from a CSV
+"""Identify the modes of a tap test at the torch: modes.json and psd.png from a CSV
 recording t,ax,ay,az.
 
 `weld-robot identify` is the same command.

@@ -21,5 +21,5 @@ TABLE6 = {
 # Sec 5.2, Fig 18: the quintic of scheme B's duration against scheme B
 QUINTIC = {"energy_J": 113.06, "Ob3_mm": 0.001109, "energy_change": -0.0005, "Ob3_change": -0.43}
 
-# The arc length that Table 6's three schemes imply with the standard dual-S (NOTES.md item 1)
+# The arc length that Table 6's three schemes imply with the standard dual-S (docs/paper.md, item 1)
 IMPLIED_ARC_LENGTH_M = 0.2913

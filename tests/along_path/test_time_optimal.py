@@ -33,7 +33,7 @@ from weld_robot.along_path.time_optimal import TimeOptimalBound, time_optimal_bo
 N = 401
 BIG = 1e6     # a limit that never binds
 
-# Reference durations of the paper's task from the issue (measured elsewhere, not by this module):
+# Reference durations of the paper's task (measured elsewhere, not by this module):
 DRAKE_TOPPRA_VEL_ACC_S = 0.643   # Drake's Toppra on q(s), joint speed and acceleration limits only
 SCALED_TOPPRA_S = 1.398          # that profile stretched in time until the motor torques hold (upper bound)
 DUAL_S_FASTEST_S = 1.478         # the project's fastest feasible jerk-limited (dual-S) timing
@@ -279,8 +279,8 @@ def test_paper_bound_between_the_references(paper):
     # feasible timings under the same limits bound it from above; the rigid bound from below
     assert DRAKE_TOPPRA_VEL_ACC_S < r.duration_s < SCALED_TOPPRA_S < DUAL_S_FASTEST_S
     assert r.duration_without_viscous_s < r.duration_s
-    assert r.computed_in_s <= 2.0                           # the issue's target
-    assert "joint 5 torque" in r.binding[0]                  # drive 5's 3 N m binds (the issue)
+    assert r.computed_in_s <= 2.0                           # the time it may take
+    assert "joint 5 torque" in r.binding[0]                  # drive 5's 3 N m binds
 
 
 def test_paper_without_torque_limits_matches_drake_toppra(paper):

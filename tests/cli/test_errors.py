@@ -1,5 +1,5 @@
 """Every mistake a new user makes is one line on stderr, exit status 2, before any work, and
-leaves no output behind (issue 23)."""
+leaves no output behind."""
 import os
 import socket
 

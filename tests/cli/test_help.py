@@ -1,4 +1,7 @@
-"""`weld-robot` lists its commands; each command's --help shows its defaults with their units."""
+"""`weld-robot` lists its commands; each command's --help shows its defaults with their units and
+names no issue (tests/test_docstrings.py holds the rest of the words)."""
+import re
+
 import pytest
 
 from cli_helpers import weld_robot
@@ -19,6 +22,7 @@ def test_help_shows_the_defaults(tmp_path, name):
     assert r.returncode == 0, r.stderr
     assert r.stdout.startswith(f"usage: weld-robot {name} ")
     help_text = " ".join(r.stdout.split())           # argparse wraps lines
+    assert not re.search(r"(?<![a-z])issues? ?#?\d|(?<![\w&#])#\d", help_text, re.IGNORECASE), help_text
     if name != "pose":
         assert "--out FOLDER output folder" in help_text
     if name in ("simulate", "track"):

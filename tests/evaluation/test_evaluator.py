@@ -13,7 +13,7 @@ from weld_robot.evaluation.simulate import evaluate
 # Scheme B (0.035, 0.036, 0.016) through experiments/simulate_candidate.py, held to what other
 # methods give: its duration to Ruckig's time-optimal jerk-limited profile over the same seam
 # length (the dual-S is time-optimal rest to rest), and Eq 57 to the full reference diagram
-# (CLIK, plant, 132-DOF structure, Newmark 0.5 ms: 0.010792 mm, issue 13) within the 0.5 % the
+# (CLIK, plant, 132-DOF structure, Newmark 0.5 ms: 0.010792 mm) within the 0.5 % the
 # experiments' diagram is held to (tests/evaluation/test_fidelity.py, slow).
 REFERENCE_B_OB3_MM = 0.010792
 

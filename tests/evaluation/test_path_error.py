@@ -58,8 +58,8 @@ def test_the_compensated_torch_lands_on_the_seam(paper_plan, static_plan):
 
 
 def test_static_compensation_leaves_a_small_fraction_of_the_error_at_the_fastest_corner(paper_plan, static_plan):
-    """Issue 19's target on the fast diagram: the maximum torch position error over the weld with
-    static compensation is at most 2 % of the uncompensated (what is left is the motion's
+    """On the fast diagram the maximum torch position error over the weld with static
+    compensation is at most 2 % of the uncompensated (what is left is the motion's
     quasi-static deflection and ringing, micrometres), and the compensated plan stays feasible."""
     law = law_on(paper_plan, "double_s", *FASTEST)
     m0, _ = evaluate(paper_plan, [law])[0]
@@ -87,14 +87,13 @@ def dynamic_plan(paper_plan):
 
 
 def test_the_dynamic_feedforward_cancels_the_ringing_at_the_fast_point(paper_plan, static_plan, dynamic_plan):
-    """Issue 19's fast-regime target on the fast diagram, at (0.18, 0.8, 8): with the dynamic
-    compensation the dual-S's maximum error over the weld is at most 5 % of the uncompensated
-    (measured 0.51 %), where the static one leaves 5.8 %, mostly ringing.  The quasi-static part
-    left is zero at the grid points for this 6-joint arm (J D = -Q) and 8e-5 of the static plan's
-    between them (the structure's tables are linear in s, the commanded correction a cubic
-    spline), and the ringing falls
-    tenfold, not only the quasi-static part; the plan (its joints with the feed-forward) keeps
-    Eq 58."""
+    """On the fast diagram, at (0.18, 0.8, 8): with the dynamic compensation the dual-S's
+    maximum error over the weld is at most 5 % of the uncompensated, where the static one leaves
+    more, mostly ringing.  The quasi-static part left is zero at the grid points for this 6-joint
+    arm (J D = -Q) and within 1e-3 of the static plan's between them (the structure's tables are
+    linear in s, the commanded correction a cubic spline), and the ringing falls to at most 15 %
+    of the static plan's, not only the quasi-static part; the plan (its joints with the
+    feed-forward) keeps Eq 58."""
     x = (0.18, 0.8, 8.0)
     m0, _ = evaluate(paper_plan, [law_on(paper_plan, "double_s", *x)])[0]
     ms, _ = evaluate(static_plan, [law_on(static_plan, "double_s", *x)])[0]
@@ -134,7 +133,7 @@ def test_bad_compensation_is_refused(paper_plan, static_plan):
 def test_the_reference_diagram_confirms_the_compensation(paper_plan, static_plan):
     """The full reference diagram (CLIK on the commanded path, plant, 132-DOF structure, Newmark
     0.5 ms) at the paper bounds' fastest corner: uncompensated, its torch path error is the fast diagram's
-    within 0.5 %; compensated, it keeps at most 2 % of it (issue 19's targets: measured 0.03 %)."""
+    within 0.5 %; compensated, it keeps at most 2 % of it."""
     law = law_on(paper_plan, "double_s", *FASTEST)
     fast, _ = evaluate(paper_plan, [law])[0]
     ref, _ = evaluate(paper_plan, [law], reference=True)[0]
@@ -148,8 +147,8 @@ def test_the_reference_diagram_confirms_the_dynamic_compensation(paper_plan, dyn
     """At the fast point (0.18, 0.8, 8) the reference diagram (the plant's drives following the
     feed-forward's rate steps through their loop, the structure riding on the plant's own
     acceleration) keeps at most 5 % of its uncompensated error with the dynamic compensation
-    (issue 19's target; measured 1.35 %, against 0.51 % on the fast diagram: the reference
-    realises each rate step through its tracking loop, a filter the fast diagram has not)."""
+    (docs/results.md sets it beside the fast diagram's: the reference realises each rate step
+    through its tracking loop, a filter the fast diagram has not)."""
     x = (0.18, 0.8, 8.0)
     ref, _ = evaluate(paper_plan, [law_on(paper_plan, "double_s", *x)], reference=True)[0]
     ref_d, _ = evaluate(dynamic_plan, [law_on(dynamic_plan, "double_s", *x)], reference=True)[0]

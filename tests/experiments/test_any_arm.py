@@ -96,7 +96,7 @@ def test_the_exported_plan_is_consistent(pipeline):
     """Integrating the exported velocities gives the exported positions (trapezoid rule with its
     end correction -h^2/12 [qdot'] from the exported accelerations: error O(h^4)); the torch poses
     are the arm's forward kinematics of the exported joints, and the plan names the scenario by
-    its digest.  (That qddot is the exact derivative of qdot: tests/evaluation/test_path_tables.py.)"""
+    its digest.  (That qddot is the exact derivative of qdot: tests/along_path/test_path_tables.py.)"""
     x = pipeline / "x"
     tr, torch = numeric(x / "trajectory.csv"), numeric(x / "torch.csv")
     plan = json.loads((x / "plan.json").read_text())

@@ -227,8 +227,8 @@ def test_compare_laws_small(tmp_path):
             best = fam["best_at_scheme_B_duration"]
             if best is not None:
                 assert abs(best["Ob1_s"] / reg["scheme_B"]["duration_s"] - 1) <= 0.01
-    # issue 24: the seam's time-optimal bound beside every front, inside the bracket the issue
-    # measured (Toppra without torques 0.643 s; the torque-scaled profile 1.398 s)
+    # the seam's time-optimal bound beside every front, inside tests/along_path/test_time_optimal.py's
+    # bracket (Toppra without torques 0.643 s; the torque-scaled profile 1.398 s)
     assert 0.643 < laws["time_optimal_bound"]["duration_s"] < 1.398
     at = reg["at_scheme_B"]
     assert at["synced_double_s"]["Ob1_s"] >= at["double_s"]["Ob1_s"]

@@ -32,7 +32,7 @@ def test_sections_outside_real_materials_are_refused(dyn, params):
 
 
 #: what the calibration gave before it went through weld_robot.flex.fit (its own least squares on
-#: RobotParams, three fixed starts, finite differences; commit 99579b9): pins.right, pins.left
+#: RobotParams, three fixed starts, finite differences): pins.right, pins.left
 #: (N/m) and the paired f1, f2, f3 (Hz)
 BEFORE = {"pins.right": 569490.3297815036, "pins.left": 5471871.837665351}
 BEFORE_HZ = (6.836, 15.625, 23.0343667)

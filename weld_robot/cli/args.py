@@ -168,7 +168,7 @@ def check_before_work(ap, args) -> None:
 
 def add_scheme_arguments(ap) -> None:
     """--scheme A|B|C, --schemes FILE and --vmax/--amax/--jmax: a plan given as a scheme of an
-    optimisation or by its limits along the seam (resolved by :func:`scheme_limits`)."""
+    optimisation or by its limits along the seam (a schemes.json read by :func:`read_scheme`)."""
     ap.add_argument("--scheme", choices=["A", "B", "C"], default=None,
                     help="A least time, B least vibration, C least energy (or give --vmax, --amax, --jmax)")
     ap.add_argument("--schemes", type=Path, default=None, metavar="FILE",

@@ -1,6 +1,6 @@
 """The typed metrics of one candidate, and the vibration objectives the optimiser can score.
 
-:class:`Metrics` is what :func:`weld_robot.evaluation.objectives.score` returns; its field names
+:class:`Metrics` is what :func:`weld_robot.evaluation.simulate.score` returns; its field names
 carry their units and are the keys of ``candidate.json`` and the columns of the CSV files
 (:meth:`Metrics.as_dict`).  Definitions: :mod:`weld_robot.evaluation.objectives` (Eq 55-58) and
 :mod:`weld_robot.evaluation.weld_quality` (cruise, residual, settling).

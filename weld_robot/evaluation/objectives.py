@@ -19,7 +19,7 @@
 
 Integrals are trapezoidal over the record's samples, except where the fast diagram integrates
 them exactly over its pieces: Eq 57 from ``motion_moments``, the cruise and residual RMS from
-``ringing`` (with ``EvaluatorSettings.ringing``); the energy and Eq 58 over its drives' dense
+``ringing`` (with ``fidelity.stepping.ringing``); the energy and Eq 58 over its drives' dense
 samples when it has them (:class:`weld_robot.evaluation.record.DriveSamples`: every 40 ms, 16 times a piece and at
 the law's breakpoints, whatever the structure's pieces), else over its samples.
 """

@@ -4,7 +4,7 @@ A :class:`Plan` holds the task (robot, structure, seam, limits), the commanded p
 the seam corrected for the torch's deflection), its path tables stepped for one fidelity, the
 compensation's record and the joint feed-forward.  It is made by :func:`make_plan` and never
 changes: a variant (another stepping, a stiffer structure, a compensation) is a new plan
-(:func:`restep`, :func:`with_stiffness_scaled`, :func:`compensate`).  Laws are timed on it
+(:func:`restep`, :func:`with_stiffness_scaled`, :func:`compensated`).  Laws are timed on it
 (:func:`law_on`, :func:`law_at`) and simulated and scored by :mod:`weld_robot.evaluation.simulate`.
 """
 from __future__ import annotations

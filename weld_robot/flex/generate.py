@@ -10,7 +10,7 @@ Rules (all at the arm's zero configuration):
   centre of mass and inertia (a massless one gets the inertia of a 1 cm sphere of 1 g, so that
   its node has mass);
 * bodies welded to a link (tool flanges, frames) add their mass as lumped masses on its far node;
-* a bearing at every joint (:class:`weld_robot.scenario.BearingDefaults`), and a drive per
+* a bearing at every joint (:class:`weld_robot.scenario.schema.BearingDefaults`), and a drive per
   actuated joint: gear ratio, rotor inertia and motor damping from the robot's drives (the model
   file's ``drake:gear_ratio`` / ``drake:rotor_inertia`` where present, else the scenario's
   drive defaults), servo and reducer stiffness and damping from the drive defaults.

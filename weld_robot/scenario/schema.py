@@ -171,7 +171,7 @@ class Measurements:
         return out
 
 
-#: deflection compensation modes (weld_robot.evaluation.plan.compensate)
+#: deflection compensation modes (weld_robot.evaluation.plan.compensated)
 COMPENSATION = ("none", "static", "dynamic")
 
 

@@ -32,7 +32,7 @@ def export_plan(scenario: Scenario, law_name: str, limits: tuple, rate: float, d
     and the motion's vibration) that the fast diagram predicts; the joint trajectory is the
     IK of the commanded path (tabulated, cubic Hermite between grid points) timed by the law: the
     seam, or with ``compensate`` "static" the seam minus the predicted sag
-    (:meth:`CandidateEvaluator.compensated`, ``plan_stiffness_scale`` as there), and with
+    (:func:`weld_robot.evaluation.plan.compensated`, ``plan_stiffness_scale`` as there), and with
     "dynamic" plus the joint feed-forward D(s) u(t) against the deflection under the motion's
     load (plan.json gives the steps of its rates at the law's jerk switches).  plan.json gives
     the compensation, the torch path error predicted without and with it and the sag at the seam's

@@ -1,6 +1,6 @@
 """Closed-loop inverse kinematics of the synchronous controller (paper Sec 2.2, Eq 3-9), plain numpy.
 
-Sign convention (NOTES.md item 4): e1 = pose_desired - pose_actual (rotation part as a rotation
+Sign convention (docs/paper.md, item 4): e1 = pose_desired - pose_actual (rotation part as a rotation
 vector), e2 = twist_desired - J qdot, with positive gains, so that the error obeys
 de1/dt = -kp e1.  Eq 9:  qdot = J+ (V_d + kp e1),  qddot = J+ (A_d + kv e2 - Jdot qdot).
 With kv = kp the commanded acceleration is the exact time derivative of the commanded velocity.

@@ -1,4 +1,4 @@
-"""Which family of timing laws wins (beyond the paper; the issue of structure-aware timing).
+"""Which family of timing laws wins (beyond the paper): structure-aware timing against the dual-S.
 
 NSGA-II for the dual-S, the mode-synchronised dual-S, the ZV- and ZVD-shaped dual-S and the
 quintic (a duration-only family), on the cruise vibration and on the residual vibration after the
@@ -21,7 +21,7 @@ def main(argv: list[str] | None = None, prog: str = "compare_laws") -> int:
     ap = OneLineParser(prog=prog, description=__doc__)
     add_run_arguments(ap, pop=20, gen=10)
     ap.add_argument("--families", nargs="+", default=list(COMPARED), choices=ALLOWED,
-                    help="the families of timing laws compared (robust_double_s takes 1-3 s to build each)")
+                    help="the families of timing laws compared (robust_double_s is slow to build: linear programmes)")
     ap.add_argument("--uncertainty", type=positive_float, default=None, metavar="BAND",
                     help="also each family's robust front: its worst case with the model's frequencies off by up "
                          "to +-BAND (0.1: 10 %%), five times the cost")

@@ -1,7 +1,7 @@
 """The ground-truth Pareto front that the NSGA-II run of Fig 11 is held to.
 
 Evaluates every point of an N x N x N grid over the bounds of (v_max, a_max, j_max) (default 30:
-27,000 candidates) with the optimiser's evaluator and runner, in the hypervolume frame the
+27,000 candidates) with the optimiser's problem and runner, in the hypervolume frame the
 optimisation derives from the same problem.  Writes OUT/grid.csv (every point: variables,
 objectives, constraints, status), front.csv (the non-dominated feasible points), frame.json,
 grid.json (counts, hypervolume, seconds) and front.png.  Interrupted, it resumes from

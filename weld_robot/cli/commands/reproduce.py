@@ -7,7 +7,7 @@ held to (--grid points per variable, 30 by default; 0 to skip) and, beyond the p
 run with the same operators and budget held to it too (optimize_sms_emoa/), scheme B's tracking and
 candidate figures (Fig 12-17), the quintic comparison (Fig 18) with the structure-aware laws at
 scheme B, and with --laws the families' comparison of compare_laws.py (its quick settings, both
-regimes).  About a minute and a half on two cores (without --laws).  Every stage writes under --out;
+regimes).  Every stage writes under --out;
 the optimisations and the grid resume from their checkpoints when run again.
 """
 from __future__ import annotations
