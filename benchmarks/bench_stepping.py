@@ -14,9 +14,9 @@ per-candidate relative error beside it.  Prints, last:
     full 50x50 run with --compensate dynamic: N s against M s uncompensated (xR)    measured in one run)
     compare_laws fast regime 50x50: N s (xR the paper's full 50x50 run, M s, around it)   (with --compare-laws)
 
-The machines these run on are shared, and the same job's seconds vary by up to 1.8x from hour to
-hour: the ratio to the paper's full run, timed just before and just after, is what compares
-between sessions.  ``--no-errors`` skips the stepping errors (about 5 minutes).
+The machines these run on are shared, and the same job's seconds vary from hour to hour
+(benchmarks/README.md): the ratio to the paper's full run, timed just before and just after, is
+what compares between sessions.  ``--no-errors`` skips the stepping errors (the longest part).
 
 Usage: python benchmarks/bench_stepping.py [--candidates 100] [--compensation-cost] [--compare-laws] [--no-errors] [--workers 2]
 """

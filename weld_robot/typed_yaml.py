@@ -30,7 +30,7 @@ from pathlib import Path
 import yaml
 from pydrake.common.yaml import yaml_load_typed
 
-# libyaml's safe loader where PyYAML was built with it (ten times faster), else PyYAML's own
+# libyaml's safe loader where PyYAML was built with it (far faster), else PyYAML's own
 _SAFE_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
 
 

@@ -109,8 +109,8 @@ def test_a_piece_is_the_solution_of_the_reduced_model_varying_along_the_path(pap
     load's static response following the path within the piece, K (S + S' (s - s_f)) u.  The
     piece takes the variation to first order, with the position linear in time about the piece's
     middle (this law's s(t) has a cubic term, 16 % of its motion over the piece): the variation
-    changes y and y' by 1.4e-5 and 2.5e-5 of their size over these 0.02 mm, and the piece agrees
-    with the varying model 35 times closer than that (asserted: 20)."""
+    changes y and y' by more than 1e-5 of their size over these 0.02 mm, and the piece agrees
+    with the varying model at least 20 times closer than that."""
     ft = tables.flex
     k = 7                                   # a grid point of the tables, also one of the dynamics'
     g = int(np.argmin(np.abs(ft.dynamics_s - ft.s[k])))
@@ -181,7 +181,7 @@ def test_the_condensed_structure_keeps_the_full_static_response(tables, stepped)
 
 def test_cruising_leaves_only_the_physical_lag_whatever_the_piece(tables):
     """Cruising at a constant speed through the grid, the oscillatory deviation (vibration minus
-    quasi-static) is a lag behind the slowly changing quasi-static response, well under 1 % of it,
+    quasi-static) is a lag behind the slowly changing quasi-static response, under 1 % of it,
     and pieces of 80 ms (each crossing a few of the frozen systems' grid points) add to it under
     0.2 % of the deflection over the last 0.4 s against pieces of 2.5 ms."""
     ft = tables.flex

@@ -52,11 +52,11 @@ def test_the_samples_hold_every_breakpoint_from_both_sides(paper_plan, laws):
 @pytest.mark.parametrize("limits, energy_tol", [(FAST, 1e-3), (PAPER, 1e-5)])
 def test_energy_and_peaks_against_a_tenth_of_a_millisecond(paper_plan, limits, energy_tol):
     """The drives' energy int |P| dt (Eq 56) by the trapezoid of the samples, 40 ms apart and 16
-    to a law piece, against the trapezoid every 0.1 ms (measured 2e-5 fast, 1e-7 in the paper's
-    bounds).  The peak joint acceleration is at least the fine sampling's (it peaks at the
+    to a law piece, against the trapezoid every 0.1 ms: within 1e-3 fast, 1e-5 in the paper's
+    bounds.  The peak joint acceleration is at least the fine sampling's (it peaks at the
     breakpoints, which are sampled exactly, and the fine sampling falls up to 0.05 ms beside
     them); the peak joint speed and motor torque, which peak within pieces, within 0.1 % of the
-    fine sampling's (measured 5e-4 and 4e-4 at most)."""
+    fine sampling's."""
     rigid = paper_plan.tables.rigid
     law = DoubleS(0.0, rigid.s[-1], *limits)
     t, motion = drive_samples(rigid, LawBatch([law]), 0.04)

@@ -47,11 +47,11 @@ def test_fast_diagrams_match_the_reference_diagram(paper_plan):
 @pytest.mark.slow
 @pytest.mark.parametrize("x", [(0.18, 0.8, 8.0), (0.1, 0.5, 5.0)])
 def test_fast_regime_ringing_matches_the_reference_diagram(paper_plan, x):
-    """Where the arm rings (compare_laws' fast regime: cruise 73-217 um RMS, residual 44-273 um),
+    """Where the arm rings (compare_laws' fast regime: a cruise above 50 um RMS, a residual above 40 um),
     the cruise, the residual and Eq 57 of the experiments' diagram and of the setting the step
     guard chooses for compare_laws' cruise objective (80 ms pieces, 8 coordinates stepped, the
-    RMS integrated over the pieces) are the full reference diagram's within the guard's 1 %
-    (measured 0.04-0.58 %), energy within 1e-4."""
+    RMS integrated over the pieces) are the full reference diagram's within the guard's 1 %,
+    energy within 1e-4 (docs/results.md, "One servo", gives the figures)."""
     from weld_robot.studies.compare_laws import FAST
     from weld_robot.optimisation.config import bounds_overrides, prepare_problem
     settings = prepare_problem(vibration="cruise", overrides=bounds_overrides(*FAST)).stepping
@@ -99,7 +99,7 @@ def test_the_guard_never_tries_a_step_that_would_alias_the_first_mode(paper_plan
     laws = [law_on(paper_plan, "double_s", *x) for x in CORNERS[1:]]
     L = paper_plan.length
     f1 = max(first_mode_hz(paper_plan, s) for s in (0.0, L / 2, L))
-    assert 5 < f1 < 7                                       # README: f_1 6.1 -> 5.2 Hz along the arc
+    assert 5 < f1 < 7                                       # README: f_1 about 6 Hz along the arc
     for ev, scale in ((paper_plan, 1.0), (with_stiffness_scaled(paper_plan, 4.0), 2.0)):
         _, measured = choose_settings(ev, laws, start=0.32)
         tried = [float(k.split()[1]) * 1e-3 for k in measured if k.startswith("halving")]
@@ -113,7 +113,7 @@ def test_the_optimisers_settings_hold_the_ringing_to_one_millisecond_pieces(regi
     """At the settings the step guard chooses for each regime's weld-quality objective, six random
     candidates' cruise or residual vibration is that of 1 ms pieces (every default coordinate
     stepped) within 1 % of the largest value among them (the guard's scale for a metric a law can
-    drive to zero; benchmarks/bench_stepping.py measures 100 candidates: 0.45 % worst)."""
+    drive to zero; benchmarks/bench_stepping.py measures 100 candidates)."""
     import dataclasses as dc
     from weld_robot.evaluation.fidelity import piece_settings
     from weld_robot.studies.compare_laws import FAST
@@ -133,7 +133,7 @@ def test_the_optimisers_settings_hold_the_ringing_to_one_millisecond_pieces(regi
 def test_eq57_integrated_over_80_ms_pieces_is_the_1_ms_samples(paper_plan):
     """Eq 57 from the exact integrals over 80 ms pieces against the trapezoid of 1 ms samples
     (an independent quadrature of the same structure), for fast candidates where 80 ms samples
-    miss it by 2-3 % (measured 0.04-0.06 %, 2-3.4 % from the samples): within 0.2 %."""
+    miss it by more: within 0.2 %."""
     import dataclasses as dc
     from weld_robot.evaluation.fidelity import piece_settings
     base = dc.replace(paper_plan.stepping, stepped=8)

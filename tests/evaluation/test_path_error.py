@@ -39,7 +39,7 @@ def test_the_metric_on_a_record_with_known_parts():
 def test_the_compensated_torch_lands_on_the_seam(paper_plan, static_plan):
     """At the tables' grid points: forward kinematics of the compensated joints q(s) (the plant's
     own) plus the full 132-DOF model's static deflection there (solved again here) is the seam's
-    pose, to well under 1 % of the sag the uncompensated torch has."""
+    pose, to under 0.5 % of the sag the uncompensated torch has."""
     ev, evc = paper_plan, static_plan
     rigid, flex = evc.tables.rigid, evc.tables.flex
     sag0 = np.linalg.norm(ev.tables.flex.static_full[:, :3], axis=1)

@@ -101,7 +101,7 @@ def test_the_exact_ringing_integrals_are_the_records_samples_integrated_finely(p
     the trapezoid of its own record, sampled at 0.5 ms pieces (the record's o comes through the
     torch tables at each sample's position, not the modal closed form): within 0.1 % on the
     cruise and residual RMS, in both regimes; and at 80 ms samples the trapezoid alone would err
-    by several % (so the comparison discriminates)."""
+    by more than 1 % (so the comparison discriminates)."""
     import dataclasses as dc
     from weld_robot.evaluation.fidelity import piece_settings
     laws = [law_on(paper_plan, "double_s", 0.0445, 0.0376, 0.0454), law_on(paper_plan, "double_s", 0.3, 3.0, 30.0)]

@@ -182,8 +182,8 @@ def test_optimize_trajectory_small(tmp_path, algorithm):
 @pytest.mark.slow
 def test_optimize_trajectory_other_families_and_objectives(tmp_path):
     """--law and --vibration: the synchronised dual-S on the cruise vibration, the quintic (one
-    variable, its duration) on the residual; the guard's settings in fidelity.json.  Slow (about
-    two minutes): the guard halves the step to 1.25 ms for these families on their own."""
+    variable, its duration) on the residual; the guard's settings in fidelity.json.  Slow: the
+    guard chooses the step for these families on their own."""
     r = run("optimize_trajectory.py", "--pop", "6", "--gen", "2", "--workers", "1", "--law", "synced_double_s",
             "--vibration", "cruise", "--lower", "0.05", "0.1", "1", "--upper", "0.4", "4", "40", "--out", "s", cwd=tmp_path)
     assert r.returncode == 0, r.stderr

@@ -51,9 +51,9 @@ def reassembled(dyn, structure, parameters, p, m):
 
 def test_the_exact_jacobian_is_the_finite_difference_one(dyn, structure, rng):
     """The linear form's frequencies and d (f / f_measured) / d ln p against frequencies assembled
-    anew (to their round-off, 1e-8: the low modes' eigenvalues are 1e-6 of K's largest entries)
-    and their central differences (ln p +- 3e-3: truncation up to 5e-4 relative where a mode is
-    near a crossing, round-off 5e-6)."""
+    anew (to 1e-7, their round-off: the low modes' eigenvalues are 1e-6 of K's largest entries)
+    and their central differences (ln p +- 3e-3; to 2e-3 relative and 1e-5, the truncation where
+    a mode is near a crossing and the round-off)."""
     parameters = [structure_parameter(n, structure) for n in NAMES]
     measured = [MeasuredModes("a", POSES[0], [6.836, 15.625, 23.438], True),
                 MeasuredModes("b", POSES[1], [5.0, 16.0, 17.0], True)]

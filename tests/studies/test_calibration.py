@@ -37,7 +37,7 @@ def check(cal, truth_model=None):
 
 def test_recordings_of_an_unknown_change_are_calibrated_back(tmp_path, paper_task):
     """The truth: the committed structure with drive 1's reducer 30 % stiffer (the waist's yaw
-    mode moves up to 8 % and changes places with others).  Tap tests at Table 4's pose, P_0 (s = 0)
+    mode moves and changes places with others).  Tap tests at Table 4's pose, P_0 (s = 0)
     and near P_f (s = 0.2 m), 1 % noise, are identified and calibrated, the parameters chosen by
     the misfit (the change is not named); a fourth pose is held out.  Every identified frequency is
     met within 1 %, the held-out pose within 2 % (of what was measured and of the truth), and the

@@ -114,8 +114,8 @@ def test_its_sensitivity_over_the_band_is_below_the_target_and_the_single_zero_l
     Residual after the stop: its worst case <= 0.1 x the dual-S's nominal and below the
     synchronised law's and ZV's worst.  What each ramp leaves on its own (the start ramp through
     the cruise, the stop ramp after it: free of the phase between the two) <= 0.1 x the dual-S's
-    nominal and below the synchronised law's and ZV's at every mistuned point.  For +3.5 % time
-    (synchronised +5.3 %, ZV +6 %)."""
+    nominal and below the synchronised law's and ZV's at every mistuned point.  For at most +4 %
+    time, less than the synchronised law and ZV take."""
     base = laws["dual-S"]
 
     def curves(law):

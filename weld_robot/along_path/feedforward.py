@@ -17,11 +17,10 @@ the way its own quasi-static deflection would, it cancels most of the oscillatio
 quasi-static part: for one mode seen at the torch the cancellation is exact (x_r = x_seam - delta_qs
 makes the mode's equation homogeneous).  Neglected: the correction's Coriolis and centrifugal loads
 (terms in qdot dq'), the change of M, K and Psi with dq (dq is milliradians), Psi's change
-along the path within dq's own time scale (d/dt Psi dq = Psi dq' + Psi' sdot dq, ~1 % at 0.2 m/s),
-and the gravity sag's change with the pose dq moves to: at the fast point (0.18 m/s, 0.8 m/s^2),
-at peak acceleration, dq is 0.77 mrad and the full model's sag at q + dq differs by 9-15 um from
-its sag at q (within the acceleration phases; at constant speed dq is smaller).  Correcting it
-would make D = -(J + dsag/dq)^+ Q, at 7 full-model solves per grid point (5 s per table set).
+along the path within dq's own time scale (d/dt Psi dq = Psi dq' + Psi' sdot dq),
+and the gravity sag's change with the pose dq moves to (micrometres at the fast point, largest
+in the acceleration phases: docs/results.md).  Correcting it would make D = -(J + dsag/dq)^+ Q,
+at 7 full-model solves per grid point.
 
 The plan's joints: q(s) + D(s) u(t), with rates and the smooth part of the accelerations from the
 law's derivatives (:meth:`Feedforward.motion`) and the steps in the rates at the jerk switches

@@ -77,10 +77,9 @@ def drive_samples(tables: RigidTables, laws, spacing: float, per_piece: int = 16
     jumps there).  Returns times t (N, K) s, sorted, padded with the law's end, and the motion
     (N, K, 5, n) [q, v, a, motor_torque, motor_power] (:meth:`RigidTables.motion_array`).  A
     jerk-limited law's joint acceleration peaks at its breakpoints, which are sampled exactly; the
-    joint speed and the torque peak within pieces.  Measured against 0.5 ms apart, 50 random
-    dual-S, at 40 ms and 16 per piece: in compare_laws' fast bounds energy within 9e-4 of itself
-    and the torque constraint within 4e-4 of its limit; in the paper's bounds 7e-6 and 4e-6
-    (tests/along_path/test_rigid.py holds the energy and the peaks to 0.1 ms)."""
+    joint speed and the torque peak within pieces.  tests/along_path/test_rigid.py holds the
+    energy and the peaks against a sampling every 0.1 ms; docs/results.md gives the errors
+    measured over random candidates."""
     if not spacing > 0 or per_piece < 1:
         raise ValueError(f"spacing = {spacing} s, per_piece = {per_piece}: the drives' sampling needs "
                          "an interval > 0 and at least one interval per piece")

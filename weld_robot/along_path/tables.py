@@ -31,9 +31,8 @@ def path_tables(dyn: RobotDynamics, path, q_start: np.ndarray, model: FlexModel 
                 modes: int = 10, stepped: int | None = None) -> PathTables:
     """Tabulate ``path`` for the robot ``dyn`` and, when ``model`` is given, its structure.
 
-    BLAS runs single-threaded here: the structure's 132 x 132 solves and eigenproblems took three
-    times as long with OpenBLAS's threads on a 2-core machine (0.96 s against 0.28 s for the
-    paper's task)."""
+    BLAS runs single-threaded here: the structure's 132 x 132 solves and eigenproblems are slower
+    with OpenBLAS's threads on a shared 2-core machine (benchmarks/README.md)."""
     with threadpool_limits(limits=1, user_api="blas"):
         rigid = rigid_tables(dyn, path, q_start, grid)
         flex = None if model is None else flex_tables(model, rigid, flex_grid, flex_step, modes, stepped=stepped)

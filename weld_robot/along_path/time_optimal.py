@@ -28,8 +28,8 @@ linear in s) and every limit imposed at both ends of every segment, so the profi
 every grid point whichever segment's u is taken.  The duration is exact for that profile,
 dt = 2 ds / (sdot_k + sdot_k+1) on each segment.  Where a limit moves with speed (the viscous
 torque) the profile lags the continuous optimum by about a grid step along each speed transient:
-the duration is then above the continuous minimum by O(ds ln(L / ds)) (2e-4 of it on the paper's
-seam at 401 points), and never below it.
+the duration is then above the continuous minimum by O(ds ln(L / ds)) (docs/results.md gives it
+on the paper's seam), and never below it.
 
 toppra is imported on first use, not with this module: importing it imports matplotlib.pyplot.
 """

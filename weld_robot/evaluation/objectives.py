@@ -5,7 +5,7 @@
   torque (drive inertia and motor damping included) and omega the motor speed, J.
 * Ob3 (Eq 57) = sum_j sqrt(1/T int_0^T (eps_j - mean eps_j)^2 dt) over the torch's six elastic
   components; unit convention as the paper's Table 6: translations in mm, rotations in rad (their
-  RMS is ~100x smaller, so Ob3 is in effect the translational sum in mm).  All six are kept.
+  RMS is far smaller, so Ob3 is in effect the translational sum in mm).  All six are kept.
   eps is the motion-induced part of the elastic displacement: the total minus the static gravity
   deflection at the current pose.  (The total's RMS is dominated by how the gravity sag changes
   along the path, the same for every timing; it is reported as ``Ob3_total_mm``.)

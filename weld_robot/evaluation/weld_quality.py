@@ -20,8 +20,8 @@ Definitions (translations only, mm; d(t) is the Euclidean norm of a 3-vector):
 The RMS integrals: with the fast diagram's ``ringing`` integrals (int |o|^2 dt over the weld
 window and over the hold, integrated exactly over its pieces by
 :meth:`weld_robot.along_path.stepping.FlexTables.advance`), those, so that the RMS does not
-depend on how often the record is sampled (sampling a 5-6 Hz ringing every 80 ms and integrating
-the samples errs by up to 18 % on the cruise); without (the reference diagram's records),
+depend on how often the record is sampled (the trapezoid of a ringing of a few hertz sampled every
+80 ms misses the cruise's RMS badly: docs/results.md); without (the reference diagram's records),
 trapezoidal over the record's samples.  Peaks and the settling time always come from the samples.
 """
 from __future__ import annotations

@@ -2,9 +2,10 @@
 
 The step: the structure's modes that matter are the first few (7-30 Hz at the paper's pose; the
 first ten stay below ~45 Hz along the weld path).  Average-acceleration Newmark has no amplitude
-error and a period error of (w h)^2 / 12: h = 1 ms keeps it below 0.3 % up to 50 Hz, i.e. >= 20
-steps per period of every mode below 50 Hz.  Higher modes respond quasi-statically to the slow
-welding motion.  The instantaneous structure (assumption 2) is re-assembled at every step.
+error and a period error of (w h)^2 / 12: h = 1 ms keeps it below 0.3 % up to 30 Hz and below 1 %
+up to 50 Hz (>= 20 steps per period), the reference diagram's 0.5 ms below 0.3 % up to 60 Hz.
+Higher modes respond quasi-statically to the slow welding motion.  The instantaneous structure
+(assumption 2) is re-assembled at every step.
 
 Everything here is a plain function of its arguments: :func:`elastic_start` and
 :func:`elastic_step` are what the reference diagram's FlexibleStructure calls.

@@ -34,7 +34,7 @@ def first_mode_sweep(plan: Plan, b: DoubleS, targets_hz=SWEEP_HZ) -> list[dict]:
 
 
 #: the fast regime's quoted point (m/s, m/s^2, m/s^3): the fastest dual-S found feasible there
-#: (drive 5's torque binds just above it; (0.2, 1, 10) breaks it by 9 %)
+#: (drive 5's torque binds just above it; (0.2, 1, 10) breaks it: docs/results.md)
 FAST_HEADLINE = (0.18, 0.8, 8.0)
 
 

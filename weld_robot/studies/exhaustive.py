@@ -50,8 +50,9 @@ def greedy_subset(F: np.ndarray, frame: ObjectiveFrame, k: int) -> tuple[np.ndar
 
     Lazily: a point's gain only shrinks as points are chosen (submodularity), so its last
     computed gain bounds its gain now, and only the points whose bound leads are re-evaluated
-    (ties go to the lowest index, as a plain argmax would).  On the paper's 2,409-point grid
-    front, k = 50 takes 0.4 s instead of 2.8 s, choosing the same points."""
+    (ties go to the lowest index, as a plain argmax would): the same points as re-evaluating
+    every gain at every choice (tests/studies/test_exhaustive.py), in less time
+    (benchmarks/README.md)."""
     F = np.atleast_2d(np.asarray(F, float))
     if not 1 <= k <= len(F):
         raise ValueError(f"subset of k = {k} points from a front of {len(F)}: 1 <= k <= {len(F)}")

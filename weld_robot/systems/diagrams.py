@@ -113,8 +113,8 @@ def build_candidate_diagram(*, laws: list, tables, hold: float, log_every: int =
     metrics integrate the samples), and with ``moments`` those of Eq 57 (without, Eq 57 comes
     from the samples).  Runs to the longest law plus ``hold``.  With ``export_ports``,
     every logged quantity, ``elastic_coordinates`` and ``ringing_integrals``, is also an output port of the diagram (for
-    a diagram that embeds it); without, the Demultiplexers are left out: their Build costs about
-    3 ms per candidate of a batch (150 ms of 167 ms at 50), which batch evaluation does not need."""
+    a diagram that embeds it); without, the Demultiplexers are left out: their Build costs most
+    of a batch's build (benchmarks/README.md), which batch evaluation does not need."""
     if tables.flex is None:
         raise ValueError("the fast candidate diagram needs path tables with the structure (model given)")
     count = len(laws)

@@ -13,8 +13,8 @@ the structure need its modes along the path (:class:`ModesAlongPath`, from the p
   the first mode at mid-path (its frequency and damping ratio);
 * ``robust_double_s``: each ramp the fastest one under the limits that leaves the local first mode
   at rest and keeps its ringing within 0.5 % of a velocity step's over +-10 % of its frequency
-  (:class:`weld_robot.trajectory.robust.RobustSyncedDoubleS`; a few linear programmes to build,
-  1-3 s a law).
+  (:class:`weld_robot.trajectory.robust.RobustSyncedDoubleS`; a few linear programmes to build
+  each law).
 
 A family's optimisation variables are either the three limits along the seam
 ``(v_max m/s, a_max m/s^2, j_max m/s^3)`` (``LIMITS``) or one duration ``(T s,)`` (``DURATION``).

@@ -13,10 +13,10 @@ at the start ramp and 5.2 Hz at the stop ramp) V = 0.105 and 0.087.  The synchro
 T_j = n / f1, a single zero: near it V ~ |1 - f1 / f| |sinc(pi f v / a)|, ~0.1 x 0.2 at 10 %
 frequency error, so a mistuned structure gets back ~20 % of the dual-S's ringing.  The designs
 built from whole periods are expensive: a second zero from the other factor needs v / a = 2 / f1
-(v / a = 1 / f1 would need a = v f1 ~ 1 m/s^2 > a_max), i.e. a ~ 0.5 m/s^2: the double zero
-(T_j = 1 / f1, v / a = 2 / f1) costs +14 % time for a worst case of 0.12-0.15 x the dual-S's over
-+-10 %, two zeros of the two factors placed anywhere at least +12 % for <= 0.1, and a synchronised
-ramp followed by a ZV shaper at least +8.1 % for <= 0.1 (ZVD: +11.9 %, 0.06).
+(v / a = 1 / f1 would need a = v f1 ~ 1 m/s^2 > a_max), i.e. a ~ 0.5 m/s^2; the double zero
+(T_j = 1 / f1, v / a = 2 / f1), two zeros of the two factors placed anywhere and a synchronised
+ramp followed by a ZV shaper all cost more time than this law for the same worst case over
++-10 % (docs/results.md, "Structure-aware timing").
 
 The law here does not restrict the ramp to a product of rectangles.  Each ramp is the *fastest*
 ramp under the limits (smallest time lost against cruising, int t a dt / dv, the centroid of its
@@ -31,8 +31,8 @@ acceleration pulse) subject to:
   frequency (``second``), so that the ramp does not excite the second mode more than that;
 * 0 <= a <= a_max, |j| <= j_max (so the speed rises monotonically to the cruise speed <= v_max);
 * within a horizon of the dual-S's ramp plus half a period of the band's lowest frequency (longer
-  horizons let the programme add a small late pulse that saves < 0.01 s but doubles the ramp's
-  length and the distance it covers).
+  horizons let the programme add a small late pulse that saves almost no time but doubles the
+  ramp's length and the distance it covers).
 
 On a time grid of step h the acceleration is piecewise linear (jerk piecewise constant, the law
 piecewise cubic), so every condition is linear in the node accelerations: the transform of a hat
@@ -50,27 +50,15 @@ Along the path the frequencies change with the pose (f(s)), so each ramp is tune
 position of its acceleration centroid (a fixed-point iteration: f varies slowly; ``sync_error``
 reports the remainder).  When the two ramps leave no room to cruise at v_max, the cruise speed is
 lowered (a bracketed secant on the cruise length) until the cruise fits; such short moves take
-longer to build (~20 s) and lose more time against the dual-S (which then has no cruise at all).
+longer to build and lose more time against the dual-S (which then has no cruise at all).
 
-Guarantees: at the two ramps' tuned frequencies the mode is left at rest (to rounding, ~1e-15 of
-the dual-S's ringing); over +-band around them each ramp leaves at most ``tolerance`` of what a
-velocity step would; every limit holds.  Cost, measured on the paper's task (v 0.18 m/s,
-a 0.8 m/s^2, j 8 m/s^3, the fast diagram at a 2.5 ms step, the structure's stiffness scaled so
-its frequencies move +-10 %, the law tuned to the nominal model; ratios to the dual-S's nominal
-cruise vibration 0.217 mm and residual 0.274 mm RMS):
+Guarantees: at the two ramps' tuned frequencies the mode is left at rest, to rounding
+(tests/trajectory/test_robust.py holds it to 1e-9 of the dual-S's ringing); over +-band around
+them each ramp leaves at most ``tolerance`` of what a velocity step would; every limit holds.
+What it costs in time and what it keeps over a frequency error, against the synchronised law and
+ZVD, for several tolerances: docs/results.md, "Structure-aware timing".
 
-===============================  =======  ============  ==============
-law                              time     worst cruise  worst residual
-===============================  =======  ============  ==============
-synchronised                     +5.3 %   0.209         0.103
-ZVD                              +11.9 %  0.056         0.025
-this, tolerance 0.01             +2.6 %   0.088         0.124
-this, tolerance 0.005 (default)  +3.4 %   0.046         0.077
-this, 0.003, second = f2         +4.3 %   0.025         0.051
-this, 0.002, second = f2         +4.6 %   0.017         0.039
-===============================  =======  ============  ==============
-
-Building it takes a few linear programmes of ~150-300 unknowns (~1-3 s; ~5 s with ``second``).
+Building it takes a few linear programmes of ~150-300 unknowns (how long: benchmarks/README.md).
 """
 from __future__ import annotations
 
