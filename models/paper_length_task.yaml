@@ -1,4 +1,4 @@
-# The paper's task with Table 6's arc length (0.2913 m, NOTES.md item 1): the same circle as
+# The paper's task with Table 6's arc length (0.2913 m, docs/paper.md, item 1): the same circle as
 # paper_task.yaml (from P_0's torch position, in the plane and direction towards P_f's, R = 0.6 m),
 # followed for 0.2913 m; the attitude still goes from P_0's torch attitude to P_f's.  The end
 # configuration comes from IK (within the joint limits).

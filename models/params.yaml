@@ -30,7 +30,7 @@ drives:
   - {rotor_inertia: 1.5e-3, motor_damping: 0.34, servo_stiffness: 80.0, reducer_damping: 76.2, reducer_stiffness: 1.6e5, gear_ratio: 80.0}
 
 # Crossed-roller bearings (Table 3).  The damping row is the paper's; its stiffness row repeats
-# Table 2 and is not physical (NOTES.md), so the stiffnesses are catalogue-order values (assumed).
+# Table 2 and is not physical (docs/paper.md, item 7), so the stiffnesses are catalogue-order values (assumed).
 bearing:
   stiffness_translation: 5.0e8   # N/m, radial and axial (assumed)
   stiffness_tilt: 1.0e+7         # N m/rad, about the two axes normal to the pin (assumed)
@@ -62,7 +62,7 @@ flex:
     forearm: {outer_diameter: 0.10, wall: 0.008}
     wrist: {outer_diameter: 0.08, wall: 0.008}
 
-# Link geometry the paper does not give (NOTES.md item 7); all assumed, see models/README.md.
+# Link geometry the paper does not give (docs/paper.md, item 6); all assumed, see models/README.md.
 geometry:
   shoulder_height: 0.45          # m, joint-2 axis above the base plane (joint 1 axis is the world z axis)
   shoulder_forward: 0.10         # m, joint-2 axis ahead of the joint-1 axis, along the waist x axis

@@ -10,6 +10,8 @@ Read from the source (ast and tokenize), nothing simulated:
   module does not import) among the package's top-level definitions;
 * every repository path (``models/...``, ``docs/...``, ``tests/...``, ``benchmarks/...``,
   ``experiments/...``, ``weld_robot/...``, ``diagrams/...``) and every top-level ``NAME.md`` exists;
+* the same two for the documents (README.md, docs/paper.md, docs/results.md, models/README.md,
+  benchmarks/README.md) and the comments of the YAML files in models/ and tests/data/;
 * no docstring, comment, help text or test name says "issue 19", "#19", "commit 1a2b3c4", another
   hash or a date.
 """
@@ -32,6 +34,10 @@ FILES = sorted(p for p in [*(ROOT / "weld_robot").rglob("*.py"), *(ROOT / "tests
                             *(ROOT / "experiments").glob("*.py"), *(ROOT / "benchmarks").glob("*.py")]
                if p != Path(__file__).resolve())          # this file's docstring shows the patterns
 HELP_KEYWORDS = ("help", "description", "epilog", "usage")
+#: the prose whose module and file paths are held too (docs/architecture.md joins once redrawn)
+DOCUMENTS = [ROOT / "README.md", ROOT / "docs" / "paper.md", ROOT / "docs" / "results.md",
+             ROOT / "models" / "README.md", ROOT / "benchmarks" / "README.md"]
+YAML_FILES = sorted([*(ROOT / "models").glob("*.yaml"), *(ROOT / "tests" / "data").glob("*.yaml")])
 
 DOTTED = re.compile(r"(?<![\w./])weld_robot(?:\.[A-Za-z_]\w*)+")
 FILE_SUFFIXES = {"sdf", "urdf", "yaml", "py", "md", "json", "csv", "png", "html", "npz"}   # weld_robot.sdf: a file
@@ -188,9 +194,40 @@ def role_missing(target: str, module: str, scope: tuple[str, ...]) -> str | None
     return f"{first!r} is neither in {module}, its classes, nor defined in the package"
 
 
+def yaml_comments(path: Path) -> list[Words]:
+    """The comments of a YAML file (from a ``#`` at a line's start or after a blank)."""
+    return [Words(path, k, "comment", m.group(1)) for k, line in enumerate(path.read_text().splitlines(), 1)
+            if (m := re.search(r"(?:^|\s)#(.*)", line))]
+
+
+def documents() -> list[Words]:
+    """The documents' text and the YAML files' comments, where module and file paths are held too."""
+    return [*(Words(path, 1, "document", path.read_text()) for path in DOCUMENTS),
+            *(w for path in YAML_FILES for w in yaml_comments(path))]
+
+
+def unresolved_paths(words) -> list[str]:
+    """Dotted weld_robot paths that do not resolve, in ``words``."""
+    return [f"{w}: {name}: {why}" for w in words for name in sorted(set(DOTTED.findall(w.text)))
+            if name.rpartition(".")[2] not in FILE_SUFFIXES and (why := missing(name))]
+
+
+def missing_files(words) -> list[str]:
+    """Repository paths and top-level NAME.md that do not exist, in ``words``."""
+    bad = []
+    for w in words:
+        for found in REPO_PATH.findall(w.text):
+            path = found.rstrip(".,;:/")
+            if any(c in path for c in "*<>{}[]") or "..." in path:
+                continue                      # a pattern (experiments/*.py), not a path
+            if not (ROOT / path).exists():
+                bad.append(f"{w}: {path}")
+        bad += [f"{w}: {name}" for name in TOP_MARKDOWN.findall(w.text) if not (ROOT / name).exists()]
+    return bad
+
+
 def test_every_dotted_module_path_resolves():
-    bad = [f"{w}: {name}: {why}" for w in all_words() for name in sorted(set(DOTTED.findall(w.text)))
-           if name.rpartition(".")[2] not in FILE_SUFFIXES and (why := missing(name))]
+    bad = unresolved_paths(all_words())
     assert not bad, "\n".join(bad)
 
 
@@ -201,15 +238,14 @@ def test_every_sphinx_role_in_the_package_resolves():
 
 
 def test_every_repository_path_exists():
-    bad = []
-    for w in all_words():
-        for found in REPO_PATH.findall(w.text):
-            path = found.rstrip(".,;:/")
-            if any(c in path for c in "*<>{}[]") or "..." in path:
-                continue                      # a pattern (experiments/*.py), not a path
-            if not (ROOT / path).exists():
-                bad.append(f"{w}: {path}")
-        bad += [f"{w}: {name}" for name in TOP_MARKDOWN.findall(w.text) if not (ROOT / name).exists()]
+    bad = missing_files(all_words())
+    assert not bad, "\n".join(bad)
+
+
+def test_the_documents_and_model_files_name_what_exists():
+    """The documents (DOCUMENTS) and the YAML files' comments: their weld_robot paths resolve and
+    their repository paths exist (figures and history are theirs to keep)."""
+    bad = unresolved_paths(documents()) + missing_files(documents())
     assert not bad, "\n".join(bad)
 
 
