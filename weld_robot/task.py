@@ -1,6 +1,6 @@
 """A scenario made concrete: the robot's dynamics, its structure, the seam as a pose path, the
-joint limits and the optimiser's bounds.  What the evaluator, the studies and the tracking
-diagram take."""
+joint limits and the optimiser's bounds.  What a plan (weld_robot.evaluation.plan), the studies
+and the tracking diagram take."""
 from __future__ import annotations
 
 import dataclasses as dc

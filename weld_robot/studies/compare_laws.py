@@ -180,7 +180,7 @@ def _compare_laws(cs: CompareSettings, out_dir, log, optimise) -> dict:
                                       "families": fams}
             if cs.uncertainty:
                 reg["objectives"][vib]["robust"] = _robust_fronts(cs, vib, overrides, settings, runs, T_B, optimise, log)
-        # every family at B, on the last objective's evaluator (the residual's: it simulates the hold)
+        # every family at B, on the last objective's stepping (the residual's: it simulates the hold)
         reg["scheme_B"]["evaluator"] = dc.asdict(settings)
         reg["at_scheme_B"] = at_scheme_b(restep(base, settings), cs.families, x_B)
         reg["verdict"] = verdict(regime, reg)

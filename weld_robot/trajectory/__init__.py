@@ -1,1 +1,1 @@
-"""Paths and their timing: timing laws, pose paths, the task, the synchronous controller's maths."""
+"""Paths and their timing: timing laws, pose paths, the synchronous controller's maths."""
