@@ -232,8 +232,8 @@ def test_every_dotted_module_path_resolves():
 
 
 def test_every_sphinx_role_in_the_package_resolves():
-    bad = [f"{w}: {target}: {why}" for w in all_words() if w.kind == "docstring" and module_name(w.path)
-           for target in sorted(set(ROLE.findall(w.text))) if (why := role_missing(target, module_name(w.path), w.scope))]
+    bad = [f"{w}: {target}: {why}" for w in all_words() if w.kind == "docstring" and (module := module_name(w.path))
+           for target in sorted(set(ROLE.findall(w.text))) if (why := role_missing(target, module, w.scope))]
     assert not bad, "\n".join(bad)
 
 
