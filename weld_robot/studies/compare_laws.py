@@ -38,7 +38,7 @@ from weld_robot.scenario import Scenario
 from weld_robot.trajectory.families import DURATION, FAMILIES
 
 COMPARED = ("double_s", "synced_double_s", "zv_double_s", "zvd_double_s", "quintic")
-#: also allowed (--families): the robust law, 1-3 s to build each, so not compared by default
+#: also allowed (--families): the robust law, slow to build (linear programmes), so not compared by default
 ALLOWED = COMPARED + ("synced2_double_s", "robust_double_s")
 METRICS = ("cruise", "residual")
 FAST = ((0.05, 0.1, 1.0), (0.4, 4.0, 40.0))          # m/s, m/s^2, m/s^3: reaches the arm's limits
@@ -180,7 +180,7 @@ def _compare_laws(cs: CompareSettings, out_dir, log, optimise) -> dict:
                                       "families": fams}
             if cs.uncertainty:
                 reg["objectives"][vib]["robust"] = _robust_fronts(cs, vib, overrides, settings, runs, T_B, optimise, log)
-        # every family at B, on the last objective's evaluator (the residual's: it simulates the hold)
+        # every family at B, on the last objective's stepping (the residual's: it simulates the hold)
         reg["scheme_B"]["evaluator"] = dc.asdict(settings)
         reg["at_scheme_B"] = at_scheme_b(restep(base, settings), cs.families, x_B)
         reg["verdict"] = verdict(regime, reg)
