@@ -34,8 +34,8 @@ FILES = sorted(p for p in [*(ROOT / "weld_robot").rglob("*.py"), *(ROOT / "tests
                             *(ROOT / "experiments").glob("*.py"), *(ROOT / "benchmarks").glob("*.py")]
                if p != Path(__file__).resolve())          # this file's docstring shows the patterns
 HELP_KEYWORDS = ("help", "description", "epilog", "usage")
-#: the prose whose module and file paths are held too (docs/architecture.md joins once redrawn)
-DOCUMENTS = [ROOT / "README.md", ROOT / "docs" / "paper.md", ROOT / "docs" / "results.md",
+#: the prose whose module and file paths are held too
+DOCUMENTS = [ROOT / "README.md", ROOT / "docs" / "architecture.md", ROOT / "docs" / "paper.md", ROOT / "docs" / "results.md",
              ROOT / "models" / "README.md", ROOT / "benchmarks" / "README.md"]
 YAML_FILES = sorted([*(ROOT / "models").glob("*.yaml"), *(ROOT / "tests" / "data").glob("*.yaml")])
 
