@@ -10,10 +10,12 @@ import numpy as np
 from weld_robot.flex.generate import generate_structure
 from weld_robot.flex.parameters import check_disjoint, structure_parameter
 from weld_robot.flex.structure import Structure, load_structure
+from weld_robot.flex.tool import with_tool
 from weld_robot.robot.dynamics import RobotDynamics, arm_dynamics, weld_robot_dynamics
 from weld_robot.robot.kinematics import IKError
 from weld_robot.robot.params import load_params
 from weld_robot.scenario import Scenario, load_scenario
+from weld_robot.scenario.validate_robot import tool_of
 from weld_robot.trajectory.path import ArcPath, Circle, Line, PosePath, round_corners
 
 
@@ -47,12 +49,16 @@ class Task:
 
 
 def robot_dynamics(s: Scenario) -> RobotDynamics:
+    """The scenario's robot: its model with the tool on robot.frame, its drives (per joint, then
+    the defaults), its package paths."""
     r = s.robot
     model = s.file(r.model)
+    tool = tool_of(s)
     try:
         if r.params:
-            return weld_robot_dynamics(load_params(s.file(r.params)), model, r.frame)
-        return arm_dynamics(model, r.frame, r.gravity, s.drive_defaults)
+            return weld_robot_dynamics(load_params(s.file(r.params)), model, r.frame, tool=tool)
+        return arm_dynamics(model, r.frame, r.gravity, s.drive_defaults, s.drives or (), tool=tool,
+                            package_paths=[s.file(p) for p in r.package_path or ()])
     except ValueError as err:
         if "frame" in str(err) and "is not in" in str(err):
             raise ValueError(f"robot.frame = {r.frame!r} is not a frame of {r.model} "
@@ -136,6 +142,16 @@ def check_measurements(s: Scenario, dyn: RobotDynamics, structure: Structure, pa
         raise ValueError(f"measurements.fit: {err}") from None
 
 
+def scenario_structure(s: Scenario, dyn: RobotDynamics) -> Structure:
+    """The structure the scenario names (a file, or generated for ``structure: auto``), without
+    its tool (:func:`weld_robot.flex.tool.with_tool` adds it)."""
+    if s.structure == "auto":
+        if s.drive_defaults is None and not s.drives:
+            raise ValueError("drive_defaults is missing: structure auto needs it (or drives for every joint)")
+        return generate_structure(dyn, s.material, s.drive_defaults, s.bearing_defaults, s.drives or ())
+    return load_structure(s.file(s.structure))
+
+
 def build_task(scenario: Scenario | str) -> Task:
     """Everything a scenario describes, built and checked (IK along the seam is the path
     tables' job: :func:`weld_robot.along_path.rigid.rigid_tables`).
@@ -159,12 +175,7 @@ def build_task(scenario: Scenario | str) -> Task:
         for name in ("velocity", "acceleration", "torque"):
             if len(getattr(s.limits, name)) != n:
                 raise ValueError(f"limits.{name} has {len(getattr(s.limits, name))} values; the arm has {n} joints")
-        if s.structure == "auto":
-            if s.drive_defaults is None:
-                raise ValueError("drive_defaults is missing: structure auto needs it")
-            structure = generate_structure(dyn, s.material, s.drive_defaults, s.bearing_defaults)
-        else:
-            structure = load_structure(s.file(s.structure))
+        structure = with_tool(scenario_structure(s, dyn), dyn, dyn.tool)
         path = seam_path(s, dyn, q0)
         check_measurements(s, dyn, structure, path)
     except (ValueError, IKError) as err:

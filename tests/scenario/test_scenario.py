@@ -16,7 +16,7 @@ SIX_R = DATA / "six_r_seam.yaml"
 # each bad scenario is the six-R test scenario with overrides (--set KEY=VALUE on the command line)
 CASES = {
     "unknown key": ({"robot.gravty": 9.81},
-                    "robot.gravty is not a known field (known: model, frame, q_start, gravity, params)"),
+                    "robot.gravty is not a known field (known: model, frame, q_start, gravity, params, tool, package_path)"),
     "ill-typed value": ({"robot.gravity": "lots"}, "robot.gravity = 'lots' is not a number"),
     "missing model file": ({"robot.model": "nowhere.urdf"}, "robot.model = 'nowhere.urdf': no such file"),
     "frame the model lacks": ({"robot.frame": "tool9"}, "robot.frame = 'tool9' is not a frame of"),

@@ -105,7 +105,7 @@ class FlexModel:
             self._local.append(element_matrices(length=b.length, area=A, Iy=Iy, Iz=Iz, J=J,
                                                 E=b.youngs_modulus, G=b.shear_modulus, rho=b.density))
         self._masses = [(m.node, m.mass, np.array(m.com, float) - np.array(self.nodes[m.node][1], float),
-                         np.array(m.inertia, float).reshape(3, 3)) for m in s.masses]
+                         np.array(m.inertia, float).reshape(3, 3), m.name or m.node) for m in s.masses]
         self._bearing = [(np.diag([j.bearing.stiffness_translation] * 3 + [j.bearing.stiffness_tilt] * 2 + [0.0]),
                           np.diag([j.bearing.damping_translation] * 3 + [j.bearing.damping_rotation] * 2 + [0.0]))
                          for j in s.joints]
@@ -158,7 +158,8 @@ class FlexModel:
     def parts(self, q: np.ndarray) -> tuple[dict[str, np.ndarray], dict[str, np.ndarray]]:
         """Each component's share of K and of M at q, (N, N) each, summing to K and M: beams by
         link (``beam <link>``), bearings by joint (``bearing <joint>``), drives (``reducer <k>``,
-        ``servo <k>``, ``rotor <k>``, k from 1) and lumped masses (``mass <node>``)."""
+        ``servo <k>``, ``rotor <k>``, k from 1) and lumped masses (``mass <name>``, the node's
+        name for a mass without one)."""
         stiff, mass = {}, {}
         self._assemble(q, None, None, (stiff, mass))
         return stiff, mass
@@ -188,12 +189,12 @@ class FlexModel:
             C[ix] += alpha * Mw + beta * Kw
             share("K", f"beam {link_name}", ix, Kw)
             share("M", f"beam {link_name}", ix, Mw)
-        for node, mass, com, inertia in self._masses:
+        for node, mass, com, inertia, label in self._masses:
             R = mo[self.nodes[node][0]].R
             i = self.node_index[node]
             Mn = rigid_body_mass(mass, R @ com, R @ inertia @ R.T)
             M[i:i + 6, i:i + 6] += Mn
-            share("M", f"mass {node}", (slice(i, i + 6), slice(i, i + 6)), Mn)
+            share("M", f"mass {label}", (slice(i, i + 6), slice(i, i + 6)), Mn)
         for j, (kb, cb) in zip(self.joints, self._bearing):
             self._add_joint(j, kb, cb, mo, pos, M, C, K, share)
         acc = np.zeros(N) if v is None else self.rigid_accelerations(q, v, vdot)

@@ -15,8 +15,9 @@ frame at the robot's zero configuration, origin on its joint).
               pin sits on the parent side when that is not the parent node (a body and a point);
               the bearing is stiff in three translations and two tilts, free about the axis;
               a drive (Eq 19-23) adds a rotor coordinate for motor ``motor`` of the robot.
-    masses:   [{node, mass, com, inertia}]              rigid bodies on nodes; com (3,) in the
-              body frame; inertia (9,) row-major about the com, body frame
+    masses:   [{node, mass, com, inertia, name}]        rigid bodies on nodes; com (3,) in the
+              body frame; inertia (9,) row-major about the com, body frame; name optional
+              (the scenario's tool is added as the mass named "tool": weld_robot.flex.tool)
     rayleigh_alpha, rayleigh_beta                      beam damping C = alpha M + beta K
     torch_node                                          the node the torch frame rides on
 """
@@ -106,6 +107,7 @@ class LumpedMass:
     mass: float = _NAN                                          # kg
     com: list[float] = dc.field(default_factory=list)           # m, body frame
     inertia: list[float] = dc.field(default_factory=list)       # kg m^2, 3x3 row-major, body frame
+    name: typing.Optional[str] = None                           # what it is (the tool's: "tool"), for parts
 
 
 @dc.dataclass

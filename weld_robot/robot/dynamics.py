@@ -35,6 +35,7 @@ from weld_robot.robot.kinematics import Arm
 from weld_robot.robot.parallelogram import Parallelogram, PassiveBody, drive_map, passive_bodies
 from weld_robot.robot.params import RobotParams, load_params
 from weld_robot.robot.sdf import DEFAULT_SDF, TORCH_FRAME
+from weld_robot.robot.tool import Tool
 
 
 @dc.dataclass(frozen=True)
@@ -78,13 +79,16 @@ class RobotDynamics:
         gravity: |g| m/s^2 (None: Drake's default).  drives: gear ratios, rotor inertias,
         motor dampings and drive map.  passive: links that follow the open chain.
         params: the welding robot's parameters, when this is the welding robot (else None).
+        tool: the payload and TCP on ``frame`` (weld_robot.robot.tool; the torch frame is then the
+        TCP).  package_paths: folders of ROS packages for the model's ``package://`` URIs.
     """
 
     def __init__(self, model_file: str | Path, frame: str, gravity: float | None, drives: Drives,
-                 passive: list[PassiveBody] = (), params: RobotParams | None = None) -> None:
-        self.params = params
+                 passive: list[PassiveBody] = (), params: RobotParams | None = None,
+                 tool: Tool | None = None, package_paths=()) -> None:
+        self.params, self.tool, self.package_paths = params, tool, tuple(package_paths)
         self.model_file, self.frame_name, self.gravity = Path(model_file), frame, gravity
-        self.arm = Arm(model_file, frame, gravity=gravity)
+        self.arm = Arm(model_file, frame, gravity=gravity, tool=tool, package_paths=self.package_paths)
         self.plant = self.arm.plant
         self.n = n = self.arm.n
         for name in ("gear_ratio", "rotor_inertia", "motor_damping"):
@@ -187,37 +191,66 @@ def _plant_rotor_inertia(plant) -> np.ndarray:
 
 
 def weld_robot_dynamics(params: RobotParams | None = None, model_file: str | Path = DEFAULT_SDF,
-                        frame: str = TORCH_FRAME) -> RobotDynamics:
+                        frame: str = TORCH_FRAME, tool: Tool | None = None) -> RobotDynamics:
     """The welding robot of ``params`` (default models/params.yaml): its SDF, Table 2's drives,
-    the parallelograms' passive links and the drive map of motor 3 (q2 + q3)."""
+    the parallelograms' passive links and the drive map of motor 3 (q2 + q3); ``tool``: a payload
+    and TCP beyond the lumped torch the parameters hold (geometry.torch_mass)."""
     p = load_params() if params is None else params
     drives = Drives(gear_ratio=p.gear_ratios, rotor_inertia=p.rotor_inertias,
                     motor_damping=p.motor_dampings, G=drive_map(len(p.drives)))
-    return RobotDynamics(model_file, frame, p.gravity, drives, passive_bodies(p), params=p)
+    return RobotDynamics(model_file, frame, p.gravity, drives, passive_bodies(p), params=p, tool=tool)
 
 
-def arm_dynamics(model_file: str | Path, frame: str, gravity: float, defaults=None) -> RobotDynamics:
-    """Any serial arm: one drive per joint (G = I).  A drive's gear ratio and rotor inertia come
-    from the model file (``drake:gear_ratio``, ``drake:rotor_inertia``) where it gives a rotor
-    inertia, else from ``defaults`` (an object with gear_ratio, rotor_inertia, motor_damping);
-    the motor damping always from ``defaults`` (0 without them).
+DRIVE_FIELDS = ("gear_ratio", "rotor_inertia", "motor_damping", "servo_stiffness", "reducer_stiffness",
+                "reducer_damping")
+
+
+def joint_drive(joint: str, defaults=None, drives=()) -> dict[str, float]:
+    """The drive values of ``joint`` (DRIVE_FIELDS -> value, NaN where unknown): the entry of
+    ``drives`` (objects with ``joint`` and DRIVE_FIELDS, NaN for a field not given) naming it, then
+    ``defaults`` (an object with DRIVE_FIELDS) for the rest."""
+    entry = next((d for d in drives or () if d.joint == joint), None)
+    out = {}
+    for f in DRIVE_FIELDS:
+        v = float("nan") if entry is None else float(getattr(entry, f))
+        if np.isnan(v) and defaults is not None:
+            v = float(getattr(defaults, f))
+        out[f] = v
+    return out
+
+
+def arm_dynamics(model_file: str | Path, frame: str, gravity: float, defaults=None, drives=(),
+                 tool: Tool | None = None, package_paths=()) -> RobotDynamics:
+    """Any serial arm: one drive per joint (G = I).  A drive's gear ratio, rotor inertia and motor
+    damping come from the joint's entry of ``drives`` (weld_robot.scenario's ``drives:``), else
+    from the model file (``drake:gear_ratio``, ``drake:rotor_inertia``, where it gives a rotor
+    inertia), else from ``defaults`` (weld_robot.scenario's ``drive_defaults``); the motor damping
+    is 0 where none gives it.
 
     Raises:
-        ValueError: a joint without rotor data in the model and no defaults to fill it.
+        ValueError: a joint without rotor data anywhere; an entry of ``drives`` naming no joint.
     """
-    arm = Arm(model_file, frame, gravity=gravity)
+    arm = Arm(model_file, frame, gravity=gravity, tool=tool, package_paths=package_paths)
     n = arm.n
-    ratio, rotor = np.zeros(n), np.zeros(n)
+    ratio, rotor, damping = np.zeros(n), np.zeros(n), np.zeros(n)
     plant = arm.plant
+    names = [plant.get_joint_actuator(a).joint().name() for a in plant.GetJointActuatorIndices()]
+    for k, d in enumerate(drives or ()):
+        if d.joint not in names:
+            raise ValueError(f"drives[{k}].joint = {d.joint!r} is not an actuated joint of {model_file} "
+                             f"(joints: {', '.join(names)})")
     for a in plant.GetJointActuatorIndices():
         act = plant.get_joint_actuator(a)
         k = act.joint().velocity_start()
+        given = joint_drive(act.joint().name(), None, drives)
+        fallback = joint_drive(act.joint().name(), defaults)
         if act.default_rotor_inertia() > 0:
-            ratio[k], rotor[k] = act.default_gear_ratio(), act.default_rotor_inertia()
-        elif defaults is not None:
-            ratio[k], rotor[k] = defaults.gear_ratio, defaults.rotor_inertia
-        else:
+            fallback["gear_ratio"], fallback["rotor_inertia"] = act.default_gear_ratio(), act.default_rotor_inertia()
+        value = {f: given[f] if not np.isnan(given[f]) else fallback[f] for f in DRIVE_FIELDS}
+        if np.isnan(value["gear_ratio"]) or np.isnan(value["rotor_inertia"]):
             raise ValueError(f"joint {act.joint().name()} of {model_file} has no rotor inertia or gear "
-                             "ratio, and there are no drive_defaults to give it one")
-    damping = np.full(n, 0.0 if defaults is None else defaults.motor_damping)
-    return RobotDynamics(model_file, frame, gravity, Drives(ratio, rotor, damping, np.eye(n)))
+                             "ratio in the model, in drives or in drive_defaults")
+        ratio[k], rotor[k] = value["gear_ratio"], value["rotor_inertia"]
+        damping[k] = 0.0 if np.isnan(value["motor_damping"]) else value["motor_damping"]
+    return RobotDynamics(model_file, frame, gravity, Drives(ratio, rotor, damping, np.eye(n)),
+                         tool=tool, package_paths=package_paths)

@@ -11,120 +11,14 @@ from pathlib import Path
 import numpy as np
 from pydrake.common.eigen_geometry import AngleAxis
 from pydrake.math import RigidTransform, RollPitchYaw, RotationMatrix
-from pydrake.multibody.parsing import Parser
-from pydrake.multibody.plant import MultibodyPlant
-from pydrake.multibody.tree import FrameIndex, JacobianWrtVariable
+from pydrake.multibody.tree import JacobianWrtVariable
+
+from weld_robot.robot.loading import add_visual_model, load_arm_plant, model_parser, package_xml_of  # noqa: F401
+from weld_robot.robot.tool import Tool, add_tool  # noqa: F401
 
 
 class IKError(ValueError):
     """The requested pose is unreachable, or reachable only outside the joint limits."""
-
-
-def package_xml_of(model_file: str | Path) -> Path | None:
-    """The package.xml of the package ``model_file`` belongs to: the nearest one in its folder or
-    a parent folder, or None."""
-    for folder in Path(model_file).resolve().parents:
-        if (folder / "package.xml").is_file():
-            return folder / "package.xml"
-    return None
-
-
-def model_parser(plant: MultibodyPlant, model_file: str | Path) -> Parser:
-    """A Parser for ``plant`` that resolves the model's ``package://`` URIs through Drake's
-    PackageMap: the model's own package.xml (:func:`package_xml_of`) is added unless a package of
-    its name is known already.  Every model loader here (the arm's plant, the animation's) uses it.
-
-    Raises:
-        ValueError: a package.xml without a <name>, or not XML.
-    """
-    import xml.etree.ElementTree as ET
-    parser = Parser(plant)
-    xml = package_xml_of(model_file)
-    if xml is not None:
-        try:
-            name = (ET.parse(xml).getroot().findtext("name") or "").strip()
-        except ET.ParseError as err:
-            raise ValueError(f"{xml}: not a package.xml ({err}); it names the package of {model_file}") from None
-        if not name:
-            raise ValueError(f"{xml}: no <name>: the package of {model_file} cannot be resolved")
-        if not parser.package_map().Contains(name):
-            parser.package_map().AddPackageXml(str(xml))
-    return parser
-
-
-def _mesh_path(uri: str, folder: Path, parser: Parser) -> Path:
-    """Where a model's mesh URI points: package://NAME/REST through the parser's PackageMap,
-    file://PATH, or a path relative to the model's folder."""
-    if uri.startswith("package://"):
-        name, _, rest = uri[len("package://"):].partition("/")
-        if not parser.package_map().Contains(name):
-            return Path("/nonexistent") / uri
-        return Path(parser.package_map().GetPath(name)) / rest
-    if uri.startswith("file://"):
-        return Path(uri[len("file://"):])
-    return folder / uri
-
-
-def add_visual_model(parser: Parser, model_file: str | Path, warn=None) -> list[str]:
-    """Add ``model_file`` (URDF or SDF) with its geometry to ``parser``'s plant, dropping every
-    visual whose mesh file cannot be found (each named in one warning line through ``warn``,
-    default stderr) instead of failing: a plant without geometry (the dynamics) never reads
-    them, and a replay can do without a missing mesh.  Mesh URIs are made absolute file:// URIs
-    (the model is parsed from a string).  Returns the dropped URIs."""
-    import sys
-    import xml.etree.ElementTree as ET
-    model_file = Path(model_file).resolve()
-    tree = ET.parse(model_file)
-    dropped = []
-    for parent in tree.getroot().iter():
-        for visual in [c for c in parent if c.tag == "visual"]:
-            for mesh in visual.iter("mesh"):          # URDF <mesh filename=...>, SDF <mesh><uri>
-                node = mesh.find("uri")
-                uri = (mesh.get("filename") if node is None else node.text or "").strip()
-                if not uri:
-                    continue
-                path = _mesh_path(uri, model_file.parent, parser)
-                if not path.is_file():
-                    dropped.append(uri)
-                    parent.remove(visual)
-                    break
-                if node is None:
-                    mesh.set("filename", path.resolve().as_uri())
-                else:
-                    node.text = path.resolve().as_uri()
-    for uri in dropped:
-        (warn or (lambda m: print(m, file=sys.stderr)))(f"warning: {model_file}: mesh {uri} not found; its visual is dropped")
-    parser.AddModelsFromString(ET.tostring(tree.getroot(), encoding="unicode"), model_file.suffix.lstrip("."))
-    return dropped
-
-
-def load_arm_plant(model_file: str | Path, plant: MultibodyPlant | None = None,
-                   gravity: float | None = None) -> MultibodyPlant:
-    """Parse ``model_file`` into ``plant`` (a new continuous plant if None; ``package://`` URIs
-    resolved by :func:`model_parser`), weld any free root body to the world, give every
-    unactuated 1-DOF joint an actuator (URDFs without transmissions have none), set |g| if given,
-    and finalise.
-    """
-    model_file = Path(model_file)
-    if not model_file.is_file():
-        raise ValueError(f"model file {model_file} does not exist")
-    plant = MultibodyPlant(0.0) if plant is None else plant
-    (instance,) = model_parser(plant, model_file).AddModels(str(model_file))[:1]
-    children = {int(plant.get_joint(j).child_body().index()) for j in plant.GetJointIndices(instance)}
-    for b in plant.GetBodyIndices(instance):
-        if int(b) not in children:
-            plant.WeldFrames(plant.world_frame(), plant.get_body(b).body_frame())
-            break
-    actuated = {int(plant.get_joint_actuator(a).joint().index())
-                 for a in plant.GetJointActuatorIndices()}  # (by instance: empty before Finalize)
-    for j in plant.GetJointIndices(instance):
-        joint = plant.get_joint(j)
-        if joint.num_velocities() == 1 and int(j) not in actuated:
-            plant.AddJointActuator(f"{joint.name()}_actuator", joint)
-    if gravity is not None:
-        plant.mutable_gravity_field().set_gravity_vector([0.0, 0.0, -float(gravity)])
-    plant.Finalize()
-    return plant
 
 
 class Arm:
@@ -137,16 +31,20 @@ class Arm:
         model_file: SDF or URDF file of a serial arm (a free root body is welded to the world).
         frame: name of the end-effector frame in that file.
         gravity: |g| in m/s^2, or None for Drake's default.
+        tool: the payload and TCP on that frame (weld_robot.robot.tool), or None: then
+            :attr:`frame` (the torch frame every query follows) is the TCP, and
+            :attr:`model_frame` the model's own frame.
+        package_paths: folders of ROS packages for ``package://`` URIs (weld_robot.robot.loading).
     """
 
-    def __init__(self, model_file: str | Path, frame: str, gravity: float | None = None) -> None:
+    def __init__(self, model_file: str | Path, frame: str, gravity: float | None = None,
+                 tool: Tool | None = None, package_paths=()) -> None:
         self.model_file, self.frame_name, self.gravity = Path(model_file), frame, gravity
-        self.plant = load_arm_plant(model_file, gravity=gravity)
-        if not self.plant.HasFrameNamed(frame):
-            names = sorted({self.plant.get_frame(FrameIndex(i)).name()
-                            for i in range(self.plant.num_frames())})
-            raise ValueError(f"frame {frame!r} is not in {model_file}; frames: {', '.join(names)}")
-        self.frame = self.plant.GetFrameByName(frame)
+        self.tool, self.package_paths = tool, tuple(package_paths)
+        self.plant = load_arm_plant(model_file, gravity=gravity, frame=frame, tool=tool,
+                                    package_paths=self.package_paths)
+        self.model_frame = self.plant.GetFrameByName(frame)
+        self.frame = self.plant.GetFrameByName(add_tool_frame_name(tool, frame))
         self.n = self.plant.num_positions()
         if self.plant.num_velocities() != self.n:
             raise ValueError(f"{model_file} has {self.n} positions but "
@@ -226,6 +124,12 @@ class Arm:
                                     f"[{self.q_lower[i]:.4f}, {self.q_upper[i]:.4f}] rad" for i in bad)
                 raise IKError(f"pose needs {details}")
         return q
+
+
+def add_tool_frame_name(tool: Tool | None, frame: str) -> str:
+    """The frame an Arm with ``tool`` on ``frame`` follows: the TCP's, or ``frame`` without a tool."""
+    from weld_robot.robot.tool import TCP_FRAME
+    return frame if tool is None else TCP_FRAME
 
 
 def rotation_error(R_target: RotationMatrix | np.ndarray, R: RotationMatrix | np.ndarray) -> np.ndarray:

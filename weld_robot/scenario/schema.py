@@ -9,10 +9,14 @@ after it is loaded (a variant is a new tree, :func:`weld_robot.scenario.load.wit
 
     robot:      model (URDF/SDF, relative to the file), frame (the torch frame), q_start (rad),
                 gravity (m/s^2), params (optional: the welding robot's parameter file, which adds
-                its parallelogram links, drive map and Table 2 drives)
+                its parallelogram links, drive map and Table 2 drives), tool {mass, centre_of_mass,
+                inertia, tcp} (the payload on frame and the TCP the seam is written for),
+                package_path (folders of ROS packages)
     structure:  auto (generated from the model: weld_robot.flex.generate) or a structure file
     material, drive_defaults, bearing_defaults: for an auto structure and for drives the model
                 file does not describe
+    drives:     per joint {joint, gear_ratio, rotor_inertia, motor_damping, servo_stiffness,
+                reducer_stiffness, reducer_damping}; drive_defaults for the fields and joints left out
     seam:       segments (line: {to}; arc: {via, to} through three points, or {radius,
                 centre_hint, to | to_joints, length}), blend_radius (m), orientation (fixed |
                 interpolate), weave {amplitude, wavelength} (m)
@@ -41,12 +45,23 @@ _NAN = math.nan
 
 
 @dc.dataclass(frozen=True)
+class ToolSpec:
+    """The payload on robot.frame and the TCP (weld_robot.robot.tool): given in that frame."""
+    mass: float = 0.0                                            # kg
+    centre_of_mass: tuple[float, ...] = (0.0, 0.0, 0.0)          # m, in robot.frame
+    inertia: tuple[float, ...] = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)  # kg m^2 about the com: ixx iyy izz ixy ixz iyz
+    tcp: tuple[float, ...] = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)      # m, rad: x y z roll pitch yaw of the TCP in robot.frame
+
+
+@dc.dataclass(frozen=True)
 class RobotSpec:
     model: str = ""
     frame: str = ""
     q_start: tuple[float, ...] = ()                          # rad
     gravity: float = _NAN                                    # m/s^2
     params: typing.Optional[str] = None                      # the welding robot's parameters file
+    tool: typing.Optional[ToolSpec] = None                   # payload and TCP on frame (the seam is the TCP's)
+    package_path: typing.Optional[tuple[str, ...]] = None    # folders of ROS packages (package:// URIs), relative to the file
 
 
 @dc.dataclass(frozen=True)
@@ -65,6 +80,18 @@ class DriveDefaults:
     motor_damping: float = _NAN      # N m s/rad
     servo_stiffness: float = _NAN    # N m/rad
     reducer_stiffness: float = _NAN  # N m/rad
+    reducer_damping: float = _NAN    # N m s/rad
+
+
+@dc.dataclass(frozen=True)
+class DriveSpec:
+    """One joint's drive; a field left out comes from the model file or drive_defaults."""
+    joint: str = ""                  # the joint's name in the model file
+    gear_ratio: float = _NAN         # -
+    rotor_inertia: float = _NAN      # kg m^2, motor side
+    motor_damping: float = _NAN      # N m s/rad, motor shaft
+    servo_stiffness: float = _NAN    # N m/rad, motor shaft
+    reducer_stiffness: float = _NAN  # N m/rad, output side
     reducer_damping: float = _NAN    # N m s/rad
 
 
@@ -276,6 +303,7 @@ class Scenario:
     structure: str = "auto"
     material: typing.Optional[Material] = None
     drive_defaults: typing.Optional[DriveDefaults] = None
+    drives: typing.Optional[tuple[DriveSpec, ...]] = None
     bearing_defaults: BearingDefaults = dc.field(default_factory=BearingDefaults)
     seam: SeamSpec = dc.field(default_factory=SeamSpec)
     limits: LimitsSpec = dc.field(default_factory=LimitsSpec)

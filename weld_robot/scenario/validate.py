@@ -38,6 +38,7 @@ import re
 import numpy as np
 
 from weld_robot.flex.parameter_names import parameter_syntax
+from weld_robot.scenario.validate_robot import validate_robot
 from weld_robot.scenario.schema import (COMPENSATION, STRUCTURE_ACCELERATION, TRACKING_GAINS, BearingDefaults,
                                         DriveDefaults, MeasurementPose, Measurements, Scenario)
 
@@ -251,6 +252,7 @@ def validate(s: Scenario) -> Scenario:
         _positive(f"bounds.lower[{k}]", lo)
         if not hi > lo:
             raise ValueError(f"bounds.upper[{k}] = {hi} must be above bounds.lower[{k}] = {lo}")
+    validate_robot(s)
     if s.measurements is not None:
         _validate_measurements(s, s.measurements)
     _validate_settings(s)
