@@ -34,11 +34,12 @@ def test_the_linear_form_is_the_assembly(dyn, structure, rng):
     assert fields["joints[2].drive.reducer_stiffness"] == pytest.approx(1.8e5 * p[0])
     assert fields["joints[4].bearing.stiffness_translation"] == p[4]                    # a bearing replaces
     for q in POSES:
-        M, K0, dK, _ = linear_form._parts(dyn, structure, parameters, q)
+        M0, K0, dK, dM, _ = linear_form._parts(dyn, structure, parameters, q)
         S = FlexModel(dyn, changed).matrices(q)
         K = K0 + np.tensordot(p, dK, axes=1)
         assert np.abs(K - S.K).max() <= 1e-11 * np.abs(S.K).max()
-        np.testing.assert_array_equal(M, S.M)
+        assert not dM.any()                       # stiffness parameters leave M alone
+        np.testing.assert_array_equal(M0, S.M)
 
 
 def reassembled(dyn, structure, parameters, p, m):

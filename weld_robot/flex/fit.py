@@ -31,11 +31,13 @@ import numpy as np
 from scipy.linalg import eigh
 from threadpoolctl import threadpool_limits
 
+from weld_robot.flex.fit_checks import check_determined, drives_scaled, parameter_warnings, starting_scale
 from weld_robot.flex.linear_form import FitProblem, log_sensitivity, paired_modes
 from weld_robot.flex.modal import torch_participation
 from weld_robot.flex.model import FlexModel
 from weld_robot.flex.pairing import MeasuredModes, pair_measured
-from weld_robot.flex.parameters import StructureParameter, apply_parameters, candidate_parameters, check_disjoint
+from weld_robot.flex.parameters import (StructureParameter, apply_parameters, candidate_parameters, check_disjoint,
+                                        structure_parameter)
 from weld_robot.flex.selection import forward_selection
 from weld_robot.flex.structure import Structure
 from weld_robot.robot.dynamics import RobotDynamics
@@ -99,6 +101,9 @@ class StructureFit:
     cost: float
     starts: int
     chosen_by: str
+    start_scale: float = 1.0          # every drive's stiffness was scaled so before the fit (fit_checks)
+    start_hz: tuple[float, float] = (0.0, 0.0)   # the lowest fitted model mode before and after that scale
+    warnings: tuple[str, ...] = ()    # parameters at a bound or moved far, and what they may absorb
 
     @property
     def values(self) -> dict[str, float]:
@@ -130,22 +135,27 @@ def _reassembled(dyn: RobotDynamics, structure: Structure, measured: Sequence[Me
 
 def fit_structure(dyn: RobotDynamics, structure: Structure, measured: Sequence[MeasuredModes],
                   parameters: Sequence[StructureParameter] | None = None, starts: int = 4,
-                  seed: int = 0) -> StructureFit:
+                  seed: int = 0, rescale: bool = True) -> StructureFit:
     """Fit ``parameters`` of ``structure`` (default: chosen by
     :func:`~weld_robot.flex.selection.select_parameters`) so that the model's paired frequencies
     meet the fitted measured ones; the rest are predicted (module docstring).  BLAS runs
     single-threaded here, as in weld_robot.identification (docs/results.md, Speed, says why).
 
+    With ``rescale``, a structure whose lowest fitted mode is far off first has every drive's
+    stiffness scaled to meet it (weld_robot.flex.fit_checks.starting_scale; the parameters' starts
+    and bounds are then that structure's).
+
     Raises:
-        ValueError: no fitted frequency; more parameters than fitted frequencies, or as many with
-            nothing to predict; two parameters on one component; a measurement with fewer modes
-            seen at the torch than it has.
+        ValueError: no fitted frequency; more parameters than fitted frequencies, or as many
+            whose frequencies do not determine them (weld_robot.flex.fit_checks.check_determined);
+            two parameters on one component; a measurement with fewer modes seen at the torch than
+            it has.
     """
     with threadpool_limits(limits=1, user_api="blas"):
-        return _fit(dyn, structure, measured, parameters, starts, seed)
+        return _fit(dyn, structure, measured, parameters, starts, seed, rescale)
 
 
-def _fit(dyn, structure, measured, parameters, starts, seed) -> StructureFit:
+def _fit(dyn, structure, measured, parameters, starts, seed, rescale=True) -> StructureFit:
     measured = list(measured)
     if not measured:
         raise ValueError("no measured modes")
@@ -162,16 +172,23 @@ def _fit(dyn, structure, measured, parameters, starts, seed) -> StructureFit:
         if not parameters:
             raise ValueError("no parameter to fit")
     P = len(parameters) if parameters is not None else 1
-    if P > n_fit or (P == n_fit and n_pred == 0):
+    if P > n_fit:
         raise ValueError(f"{P} parameter{'s' if P != 1 else ''} for {n_fit} fitted frequenc"
-                         f"{'ies' if n_fit != 1 else 'y'}: fewer parameters than fitted frequencies, or "
-                         "as many with a held-out one to predict, expected")
+                         f"{'ies' if n_fit != 1 else 'y'}: at most as many parameters as fitted frequencies expected")
+    original = structure
+    scale, f_before, f_after = starting_scale(dyn, structure, measured) if rescale else (1.0, 0.0, 0.0)
+    if scale != 1.0:
+        structure = drives_scaled(structure, scale)
+        if parameters is not None:
+            parameters = [structure_parameter(q.name, structure) for q in parameters]
     if parameters is not None:
         problem = FitProblem(dyn, structure, measured, parameters)
         chosen, chosen_by = list(range(P)), "given"
+        r0, J0 = problem.evaluate(problem.nominal)
+        check_determined(J0 / (1 + r0)[:, None], [q.name for q in parameters])
     else:
         problem = FitProblem(dyn, structure, measured, candidate_parameters(structure))
-        chosen, p_sel = forward_selection(problem, max(1, n_fit - 1))
+        chosen, p_sel = forward_selection(problem, n_fit)
         first, chosen_by = [np.log(p_sel[chosen])], "misfit"
     params = [problem.parameters[j] for j in chosen]
     lo, hi = problem.lo[chosen], problem.hi[chosen]
@@ -187,11 +204,12 @@ def _fit(dyn, structure, measured, parameters, starts, seed) -> StructureFit:
                                   apply_parameters(structure, [q], [v])[1])
                      for q, v, ab in zip(params, values, at_bound)]
     after = _reassembled(dyn, calibrated, measured, problem.count)
-    before = _reassembled(dyn, structure, measured, problem.count)
+    before = _reassembled(dyn, original, measured, problem.count)
     sens, modes = [], []
-    for pose, m, (f, idx, mac, zeta), (f0, _, _, _) in zip(problem.poses, measured, after, before):
-        f_lin, phi_lin, idx_lin, _ = paired_modes(pose, pose.K0 + np.tensordot(p, pose.dK, axes=1), problem.count)
-        S = log_sensitivity(pose.dK[chosen], p[chosen], f_lin, phi_lin, idx_lin)
+    for pose, (K, M), m, (f, idx, mac, zeta), (f0, _, _, _) in zip(problem.poses, problem.matrices(p), measured,
+                                                                   after, before):
+        f_lin, phi_lin, idx_lin, _ = paired_modes(pose, K, problem.count, M)
+        S = log_sensitivity(pose.dK[chosen], p[chosen], f_lin, phi_lin, idx_lin, pose.dM[chosen])
         sens.append(S)
         for k in range(m.frequencies_hz.size):
             fm = float(m.frequencies_hz[k])
@@ -202,4 +220,7 @@ def _fit(dyn, structure, measured, parameters, starts, seed) -> StructureFit:
                 nominal_relative_error=float(f0[k] / fm - 1), model_mode=int(idx[k]),
                 measured_damping_ratio=None if m.damping_ratios is None else float(m.damping_ratios[k]),
                 model_damping_ratio=float(zeta[k]), mac=None if mac is None else float(mac[k]), at_bound=bound))
-    return StructureFit(fitted_params, modes, calibrated, np.vstack(sens), cost, tried, chosen_by)
+    sensitivity = np.vstack(sens)
+    warnings = parameter_warnings(dyn, calibrated, measured, fitted_params, sensitivity)
+    return StructureFit(fitted_params, modes, calibrated, sensitivity, cost, tried, chosen_by, scale,
+                        (f_before, f_after), tuple(warnings))

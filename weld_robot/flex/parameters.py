@@ -13,10 +13,13 @@ Parameters (by name, as a scenario's ``measurements.fit`` writes them)
 ``bearing J[+J2...] translation``           radial and axial stiffness of the bearings of  1e5-1e9 N/m
                                             the joints named, one value for all of them
 ``bearing J[+J2...] tilt``                  their tilt stiffness                          1e4-1e8 N m/rad
+``tool.mass``                               the tool's payload (the structure's mass       x0.2-x5 of the
+                                            named "tool", weld_robot.flex.tool): its mass  structure's, kg
+                                            and inertia together
 ==========================================  ==========================================  ==============
 
 A scale multiplies the structure's own value (the one the calibration starts from); a bearing
-stiffness is absolute (from a pin with clearance to a preloaded crossed-roller bearing).  Two
+stiffness and the tool's mass are absolute (from a pin with clearance to a preloaded crossed-roller bearing).  Two
 parameters may not act on the same component (``drive 2`` with ``reducer 2``, a joint in two
 bearing groups of the same kind).
 """
@@ -40,10 +43,11 @@ TILT_BOUNDS = (1e4, 1e8)             # N m/rad
 class StructureParameter:
     """A fitted parameter of a structure (module docstring).
 
-    ``kind``: drive | servo | reducer | beam | translation | tilt; ``of``: the motor (1-based, as
-    text), the link, or the joints; ``nominal``: its value in the structure the fit starts from
-    (1 for a scale; N/m or N m/rad for a bearing, the geometric mean when the joints differ);
-    ``lower``, ``upper``: bounds in the same unit; ``unit``: "-" (scale), "N/m", "N m/rad".
+    ``kind``: drive | servo | reducer | beam | translation | tilt | tool; ``of``: the motor
+    (1-based, as text), the link, the joints, or ("mass",); ``nominal``: its value in the
+    structure the fit starts from (1 for a scale; N/m or N m/rad for a bearing, the geometric mean
+    when the joints differ; kg for the tool); ``lower``, ``upper``: bounds in the same unit;
+    ``unit``: "-" (scale), "N/m", "N m/rad", "kg".  A tool's mass enters M, the rest K.
     """
     name: str
     kind: str
@@ -66,6 +70,12 @@ def structure_parameter(name: str, structure: Structure) -> StructureParameter:
     it names a motor, link or joint the structure lacks, or a bearing whose value lies outside
     the physical bounds."""
     kind, of = parameter_syntax(name)
+    if kind == "tool":
+        tool = next((m for m in structure.masses if m.name == "tool"), None)
+        if tool is None:
+            raise ValueError(f"{name!r}: the structure carries no tool (robot.tool with a mass > 0 adds it)")
+        return StructureParameter(name, kind, of, float(tool.mass), SCALE_BOUNDS[0] * tool.mass,
+                                  SCALE_BOUNDS[1] * tool.mass, "kg")
     if kind in ("drive", "servo", "reducer"):
         motors = sorted(j.drive.motor + 1 for j in structure.joints if j.drive is not None)
         if int(of[0]) not in motors:
@@ -137,6 +147,12 @@ def apply_parameters(structure: Structure, parameters: Sequence[StructureParamet
                     for f in fields:
                         setattr(j.drive, f, getattr(j.drive, f) * v / p.nominal)
                         changed[f"joints[{i}].drive.{f}"] = getattr(j.drive, f)
+        elif p.kind == "tool":
+            for i, m in enumerate(s.masses):
+                if m.name == "tool":
+                    m.mass = m.mass * v / p.nominal
+                    m.inertia = [x * v / p.nominal for x in m.inertia]
+                    changed[f"masses[{i}].mass"] = m.mass
         elif p.kind == "beam":
             for i, b in enumerate(s.beams):
                 if b.link == p.of[0]:
