@@ -25,7 +25,7 @@ A fitted parameter that ends at a bound, or more than ``FAR_MOVE`` times from it
 flagged (:func:`parameter_warnings`) with the errors it cannot be told apart from on these
 measurements: every other candidate (the structure's drives, beams and bearings, and the tool's
 mass when there is a tool) whose log sensitivities on the measured modes are parallel to its own
-(|cos| >= ``ALIKE``).  A stiffness that moved down may stand for a mass that is too light (a
+(|cos| >= ``ALIKE``) and at least ``STRONG`` times as large.  A stiffness that moved down may stand for a mass that is too light (a
 heavier tool lowers the same modes): the message names both.
 """
 from __future__ import annotations
@@ -45,6 +45,7 @@ from weld_robot.robot.dynamics import RobotDynamics
 FAR = 1.5                  # measured / model lowest fitted frequency beyond which the drives are rescaled first
 FAR_MOVE = 2.0             # a fitted parameter moved more than this factor from its start is flagged
 ALIKE = 0.9                # |cos| of two parameters' log sensitivities above which they cannot be told apart
+STRONG = 0.2              # ... and the other moves them at least this fraction as much
 MIN_SINGULAR = 0.005       # least singular value of the fitted frequencies' log sensitivities
 SCALE_RANGE = (1e-3, 1e3)  # the drives' starting scale stays within this
 
@@ -151,7 +152,7 @@ def parameter_warnings(dyn: RobotDynamics, structure: Structure, measured: Seque
         for j, q in enumerate(others):
             c = cols[:, j] if cols.shape[1] else np.zeros_like(s)
             cos = abs(float(s @ c)) / max(float(np.linalg.norm(s) * np.linalg.norm(c)), 1e-300)
-            if cos >= ALIKE:
+            if cos >= ALIKE and np.linalg.norm(c) >= STRONG * np.linalg.norm(s):
                 alike.append((cos, q.name))
         alike.sort(reverse=True)
         named = ", ".join(f"{n} ({c:.2f})" for c, n in alike[:4]) or "no other candidate"

@@ -30,9 +30,10 @@ METHOD = (
     "within 0.5 % (or loses less than 5 % of its misfit); fewer than the fitted modes.")
 
 
-def calibration_data(cal: Calibration) -> dict:
+def calibration_data(cal: Calibration, tolerance: float = 0.05) -> dict:
     """What calibration.json holds (plain data)."""
     fit, s = cal.fit, cal.scenario
+    passed, verdict = cal.verdict(tolerance)
     rows = [f"{m.label}[{m.index}]" for m in fit.modes]
     fitted = [abs(m.relative_error) for m in fit.role("fitted")]
     predicted = [abs(m.relative_error) for m in fit.role("predicted")]
@@ -40,6 +41,14 @@ def calibration_data(cal: Calibration) -> dict:
         "scenario": s.source,
         "overrides": json.loads(s.overrides) if s.overrides else None,
         "method": METHOD,
+        "status": "calibrated" if passed else "failed",
+        "verdict": verdict,
+        "tolerance": {"fitted": tolerance, "held_out": 2 * tolerance},
+        "warnings": list(fit.warnings),
+        "starting_scale": {"definition": "every drive's servo and reducer stiffness times this before the fit "
+                                         "(1: the structure as given)", "factor": fit.start_scale,
+                           "lowest_fitted_model_hz_before_after": list(fit.start_hz),
+                           "drive_defaults_to_start_there": cal.suggested_drive_defaults()},
         "parameters_chosen_by": fit.chosen_by,
         "starts": fit.starts,
         "cost": fit.cost,
@@ -64,8 +73,8 @@ def calibration_data(cal: Calibration) -> dict:
         "sensitivity": {"definition": f"d ln f / d ln p at the solution (a mode depends on p when >= {SENSITIVE})",
                         "modes": rows, "parameters": [p.name for p in fit.parameters],
                         "d_ln_f_d_ln_p": fit.sensitivity},
-        "structure_file": STRUCTURE_FILE,
-        "calibrated_scenario": SCENARIO_FILE,
+        "structure_file": STRUCTURE_FILE if passed else None,
+        "calibrated_scenario": SCENARIO_FILE if passed else None,
     })
 
 
@@ -78,6 +87,11 @@ def calibrated_scenario_text(cal: Calibration, structure: Path) -> str:
         raw = apply_overrides(raw, json.loads(s.overrides))
     raw["structure"] = str(Path(structure).resolve())
     robot = raw["robot"]
+    tool = next((p for p in cal.fit.parameters if p.kind == "tool"), None)
+    if tool is not None:
+        robot.setdefault("tool", {})["mass"] = float(tool.value)      # the plant carries the fitted payload too
+    if robot.get("package_path"):
+        robot["package_path"] = [str(s.file(f).resolve()) for f in robot["package_path"]]
     for key in ("model", "params"):
         if robot.get(key):
             robot[key] = str(s.file(robot[key]).resolve())
@@ -88,23 +102,36 @@ def calibrated_scenario_text(cal: Calibration, structure: Path) -> str:
     return header + yaml.safe_dump(raw, sort_keys=False, width=110, default_flow_style=None)
 
 
-def write_calibration(cal: Calibration, out: str | Path) -> list[Path]:
+def write_calibration(cal: Calibration, out: str | Path, tolerance: float = 0.05) -> list[Path]:
     """Write calibration.json, structure.yaml and calibrated_scenario.yaml into ``out`` (each
-    atomically, all composed before the first is written).  Returns the paths."""
+    atomically, all composed before the first is written); when the calibration fails its
+    ``tolerance`` (Calibration.verdict), calibration.json alone, and any structure.yaml or
+    calibrated_scenario.yaml a previous run left there is removed.  Returns the paths written."""
     out = Path(out)
     structure = out / STRUCTURE_FILE
+    if not cal.verdict(tolerance)[0]:
+        for stale in (structure, out / SCENARIO_FILE):
+            stale.unlink(missing_ok=True)
+        return [write_atomic(out / "calibration.json", json.dumps(calibration_data(cal, tolerance), indent=2))]
     header = (f"# A structure calibrated to the measurements of {cal.scenario.path} by experiments/calibrate.py\n"
               "# (weld_robot.flex.structure documents the schema; calibration.json beside it lists the fitted "
               "parameters).\n")
     texts = {structure: structure_text(cal.fit.structure, header),
-             out / "calibration.json": json.dumps(calibration_data(cal), indent=2),
+             out / "calibration.json": json.dumps(calibration_data(cal, tolerance), indent=2),
              out / SCENARIO_FILE: calibrated_scenario_text(cal, structure)}
     return [write_atomic(path, text) for path, text in texts.items()]
 
 
 def summary_lines(cal: Calibration) -> list[str]:
-    """A few lines for the terminal: each parameter and each mode."""
+    """A few lines for the terminal: the starting scale, each parameter, each mode, each warning."""
     lines = []
+    if cal.fit.start_scale != 1.0:
+        f0, f1 = cal.fit.start_hz
+        hint = cal.suggested_drive_defaults()
+        lines.append(f"  the starting structure's lowest fitted mode was {f0:.4g} Hz: every drive's stiffness scaled "
+                     f"x{cal.fit.start_scale:.3g} first ({f1:.4g} Hz)"
+                     + ("" if hint is None else f"; to start there, set drive_defaults.servo_stiffness = "
+                        f"{hint['servo_stiffness']:.3g} and reducer_stiffness = {hint['reducer_stiffness']:.3g} N m/rad"))
     for p in cal.fit.parameters:
         bound = " (at a bound)" if p.at_bound else ""
         if p.unit == "-":
@@ -117,5 +144,6 @@ def summary_lines(cal: Calibration) -> list[str]:
         lines.append(f"  {m.label}[{m.index}] {m.role:9s} measured {m.measured_hz:8.3f} Hz, model {m.model_hz:8.3f} Hz "
                      f"({m.relative_error:+.2%}; before {m.nominal_relative_error:+.2%})"
                      + (f", depends on {', '.join(m.at_bound)} at a bound" if m.at_bound else ""))
+    lines += [f"  warning: {w}" for w in cal.fit.warnings]
     return lines
 

@@ -214,7 +214,7 @@ def joint_drive(joint: str, defaults=None, drives=()) -> dict[str, float]:
     for f in DRIVE_FIELDS:
         v = float("nan") if entry is None else float(getattr(entry, f))
         if np.isnan(v) and defaults is not None:
-            v = float(getattr(defaults, f))
+            v = float(getattr(defaults, f, float("nan")))
         out[f] = v
     return out
 

@@ -50,6 +50,34 @@ class Calibration:
     measurements: list[Measurement]
     fit: StructureFit
 
+    def verdict(self, tolerance: float = 0.05) -> tuple[bool, str]:
+        """(passed, one line): every fitted frequency within ``tolerance`` (relative) and every
+        held-out one within twice that; else the worst miss and the parameters at a bound."""
+        worst, excess = None, 0.0
+        for m in self.fit.modes:
+            limit = tolerance if m.role == "fitted" else 2 * tolerance
+            if abs(m.relative_error) / limit > excess:
+                worst, excess = m, abs(m.relative_error) / limit
+        bound = [p.name for p in self.fit.parameters if p.at_bound]
+        if worst is None or excess <= 1.0:
+            return True, (f"every fitted frequency within {tolerance:.1%} and every held-out one within "
+                          f"{2 * tolerance:.1%}")
+        limit = tolerance if worst.role == "fitted" else 2 * tolerance
+        return False, (f"the calibrated model misses {worst.label}[{worst.index}] ({worst.role}, measured "
+                       f"{worst.measured_hz:.4g} Hz) by {worst.relative_error:+.1%}, beyond {limit:.1%}; "
+                       + (f"{', '.join(bound)} at {'its bound' if len(bound) == 1 else 'their bounds'}"
+                          if bound else "no parameter at a bound")
+                       + "; calibration.json says more (no calibrated scenario written)")
+
+    def suggested_drive_defaults(self) -> dict[str, float] | None:
+        """For an auto structure rescaled before the fit: the drive_defaults' servo and reducer
+        stiffness that start where the fit started (N m/rad), else None."""
+        d = self.scenario.drive_defaults
+        if self.fit.start_scale == 1.0 or self.scenario.structure != "auto" or d is None:
+            return None
+        k = self.fit.start_scale
+        return {"servo_stiffness": d.servo_stiffness * k, "reducer_stiffness": d.reducer_stiffness * k}
+
 
 def configuration_at(task: Task, s: float) -> np.ndarray:
     """The joints (n,) rad that put the torch at ``s`` m along the task's seam: IK from

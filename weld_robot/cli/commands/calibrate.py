@@ -8,11 +8,18 @@ which parameter at a bound it depends on; the fitted parameters with their bound
 each measurement), OUT/structure.yaml (the calibrated structure file) and
 OUT/calibrated_scenario.yaml (the scenario naming it, every path absolute: run any other
 experiment with --scenario OUT/calibrated_scenario.yaml).
+
+A calibration that misses a fitted frequency by more than --tolerance, or a held-out one by more
+than twice that, fails: calibration.json is written (the misfit can be read), no structure.yaml
+or calibrated_scenario.yaml, exit status 2 with one line naming the worst mode and the parameters
+at a bound.  A parameter that ends at a bound or more than x2 from its start is warned about,
+with what it may be absorbing.  A structure whose lowest mode is far from the measured one has
+its drives rescaled before the fit (weld_robot.flex.fit_checks).
 """
 from __future__ import annotations
 
 from weld_robot.cli.args import (OneLineParser, add_out_argument, add_task_arguments, check_before_work, fail,
-                                 positive_int, scenario_of)
+                                 positive_float, positive_int, scenario_of)
 
 
 def main(argv: list[str] | None = None, prog: str = "calibrate") -> int:
@@ -23,6 +30,8 @@ def main(argv: list[str] | None = None, prog: str = "calibrate") -> int:
     ap.add_argument("--starts", type=positive_int, default=4,
                     help="least-squares starts: the structure's values, the bounds' centre, seeded draws")
     ap.add_argument("--seed", type=int, default=0, help="seed of the drawn starts")
+    ap.add_argument("--tolerance", type=positive_float, default=0.05,
+                    help="largest relative error of a fitted frequency (a held-out one: twice this), e.g. 0.05: 5 %%")
     args = ap.parse_args(argv)
     check_before_work(ap, args)
     from weld_robot.studies.calibration import calibrate_task
@@ -34,7 +43,7 @@ def main(argv: list[str] | None = None, prog: str = "calibrate") -> int:
             raise ValueError(f"{task.scenario.source}: measurements is missing: a calibration needs modal "
                              "tables or recordings (weld_robot.scenario documents the section)")
         cal = calibrate_task(task, starts=args.starts, seed=args.seed)
-        paths = write_calibration(cal, args.out)
+        paths = write_calibration(cal, args.out, args.tolerance)
     except (ValueError, RuntimeError) as err:
         return fail(prog, err)
     print(f"fitted {len(cal.fit.parameters)} parameter(s), chosen by {cal.fit.chosen_by}, best of "
@@ -43,4 +52,7 @@ def main(argv: list[str] | None = None, prog: str = "calibrate") -> int:
         print(line)
     for p in paths:
         print(f"wrote {p}")
+    passed, verdict = cal.verdict(args.tolerance)
+    if not passed:
+        return fail(prog, ValueError(verdict))
     return 0

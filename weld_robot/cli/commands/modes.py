@@ -1,7 +1,9 @@
 """Modal validation (paper Sec 3.6, Table 4): the modes a hammer test at the torch would see at
 q = [0, 90 deg, 0, 0, 0, 0], paired with Table 4, what dominates each, the effective mass as the
 paper defines it, a virtual hammer test, and the natural frequencies along the weld path.  For a
-scenario of another robot: the same at its start configuration and along its seam.
+scenario of another robot: the same at its start configuration and along its seam.  The model is
+the scenario's (its ``structure:`` file or ``auto``, its tool); --params rebuilds the welding
+robot's structure from another parameters file instead.
 
 With --calibrate, first fits the welding robot's open parameters (weld_robot.flex.calibration,
 through weld_robot.flex.fit) to the scenario's measurements, or to Table 4's
@@ -33,6 +35,7 @@ def main(argv: list[str] | None = None, prog: str = "modal_validation") -> int:
     from weld_robot.along_path.tables import path_tables
     from weld_robot.flex.layout import weld_robot_structure
     from weld_robot.flex.model import FlexModel
+    from weld_robot.flex.tool import with_tool
     from weld_robot.reports.modal import write_modal
     from weld_robot.robot.dynamics import weld_robot_dynamics
     from weld_robot.studies.modal import modal_validation
@@ -43,16 +46,18 @@ def main(argv: list[str] | None = None, prog: str = "modal_validation") -> int:
         welding = task.dyn.params is not None
         if not welding and (args.params or args.calibrate):
             ap.error("--params and --calibrate are for the welding robot's scenarios")
+        dyn, model, q = task.dyn, FlexModel(task.dyn, task.structure), task.q_start
         if welding:
             params_path = args.params or task.scenario.file(task.scenario.robot.params)
             if args.calibrate:
                 calibrate_params(task, params_path)
-            params = load_params(params_path)
-            dyn = weld_robot_dynamics(params, task.dyn.model_file, task.dyn.frame_name)
-            model = FlexModel(dyn, weld_robot_structure(params))
+                task = build_task(scenario_of(args))       # the scenario's structure, regenerated if it is the default
+                dyn, model = task.dyn, FlexModel(task.dyn, task.structure)
+            if args.params:                                # an explicit parameters file: its own structure
+                params = load_params(params_path)
+                dyn = weld_robot_dynamics(params, task.dyn.model_file, task.dyn.frame_name, tool=task.dyn.tool)
+                model = FlexModel(dyn, with_tool(weld_robot_structure(params), dyn, dyn.tool))
             q = None
-        else:
-            dyn, model, q = task.dyn, FlexModel(task.dyn, task.structure), task.q_start
         r, extra = modal_validation(model, path_tables(dyn, task.path, task.q_start, model), q)
         write_modal(r, extra, model, args.out)
     except (ValueError, RuntimeError) as err:
