@@ -147,6 +147,7 @@ class DecayFit:
     offset: np.ndarray       # (3,) m/s^2
     frequency_se: np.ndarray   # (K,) Hz, standard error of the natural frequency
     amplitude_se: np.ndarray   # (K,) m/s^2
+    damping_se: np.ndarray = None   # (K,) -, standard error of the damping ratio
 
     @property
     def frequency(self) -> np.ndarray:
@@ -186,16 +187,18 @@ def _fit(tau: np.ndarray, y: np.ndarray, sigma: np.ndarray, omega: np.ndarray) -
     dof = max(jac.shape[0] - jac.shape[1], 1)
     cov = np.linalg.pinv(js.T @ js) / np.outer(scale, scale) * (2 * res.cost / dof)
     wn = np.hypot(s, w)
-    f_se, a_se = np.empty(k), np.empty(k)
+    f_se, a_se, z_se = np.empty(k), np.empty(k), np.empty(k)
     amp = np.sqrt((b ** 2 + c ** 2).sum(axis=1))
     for i in range(k):
         pole = [i, k + i]
         g = np.array([s[i], w[i]]) / (wn[i] * 2 * np.pi)
         f_se[i] = np.sqrt(max(g @ cov[np.ix_(pole, pole)] @ g, 0.0))
+        gz = np.array([w[i] ** 2, -s[i] * w[i]]) / wn[i] ** 3           # d zeta / d (sigma, omega)
+        z_se[i] = np.sqrt(max(gz @ cov[np.ix_(pole, pole)] @ gz, 0.0))
         lin = [2 * k + 3 * i + j for j in range(3)] + [5 * k + 3 * i + j for j in range(3)]
         ga = np.concatenate([b[i], c[i]]) / max(amp[i], np.finfo(float).tiny)
         a_se[i] = np.sqrt(max(ga @ cov[np.ix_(lin, lin)] @ ga, 0.0))
-    return DecayFit(s, w, b, c, o, f_se, a_se)
+    return DecayFit(s, w, b, c, o, f_se, a_se, z_se)
 
 
 def _worst(fit: DecayFit, band: tuple[float, float]) -> int | None:
@@ -216,6 +219,17 @@ def _worst(fit: DecayFit, band: tuple[float, float]) -> int | None:
             m = np.argmin(z)
             return int(i[m] if amp[i[m]] < amp[j[m]] else j[m])
     return None
+
+
+def _why(fit: DecayFit, i: int, band: tuple[float, float]) -> str | None:
+    """Why mode i is dropped, when the noise is the reason (else None: not a decaying mode in band)."""
+    f, zeta, amp = fit.frequency, fit.damping, fit.amplitude
+    if zeta[i] <= 0 or zeta[i] >= MAX_DAMPING or not band[0] <= f[i] <= band[1] or amp[i] < AMPLITUDE_FLOOR * amp.max():
+        return None
+    snr = amp[i] / max(fit.amplitude_se[i], np.finfo(float).tiny)
+    if snr < SIGNIFICANCE:
+        return f"its amplitude is {snr:.2g} standard errors, below {SIGNIFICANCE:g}"
+    return f"it is not resolved from another mode within {SIGNIFICANCE:g} standard errors of frequency"
 
 
 def _band_limited(x: np.ndarray, fs: float, low: float, top: float, decimate: bool = True,
@@ -301,14 +315,18 @@ def _residual_pole(tau: np.ndarray, residual: np.ndarray,
 
 
 def _fit_and_prune(tau: np.ndarray, y: np.ndarray, sigma: np.ndarray, omega: np.ndarray,
-                   band: tuple[float, float]) -> DecayFit:
+                   band: tuple[float, float], notes: list | None = None) -> DecayFit:
     """Fit, drop the worst mode (module docstring, step 3) and refit until every mode stands;
-    ValueError if none does."""
+    ValueError if none does.  ``notes`` collects (frequency Hz, why) of each mode dropped for
+    being below the noise (insignificant, or not resolved from another)."""
     while True:
         fit = _fit(tau, y, sigma, omega)
         drop = _worst(fit, band)
         if drop is None:
             return fit
+        why = _why(fit, drop, band)
+        if notes is not None and why:
+            notes.append((float(fit.frequency[drop]), why))
         if fit.sigma.size == 1:
             raise ValueError(f"no mode resolved in the band ({band[0]:.4g}, {band[1]:.4g}) Hz: the last one "
                              f"({fit.frequency[0]:.4g} Hz, damping {fit.damping[0]:.3g}, amplitude "
@@ -349,12 +367,12 @@ def check_residual(tau: np.ndarray, y: np.ndarray, fit: DecayFit, band: tuple[fl
 
 
 def fit_decay(t: np.ndarray, acc: np.ndarray, peaks: list[Peak], band: tuple[float, float],
-              max_modes: int, tau: np.ndarray, y: np.ndarray) -> DecayFit:
+              max_modes: int, tau: np.ndarray, y: np.ndarray, notes: list | None = None) -> DecayFit:
     """Steps 2-4 (module docstring): the fit from the starting poles under the PSD ``peaks``,
     pruned, then grown by the residual's most significant pole while the mode count grows, up to
     ``2 max_modes + 2`` modes.  t (m,) s and acc (m, 3) m/s^2: the whole recording; tau (n,) s
     and y (n, 3) m/s^2: its free decay."""
-    fit = _fit_and_prune(tau, y, *_candidates(t, acc, peaks, band, max_modes, tau, y), band)
+    fit = _fit_and_prune(tau, y, *_candidates(t, acc, peaks, band, max_modes, tau, y), band, notes)
     while fit.sigma.size < 2 * max_modes + 2:
         pole = _residual_pole(tau, y - fit.model(tau), band)
         if pole is None:

@@ -49,11 +49,14 @@ certain; it is not in the tests' tolerance (docs/results.md gives the errors fou
 """
 from __future__ import annotations
 
+import sys
 from dataclasses import dataclass
+from typing import Callable
 
 import numpy as np
 from threadpoolctl import threadpool_limits
 
+from weld_robot.identification.clipping import check_clipping
 from weld_robot.identification.decay_fit import check_residual, fit_decay
 from weld_robot.identification.recording import MIN_SAMPLES, Recording, check_sampling
 from weld_robot.identification.spectrum import free_decay_start, spectral_peaks
@@ -66,12 +69,16 @@ class IdentifiedMode:
     ``frequency_hz``: undamped natural frequency (Hz); ``damping_ratio``: fraction of critical;
     ``amplitude`` (m/s^2): initial envelope of the fitted damped sinusoid at the start of the free
     decay, norm over the three axes; ``direction``: unit vector of the mode's acceleration at the
-    torch (sensor axes), sign fixed so that its largest component is positive.
+    torch (sensor axes), sign fixed so that its largest component is positive;
+    ``frequency_se_hz``, ``damping_ratio_se``: standard errors from the fit's covariance
+    (s^2 (J^T J)^-1; white noise assumed): frequency_hz +- 2 frequency_se_hz is a 95 % interval.
     """
     frequency_hz: float
     damping_ratio: float
     amplitude: float
     direction: tuple[float, float, float]
+    frequency_se_hz: float = float("nan")     # Hz, standard error of frequency_hz (white noise)
+    damping_ratio_se: float = float("nan")    # -, standard error of damping_ratio
 
 
 def _direction(b: np.ndarray, c: np.ndarray) -> tuple[float, float, float]:
@@ -84,26 +91,30 @@ def _direction(b: np.ndarray, c: np.ndarray) -> tuple[float, float, float]:
 
 def identify_modes(t: np.ndarray, acc: np.ndarray, max_modes: int = 4,
                    band: tuple[float, float] | None = None, min_prominence: float = 1e-3,
-                   start: float | None = None) -> list[IdentifiedMode]:
+                   start: float | None = None, warn: Callable[[str], None] | None = None) -> list[IdentifiedMode]:
     """The dominant modes of a tap test's recording, strongest (largest amplitude) first.
 
     t (m,) s uniformly sampled, acc (m, 3) m/s^2.  ``max_modes``: at most this many are returned.
-    ``band`` (Hz): where modes are sought, default ``(4 df, 0.8 f_Nyquist)`` (module docstring).
+    ``band`` (Hz): where modes are sought, default from the decay's length and rate
+    (weld_robot.identification.spectrum.default_band).  A clipped recording is refused
+    (weld_robot.identification.clipping).  ``warn`` (default stderr) gets one line when the noise
+    leaves a mode unresolved (a PSD peak or a fitted mode dropped as insignificant or merged).
     ``min_prominence``: a PSD peak's least prominence, as a fraction of the largest PSD value in
     band.  ``start`` (s): the start of the free decay, default :func:`free_decay_start`.  The
     method, the window and what is dropped are in the module docstring.  BLAS runs
     single-threaded here, as in weld_robot.along_path.tables (docs/results.md, Speed, says why).
     """
     with threadpool_limits(limits=1, user_api="blas"):
-        return _identify(t, acc, max_modes, band, min_prominence, start)
+        return _identify(t, acc, max_modes, band, min_prominence, start, warn)
 
 
 def _identify(t: np.ndarray, acc: np.ndarray, max_modes: int, band: tuple[float, float] | None,
-              min_prominence: float, start: float | None) -> list[IdentifiedMode]:
+              min_prominence: float, start: float | None, warn=None) -> list[IdentifiedMode]:
     """identify_modes without the thread limit."""
     rec = Recording(t, acc, "identify_modes")
     t, acc = rec.t, rec.acceleration
     check_sampling("identify_modes", t)
+    check_clipping(acc)
     if not (isinstance(max_modes, int) and max_modes >= 1):
         raise ValueError(f"max_modes = {max_modes!r}; an integer >= 1 expected")
     if not min_prominence > 0:
@@ -119,8 +130,15 @@ def _identify(t: np.ndarray, acc: np.ndarray, max_modes: int, band: tuple[float,
     tau, y = t[i0:] - t[i0], acc[i0:]
     given_band = band is not None
     peaks, band = spectral_peaks(t[i0:], y, band, min_prominence, max_modes + 2)
-    fit = fit_decay(t, acc, peaks, band, max_modes, tau, y)
+    notes: list = []
+    fit = fit_decay(t, acc, peaks, band, max_modes, tau, y, notes)
     check_residual(tau, y, fit, band, float(t[i0]), given_band)
     order = np.argsort(fit.amplitude)[::-1][:max_modes]
+    lost = [(f, why) for f, why in notes if np.min(np.abs(fit.frequency - f) / f) > 0.02]
+    if lost:
+        (warn or (lambda m: print(m, file=sys.stderr)))(
+            "warning: the noise leaves " + "; ".join(f"a mode near {f:.4g} Hz unresolved ({why})" for f, why in lost)
+            + ": a longer record, a harder tap or less noise would resolve it")
     return [IdentifiedMode(float(fit.frequency[i]), float(fit.damping[i]), float(fit.amplitude[i]),
-                           _direction(fit.b[i], fit.c[i])) for i in order]
+                           _direction(fit.b[i], fit.c[i]), float(fit.frequency_se[i]), float(fit.damping_se[i]))
+            for i in order]

@@ -15,10 +15,13 @@ The Welch PSD (Hann; :func:`welch_psd`) of the free decay, summed over the axes,
 ``scipy.signal.find_peaks`` in ``band`` with a prominence of at least ``min_prominence`` times the
 largest PSD value there and a height of at least ``OVER_FLOOR`` times the band's median PSD (the
 noise floor: a white noise's Welch PSD seldom reaches 3 times its mean, so noise wiggles are not
-taken for modes).  The default band is ``(4 df, 0.8 f_Nyquist)`` with ``df`` the PSD's
-resolution: the lowest frequency clear of the Hann window's zero-frequency main lobe (a fraction
-of the Nyquist frequency would exclude a robot's first mode at a high sampling rate), and below an
-accelerometer's anti-alias roll-off.  No peak: ``ValueError``.
+taken for modes).  The default band comes from the free decay's length T and rate
+(:func:`default_band`): from ``LOW_CYCLES / T`` (three periods of a mode fit in the decay) to 0.8
+of the Nyquist frequency (below an accelerometer's anti-alias roll-off).  The Welch segments are
+the largest power of two in half the decay; when they are too short to resolve the band's low edge
+(a short record), the whole decay is one segment under a falling half-Hann window
+(:func:`decay_periodogram`), zero-padded four times.  No peak:
+``ValueError``.
 """
 from __future__ import annotations
 
@@ -31,6 +34,7 @@ from weld_robot.identification.recording import Recording
 
 OVER_FLOOR = 10.0             # a PSD peak's least height over the band's median PSD (the noise floor)
 CONTACT_GUARD = 0.005         # s after the tap's onset: a hammer's contact (0.5-5 ms) is over
+LOW_CYCLES = 3.0              # periods of the default band's low edge in the free decay
 
 
 def _as_arrays(rec_or_t: Recording | np.ndarray, acc: np.ndarray | None) -> tuple[np.ndarray, np.ndarray]:
@@ -43,7 +47,7 @@ def _as_arrays(rec_or_t: Recording | np.ndarray, acc: np.ndarray | None) -> tupl
 
 
 def welch_psd(rec_or_t: Recording | np.ndarray, acc: np.ndarray | None = None,
-              nperseg: int | None = None) -> tuple[np.ndarray, np.ndarray]:
+              nperseg: int | None = None, nfft: int | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Welch PSD (Hann window, half overlap, mean removed per segment) summed over the three axes.
 
     ``rec_or_t``: a Recording, or t (m,) s with ``acc`` (m, 3) m/s^2.  ``nperseg`` defaults to
@@ -53,7 +57,8 @@ def welch_psd(rec_or_t: Recording | np.ndarray, acc: np.ndarray | None = None,
     if nperseg is None:
         nperseg = 2 ** int(np.floor(np.log2(max(t.size // 2, 8))))
     fs = 1.0 / float(np.median(np.diff(t)))
-    f, p = signal.welch(a, fs=fs, window="hann", nperseg=min(nperseg, t.size), axis=0,
+    nperseg = min(nperseg, t.size)
+    f, p = signal.welch(a, fs=fs, window="hann", nperseg=nperseg, nfft=max(nfft or nperseg, nperseg), axis=0,
                         detrend="constant", scaling="density")
     return f, p.sum(axis=1)
 
@@ -69,6 +74,24 @@ def free_decay_start(t: np.ndarray, acc: np.ndarray, guard: float = CONTACT_GUAR
     return float(t[min(int(np.searchsorted(t, onset + guard - 1e-6 * (t[1] - t[0]))), t.size - 1)])
 
 
+def decay_periodogram(acc: np.ndarray, fs: float, nfft: int) -> tuple[np.ndarray, np.ndarray]:
+    """The periodogram of a whole free decay acc (m, 3), summed over the axes, with a falling
+    half-Hann window (1 at the decay's start, 0 at its end: the decay's own start, where a
+    well-damped mode lives, is kept), zero-padded to ``nfft``."""
+    m = acc.shape[0]
+    window = 0.5 * (1 + np.cos(np.pi * np.arange(m) / m))
+    f, p = signal.periodogram(acc, fs=fs, window=window, nfft=nfft, detrend="constant", axis=0, scaling="density")
+    return f, p.sum(axis=1)
+
+
+def default_band(samples: int, rate_hz: float) -> tuple[float, float]:
+    """The band modes are sought in by default (Hz), from the free decay's length and rate:
+    ``LOW_CYCLES`` periods of its low edge fit in the decay (a slower mode cannot be told from a
+    drift), and its high edge is 0.8 of the Nyquist frequency (below an accelerometer's
+    anti-alias roll-off)."""
+    return LOW_CYCLES * rate_hz / samples, 0.8 * rate_hz / 2
+
+
 @dataclass(frozen=True)
 class Peak:
     """A peak of the PSD: where it is, how wide, and the damping its width suggests."""
@@ -82,10 +105,15 @@ def spectral_peaks(t: np.ndarray, acc: np.ndarray, band: tuple[float, float] | N
                    min_prominence: float, count: int) -> tuple[list[Peak], tuple[float, float]]:
     """The ``count`` most prominent PSD peaks of the free decay in band, and the band used."""
     fs = 1.0 / float(np.median(np.diff(t)))
+    lo, hi = default_band(t.size, fs) if band is None else band
     nperseg = 2 ** int(np.floor(np.log2(max(t.size // 2, 8))))
-    f, psd = welch_psd(t, acc, nperseg=nperseg)
-    df = fs / nperseg
-    lo, hi = (4 * df, 0.8 * fs / 2) if band is None else band
+    if fs / nperseg > lo / 2:           # segments too short to resolve the band's low edge: the whole decay
+        nfft = 2 ** int(np.ceil(np.log2(4 * t.size)))
+        f, psd = decay_periodogram(acc, fs, nfft)
+        df = fs / nfft
+    else:
+        f, psd = welch_psd(t, acc, nperseg=nperseg)
+        df = fs / nperseg
     inside = np.flatnonzero((f >= lo) & (f <= hi))
     if inside.size < 3:
         raise ValueError(f"band ({lo:.4g}, {hi:.4g}) Hz holds {inside.size} PSD bins of {df:.3g} Hz; "

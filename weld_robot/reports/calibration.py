@@ -59,7 +59,8 @@ def calibration_data(cal: Calibration, tolerance: float = 0.05) -> dict:
             "entry": f"measurements.{m.label}", "joints_rad": m.q, "s_m": m.s, "file": m.file,
             "sensor_axes_in_world": m.modes.sensor_rotation,
             "identified": None if m.identified is None else [
-                {"frequency_hz": x.frequency_hz, "damping_ratio": x.damping_ratio, "amplitude_m_s2": x.amplitude,
+                {"frequency_hz": x.frequency_hz, "frequency_se_hz": x.frequency_se_hz, "damping_ratio": x.damping_ratio,
+                 "damping_ratio_se": x.damping_ratio_se, "amplitude_m_s2": x.amplitude,
                  "direction": x.direction} for x in m.identified]} for m in cal.measurements],
         "modes": [{
             "measurement": f"measurements.{m.label}", "index": m.index, "role": m.role,
