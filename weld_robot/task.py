@@ -75,6 +75,12 @@ def seam_path(s: Scenario, dyn: RobotDynamics, q_start: np.ndarray) -> PosePath:
     arcs = []
     for i, seg in enumerate(seam.segments):
         where = f"seam.segments[{i}]"
+        points = {"line.to": seg.line.to} if seg.line is not None else {
+            f"arc.{k}": getattr(seg.arc, k) for k in ("via", "to") if getattr(seg.arc, k) is not None}
+        for name, point in points.items():
+            note = arm.reach_note(np.asarray(point, float))
+            if note:
+                raise ValueError(f"{where}.{name} = {list(point)} m is not reachable{note}")
         try:
             if seg.line is not None:
                 segments.append(Line(p, seg.line.to))

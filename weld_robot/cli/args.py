@@ -178,18 +178,32 @@ def add_scheme_arguments(ap) -> None:
         ap.add_argument(f"--{name}", type=positive_float, default=None, help=f"{what} (instead of --scheme)")
 
 
-def read_scheme(ap, schemes: Path, name: str) -> tuple[float, float, float]:
+def read_scheme(ap, schemes: Path, name: str, scenario=None) -> tuple[float, float, float]:
     """(v_max, a_max, j_max) of scheme ``name`` in an optimisation's schemes.json (ap.error in
-    one line for a missing or malformed file)."""
+    one line for a missing or malformed file, or, given the ``scenario`` file, for the schemes of
+    another scenario: schemes.json records the file and the sha256 of the one it was optimised on)."""
     import json
     if not schemes.is_file():
         ap.error(f"argument --schemes: {schemes} does not exist")
     try:
         s = json.loads(schemes.read_text())[name]
-        return s["v_max_m_s"], s["a_max_m_s2"], s["j_max_m_s3"]
+        limits = s["v_max_m_s"], s["a_max_m_s2"], s["j_max_m_s3"]
     except (ValueError, KeyError, TypeError, UnicodeDecodeError):
         ap.error(f"argument --schemes: {schemes} has no scheme {name} with v_max_m_s, a_max_m_s2 and "
                  "j_max_m_s3 (an optimisation's schemes.json is expected)")
+    recorded = s.get("scenario") if isinstance(s, dict) else None
+    if scenario is not None and recorded:
+        from weld_robot.scenario import load_scenario
+        from weld_robot.studies.schemes import scenario_identity
+        try:
+            mine = scenario_identity(load_scenario(scenario))
+        except ValueError as err:
+            ap.error(str(err))
+        if mine["sha256"] != recorded.get("sha256"):
+            ap.error(f"argument --schemes: {schemes} holds the schemes of scenario {recorded.get('file')} "
+                     f"(sha256 {str(recorded.get('sha256'))[:12]}...), not of {mine['file']} "
+                     f"({mine['sha256'][:12]}...); give the schemes.json of this scenario's optimisation")
+    return limits
 
 
 def add_task_arguments(ap) -> None:

@@ -27,6 +27,7 @@ COMMANDS: dict[str, tuple[str, str, str]] = {
     "reproduce": ("reproduce", "reproduce_paper.py", "reproduce the paper end to end (summary.md)"),
 }
 PROG = "weld-robot"
+INTERRUPTED = 130            # the exit status of a command ended by Ctrl-C (128 + SIGINT)
 
 
 def usage() -> str:
@@ -48,8 +49,13 @@ def main(argv: list[str] | None = None) -> int:
     if name not in COMMANDS:
         print(f"{PROG}: {name!r} is not a command; choose one of {', '.join(COMMANDS)}", file=sys.stderr)
         return 2
-    module = importlib.import_module(f"weld_robot.cli.commands.{COMMANDS[name][0]}")
-    return module.main(rest, prog=f"{PROG} {name}")
+    try:
+        module = importlib.import_module(f"weld_robot.cli.commands.{COMMANDS[name][0]}")
+        return module.main(rest, prog=f"{PROG} {name}")
+    except KeyboardInterrupt:
+        print(f"{PROG} {name}: interrupted; files are written whole or not at all (an optimisation resumes from "
+              "its last generation's checkpoint when run again on the same --out)", file=sys.stderr)
+        return INTERRUPTED
 
 
 if __name__ == "__main__":

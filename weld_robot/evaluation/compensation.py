@@ -20,6 +20,14 @@ STEPS_DEFINITION = (
     "their impulses: the drives' servo follows the steps")
 
 
+STATIC_LEFT_WHERE = (
+    "static_error_left is the fixed point's own residual, the sag minus the correction at the structure tables' "
+    "grid points only, on the model the plan was compensated on: it goes to zero as the fixed point converges.  "
+    "The path error's static part (path_error_static_max_mm) is the torch's static deviation at every sample "
+    "along the seam on the nominal model: it adds what the interpolation of the correction between those grid "
+    "points leaves, and any plan_stiffness_scale's error, so it is the figure the weld sees.")
+
+
 @dc.dataclass(frozen=True)
 class StaticCompensation:
     """The static compensation's fixed point: the plan stiffness scale (-), the iterations, the
@@ -74,6 +82,7 @@ class CompensationRecord:
                "last_change": st.last_change, "converged": st.converged,
                "static_error_left_max_mm": st.static_error_left_max_mm,
                "static_error_left_max_mrad": st.static_error_left_max_mrad,
+               "static_error_left_where": STATIC_LEFT_WHERE,
                "corrected_sag_mm": {"start": start, "middle": middle, "end": end},
                "definition": STATIC_DEFINITION + (DYNAMIC_DEFINITION if self.mode == "dynamic" else "")}
         if steps is not None:

@@ -8,6 +8,7 @@ import contextlib
 import itertools
 import math
 import os
+import signal
 from functools import partial
 
 import numpy as np
@@ -18,7 +19,14 @@ from weld_robot.optimisation.problem import evaluate_rows, worker_plan
 _THREAD_VARS = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")
 
 
+def _ignore_interrupt() -> None:
+    """A worker leaves Ctrl-C (SIGINT, sent to the terminal's whole process group) to the main
+    process, which ends the pool: no worker prints a traceback or is started again."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
 def _warm(problem: ProblemConfig) -> None:
+    _ignore_interrupt()
     worker_plan(problem)
 
 
@@ -38,7 +46,10 @@ def shared_pool(workers: int = 2):
     _SHARED[workers] = _start_pool(workers)
     try:
         yield
-    finally:
+    except BaseException:
+        _SHARED.pop(workers).terminate()        # Ctrl-C or an error: the workers go at once
+        raise
+    else:
         pool = _SHARED.pop(workers)
         pool.close()
         pool.join()
@@ -53,7 +64,7 @@ def _start_pool(workers: int, problem: ProblemConfig | None = None):
     os.environ.update({k: "1" for k in _THREAD_VARS})
     try:
         if problem is None:
-            return mp.get_context("spawn").Pool(workers)
+            return mp.get_context("spawn").Pool(workers, initializer=_ignore_interrupt)
         return mp.get_context("spawn").Pool(workers, initializer=_warm, initargs=(problem,))
     finally:
         for k, v in saved.items():
@@ -100,14 +111,21 @@ class BatchRunner:
         if self._client is not None:
             done = self._client.gather(self._client.map(fn, parts, pure=False))
         elif self._pool is not None:
-            done = self._pool.map(fn, parts, chunksize=1)
+            pending = self._pool.map_async(fn, parts, chunksize=1)
+            while not pending.ready():           # waits that a Ctrl-C can interrupt
+                pending.wait(0.2)
+            done = pending.get()
         else:
             done = [fn(p) for p in parts]
         return list(itertools.chain.from_iterable(done))
 
-    def close(self) -> None:
+    def close(self, interrupted: bool = False) -> None:
+        """Close the pool (``interrupted``: terminate its workers at once) and any Dask client."""
         if self._pool is not None and self._owned:
-            self._pool.close()
+            if interrupted:
+                self._pool.terminate()
+            else:
+                self._pool.close()
             self._pool.join()
         self._pool = None
         if self._client is not None:
@@ -117,5 +135,5 @@ class BatchRunner:
     def __enter__(self) -> "BatchRunner":
         return self
 
-    def __exit__(self, *exc) -> None:
-        self.close()
+    def __exit__(self, kind, *exc) -> None:
+        self.close(interrupted=kind is not None)

@@ -90,6 +90,29 @@ class Arm:
             context, JacobianWrtVariable.kV, self.frame, np.zeros(3), self._W, self._W
         ).get_coeffs()
 
+    def reach(self) -> tuple[np.ndarray, float]:
+        """(the first joint's origin (3,) m, the arm's reach m): the sum of the distances between
+        consecutive joint origins and from the last to the torch frame, at zero configuration."""
+        ctx = self.plant.CreateDefaultContext()
+        joints = sorted((self.plant.get_joint(self.plant.get_joint_actuator(a).joint().index())
+                         for a in self.plant.GetJointActuatorIndices()), key=lambda j: j.velocity_start())
+        points = [j.frame_on_child().CalcPoseInWorld(ctx).translation() for j in joints]
+        points.append(self.frame.CalcPoseInWorld(ctx).translation())
+        return points[0], float(sum(np.linalg.norm(b - a) for a, b in zip(points, points[1:])))
+
+    def reach_note(self, p: np.ndarray) -> str:
+        """How far ``p`` (m) lies beyond the arm's reach, with a hint at units when it is about a
+        hundred or a thousand times too far (empty when within reach)."""
+        base, reach = self.reach()
+        d = float(np.linalg.norm(np.asarray(p, float) - base))
+        if d <= reach:
+            return ""
+        note = f"; it is {d:.4g} m from the arm's base, {d - reach:.4g} m beyond its reach of {reach:.4g} m"
+        if d > 30 * reach and d / 1000 <= reach:
+            note += (f" ({d / reach:.0f} times too far: is it written in millimetres or centimetres? a scenario's "
+                     "lengths are in metres)")
+        return note
+
     # -- inverse kinematics ---------------------------------------------------------------------
     def ik(self, X_WE: RigidTransform, q_seed: np.ndarray, tol: float = 1e-10,
            max_iter: int = 100, check_limits: bool = True, context=None) -> np.ndarray:
@@ -116,7 +139,8 @@ class Arm:
             p_err = np.linalg.norm(err[3:])
             raise IKError(f"pose at p = {np.round(X_WE.translation(), 4).tolist()} m is not reachable "
                           f"from seed {np.round(q_seed, 4).tolist()} rad (residual {p_err:.3g} m, "
-                          f"{np.linalg.norm(err[:3]):.3g} rad after {max_iter} iterations)")
+                          f"{np.linalg.norm(err[:3]):.3g} rad after {max_iter} iterations)"
+                          + self.reach_note(X_WE.translation()))
         if check_limits:
             bad = np.flatnonzero((q < self.q_lower - 1e-9) | (q > self.q_upper + 1e-9))
             if bad.size:

@@ -28,5 +28,13 @@ def scheme_summaries(res: dict, plan: Plan, law: str = "double_s") -> tuple[dict
         the_law = law_at(plan, law, x)
         m, _ = evaluate(plan, [the_law])[0]
         limits = {"v_max_m_s": x[0], "a_max_m_s2": x[1], "j_max_m_s3": x[2]} if len(x) == 3 else {"duration_s": x[0]}
-        schemes[name] = limits | candidate_summary(plan, the_law, m) | {"paper": paper.TABLE6[name]}
+        schemes[name] = (limits | candidate_summary(plan, the_law, m) | {"paper": paper.TABLE6[name]}
+                         | {"scenario": scenario_identity(plan.task.scenario)})
     return idx, schemes
+
+
+def scenario_identity(scenario) -> dict:
+    """What a scheme records of the scenario it was optimised on: the file and the sha256 of it and
+    of every file it names (its overrides left out: a scheme is for the scenario's robot and seam)."""
+    import dataclasses as dc
+    return {"file": scenario.source, "sha256": dc.replace(scenario, overrides="").digest()}

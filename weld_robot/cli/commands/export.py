@@ -40,7 +40,7 @@ def main(argv: list[str] | None = None, prog: str = "export_plan") -> int:
     scenario = scenario_file(args)
     if args.scheme is not None:
         if args.schemes is not None:
-            explicit = read_scheme(ap, args.schemes, args.scheme)
+            explicit = read_scheme(ap, args.schemes, args.scheme, scenario)
         elif Path(scenario).resolve() in {p.resolve() for p in TASKS.values()}:
             p = paper.TABLE6[args.scheme]
             explicit = (p["v_max"], p["a_max"], p["j_max"])
