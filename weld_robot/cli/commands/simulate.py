@@ -3,7 +3,8 @@
 Writes OUT/candidate.json (Ob1-Ob3 with the six vibration components, Eq 58's constraints and
 the one nearest its limit, the weld-quality metrics: cruise vibration, residual vibration and
 settling time; the torch path error: how far the torch is from the seam; peak motor torques; the
-duration against the seam's time-optimal bound) and joints.png, torch_vibration.png.
+duration against the seam's time-optimal bound) and joints.png, torch_vibration.png and path_error.png
+(the torch's path error along the seam).
 --compensate static commands the seam minus the torch's predicted gravity sag, dynamic also a joint
 feed-forward against its deflection under the motion's load; --uncertainty BAND
 adds the worst cases with the model's frequencies off by up to +-BAND and insensitivity.png.  --law picks the family, the structure-aware ones included
@@ -57,7 +58,9 @@ def main(argv: list[str] | None = None, prog: str = "simulate_candidate") -> int
         ap.error(f"argument --uncertainty: {args.uncertainty} must be < 0.5 (a fraction: 0.1 is 10 %)")
     check_before_work(ap, args)
     from weld_robot.evaluation.plan import law_on, make_plan
+    from weld_robot.evaluation.plan import commanded_correction
     from weld_robot.reports.candidate import write_candidate
+    from weld_robot.reports.path_error import plot_path_error
     from weld_robot.studies.candidate import evaluate_candidate
     try:
         plan = make_plan(scenario_of(args))
@@ -67,6 +70,9 @@ def main(argv: list[str] | None = None, prog: str = "simulate_candidate") -> int
             extra |= robust_summary(plan, the_law, args)
         r, rec = evaluate_candidate(plan, the_law, reference=args.reference, extra=extra)
         write_candidate(r, rec, args.out, args.law)
+        mode = plan.compensation.mode
+        plot_path_error({args.law: {mode: rec}}, (plan.tables.flex.s, plan.tables.flex.static_full),
+                        args.out / "path_error.png", {mode: lambda x: commanded_correction(plan, x)})
     except (ValueError, RuntimeError) as err:
         return fail(prog, err)
     compensate = plan.compensation.mode
