@@ -20,7 +20,7 @@ CASES = {
     "ill-typed value": ({"robot.gravity": "lots"}, "robot.gravity = 'lots' is not a number"),
     "missing model file": ({"robot.model": "nowhere.urdf"}, "robot.model = 'nowhere.urdf': no such file"),
     "frame the model lacks": ({"robot.frame": "tool9"}, "robot.frame = 'tool9' is not a frame of"),
-    "unreachable seam point": ({"seam.segments[0].line.to": [0.6355, 2.5, 0.328]}, "is not reachable from seed"),
+    "unreachable seam point": ({"seam.segments[0].line.to": [0.6355, 2.5, 0.328]}, "seam.segments[0].line.to = [0.6355, 2.5, 0.328] m is not reachable; it is 2.591 m from the arm's base"),
     "blend longer than its segment": ({"seam.blend_radius": 0.2},
                                       "seam.blend_radius = 0.2 m is longer than segment 1 (a line of 0.05093 m) allows"),
     "weave the limits cannot follow": ({"seam.weave.wavelength": 0.0005, "seam.weave.amplitude": 0.02},
