@@ -43,3 +43,27 @@ def sine_rms(amplitude: float, phase: float, w: float, t0: float, t1: float) -> 
     """RMS of amplitude sin(w t + phase) over [t0, t1] (closed form)."""
     mean_sq = 0.5 - (np.sin(2 * (w * t1 + phase)) - np.sin(2 * (w * t0 + phase))) / (4 * w * (t1 - t0))
     return float(amplitude * np.sqrt(mean_sq))
+
+
+def free_ringing(law, f: float, zeta: float = 0.0, t1: float | None = None) -> float:
+    """Amplitude at t1 (default the law's end) of the free oscillation that the law's acceleration
+    on [0, t1] leaves in x'' + 2 zeta w x' + w^2 x = -sddot, exact on its polynomial pieces
+    (Duhamel's integral, by parts): after t1 the oscillator rings freely if the acceleration stays
+    zero.  e^{-zeta w t1} |int_0^t1 a(tau) e^{-mu tau} dtau| / w_d, mu = -zeta w + i w_d."""
+    w = 2 * np.pi * f
+    wd = w * np.sqrt(1 - zeta**2)
+    mu = complex(-zeta * w, wd)
+    b, c = np.asarray(law.breaks, float), np.asarray(law.coeffs, float)
+    t1 = b[-1] if t1 is None else t1
+    total = 0j
+    for k in range(len(c)):
+        lo, hi = b[k], min(b[k + 1], t1)
+        if hi <= lo:
+            continue
+        acc = np.polynomial.polynomial.polyder(c[k], 2)                 # in powers of tau - b[k] = tau - lo
+        e = np.exp(-mu * (hi - lo))
+        moments = [(1 - e) / mu]                                        # int_0^d u^p e^{-mu u} du
+        for p in range(1, len(acc)):
+            moments.append((-(hi - lo) ** p * e + p * moments[-1]) / mu)
+        total += np.exp(-mu * lo) * sum(acc[p] * moments[p] for p in range(len(acc)))
+    return float(abs(total) * np.exp(-zeta * w * t1) / wd)
