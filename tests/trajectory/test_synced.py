@@ -3,7 +3,8 @@ import numpy as np
 import pytest
 
 from sdof import simulate
-from weld_robot.trajectory.families import LAWS, ModesAlongPath, make_law
+from synthetic_path import line
+from weld_robot.trajectory.families import FAMILIES, LAWS, ModesAlongPath, make_law
 from weld_robot.trajectory.profiles import Averaged, DoubleS
 from weld_robot.trajectory.synced import SyncedDoubleS
 
@@ -98,7 +99,8 @@ MODES = ModesAlongPath(np.linspace(0, 0.2, 5), np.linspace(6.1, 5.2, 5), np.lins
 
 @pytest.mark.parametrize("name", LAWS)
 def test_every_family_goes_from_rest_to_rest_over_the_path(name):
-    law = make_law(name, 0.2, 0.2, 1.0, 10.0, modes=MODES)
+    path = line(0.2) if FAMILIES[name].needs_path else None      # the laws timed under Eq 58
+    law = make_law(name, 0.2, 0.2, 1.0, 10.0, modes=MODES, path=path)
     assert law.evaluate(law.duration)[0] == pytest.approx(0.2, abs=1e-12)
     assert law.evaluate(0.0)[0] == 0.0 and abs(law.evaluate(law.duration)[1]) < 1e-9
 

@@ -17,6 +17,7 @@ import numpy as np
 from weld_robot.along_path import time_optimal
 from weld_robot.along_path.feedforward import Feedforward, joint_feedforward
 from weld_robot.along_path.grid import lerp
+from weld_robot.along_path.modal_response import modal_response
 from weld_robot.along_path.reduced import joint_fields
 from weld_robot.along_path.stepping import tabulate
 from weld_robot.along_path.tables import PathTables, path_tables
@@ -26,6 +27,7 @@ from weld_robot.scenario import COMPENSATION, PAPER_TASK, Scenario, SteppingSett
 from weld_robot.task import JointLimits, Task, build_task
 from weld_robot.trajectory.corrected import CorrectedPath, FeedforwardPath
 from weld_robot.trajectory.families import ModesAlongPath, family, make_law
+from weld_robot.trajectory.path_limits import PathLimits
 from weld_robot.trajectory.profiles import PiecewiseProfile
 
 
@@ -73,9 +75,15 @@ class Plan:
     @property
     def modes(self) -> ModesAlongPath:
         """The structure's first two frequencies along the path (the path tables') and the first
-        mode's damping at mid-path: what the structure-aware laws are tuned to."""
-        flex = self.tables.flex
-        return ModesAlongPath(flex.s, flex.frequencies_hz[:, 0], flex.frequencies_hz[:, 1], flex.first_mode_damping)
+        mode's damping at mid-path: what the structure-aware laws are tuned to; with its
+        oscillatory modes' response along the path (built once per plan)."""
+        kept = self.__dict__.get("_modes")
+        if kept is None:
+            flex = self.tables.flex
+            kept = ModesAlongPath(flex.s, flex.frequencies_hz[:, 0], flex.frequencies_hz[:, 1], flex.first_mode_damping,
+                                  response=modal_response(flex))
+            object.__setattr__(self, "_modes", kept)       # a cache of the frozen plan's own data
+        return kept
 
 
 def _tables_on(task: Task, flex_model: FlexModel, path, q_start: np.ndarray, tables: TableSettings,
@@ -192,14 +200,29 @@ def with_stiffness_scaled(plan: Plan, factor: float) -> Plan:
 
 def law_on(plan: Plan, name: str, v_max=None, a_max=None, j_max=None, duration=None) -> PiecewiseProfile:
     """The law ``name`` on the plan's seam (weld_robot.trajectory.families), tuned to its
-    structure's modes where the law needs them."""
-    return make_law(name, plan.length, v_max, a_max, j_max, duration, modes=plan.modes)
+    structure's modes where the law needs them, timed under Eq 58 where it is."""
+    fam = family(name)
+    return make_law(name, plan.length, v_max, a_max, j_max, duration, modes=plan.modes,
+                    path=path_limits(plan) if fam.needs_path else None)
 
 
 def law_at(plan: Plan, name: str, x) -> PiecewiseProfile:
-    """The law of family ``name`` at its optimisation variables x (v_max, a_max, j_max, or a
-    duration)."""
-    return family(name).at(x, plan.length, modes=plan.modes)
+    """The law of family ``name`` at its optimisation variables x (v_max, a_max, j_max; j_max
+    alone; or a duration)."""
+    fam = family(name)
+    return fam.at(x, plan.length, modes=plan.modes, path=path_limits(plan) if fam.needs_path else None)
+
+
+def path_limits(plan: Plan) -> PathLimits:
+    """Eq 58 along the plan's commanded path as plain arrays (its rigid tables and joint limits),
+    with the time-optimal bound's speed profile to start a solver from; built once per plan."""
+    kept = plan.__dict__.get("_path_limits")
+    if kept is None:
+        r, lim = plan.tables.rigid, plan.limits
+        kept = PathLimits(r.s, r.q1, r.q2, r.tau_a, r.tau_b, r.tau_d, r.tau_g, lim.velocity, lim.acceleration,
+                          lim.torque, warm=time_optimal_bound(plan).sdot)
+        object.__setattr__(plan, "_path_limits", kept)      # a cache of the frozen plan's own data
+    return kept
 
 
 def correction(plan: Plan, s) -> np.ndarray | None:
