@@ -178,18 +178,34 @@ def add_scheme_arguments(ap) -> None:
         ap.add_argument(f"--{name}", type=positive_float, default=None, help=f"{what} (instead of --scheme)")
 
 
-def read_scheme(ap, schemes: Path, name: str) -> tuple[float, float, float]:
-    """(v_max, a_max, j_max) of scheme ``name`` in an optimisation's schemes.json (ap.error in
-    one line for a missing or malformed file)."""
+LIMITS = ("v_max", "a_max", "j_max")          # the limits along the seam the flags give
+_KEYS = {"v_max": "v_max_m_s", "a_max": "a_max_m_s2", "j_max": "j_max_m_s3"}
+
+
+def law_limits(law: str) -> tuple[str, ...]:
+    """The limits along the seam a law family takes (all three but for the families of j_max
+    alone, timed under Eq 58)."""
+    from weld_robot.trajectory.families import family
+    own = tuple(v for v in family(law).variables if v in LIMITS)
+    return own or LIMITS
+
+
+def read_scheme(ap, schemes: Path, name: str, need=LIMITS) -> tuple[float | None, float | None, float | None]:
+    """(v_max, a_max, j_max) of scheme ``name`` in an optimisation's schemes.json, None for a
+    limit the scheme does not give (ap.error in one line for a missing or malformed file, or a
+    scheme without one of ``need``)."""
     import json
     if not schemes.is_file():
         ap.error(f"argument --schemes: {schemes} does not exist")
+    keys = " and ".join(_KEYS[v] for v in need)
     try:
         s = json.loads(schemes.read_text())[name]
-        return s["v_max_m_s"], s["a_max_m_s2"], s["j_max_m_s3"]
+        if any(_KEYS[v] not in s for v in need):
+            raise KeyError(name)
+        return tuple(s.get(_KEYS[v]) for v in LIMITS)
     except (ValueError, KeyError, TypeError, UnicodeDecodeError):
-        ap.error(f"argument --schemes: {schemes} has no scheme {name} with v_max_m_s, a_max_m_s2 and "
-                 "j_max_m_s3 (an optimisation's schemes.json is expected)")
+        ap.error(f"argument --schemes: {schemes} has no scheme {name} with {keys} "
+                 "(an optimisation's schemes.json is expected)")
 
 
 def add_task_arguments(ap) -> None:

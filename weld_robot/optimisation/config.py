@@ -4,7 +4,8 @@ diagram's stepping replaced by the step guard's choice, and never changed afterw
 experiment, the benchmark and the optimiser's workers take one.
 
 A problem's variables x are its law family's (:mod:`weld_robot.trajectory.families`): the three
-limits along the seam, bounded by the scenario's bounds, or a duration, bounded by the dual-S's
+limits along the seam, bounded by the scenario's bounds; the jerk limit alone (a family timed
+under Eq 58), bounded by the scenario's bounds on j_max; or a duration, bounded by the dual-S's
 durations at the scenario's fastest and slowest corner.
 """
 from __future__ import annotations
@@ -21,7 +22,7 @@ from weld_robot.evaluation.metrics import objective_names, vibration_objective
 from weld_robot.evaluation.plan import Plan, law_at, make_plan
 from weld_robot.evaluation.robust import frequency_errors
 from weld_robot.scenario import PAPER_TASK, Scenario, SteppingSettings, load_scenario, with_overrides
-from weld_robot.trajectory.families import DURATION, family
+from weld_robot.trajectory.families import DURATION, LIMITS, family
 from weld_robot.trajectory.profiles import DoubleS
 
 
@@ -114,12 +115,15 @@ def _durations_of_corners(scenario: Scenario, lower, upper) -> tuple[float, floa
 
 
 def _bounds(scenario: Scenario, law: str) -> tuple[tuple, tuple]:
-    """The bounds of the law family's variables: the scenario's, or for a duration the dual-S's
-    at their corners."""
+    """The bounds of the law family's variables: the scenario's (those of the limits the family
+    takes), or for a duration the dual-S's at their corners."""
     lo, hi = np.array(scenario.bounds.lower, float), np.array(scenario.bounds.upper, float)
     fam = family(law)
     if fam.variables == DURATION:
         lo, hi = (np.array([T]) for T in _durations_of_corners(scenario, tuple(lo), tuple(hi)))
+    else:
+        pick = [LIMITS.index(v) for v in fam.variables]
+        lo, hi = lo[pick], hi[pick]
     return tuple(map(float, lo)), tuple(map(float, hi))
 
 

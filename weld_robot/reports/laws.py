@@ -11,7 +11,7 @@ from weld_robot.reports.files import write_json
 from weld_robot.reports.plotting import plt, save
 
 COLOURS = {"double_s": "C0", "synced_double_s": "C3", "zv_double_s": "C2", "zvd_double_s": "C1", "quintic": "C4",
-           "synced2_double_s": "C5", "robust_double_s": "C6"}
+           "synced2_double_s": "C5", "robust_double_s": "C6", "jerk_limited": "C7", "robust_jerk_limited": "C8"}
 
 
 def plot_laws(result: dict, path: Path) -> None:

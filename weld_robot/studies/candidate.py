@@ -34,6 +34,8 @@ def law_details(law) -> dict:
         out |= law_details(base)
     if hasattr(law, "amplitudes"):
         out["shaper"] = {"amplitudes": law.amplitudes, "delays_s": law.delays}
+    if hasattr(law, "details"):                  # the laws timed under Eq 58: how they were solved
+        out |= law.details()
     return out
 
 

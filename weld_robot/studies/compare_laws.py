@@ -37,9 +37,9 @@ from weld_robot.progress import progress_bar
 from weld_robot.scenario import Scenario
 from weld_robot.trajectory.families import DURATION, FAMILIES
 
-COMPARED = ("double_s", "synced_double_s", "zv_double_s", "zvd_double_s", "quintic")
-#: also allowed (--families): the robust law, 1-3 s to build each, so not compared by default
-ALLOWED = COMPARED + ("synced2_double_s", "robust_double_s")
+COMPARED = ("double_s", "synced_double_s", "zv_double_s", "zvd_double_s", "quintic", "jerk_limited")
+#: also allowed (--families): the robust laws, a few seconds to build each, so not compared by default
+ALLOWED = COMPARED + ("synced2_double_s", "robust_double_s", "robust_jerk_limited")
 METRICS = ("cruise", "residual")
 FAST = ((0.05, 0.1, 1.0), (0.4, 4.0, 40.0))          # m/s, m/s^2, m/s^3: reaches the arm's limits
 WINDOW = 0.01                                        # +- 1 % of scheme B's duration
@@ -104,9 +104,10 @@ def common_frame(frames: list[ObjectiveFrame]) -> ObjectiveFrame:
 
 
 def at_scheme_b(plan: Plan, families, x_B) -> dict:
-    """Every family at scheme B's limits (the quintic at B's duration): their metrics."""
+    """Every family at scheme B's limits (the quintic at B's duration, the jerk-limited laws at its
+    j_max): their metrics."""
     b = law_at(plan, "double_s", x_B)
-    laws = {f: law_at(plan, f, [b.duration] if FAMILIES[f].variables == DURATION else x_B) for f in families}
+    laws = {f: law_at(plan, f, FAMILIES[f].x_like(x_B, b.duration)) for f in families}
     out = {}
     for f, (m, _) in zip(laws, evaluate(plan, list(laws.values()))):
         d = m.as_dict()

@@ -77,7 +77,7 @@ def export_plan(scenario: Scenario, law_name: str, limits: tuple, rate: float, d
     summary = {
         "scenario": str(commanded.scenario.source), "scenario_sha256": commanded.scenario.digest(),
         "law": law_name, "duration_s": T, "seam_length_m": commanded.length,
-        "limits_along_seam": dict(zip(("v_max_m_s", "a_max_m_s2", "j_max_m_s3"), limits)),
+        "limits_along_seam": {k: v for k, v in zip(("v_max_m_s", "a_max_m_s2", "j_max_m_s3"), limits) if v is not None},
         "rate_hz": rate, "samples": len(t),
         "joint_limits": {"lower_rad": task.limits.lower, "upper_rad": task.limits.upper,
                          "velocity_rad_s": task.limits.velocity, "acceleration_rad_s2": task.limits.acceleration,

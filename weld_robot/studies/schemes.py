@@ -10,6 +10,7 @@ from weld_robot.evaluation.plan import Plan, law_at
 from weld_robot.evaluation.simulate import evaluate
 from weld_robot.optimisation.schemes import pick_schemes
 from weld_robot.studies.candidate import candidate_summary
+from weld_robot.trajectory.families import family
 
 
 def scheme_summaries(res: dict, plan: Plan, law: str = "double_s") -> tuple[dict[str, int], dict]:
@@ -27,6 +28,6 @@ def scheme_summaries(res: dict, plan: Plan, law: str = "double_s") -> tuple[dict
         x = res["X"][i]
         the_law = law_at(plan, law, x)
         m, _ = evaluate(plan, [the_law])[0]
-        limits = {"v_max_m_s": x[0], "a_max_m_s2": x[1], "j_max_m_s3": x[2]} if len(x) == 3 else {"duration_s": x[0]}
+        limits = family(law).named(x)
         schemes[name] = limits | candidate_summary(plan, the_law, m) | {"paper": paper.TABLE6[name]}
     return idx, schemes

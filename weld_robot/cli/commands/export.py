@@ -2,7 +2,8 @@
 with the predicted elastic deviation, and a summary.
 
 The plan is a scheme of an optimisation (--scheme A|B|C from --schemes schemes.json; for the
-paper's tasks Table 6 when no file is given) or explicit limits (--vmax --amax --jmax).  Writes
+paper's tasks Table 6 when no file is given) or explicit limits (--vmax --amax --jmax; for the
+laws timed under Eq 58, jerk_limited and robust_jerk_limited, --jmax alone).  Writes
 OUT/trajectory.csv (t, q1..qn, qd1..qdn, qdd1..qddn), OUT/torch.csv
 (t, x, y, z, qw, qx, qy, qz, dx, dy, dz) and OUT/plan.json (limits, objectives, scenario hash,
 feasible_under_eq58 and the binding constraint).  A plan that breaks a limit of Eq 58 is refused,
@@ -13,9 +14,9 @@ from __future__ import annotations
 from pathlib import Path
 
 from weld_robot import paper
-from weld_robot.cli.args import (OneLineParser, add_compensation_arguments, add_law_argument, add_out_argument,
-                                 add_scheme_arguments, add_task_arguments, check_before_work, check_law, fail, positive_float,
-                                 read_scheme, scenario_file, scenario_of)
+from weld_robot.cli.args import (LIMITS, OneLineParser, add_compensation_arguments, add_law_argument, add_out_argument,
+                                 add_scheme_arguments, add_task_arguments, check_before_work, check_law, fail, law_limits,
+                                 positive_float, read_scheme, scenario_file, scenario_of)
 from weld_robot.scenario import TASKS
 
 
@@ -35,12 +36,14 @@ def main(argv: list[str] | None = None, prog: str = "export_plan") -> int:
     explicit = (args.vmax, args.amax, args.jmax)
     if args.scheme is not None and any(x is not None for x in explicit):
         ap.error("give either --scheme or --vmax/--amax/--jmax")
-    if args.scheme is None and None in explicit:
-        ap.error("give --scheme A|B|C, or all of --vmax, --amax and --jmax")
+    needed = law_limits(args.law)
+    if args.scheme is None and any(x is None for x, v in zip(explicit, LIMITS) if v in needed):
+        ap.error("give --scheme A|B|C, or " + ("all of --vmax, --amax and --jmax" if len(needed) == 3 else
+                 " and ".join(f"--{v.replace('_', '')}" for v in needed) + f" (law {args.law} takes no other)"))
     scenario = scenario_file(args)
     if args.scheme is not None:
         if args.schemes is not None:
-            explicit = read_scheme(ap, args.schemes, args.scheme)
+            explicit = read_scheme(ap, args.schemes, args.scheme, needed)
         elif Path(scenario).resolve() in {p.resolve() for p in TASKS.values()}:
             p = paper.TABLE6[args.scheme]
             explicit = (p["v_max"], p["a_max"], p["j_max"])

@@ -3,7 +3,9 @@
 Paper settings by default: population 50, 50 generations, SBX and PM with eta = 20, the dual-S and
 Eq 57.  --law picks another family (synced_double_s, synced2_double_s, zv_double_s, zvd_double_s:
 the same three limits; quintic: its duration, bounded by the dual-S's durations at the bounds'
-corners) and --vibration another vibration objective (cruise: the oscillation through the
+corners; jerk_limited and robust_jerk_limited: j_max alone, within the bounds on j_max, the
+speed and acceleration set by Eq 58; about a second a law, and a few seconds more for the robust
+one) and --vibration another vibration objective (cruise: the oscillation through the
 constant-speed phase; residual: after the stop).  --algorithm sms-emoa keeps, beyond the paper,
 the population that adds the most hypervolume (SMS-EMOA, the same operators) instead of NSGA-II's
 crowding distance.  The fast diagram's step and reduction are
@@ -24,7 +26,7 @@ from weld_robot.cli.args import (OneLineParser, add_bounds_arguments, add_compen
                                  positive_float, positive_int, scenario_of)
 from weld_robot.evaluation.metrics import VIBRATION
 from weld_robot.optimisation.algorithms import ALGORITHMS
-from weld_robot.trajectory.families import OPTIMISABLE
+from weld_robot.trajectory.families import KEYS, OPTIMISABLE
 
 
 def main(argv: list[str] | None = None, prog: str = "optimize_trajectory") -> int:
@@ -89,8 +91,7 @@ def main(argv: list[str] | None = None, prog: str = "optimize_trajectory") -> in
         return fail(prog, err)
     vib = VIBRATION[problem.vibration].metric
     for name, s in schemes.items():
-        x = (f"v {s['v_max_m_s']:.4f} a {s['a_max_m_s2']:.4f} j {s['j_max_m_s3']:.4f}" if "v_max_m_s" in s
-             else f"duration {s['duration_s']:.3f} s")
+        x = " ".join(f"{v} {s[KEYS[v]]:.4f}" for v in problem.variables)
         print(f"scheme {name}: {x} -> T {s['Ob1_s']:.3f} s, {s['Ob2_J']:.2f} J, {vib} {s[vib]:.3g}")
     if quality is not None:
         sub = quality.get("grid_subset_of_final_size")

@@ -9,12 +9,14 @@ feed-forward against its deflection under the motion's load; --uncertainty BAND
 adds the worst cases with the model's frequencies off by up to +-BAND and insensitivity.png.  --law picks the family, the structure-aware ones included
 (synced_double_s: jerk phases of whole periods of the local first mode).  --reference runs the
 full diagram (CLIK, plant, full 132-DOF structure) instead of the fast path-projected one.
-The limits default to Table 6's scheme B (0.035 m/s, 0.036 m/s^2, 0.016 m/s^3).
+The limits default to Table 6's scheme B (0.035 m/s, 0.036 m/s^2, 0.016 m/s^3); jerk_limited and
+robust_jerk_limited take --jmax alone (the fastest timing under Eq 58 and that jerk limit).
 """
 from __future__ import annotations
 
 from weld_robot.cli.args import (OneLineParser, add_compensation_arguments, add_law_argument, add_out_argument,
-                                 add_task_arguments, check_before_work, check_law, fail, positive_float, scenario_of)
+                                 add_task_arguments, check_before_work, check_law, fail, law_limits, positive_float,
+                                 scenario_of)
 
 
 COMPARED = ("double_s", "synced_double_s", "zv_double_s", "zvd_double_s", "robust_double_s")
@@ -62,7 +64,8 @@ def main(argv: list[str] | None = None, prog: str = "simulate_candidate") -> int
     try:
         plan = make_plan(scenario_of(args))
         the_law = law_on(plan, args.law, args.vmax, args.amax, args.jmax, args.duration)
-        extra = {"limits": {"v_max": args.vmax, "a_max": args.amax, "j_max": args.jmax}}
+        given = {"v_max": args.vmax, "a_max": args.amax, "j_max": args.jmax}
+        extra = {"limits": {k: given[k] for k in law_limits(args.law)}}
         if args.uncertainty is not None:
             extra |= robust_summary(plan, the_law, args)
         r, rec = evaluate_candidate(plan, the_law, reference=args.reference, extra=extra)
