@@ -18,6 +18,7 @@ COMMANDS: dict[str, tuple[str, str, str]] = {
     "grid": ("grid", "exhaustive_front.py", "the exhaustive grid front the optimisation is held to"),
     "compare": ("compare", "compare_laws.py", "which family of timing laws wins (beyond the paper)"),
     "quintic": ("quintic", "compare_quintic.py", "dual-S scheme B against a quintic (Fig 18)"),
+    "jerk": ("jerk", "jerk_limited.py", "the fastest jerk-limited timing against the dual-S and the bound"),
     "track": ("track", "track_arc.py", "track the weld path with the controller and plant (Fig 12-15)"),
     "modes": ("modes", "modal_validation.py", "modal validation (Table 4)"),
     "identify": ("identify", "identify_modes.py", "the modes of a tap-test recording (modes.json, psd.png)"),
