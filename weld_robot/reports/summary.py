@@ -79,6 +79,7 @@ def _conclusions(modal: dict, tasks: dict, compare: dict, on_seam: dict | None =
                      f"{_feasible(d)}; the mode-synchronised dual-S at the same limits takes {s_['duration_s']:.3f} s, "
                      f"cruise {s_['cruise_vibration_rms_mm'] * 1e3:.3g} µm, residual {s_['residual_rms_mm'] * 1e3:.3g} µm, "
                      f"{_feasible(s_)}.  Nearest limit of the dual-S: {d['binding_constraint']}.")
+        lines += _jerk_limited(fast)
     if on_seam is not None and "scheme B" in on_seam["errors"]:
         rows = on_seam["errors"]["scheme B"]
         lines.append(f"- **Is the torch on the seam?** Uncompensated, the torch hangs {rows['none']['path_error_max_mm']:.2f} mm "
@@ -100,6 +101,22 @@ def _conclusions(modal: dict, tasks: dict, compare: dict, on_seam: dict | None =
               f"- **Eq 57** adds millimetres and radians (Table 6 does); below it is split into translation (mm) and "
               "rotation (mrad) as well.", ""]
     return lines
+
+
+def _jerk_limited(fast: dict) -> list[str]:
+    """The fastest jerk-limited timing at the fast point's j_max (a bullet; none when not run)."""
+    if "jerk_limited" not in fast:
+        return []
+    d, jl, rj = fast["double_s"], fast["jerk_limited"], fast["robust_jerk_limited"]
+    j = fast["limits"][2]
+    return [f"- **The fastest jerk-limited timing** at j_max {j} m/s³ (the least duration under Eq 58 at every s and "
+            f"that path jerk limit, `jerk_limited`): {jl['duration_s']:.3f} s ({jl['duration_over_time_optimal_bound']:.2f} × "
+            f"the bound, {1 - jl['duration_s'] / d['duration_s']:.1%} faster than the dual-S above), {_feasible(jl)}, "
+            f"cruise RMS {jl['cruise_vibration_rms_mm'] * 1e3:.3g} µm, residual RMS {jl['residual_rms_mm'] * 1e3:.3g} µm.  "
+            f"Its robust variant (`robust_jerk_limited`, re-timed for the structure's modes over ±10 % of their "
+            f"frequencies) takes {rj['duration_s']:.3f} s, cruise {rj['cruise_vibration_rms_mm'] * 1e3:.3g} µm, residual "
+            f"{rj['residual_rms_mm'] * 1e3:.3g} µm, {_feasible(rj)}.  `weld-robot jerk` compares them with the fastest "
+            "feasible dual-S at each jerk limit, and their worst cases over the frequency error."]
 
 
 def _fast_on_seam(errors: dict) -> str:

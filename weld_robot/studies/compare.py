@@ -38,11 +38,14 @@ FAST_HEADLINE = (0.18, 0.8, 8.0)
 
 
 def fast_headline(plan: Plan, x=FAST_HEADLINE) -> dict:
-    """The dual-S and the mode-synchronised dual-S at a fast-regime point: duration, cruise and
-    residual RMS (mm), whether Eq 58 holds and the constraint nearest its limit, and the duration
-    over the seam's time-optimal bound."""
+    """The dual-S and the mode-synchronised dual-S at a fast-regime point, and the jerk-limited
+    time-optimal law and its robust variant at its j_max: duration, cruise and residual RMS (mm),
+    whether Eq 58 holds and the constraint nearest its limit, and the duration over the seam's
+    time-optimal bound."""
     bound = time_optimal_bound(plan).duration_s
-    laws = {"double_s": law_on(plan, "double_s", *x), "synced_double_s": law_on(plan, "synced_double_s", *x)}
+    laws = {"double_s": law_on(plan, "double_s", *x), "synced_double_s": law_on(plan, "synced_double_s", *x),
+            "jerk_limited": law_on(plan, "jerk_limited", j_max=x[2]),
+            "robust_jerk_limited": law_on(plan, "robust_jerk_limited", j_max=x[2])}
     out = {"limits": list(x), "time_optimal_bound_s": bound}
     for name, (m, _) in zip(laws, evaluate(plan, list(laws.values()))):
         out[name] = {"duration_s": m.Ob1_s, "energy_J": m.Ob2_J, "cruise_vibration_rms_mm": m.cruise_vibration_rms_mm,
