@@ -11,8 +11,8 @@ frequency, damping ratio below 0.5) and follows each along the tables' dynamics 
 (the largest modal assurance criterion with the last point's: two modes whose frequencies cross
 keep their identities), their forcing per unit u' and the norm of
 their torch translation per unit coordinate, doubled for the conjugate (the response is 2 Re).
-What is left out: the static map's change along the path (S' sdot u, a few per cent of the
-ringing in the fast regime) and the modes' coupling as the pose changes.
+What is left out: the static map's change along the path (its term S' sdot u) and the modes'
+coupling as the pose changes.
 """
 from __future__ import annotations
 

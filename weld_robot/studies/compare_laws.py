@@ -38,7 +38,7 @@ from weld_robot.scenario import Scenario
 from weld_robot.trajectory.families import DURATION, FAMILIES
 
 COMPARED = ("double_s", "synced_double_s", "zv_double_s", "zvd_double_s", "quintic", "jerk_limited")
-#: also allowed (--families): the robust laws, a few seconds to build each, so not compared by default
+#: also allowed (--families): the robust laws, each built by linear programmes, so not compared by default
 ALLOWED = COMPARED + ("synced2_double_s", "robust_double_s", "robust_jerk_limited")
 METRICS = ("cruise", "residual")
 FAST = ((0.05, 0.1, 1.0), (0.4, 4.0, 40.0))          # m/s, m/s^2, m/s^3: reaches the arm's limits

@@ -21,9 +21,11 @@ The laws that know the arm's limits along the path need them as plain arrays
 
 * ``jerk_limited``: the rest-to-rest law of least duration under Eq 58 at every s and
   |d3s/dt3| <= j_max (:class:`weld_robot.trajectory.jerk_limited.JerkLimitedOptimum`; a sequence
-  of convex programmes, about a second a law, cached per j_max);
-* ``robust_jerk_limited``: the same law given a little more time and re-timed so that the first
-  mode along the path is left at rest and rings little over +-10 % of its frequency
+  of convex programmes, cached per j_max);
+* ``robust_jerk_limited``: the same law given a little more time and re-timed (linear programmes,
+  cached per j_max) so that the structure's modes along the path (``ModesAlongPath.response``;
+  without it a single mode at f1) ring least through the weld and after the stop over +-10 % of
+  their frequencies, at one speed through the weld
   (:class:`weld_robot.trajectory.robust_jerk_limited.RobustJerkLimited`).
 
 A family's optimisation variables are the three limits along the seam
@@ -39,12 +41,12 @@ from typing import Callable
 import numpy as np
 
 from weld_robot.trajectory.jerk_limited import optimum
-from weld_robot.trajectory.robust_jerk_limited import robust_optimum
 from weld_robot.trajectory.path_limits import PathLimits
 from weld_robot.trajectory.path_modes import PathModes, single_mode
 from weld_robot.trajectory.profiles import (Averaged, DoubleS, PiecewiseProfile, Quintic, Shaped, Trapezoid,
                                             zv_shaper)
 from weld_robot.trajectory.robust import RobustSyncedDoubleS
+from weld_robot.trajectory.robust_jerk_limited import robust_optimum
 from weld_robot.trajectory.synced import SyncedDoubleS
 
 LIMITS = ("v_max", "a_max", "j_max")          # m/s, m/s^2, m/s^3 along the seam

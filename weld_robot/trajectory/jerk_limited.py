@@ -24,7 +24,8 @@ meets the true constraints at the nodes and the duration never increases (the co
 procedure).  It starts from the time-optimal bound's speed profile (TOPP-RA, given in
 ``PathLimits.warm``) or, without it, from the speed cap; it stops when the duration changes by
 less than ``tol`` of itself.  The grid is uniform with geometrically refined ends (the motion
-starts from rest as s ~ t^3, where a uniform grid would cost a few per cent at a high jerk).
+starts from rest as s ~ t^3, where a uniform grid's first segment loses time in proportion to
+sqrt(segment / acceleration) at a high jerk limit).
 
 The law: the nodes' speeds and accelerations timed by dt_k, the acceleration linear in time
 between nodes (jerk constant per piece): a piecewise cubic in t with every piece's jerk

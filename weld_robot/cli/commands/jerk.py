@@ -6,7 +6,7 @@ time-optimal law (family jerk_limited: the least duration under Eq 58 and |d3s/d
 its robust variant (robust_jerk_limited), each with its cruise and residual ringing and their
 worst case with the model's frequencies off by up to +-BAND, beside the time-optimal bound (no
 jerk limit) and a lower bound with it; and the duration against j_max at --sweep.  Writes
-OUT/jerk_limited.json and jerk_limited.png.  A few minutes on two cores.
+OUT/jerk_limited.json and jerk_limited.png.
 """
 from __future__ import annotations
 

@@ -4,8 +4,8 @@ Paper settings by default: population 50, 50 generations, SBX and PM with eta = 
 Eq 57.  --law picks another family (synced_double_s, synced2_double_s, zv_double_s, zvd_double_s:
 the same three limits; quintic: its duration, bounded by the dual-S's durations at the bounds'
 corners; jerk_limited and robust_jerk_limited: j_max alone, within the bounds on j_max, the
-speed and acceleration set by Eq 58; about a second a law, and a few seconds more for the robust
-one) and --vibration another vibration objective (cruise: the oscillation through the
+speed and acceleration set by Eq 58; each law is solved for, the robust one the longer: see
+benchmarks/README.md) and --vibration another vibration objective (cruise: the oscillation through the
 constant-speed phase; residual: after the stop).  --algorithm sms-emoa keeps, beyond the paper,
 the population that adds the most hypervolume (SMS-EMOA, the same operators) instead of NSGA-II's
 crowding distance.  The fast diagram's step and reduction are
