@@ -116,7 +116,7 @@ class _Rows:
         self.ub.append(np.broadcast_to(np.asarray(hi, float), (m,)))
         self.r += m
 
-    def matrix(self, nz: int):
+    def matrix(self, nz: int) -> tuple:
         """(A, lb, ub) without the rows that cannot bind (every coefficient below 1e-9 of the
         bound: a joint that does not move; Clarabel stalls on them)."""
         A = sp.csr_matrix((np.concatenate(self.vals), (np.concatenate(self.rows), np.concatenate(self.cols))),

@@ -111,7 +111,7 @@ class _Sparse:
         self.rhs.append(rhs)
         self.r += m
 
-    def matrix(self):
+    def matrix(self) -> tuple:
         import scipy.sparse as sp
         A = sp.csr_matrix((np.concatenate(self.vals), (np.concatenate(self.rows), np.concatenate(self.cols))),
                           shape=(self.r, self.n))
