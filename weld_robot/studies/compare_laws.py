@@ -37,9 +37,10 @@ from weld_robot.progress import progress_bar
 from weld_robot.scenario import Scenario
 from weld_robot.trajectory.families import DURATION, FAMILIES
 
-COMPARED = ("double_s", "synced_double_s", "zv_double_s", "zvd_double_s", "quintic", "jerk_limited")
-#: also allowed (--families): the robust laws, each built by linear programmes, so not compared by default
-ALLOWED = COMPARED + ("synced2_double_s", "robust_double_s", "robust_jerk_limited")
+COMPARED = ("double_s", "synced_double_s", "zv_double_s", "zvd_double_s", "quintic")
+#: also allowed (--families): the laws built by optimisation each time (the robust synchronised law's
+#: linear programmes, the jerk-limited laws' convex programmes), so not compared by default
+ALLOWED = COMPARED + ("synced2_double_s", "robust_double_s", "jerk_limited", "robust_jerk_limited")
 METRICS = ("cruise", "residual")
 FAST = ((0.05, 0.1, 1.0), (0.4, 4.0, 40.0))          # m/s, m/s^2, m/s^3: reaches the arm's limits
 WINDOW = 0.01                                        # +- 1 % of scheme B's duration

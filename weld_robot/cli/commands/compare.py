@@ -21,7 +21,9 @@ def main(argv: list[str] | None = None, prog: str = "compare_laws") -> int:
     ap = OneLineParser(prog=prog, description=__doc__)
     add_run_arguments(ap, pop=20, gen=10)
     ap.add_argument("--families", nargs="+", default=list(COMPARED), choices=ALLOWED,
-                    help="the families of timing laws compared (robust_double_s takes 1-3 s to build each)")
+                    help="the families of timing laws compared (robust_double_s, jerk_limited and robust_jerk_limited "
+                         "solve an optimisation for each law: benchmarks/README.md gives the cost; laws.png draws the "
+                         "time-optimal bound beside the fronts)")
     ap.add_argument("--uncertainty", type=positive_float, default=None, metavar="BAND",
                     help="also each family's robust front: its worst case with the model's frequencies off by up "
                          "to +-BAND (0.1: 10 %%), five times the cost")
