@@ -152,7 +152,7 @@ def _solve_once(s, tab, limits: PathLimits, j_max: float, xbar: np.ndarray, marg
     from pydrake.solvers import MathematicalProgram
     K, N, n = len(s), len(s) - 1, limits.joints
     ds = np.diff(s)
-    ix, ic, iu, idt = 0, K, 2 * K, 3 * K
+    ix, ic, iu = 0, K, 2 * K
     k, kk = np.arange(N), np.arange(K)
     keep = (1 - margin)                                             # (K,) per node
     R = _Rows()
