@@ -49,7 +49,7 @@ def test_the_samples_hold_every_breakpoint_from_both_sides(paper_plan, laws):
             np.testing.assert_allclose(motion[c, k[0], 2], before, rtol=1e-6, atol=1e-12)
 
 
-@pytest.mark.parametrize("limits, energy_tol", [(FAST, 1e-3), (PAPER, 1e-5)])
+@pytest.mark.parametrize("limits, energy_tol", [(FAST, 1e-3), pytest.param(PAPER, 1e-5, marks=pytest.mark.slow)])
 def test_energy_and_peaks_against_a_tenth_of_a_millisecond(paper_plan, limits, energy_tol):
     """The drives' energy int |P| dt (Eq 56) by the trapezoid of the samples, 40 ms apart and 16
     to a law piece, against the trapezoid every 0.1 ms: within 1e-3 fast, 1e-5 in the paper's

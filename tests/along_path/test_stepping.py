@@ -47,8 +47,17 @@ def stepped_response(ft, law, samples: int, t_end: float) -> tuple[np.ndarray, n
     return np.array(ts), np.array(xs)
 
 
-@pytest.mark.parametrize("step", [0.0025, 0.011, 0.08, 0.16])
-@pytest.mark.parametrize("limits", [(0.2, 1.0, 10.0), (0.18, 0.8, 8.0), (0.035, 0.036, 0.016)])
+SLOW_LAW = (0.035, 0.036, 0.016)      # scheme B: an 11 s motion, thousands of the shortest steps
+
+
+def steps_and_laws(fast_laws) -> list:
+    """Every step with every law; the slow law at the shortest step (where it costs most and
+    adds least: the fast laws cover that step) runs with the slow tests."""
+    return [pytest.param(step, limits, marks=pytest.mark.slow) if limits == SLOW_LAW and step < 0.01 else (step, limits)
+            for limits in (*fast_laws, SLOW_LAW) for step in (0.0025, 0.011, 0.08, 0.16)]
+
+
+@pytest.mark.parametrize("step, limits", steps_and_laws([(0.2, 1.0, 10.0), (0.18, 0.8, 8.0)]))
 def test_a_single_mode_oscillator_is_stepped_exactly_at_any_step(step, limits):
     """A 5.66 Hz mode with 2 % damping, driven by a dual-S whose jerk switches fall anywhere in
     the steps, sampled 8 times a step: the stepped response is the closed form to 1e-9 of its
@@ -76,7 +85,7 @@ def test_a_quintic_is_stepped_exactly_too():
     np.testing.assert_allclose(xs, sol.y[0], rtol=0, atol=1e-8 * np.abs(sol.y[0]).max())
 
 
-@pytest.mark.parametrize("limits", [(0.4, 4.0, 40.0), (0.2, 1.0, 10.0), (0.035, 0.036, 0.016)])
+@pytest.mark.parametrize("limits", [(0.4, 4.0, 40.0), (0.2, 1.0, 10.0), pytest.param(SLOW_LAW, marks=pytest.mark.slow)])
 def test_a_mode_stiffening_along_the_path_is_followed_within_each_piece(limits):
     """A mode whose stiffness grows 40 % along the path (5.66 to 6.7 Hz, like the arm's first
     mode's 5.2-6.1 Hz along the paper's arc) under dual-S laws up to 0.4 m/s: stepped at 80 and
@@ -130,8 +139,7 @@ def quadrature(f, cuts: np.ndarray, nodes: int = 12) -> float:
     return float((f(t).reshape(len(a), nodes) * wts * 0.5 * (b - a)[:, None]).sum())
 
 
-@pytest.mark.parametrize("step", [0.0025, 0.011, 0.08, 0.16])
-@pytest.mark.parametrize("limits", [(0.2, 1.0, 10.0), (0.035, 0.036, 0.016), (0.4, 0.3, 40.0)])
+@pytest.mark.parametrize("step, limits", steps_and_laws([(0.2, 1.0, 10.0), (0.4, 0.3, 40.0)]))
 def test_the_ringing_integrals_are_exact_at_any_step(step, limits):
     """int |o|^2 over the weld window (the constant-speed phase; the third limits never reach
     v_max, so the middle third, where the input still changes) and over the hold after the stop,

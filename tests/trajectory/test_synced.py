@@ -24,7 +24,8 @@ def dense(law, n=20001):
     return law.evaluate(t)
 
 
-@pytest.mark.parametrize("limits", [(0.2, 1.0, 10.0), (0.035, 0.036, 0.016), (0.4, 4.0, 40.0)])
+@pytest.mark.parametrize("limits", [(0.2, 1.0, 10.0), pytest.param((0.035, 0.036, 0.016), marks=pytest.mark.slow),
+                                    (0.4, 4.0, 40.0)])
 def test_a_synchronised_ramp_leaves_the_mode_at_rest(limits):
     """Undamped mode at 6.37 Hz: after the synchronised dual-S its residual is <= 1e-3 of the
     dual-S's, and the ringing through the cruise likewise (each jerk phase whole periods)."""
