@@ -9,6 +9,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 from hypervolume import frame_hypervolume
+from weld_robot.trajectory.families import LAWS
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -140,7 +141,7 @@ def test_quintic_vibration_scales_as_the_inverse_square_of_its_duration(tmp_path
 @pytest.mark.parametrize("args, message", [
     (["--vmax", "fast"], "simulate_candidate: argument --vmax: 'fast' is not a number"),
     (["--amax", "0"], "simulate_candidate: argument --amax: 0 must be a finite number > 0"),
-    (["--law", "cubic"], "simulate_candidate: argument --law: 'cubic' does not exist; choose one of double_s, synced_double_s, synced2_double_s, zv_double_s, zvd_double_s, robust_double_s, quintic, trapezoid"),
+    (["--law", "cubic"], "simulate_candidate: argument --law: 'cubic' does not exist; choose one of " + ", ".join(LAWS)),
 ])
 def test_simulate_candidate_bad_input(tmp_path, args, message):
     r = run("simulate_candidate.py", *args, "--out", "c", cwd=tmp_path)
@@ -255,7 +256,7 @@ def test_compare_laws_robust_fronts(tmp_path):
 
 
 def test_compare_quintic(tmp_path):
-    r = run("compare_quintic.py", "--out", "q", cwd=tmp_path)
+    r = run("compare_quintic.py", "--sweep", "3", "12", "7", "--out", "q", cwd=tmp_path)   # a coarse sweep
     assert r.returncode == 0, r.stderr
     c = json.loads((tmp_path / "q" / "compare.json").read_text())
     assert set(c["laws"]) == {"dual_s_B", "quintic", "dual_s_B_zv", "dual_s_B_zvd", "time_optimal_upper_bounds",
@@ -281,7 +282,7 @@ def test_compare_quintic(tmp_path):
     assert f"{change:+.1%}" in c["verdict"]            # the verdict states the measured change
     assert c["claim_reproduced"] == (change <= -0.43)
     sweep = c["first_mode_sweep"]
-    assert len(sweep) >= 5 and min(x["first_mode_hz"] for x in sweep) <= 3.01 and max(x["first_mode_hz"] for x in sweep) >= 11.99
+    assert len(sweep) == 7 and min(x["first_mode_hz"] for x in sweep) <= 3.01 and max(x["first_mode_hz"] for x in sweep) >= 11.99
     for x in sweep:                       # Eq 57 stays quasi-static; the residual swings
         assert x["Ob3_ratio"] == pytest.approx(acc_ratio, rel=0.05)
     ratios = [x["residual_ratio"] for x in sweep]
@@ -349,7 +350,10 @@ def test_reproduce_paper_refuses_a_foreign_checkpoint_in_one_line(tmp_path):
     assert ckpt.read_bytes() == before
 
 
+@pytest.mark.slow
 def test_reproduce_paper_shrunken(tmp_path):
+    """The main job end to end with a tiny population and grid: every stage's files, and the
+    summary carrying this run's numbers (slow: every stage runs at the experiments' fidelity)."""
     r = run("reproduce_paper.py", "--pop", "6", "--gen", "2", "--grid", "3", "--workers", "1", "--out", "p",
             cwd=tmp_path)
     assert r.returncode == 0, r.stderr

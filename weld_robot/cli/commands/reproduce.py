@@ -67,6 +67,7 @@ def reproduce(args) -> int:
     t0 = time.time()
     stage = Stages(stage_labels(list(TASKS), bool(args.grid), args.laws))
     scenarios = {name: load_scenario(path) for name, path in TASKS.items()}
+    _precheck(args, scenarios)
     problems = {name: prepare_problem(s, log=lambda text, n=name: print(f"[{n}] {text}")) for name, s in scenarios.items()}
     plans = {name: make_plan(s) for name, s in scenarios.items()}       # the experiments' diagram
     plan = plans["reconstructed"]
@@ -81,6 +82,21 @@ def reproduce(args) -> int:
     print(cmp["verdict"])
     print(f"wrote {path} in {time.time() - t0:.0f} s")
     return 0
+
+
+def _precheck(args, scenarios: dict) -> None:
+    """Before any work: ValueError in one line when --out holds an optimisation's checkpoint of
+    another run or version (what is known before the problems are prepared)."""
+    from weld_robot.optimisation.run import precheck_checkpoint
+    settings = {"pop": args.pop, "seed": args.seed, "gen": args.gen}
+    for name, s in scenarios.items():
+        where = args.out / ("optimize" if name == "reconstructed" else f"{name}/optimize")
+        precheck_checkpoint(where, settings | {"algorithm": "nsga2"},
+                            {"scenario": s.source, "scenario_sha256": s.digest()})
+    if args.grid:
+        precheck_checkpoint(args.out / "optimize_sms_emoa", settings | {"algorithm": "sms-emoa"},
+                            {"scenario": scenarios["reconstructed"].source,
+                             "scenario_sha256": scenarios["reconstructed"].digest()})
 
 
 def _model_and_modes(plans: dict, out: Path, stage: Stages) -> dict:
