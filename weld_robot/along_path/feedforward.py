@@ -23,10 +23,22 @@ at peak acceleration, dq is 0.77 mrad and the full model's sag at q + dq differs
 its sag at q (within the acceleration phases; at constant speed dq is smaller).  Correcting it
 would make D = -(J + dsag/dq)^+ Q, at 7 full-model solves per grid point (5 s per table set).
 
-The plan's joints: q(s) + D(s) u(t), with rates and the smooth part of the accelerations from the
-law's derivatives (:meth:`Feedforward.motion`) and the steps in the rates at the jerk switches
-(:meth:`Feedforward.velocity_steps`); a law whose acceleration jumps would step the joints
-themselves and is refused (:meth:`Feedforward.check_law`).
+The plan's joints: q(s) + D(s) u(t), with rates and accelerations from the law's derivatives
+(:meth:`Feedforward.motion`).  dq' = D u' + D' sdot u holds the law's jerk (u' = [sdddot, ...]):
+under a law whose jerk jumps (a dual-S at its switches) the commanded rates would step by D
+[delta jerk, 0, 0] and the accelerations hold impulses, which a controller interpolating the
+samples turns into accelerations far beyond the limits.  So a dynamically compensated plan follows
+the law averaged twice over W / 2 (:func:`jerk_continuous`, W the scenario's
+``compensation.feedforward_window``): a moving average keeps the law's peak speed, acceleration
+and jerk (it averages them); twice, it makes the jerk and the snap continuous (the jerk's jumps
+become smooth ramps over W, and so the rate steps and the accelerations' jumps are gone) and adds
+W to the duration.  The path and the feed-forward follow that one law, so the cancellation above
+holds as it did (it is exact for any u), the structure's load stays piecewise polynomial in time
+and the fast diagram steps it exactly as before (the averaged law's breakpoints are its pieces);
+the rate steps become smooth ramps over W, an added acceleration of at most 2 D [delta jerk,
+0, 0] / W.  A law
+whose acceleration jumps would step the joints themselves and is refused
+(:meth:`Feedforward.check_law`).
 """
 from __future__ import annotations
 
@@ -38,6 +50,8 @@ from scipy.interpolate import CubicSpline
 from weld_robot.along_path.grid import lerp
 from weld_robot.robot.dynamics import RobotDynamics, motor_power, motor_speed, motor_torque
 from weld_robot.trajectory.corrected import proportional_motion
+from weld_robot.trajectory.profile import PiecewiseProfile
+from weld_robot.trajectory.shapers import Averaged
 
 
 def joint_feedforward(jacobian: np.ndarray, quasi: np.ndarray) -> np.ndarray:
@@ -69,6 +83,20 @@ def _jumps(law, derivative: int) -> tuple[np.ndarray, np.ndarray]:
     b = np.asarray(law.breaks, float)
     eps = 1e-9 * max(1.0, float(b[-1]))
     return b, np.asarray(law.evaluate(b + eps)[derivative], float) - np.asarray(law.evaluate(b - eps)[derivative], float)
+
+
+def jerk_continuous(law: PiecewiseProfile, window: float) -> PiecewiseProfile:
+    """The law a feed-forward follows: ``law`` itself when its jerk and snap are continuous, else
+    its moving average over ``window`` / 2 s taken twice (:class:`Averaged`: the same peaks, the
+    jerk's jumps turned into smooth ramps over ``window`` s, and the snap continuous, so that the
+    commanded joint accelerations D u'' + ... are continuous too; ``window`` s longer)."""
+    b = np.asarray(law.breaks, float)
+    eps = 1e-9 * max(1.0, float(b[-1]))
+    after, before = law_derivatives(law, b + eps), law_derivatives(law, b - eps)
+    scale = max(1.0, float(np.abs(after[3:]).max()), float(np.abs(before[3:]).max()))
+    if np.abs(after[3:] - before[3:]).max() <= 1e-9 * scale:
+        return law
+    return Averaged(Averaged(law, 0.5 * window), 0.5 * window)
 
 
 def rigid_gradients(dyn: RobotDynamics, q: np.ndarray, step: float = 1e-6) -> tuple[np.ndarray, np.ndarray]:

@@ -12,12 +12,13 @@ STATIC_DEFINITION = (
     "the path error is measured on the nominal model")
 DYNAMIC_DEFINITION = (
     "; and the joints add D(s) u(t), u = [sddot, sdot^2, sdot], D = -J^+ Q / plan_stiffness_scale, which moves "
-    "the rigid torch by minus its quasi-static deflection Q u under the motion's load (the rates step where the "
-    "law's jerk jumps); Eq 57 (Ob3) and the vibration metrics measure the structure's deflection relative to the "
+    "the rigid torch by minus its quasi-static deflection Q u under the motion's load; a law whose jerk "
+    "jumps is followed as its moving average over feedforward_window_s (the same peaks, the jerk continuous, "
+    "that much longer), so that the commanded rates do not step; Eq 57 (Ob3) and the vibration metrics measure the structure's deflection relative to the "
     "commanded pose, which the feed-forward leaves: the path error is what it reduces")
 STEPS_DEFINITION = (
-    "the steps of the commanded joint rates at the law's jerk switches; the plan's joint accelerations leave out "
-    "their impulses: the drives' servo follows the steps")
+    "the steps of the commanded joint rates at the law's breakpoints (zero for a jerk-continuous law, as a "
+    "dynamically compensated plan follows)")
 
 
 @dc.dataclass(frozen=True)

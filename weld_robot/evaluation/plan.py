@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from weld_robot.along_path import time_optimal
-from weld_robot.along_path.feedforward import Feedforward, joint_feedforward
+from weld_robot.along_path.feedforward import Feedforward, jerk_continuous, joint_feedforward
 from weld_robot.along_path.grid import lerp
 from weld_robot.along_path.reduced import joint_fields
 from weld_robot.along_path.stepping import tabulate
@@ -190,16 +190,25 @@ def with_stiffness_scaled(plan: Plan, factor: float) -> Plan:
     return _retabulated(plan, plan.tables.flex.reduced.scaled(factor), plan.stepping)
 
 
+def _followed(plan: Plan, law: PiecewiseProfile) -> PiecewiseProfile:
+    """The law as the plan follows it: with a joint feed-forward, jerk-continuous
+    (:func:`weld_robot.along_path.feedforward.jerk_continuous`)."""
+    if plan.feedforward is None:
+        return law
+    return jerk_continuous(law, plan.scenario.compensation.feedforward_window)
+
+
 def law_on(plan: Plan, name: str, v_max=None, a_max=None, j_max=None, duration=None) -> PiecewiseProfile:
     """The law ``name`` on the plan's seam (weld_robot.trajectory.families), tuned to its
-    structure's modes where the law needs them."""
-    return make_law(name, plan.length, v_max, a_max, j_max, duration, modes=plan.modes)
+    structure's modes where the law needs them; with the dynamic compensation, averaged over the
+    scenario's ``compensation.feedforward_window`` where its jerk jumps."""
+    return _followed(plan, make_law(name, plan.length, v_max, a_max, j_max, duration, modes=plan.modes))
 
 
 def law_at(plan: Plan, name: str, x) -> PiecewiseProfile:
     """The law of family ``name`` at its optimisation variables x (v_max, a_max, j_max, or a
-    duration)."""
-    return family(name).at(x, plan.length, modes=plan.modes)
+    duration), as :func:`law_on` follows it."""
+    return _followed(plan, family(name).at(x, plan.length, modes=plan.modes))
 
 
 def correction(plan: Plan, s) -> np.ndarray | None:
@@ -231,7 +240,10 @@ def compensation_report(plan: Plan, law: PiecewiseProfile) -> dict:
     if plan.feedforward is not None:
         jumps = np.abs(plan.feedforward.velocity_steps(law)).max(axis=0)
         steps = FeedforwardSteps(jumps, jumps / np.asarray(plan.limits.velocity, float))
-    return plan.compensation.as_dict(steps)
+    out = plan.compensation.as_dict(steps)
+    if plan.feedforward is not None:
+        out["feedforward_window_s"] = plan.scenario.compensation.feedforward_window
+    return out
 
 
 def time_optimal_bound(plan: Plan) -> time_optimal.TimeOptimalBound:

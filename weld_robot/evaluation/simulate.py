@@ -46,7 +46,7 @@ def reference_diagram(plan: Plan, law: PiecewiseProfile, hold: float | None = No
     sim = plan.scenario.simulation
     return build_reference_diagram(law=law, dyn=plan.dyn, path=plan.path, q_start=plan.q_start,
                                    flex_model=plan.flex_model, config=sim, hold=_hold(plan, hold),
-                                   flex_dt=sim.reference_flex_dt)
+                                   flex_dt=sim.reference_flex_dt, velocity_limit=plan.limits.velocity)
 
 
 def _reference_records(plan: Plan, laws: list[PiecewiseProfile], hold: float) -> list[CandidateRecord]:

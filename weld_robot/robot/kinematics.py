@@ -127,6 +127,14 @@ def load_arm_plant(model_file: str | Path, plant: MultibodyPlant | None = None,
     return plant
 
 
+def joint_names(plant: MultibodyPlant) -> tuple[str, ...]:
+    """The names of the plant's 1-DOF joints as the model file gives them, in the order of the
+    positions q."""
+    joints = [plant.get_joint(j) for j in plant.GetJointIndices()]
+    named = sorted((j.position_start(), j.name()) for j in joints if j.num_positions() == 1)
+    return tuple(name for _, name in named)
+
+
 class Arm:
     """Kinematics of a serial arm: forward kinematics, Jacobians, bias terms and IK.
 
@@ -155,6 +163,7 @@ class Arm:
         self.q_lower = self.plant.GetPositionLowerLimits()
         self.q_upper = self.plant.GetPositionUpperLimits()
         self._W = self.plant.world_frame()
+        self.joint_names = joint_names(self.plant)
 
     # -- state ---------------------------------------------------------------------------------
     def set_state(self, context, q: np.ndarray, v: np.ndarray | None = None) -> None:

@@ -180,9 +180,12 @@ class CompensationConfig:
     """What the plan commands against the torch's deflection: nothing ("none"), the seam minus
     the predicted static gravity sag ("static"), and also a joint feed-forward against the
     quasi-static deflection under the motion's load ("dynamic"); planned on the structure
-    ``plan_stiffness_scale`` times as stiff (what a model that is off by that leaves)."""
+    ``plan_stiffness_scale`` times as stiff (what a model that is off by that leaves); with the
+    feed-forward, a law whose jerk jumps is averaged over ``feedforward_window`` s so that the
+    commanded joint rates have no steps (weld_robot.along_path.feedforward)."""
     mode: str = "none"                   # none | static | dynamic
     plan_stiffness_scale: float = 1.0    # -
+    feedforward_window: float = 0.04     # s, the moving averages a dynamically compensated law follows
 
 
 @dc.dataclass(frozen=True)

@@ -263,6 +263,7 @@ def _validate_settings(s: Scenario) -> None:
     if c.mode not in COMPENSATION:
         raise ValueError(f"compensation.mode = {c.mode!r} does not exist; choose one of {', '.join(COMPENSATION)}")
     _positive("compensation.plan_stiffness_scale", c.plan_stiffness_scale)
+    _positive("compensation.feedforward_window", c.feedforward_window)
     sim = s.simulation
     if sim.tracking.gains not in TRACKING_GAINS:
         raise ValueError(f"simulation.tracking.gains = {sim.tracking.gains!r} does not exist; choose one of "

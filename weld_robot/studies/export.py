@@ -13,8 +13,32 @@ from weld_robot.evaluation.fidelity import piece_settings
 from weld_robot.evaluation.plan import compensated, compensation_report, law_on, make_plan
 from weld_robot.evaluation.simulate import evaluate
 from weld_robot.scenario import Scenario
+from weld_robot.trajectory.interpolation import breaking, limits_report
 
 RATES_HZ = (100.0, 1000.0)
+FORMAT = {"kind": "weld_robot.plan", "version": 2}     # plan.json says what it is (a program's export says its own)
+
+
+def trajectory_header(names) -> list[str]:
+    """trajectory.csv's columns: t, then each joint's position, velocity and acceleration, named
+    after the model file's joints."""
+    return ["t", *[f"{j}_position" for j in names], *[f"{j}_velocity" for j in names],
+            *[f"{j}_acceleration" for j in names]]
+
+
+def torch_samples(commanded, plain, rec, t: np.ndarray, d: np.ndarray) -> tuple[list[str], np.ndarray]:
+    """torch.csv's header and rows at times t (m,) on the law's derivatives d (5, m): s, the
+    commanded torch pose, the predicted elastic deviation (interpolated from the record ``rec``)
+    and the predicted path error against the seam of the uncompensated plan ``plain``."""
+    s = d[0]
+    p, R, _, _ = commanded.path.evaluate(*d) if commanded.feedforward is not None else commanded.path.evaluate(*d[:3])
+    dev = np.array([np.interp(t, rec.t, rec.torch_total[:, k]) for k in range(3)]).T
+    err = p + dev - plain.path.position(s)                   # predicted torch position minus the seam's
+    quat = np.array([RotationMatrix(Rk).ToQuaternion().wxyz() for Rk in R])
+    flip = np.r_[1.0, np.sign(np.einsum("ij,ij->i", quat[1:], quat[:-1]))]   # one hemisphere, no jumps
+    quat *= np.cumprod(np.where(flip == 0, 1.0, flip))[:, None]
+    return (["t", "s", "x", "y", "z", "qw", "qx", "qy", "qz", "dx", "dy", "dz", "ex", "ey", "ez"],
+            np.column_stack([t, s, p, quat, dev, err]))
 
 
 def export_plan(scenario: Scenario, law_name: str, limits: tuple, rate: float, duration: float | None = None,
@@ -23,7 +47,11 @@ def export_plan(scenario: Scenario, law_name: str, limits: tuple, rate: float, d
     (``trajectory``, ``torch``: their header and rows) and plan.json's content (``plan``).
 
     A plan that breaks a limit of Eq 58 is refused before anything is written, unless
-    ``allow_infeasible``; plan.json says whether it is feasible and which constraint binds.
+    ``allow_infeasible``; plan.json says whether it is feasible and which constraint binds.  So is
+    one whose samples, interpolated as a controller does (quintic from q, qd, qdd; cubic from q,
+    qd: :func:`weld_robot.trajectory.interpolation.limits_report`), break Eq 58's velocity or
+    acceleration limits between the samples; plan.json reports the interpolants' peaks and the
+    samples' agreement with their central differences.
 
     Samples are at k / rate, k = 0 ... ceil(T rate): the last one, at or just after the duration
     T, holds the end pose at rest (the law's end values).
@@ -34,13 +62,15 @@ def export_plan(scenario: Scenario, law_name: str, limits: tuple, rate: float, d
     seam, or with ``compensate`` "static" the seam minus the predicted sag
     (:meth:`CandidateEvaluator.compensated`, ``plan_stiffness_scale`` as there), and with
     "dynamic" plus the joint feed-forward D(s) u(t) against the deflection under the motion's
-    load (plan.json gives the steps of its rates at the law's jerk switches).  plan.json gives
+    load, following the law averaged over ``compensation.feedforward_window`` where its jerk
+    jumps (:func:`weld_robot.evaluation.plan.law_on`), so that the rates do not step.  plan.json gives
     the compensation, the torch path error predicted without and with it and the sag at the seam's
     ends; torch.csv the commanded pose, the predicted deviation and the predicted path error.
 
     Raises:
         ValueError: a rate outside 100 Hz - 1 kHz, a bad scenario or law, an infeasible plan
-            (naming its binding constraint) without ``allow_infeasible``.
+            (naming its binding constraint, or the interpolation's broken limit) without
+            ``allow_infeasible``.
     """
     if not (RATES_HZ[0] <= rate <= RATES_HZ[1]):
         raise ValueError(f"rate = {rate} Hz is outside {RATES_HZ[0]:g}-{RATES_HZ[1]:g} Hz")
@@ -62,19 +92,17 @@ def export_plan(scenario: Scenario, law_name: str, limits: tuple, rate: float, d
     if commanded.feedforward is not None:                           # dynamic: the joints' feed-forward D(s) u(t)
         dq, dqd, dqdd = commanded.feedforward.motion(d)
         q, qd, qdd = q + dq, qd + dqd, qdd + dqdd
-    n = commanded.dyn.n
-    trajectory = (["t", *[f"q{i}" for i in range(1, n + 1)], *[f"qd{i}" for i in range(1, n + 1)],
-                   *[f"qdd{i}" for i in range(1, n + 1)]], np.column_stack([t, q, qd, qdd]))
-    p, R, _, _ = commanded.path.evaluate(*d) if commanded.feedforward is not None else commanded.path.evaluate(s, sd, sdd)
-    dev = np.array([np.interp(t, rec.t, rec.torch_total[:, k]) for k in range(3)]).T
-    err = p + dev - plain.path.position(s)                   # predicted torch position minus the seam's
-    quat = np.array([RotationMatrix(Rk).ToQuaternion().wxyz() for Rk in R])
-    flip = np.r_[1.0, np.sign(np.einsum("ij,ij->i", quat[1:], quat[:-1]))]   # one hemisphere, no jumps
-    quat *= np.cumprod(np.where(flip == 0, 1.0, flip))[:, None]
-    torch = (["t", "x", "y", "z", "qw", "qx", "qy", "qz", "dx", "dy", "dz", "ex", "ey", "ez"],
-             np.column_stack([t, p, quat, dev, err]))
+    names = commanded.dyn.arm.joint_names
+    interpolation = limits_report(t, q, qd, qdd, commanded.limits.velocity, commanded.limits.acceleration)
+    if not interpolation["within_limits"] and not allow_infeasible:
+        raise ValueError(f"the plan as a controller interpolates it breaks Eq 58's limits: {breaking(interpolation)}; "
+                         "nothing written (slower limits, or --allow-infeasible to write it marked)")
+    trajectory = (trajectory_header(names), np.column_stack([t, q, qd, qdd]))
+    torch = torch_samples(commanded, plain, rec, t, d)
     task = commanded.task
+    cruise = the_law.cruise()
     summary = {
+        "format": FORMAT, "joint_names": list(names),
         "scenario": str(commanded.scenario.source), "scenario_sha256": commanded.scenario.digest(),
         "law": law_name, "duration_s": T, "seam_length_m": commanded.length,
         "limits_along_seam": dict(zip(("v_max_m_s", "a_max_m_s2", "j_max_m_s3"), limits)),
@@ -84,6 +112,8 @@ def export_plan(scenario: Scenario, law_name: str, limits: tuple, rate: float, d
                          "torque_motor_Nm": task.limits.torque},
         "objectives": metrics.as_dict(),
         "feasible_under_eq58": bool(metrics.feasible), "binding_constraint": metrics.binding(),
+        "interpolation": interpolation, "within_limits_as_interpolated": bool(interpolation["within_limits"]),
+        "weld_window_s": list(cruise) if cruise is not None else [0.0, T],
         "compensation": compensation_report(commanded, the_law),
         "first_sample_from_q_start_rad": float(np.abs(q[0] - plain.q_start).max()),
         "torch_path_error": {"without_compensation": before.path_error, "with_this_plan": metrics.path_error},
@@ -92,12 +122,13 @@ def export_plan(scenario: Scenario, law_name: str, limits: tuple, rate: float, d
         "definitions": {"first_sample_from_q_start_rad": "the largest joint difference between the plan's first "
                                                           "sample and the scenario's start pose (a compensated plan "
                                                           "starts on the corrected path; move there before it)"},
-        "files": {"trajectory.csv": "t s; q rad, qd rad/s, qdd rad/s^2 per joint"
-                                    + ("; with the dynamic compensation qd steps at the law's jerk switches and qdd "
-                                       "leaves out those impulses (compensation.feedforward_rate_steps)"
-                                       if commanded.feedforward is not None else ""),
-                  "torch.csv": "t s; commanded torch position x, y, z m and attitude quaternion (w, x, y, z), "
+        "files": {"trajectory.csv": "t s; then per joint (named as in the model file, joint_names) NAME_position "
+                                    "rad, then NAME_velocity rad/s, then NAME_acceleration rad/s^2",
+                  "torch.csv": "t s; s m, the arc length along the seam the plan is at; "
+                               "commanded torch position x, y, z m and attitude quaternion (w, x, y, z), "
                                "world frame; predicted elastic deviation dx, dy, dz m (static sag and vibration); "
-                               "predicted torch path error ex, ey, ez m (predicted position minus the seam's)"},
+                               "predicted torch path error ex, ey, ez m (predicted position minus the seam's)",
+                  "weld_window_s": "the interval the path error is measured over (the constant-speed phase, or "
+                                   "the whole motion)"},
     }
     return {"plan": summary, "trajectory": trajectory, "torch": torch}

@@ -29,6 +29,8 @@ from weld_robot.systems.flexible_structure import FlexibleStructure
 from weld_robot.systems.path_projected import (RIGID_PARTS, TORCH_PARTS, PathProjectedRobot,
                                                ReducedFlexibleStructure)
 from weld_robot.systems.recorder import BlockRecorder
+from weld_robot.systems.reference_loop import (DivergenceWatch, add_rotor_inertia, loop_report, loop_step,
+                                               servo_gains)
 from weld_robot.systems.path_timing import PATH_PARTS, SAMPLED_PARTS, add_path_timing, add_sampled_path_timing
 from weld_robot.systems.pose_path import PosePath
 from weld_robot.systems.synchronous_controller import SynchronousController
@@ -56,13 +58,17 @@ def add_parts(builder: DiagramBuilder, name: str, port: OutputPort, parts: tuple
 class LoggedDiagram:
     """A built diagram, its loggers (by quantity) and how to run it.
 
-    ``initial_positions``: (plant, q) to set in the plant's context before initialising, or None.
+    ``initial_positions``: (plant, q) to set in the plant's context before initialising, or None;
+    ``watch``: called with the root context after every step (raises to end a run that diverged);
+    ``loop``: the tracking loop's gains and step (:func:`weld_robot.systems.reference_loop.loop_report`).
     """
     diagram: Diagram
     loggers: dict[str, VectorLogSink | BlockRecorder]
     period: float                 # s, the loggers' sampling period (the logs' time base)
     t_end: float                  # s, simulated time
     initial_positions: tuple | None = None
+    watch: Callable | None = None
+    loop: dict | None = None
 
 
 def run_diagram(ld: LoggedDiagram, monitor: Callable[[float], None] | None = None
@@ -70,9 +76,12 @@ def run_diagram(ld: LoggedDiagram, monitor: Callable[[float], None] | None = Non
     """Run the diagram to ``t_end``; returns the sample times (m,) and each logger's data (m, size).
     ``monitor`` is called with the simulated time after every step (a progress bar)."""
     sim = Simulator(ld.diagram)
-    if monitor is not None:
+    if monitor is not None or ld.watch is not None:
         def watch(context):
-            monitor(context.get_time())
+            if ld.watch is not None:
+                ld.watch(context)
+            if monitor is not None:
+                monitor(context.get_time())
             return EventStatus.Succeeded()
         sim.set_monitor(watch)
     ctx = sim.get_mutable_context()
@@ -162,39 +171,41 @@ class TrackingLoop:
     controller: SynchronousController
     inverse_dynamics: InverseDynamicsController
     plant_state: Demultiplexer       # plant state [q; v] split into q and v
-
-
-def servo_gains(M: np.ndarray, stiffness: np.ndarray, damping: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Joint gains kp (n,) 1/s^2 and kd (n,) 1/s of an inverse-dynamics loop, tau = M (qdd_d + kp e
-    + kd e'), whose stiffness and damping on each joint, M_ii kp_i and M_ii kd_i, are the diagonal of
-    the drives' reflected servo ``stiffness`` and ``damping`` (n, n) at the mass matrix M (n, n)."""
-    m = np.diag(M)
-    return np.diag(stiffness) / m, np.diag(damping) / m
+    loop: dict                       # the loop's gains and plant step (reference_loop.loop_report)
 
 
 def _add_tracking_loop(builder: DiagramBuilder, *, model_file, frame: str, gravity, law, path,
                        q_start: np.ndarray, config: SimulationConfig, t_end: float,
-                       servo: tuple[np.ndarray, np.ndarray] | None = None) -> TrackingLoop:
+                       servo: tuple[np.ndarray, np.ndarray] | None = None, dyn: RobotDynamics | None = None,
+                       structure_step: float | None = None) -> TrackingLoop:
     """``servo``: the drives' joint-side servo stiffness and damping (n, n); with tracking gains
     "drives" the loop's gains are :func:`servo_gains` at q_start, so that the loop is the servo the
-    structure models (else, or without it, the fixed kp, kd)."""
-    plant, _ = AddMultibodyPlantSceneGraph(builder, time_step=config.plant_time_step)
+    structure models (else, or without it, the fixed kp, kd).  ``dyn``: the arm's dynamics, whose
+    drives' rotor inertia the plant and the controller's model carry where the model file gives
+    none; ``structure_step``: the structure's step, of which the plant step is a whole fraction
+    when the loop needs a shorter one than the configured (:mod:`weld_robot.systems.reference_loop`)."""
+    tr = config.tracking
+    control_plant = load_arm_plant(model_file, gravity=gravity)
+    if dyn is not None:
+        add_rotor_inertia(control_plant, dyn)
+    ctx = control_plant.CreateDefaultContext()
+    control_plant.SetPositions(ctx, np.asarray(q_start, float))
+    n = control_plant.num_positions()
+    kp, kd = np.full(n, tr.kp), np.full(n, tr.kd)
+    if servo is not None and tr.gains == "drives":
+        kp, kd = servo_gains(control_plant.CalcMassMatrix(ctx), *servo)
+    h = loop_step(kp, kd, config.plant_time_step, structure_step or config.plant_time_step)
+    plant, _ = AddMultibodyPlantSceneGraph(builder, time_step=h)
     load_arm_plant(model_file, plant=plant, gravity=gravity)
+    if dyn is not None:
+        add_rotor_inertia(plant, dyn)
     plant.set_name("plant")
     arm = Arm(model_file, frame, gravity=gravity)            # the controller's own model
-    n = arm.n
     path_ports = add_path_timing(builder, [law])
     timed = law if hasattr(path, "dynamic_correction") else None      # a correction that needs the jerk
     pose_path = builder.AddNamedSystem("pose_path", PosePath(path, timed))
     sync = builder.AddNamedSystem("synchronous_controller",
                                   SynchronousController(arm, config.controller, q_start))
-    tr = config.tracking
-    control_plant = load_arm_plant(model_file, gravity=gravity)
-    kp, kd = np.full(n, tr.kp), np.full(n, tr.kd)
-    if servo is not None and tr.gains == "drives":
-        ctx = control_plant.CreateDefaultContext()
-        control_plant.SetPositions(ctx, np.asarray(q_start, float))
-        kp, kd = servo_gains(control_plant.CalcMassMatrix(ctx), *servo)
     idc = builder.AddNamedSystem("inverse_dynamics_controller", InverseDynamicsController(
         control_plant, kp=kp, ki=np.zeros(n), kd=kd, has_reference_acceleration=True))
     demux = builder.AddNamedSystem("plant_state", Demultiplexer([n, n]))
@@ -206,7 +217,7 @@ def _add_tracking_loop(builder: DiagramBuilder, *, model_file, frame: str, gravi
     builder.Connect(plant.get_state_output_port(), idc.get_input_port_estimated_state())
     builder.Connect(idc.get_output_port_control(), plant.get_actuation_input_port())
     builder.Connect(plant.get_state_output_port(), demux.get_input_port())
-    return TrackingLoop(plant, arm, path_ports, pose_path, sync, idc, demux)
+    return TrackingLoop(plant, arm, path_ports, pose_path, sync, idc, demux, loop_report(kp, kd, h))
 
 
 def build_tracking_diagram(*, model_file, frame: str, law, path, q_start: np.ndarray,
@@ -232,7 +243,8 @@ def build_tracking_diagram(*, model_file, frame: str, law, path, q_start: np.nda
 
 
 def build_reference_diagram(*, law, dyn: RobotDynamics, path, q_start: np.ndarray, flex_model,
-                            config: SimulationConfig, hold: float, flex_dt: float = 1e-3) -> LoggedDiagram:
+                            config: SimulationConfig, hold: float, flex_dt: float = 1e-3,
+                            velocity_limit: np.ndarray | None = None) -> LoggedDiagram:
     """One candidate with every stage simulated, on the robot that ``dyn`` holds: the tracking
     loop (with tracking gains "drives", the structure's own servo: :func:`servo_gains`), then
     ``drive_torques`` and the full ``flexible_structure`` (Newmark every ``flex_dt`` s) fed by the
@@ -240,12 +252,15 @@ def build_reference_diagram(*, law, dyn: RobotDynamics, path, q_start: np.ndarra
     motion the structure rides on, which holds the transients by which the drives follow a
     commanded rate step, as a dynamic compensation's feed-forward commands; "command": the
     controller's 2 ms zero-order-held acceleration command); logged every ``flex_dt`` s, to the
-    law's end plus ``hold`` s."""
+    law's end plus ``hold`` s.  The loop is stable by construction and a run that diverges anyway
+    ends with :class:`~weld_robot.systems.reference_loop.DivergenceError` (``velocity_limit``
+    (n,) rad/s: Eq 58's, what the watch measures a joint's speed against; default 3 rad/s)."""
     builder = DiagramBuilder()
     t_end = log_end_time(law.duration, hold, flex_dt)
     loop = _add_tracking_loop(builder, model_file=dyn.model_file, frame=dyn.frame_name,
                               gravity=dyn.gravity, law=law, path=path, q_start=q_start,
-                              config=config, t_end=t_end, servo=flex_model.joint_servo())
+                              config=config, t_end=t_end, servo=flex_model.joint_servo(), dyn=dyn,
+                              structure_step=flex_dt)
     drives = builder.AddNamedSystem("drive_torques", DriveTorques(dyn))
     flex = builder.AddNamedSystem("flexible_structure", FlexibleStructure(flex_model, dt=flex_dt))
     acceleration = (loop.plant.get_generalized_acceleration_output_port() if config.structure_acceleration == "plant"
@@ -260,4 +275,6 @@ def build_reference_diagram(*, law, dyn: RobotDynamics, path, q_start: np.ndarra
     loggers = add_loggers(builder, ports, flex_dt)
     diagram = builder.Build()
     diagram.set_name("candidate_reference")
-    return LoggedDiagram(diagram, loggers, flex_dt, t_end, (loop.plant, np.asarray(q_start, float)))
+    limit = np.full(dyn.n, 3.0) if velocity_limit is None else np.asarray(velocity_limit, float)
+    watch = DivergenceWatch(loop.plant, limit, loop.path_ports["s"], flex)
+    return LoggedDiagram(diagram, loggers, flex_dt, t_end, (loop.plant, np.asarray(q_start, float)), watch, loop.loop)

@@ -4,9 +4,12 @@ deflects by the correction lands on the seam (deflection compensation).
 The correction c(s) (6,) = [dx, dy, dz (m); rx, ry, rz (rad)] is the torch's predicted elastic
 displacement in world coordinates at arc length s, tabulated on a grid and interpolated by a
 cubic spline (so that its first two derivatives exist for the path's twist and acceleration).
-The commanded pose is p(s) - c_p(s) and exp(-[c_r(s)]x) R(s).  Its twist and acceleration take
-the rotation correction to first order (w = w_seam - c_r' sdot): the corrections are millimetres
-and milliradians, so the neglected terms are of order |c_r| |c_r'| ~ 1e-6 of the path's own.
+The commanded pose is p(s) - c_p(s) and exp(-[c_r(s)]x) R(s).  Its angular velocity is
+J_l(r) r' + E w_seam (E = exp([r]x), r = -c_r, J_l the left Jacobian of SO(3), taken as
+I + [r]x / 2) and its angular acceleration the time derivative of that (:func:`rotated_twist`):
+the seam's own rotation turned by E counts (|r| |w_seam| is as large as r' where the seam turns,
+and leaving it out makes the tabulated joint rates disagree with the joint angles), and what is
+neglected, J_l's terms of second order in r, is of order |c_r|^2 ~ 1e-5 of the correction's rate.
 The parameter s stays the seam's arc length: a law timed on the seam times the corrected path
 point for point.
 """
@@ -28,6 +31,19 @@ def small_rotation(r: np.ndarray) -> np.ndarray:
     K[..., 0, 1], K[..., 0, 2], K[..., 1, 2] = -k[..., 2], k[..., 1], -k[..., 0]
     K = K - np.swapaxes(K, -1, -2)
     return np.eye(3) + np.sin(th) * K + (1 - np.cos(th)) * (K @ K)
+
+
+def rotated_twist(V: np.ndarray, A: np.ndarray, r: np.ndarray, rd: np.ndarray, rdd: np.ndarray
+                  ) -> tuple[np.ndarray, np.ndarray]:
+    """The angular velocity and acceleration (..., 3) of exp([r]x) R(t), from R's own in the
+    twist V and its derivative A (..., 6) ([w; v]) and the small rotation r, its first and second
+    time derivatives (..., 3) rad, rad/s, rad/s^2 (see the module docstring)."""
+    E = small_rotation(r)
+    Ew = (E @ V[..., :3, None])[..., 0]
+    wE = rd + 0.5 * np.cross(r, rd)                      # J_l(r) r'
+    w = wE + Ew
+    alpha = rdd + 0.5 * np.cross(r, rdd) + (E @ A[..., :3, None])[..., 0] + np.cross(wE, Ew)
+    return w, alpha
 
 
 class CorrectedPath:
@@ -67,10 +83,10 @@ class CorrectedPath:
         sc = np.clip(s, 0.0, self.length)
         c, c1, c2 = self._spline(sc), self._spline(sc, 1), self._spline(sc, 2)
         sd_, sdd_ = sd[..., None], sdd[..., None]
-        dV = np.concatenate([c1[..., 3:], c1[..., :3]], axis=-1) * sd_
-        dA = (np.concatenate([c1[..., 3:], c1[..., :3]], axis=-1) * sdd_
-              + np.concatenate([c2[..., 3:], c2[..., :3]], axis=-1) * (sd * sd)[..., None])
-        return p - c[..., :3], small_rotation(-c[..., 3:]) @ R, V - dV, A - dA
+        cd, cdd = c1 * sd_, c1 * sdd_ + c2 * (sd * sd)[..., None]          # time derivatives of c
+        w, alpha = rotated_twist(V, A, -c[..., 3:], -cd[..., 3:], -cdd[..., 3:])
+        return (p - c[..., :3], small_rotation(-c[..., 3:]) @ R, np.concatenate([w, V[..., 3:] - cd[..., :3]], axis=-1),
+                np.concatenate([alpha, A[..., 3:] - cdd[..., :3]], axis=-1))
 
 
 def motion_inputs(sd, sdd, sddd, sdddd) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -144,5 +160,6 @@ class FeedforwardPath:
         s, sd, sdd = (np.asarray(a, float) for a in (s, sd, sdd))
         p, R, V, A = self.base.evaluate(s, sd, sdd)
         c, c1, c2 = proportional_motion(self._spline, np.clip(s, 0.0, self.length), sd, sdd, sddd, sdddd)
-        swap = lambda x: np.concatenate([x[..., 3:], x[..., :3]], axis=-1)        # [m; rad] -> [w; v]
-        return p - c[..., :3], small_rotation(-c[..., 3:]) @ R, V - swap(c1), A - swap(c2)
+        w, alpha = rotated_twist(V, A, -c[..., 3:], -c1[..., 3:], -c2[..., 3:])
+        return (p - c[..., :3], small_rotation(-c[..., 3:]) @ R, np.concatenate([w, V[..., 3:] - c1[..., :3]], axis=-1),
+                np.concatenate([alpha, A[..., 3:] - c2[..., :3]], axis=-1))

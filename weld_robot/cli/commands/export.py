@@ -3,10 +3,13 @@ with the predicted elastic deviation, and a summary.
 
 The plan is a scheme of an optimisation (--scheme A|B|C from --schemes schemes.json; for the
 paper's tasks Table 6 when no file is given) or explicit limits (--vmax --amax --jmax).  Writes
-OUT/trajectory.csv (t, q1..qn, qd1..qdn, qdd1..qddn), OUT/torch.csv
-(t, x, y, z, qw, qx, qy, qz, dx, dy, dz) and OUT/plan.json (limits, objectives, scenario hash,
-feasible_under_eq58 and the binding constraint).  A plan that breaks a limit of Eq 58 is refused,
-naming the constraint, unless --allow-infeasible.
+OUT/trajectory.csv (t, then each joint's position, velocity and acceleration), OUT/torch.csv
+(t, s, x, y, z, qw, qx, qy, qz, dx, dy, dz, ex, ey, ez) and OUT/plan.json (limits, objectives, scenario hash,
+feasible_under_eq58 and the binding constraint; how a controller's quintic and cubic interpolation
+of the samples meets the limits).  The columns and the message name the joints as the model file
+does.  --format ros2 also writes trajectory.yaml and trajectory_bag/ (a trajectory_msgs/
+JointTrajectory, YAML and rosbag2 MCAP).  A plan that breaks a limit of Eq 58, or whose
+interpolation does, is refused, naming the constraint, unless --allow-infeasible.
 """
 from __future__ import annotations
 
@@ -28,6 +31,9 @@ def main(argv: list[str] | None = None, prog: str = "export_plan") -> int:
     ap.add_argument("--rate", type=positive_float, required=True, help="sample rate, Hz, 100 to 1000")
     ap.add_argument("--allow-infeasible", action="store_true",
                     help="write a plan that breaks a limit of Eq 58 (plan.json marks it)")
+    ap.add_argument("--format", choices=("csv", "ros2"), default="csv",
+                    help="csv: trajectory.csv, torch.csv, plan.json; ros2: those and trajectory.yaml, "
+                         "trajectory_bag/ (trajectory_msgs/JointTrajectory)")
     add_compensation_arguments(ap)
     add_out_argument(ap, None)
     args = ap.parse_args(argv)
@@ -52,7 +58,7 @@ def main(argv: list[str] | None = None, prog: str = "export_plan") -> int:
     try:
         scenario = scenario_of(args)
         export = export_plan(scenario, args.law, explicit, args.rate, allow_infeasible=args.allow_infeasible)
-        write_export(export, args.out)
+        write_export(export, args.out, ("csv", "ros2") if args.format == "ros2" else ("csv",))
     except (ValueError, RuntimeError) as err:
         return fail(prog, err)
     plan = export["plan"]
@@ -62,5 +68,6 @@ def main(argv: list[str] | None = None, prog: str = "export_plan") -> int:
           + ("" if m["feasible"] else f" ({plan['binding_constraint']})")
           + f"; torch path error max {plan['torch_path_error']['without_compensation']['path_error_max_mm']:.3g} mm "
           f"without compensation, {plan['torch_path_error']['with_this_plan']['path_error_max_mm']:.3g} mm with "
-          f"{scenario.compensation.mode}; wrote {args.out / 'trajectory.csv'}, torch.csv, plan.json")
+          f"{scenario.compensation.mode}; wrote {args.out / 'trajectory.csv'}, torch.csv, plan.json"
+          + (", trajectory.yaml, trajectory_bag/" if args.format == "ros2" else ""))
     return 0
