@@ -154,3 +154,26 @@ def test_the_commanded_pose_moves_as_its_twist_says():
     pm, _, Vm, _ = at(t - h)
     np.testing.assert_allclose(V[:, 3:], (pp - pm) / (2 * h), atol=1e-7)
     np.testing.assert_allclose(A, (Vp - Vm) / (2 * h), atol=1e-5 * np.abs(A).max())
+
+
+def test_the_law_a_feedforward_follows_is_jerk_and_snap_continuous():
+    """A dual-S averaged twice over W/2: the same peak speed, acceleration and jerk or less (a
+    moving average of them), W longer, the same travel, and its jerk and snap continuous at every
+    breakpoint (right minus left limits), where the dual-S's jerk jumps by up to 2 j_max; a law
+    already smooth enough is left as it is."""
+    from weld_robot.along_path.feedforward import jerk_continuous
+    ds, W = DoubleS(0.0, 0.2, 0.18, 0.8, 8.0), 0.04
+    law = jerk_continuous(ds, W)
+    assert law.duration == pytest.approx(ds.duration + W, abs=1e-12)
+    assert law.evaluate(law.duration)[0] == pytest.approx(0.2, abs=1e-12)
+    for got, base in zip(law.peak(), ds.peak()):
+        assert got <= base * (1 + 1e-9)
+    b = law.breaks[1:-1]
+    eps = 1e-9
+    after, before = law_derivatives(law, b + eps), law_derivatives(law, b - eps)
+    assert np.abs(after[3] - before[3]).max() < 1e-5 * 8.0            # jerk: continuous
+    assert np.abs(after[4] - before[4]).max() < 1e-3 * 8.0 / W         # snap: continuous
+    jumps = law_derivatives(ds, ds.breaks[1:-1] + eps)[3] - law_derivatives(ds, ds.breaks[1:-1] - eps)[3]
+    assert np.abs(jumps).max() == pytest.approx(8.0)
+    smooth = jerk_continuous(law, W)
+    assert smooth is law

@@ -3,6 +3,8 @@
 import json
 import os
 
+import pytest
+
 from cli_helpers import SIX_R, one_line_error, weld_robot
 
 WEAK = "limits.torque=[0.05, 0.05, 0.05, 0.05, 0.05, 0.05]"     # motor-side N m: far too weak
@@ -28,10 +30,11 @@ def test_an_infeasible_plan_is_written_marked_when_allowed(tmp_path):
 
 def test_a_dynamic_plan_carries_the_feedforward_joints(tmp_path):
     """--compensate dynamic on the 6R test arm (its structure generated): the exported joints differ
-    from the static plan's by the feed-forward (milliradians at most), their rates are the time
-    derivative of the exported angles between the jerk switches (central differences), plan.json
-    names the compensation and the rate steps, and the predicted path error is below the static
-    plan's."""
+    from the static plan's by the feed-forward (milliradians at most), the plan follows the law
+    averaged over the feed-forward window (that much longer), the rates and accelerations agree
+    with the central differences of the exported angles and rates everywhere (no rate steps: to
+    1e-3 of the largest), plan.json names the compensation, and the predicted path error is below
+    the static plan's."""
     import numpy as np
     plans = {}
     for mode in ("static", "dynamic"):
@@ -40,18 +43,18 @@ def test_a_dynamic_plan_carries_the_feedforward_joints(tmp_path):
         assert r.returncode == 0, r.stderr
         data = np.loadtxt(tmp_path / mode / "trajectory.csv", delimiter=",", skiprows=1)
         plans[mode] = (data, json.loads((tmp_path / mode / "plan.json").read_text()))
-    (static, _), (dyn, plan) = plans["static"], plans["dynamic"]
+    (static, splan), (dyn, plan) = plans["static"], plans["dynamic"]
+    window = plan["compensation"]["feedforward_window_s"]
+    assert plan["duration_s"] == pytest.approx(splan["duration_s"] + window, abs=1e-9)
     n = (dyn.shape[1] - 1) // 3
-    dq = dyn[:, 1:1 + n] - static[:, 1:1 + n]
-    assert 0 < np.abs(dq).max() < 5e-3
-    t, q, qd = dyn[:, 0], dyn[:, 1:1 + n], dyn[:, 1 + n:1 + 2 * n]
-    fd = (q[2:] - q[:-2]) / (t[2:] - t[:-2])[:, None]
-    steps = np.array(plan["compensation"]["feedforward_rate_steps"]["max_rad_s"])
-    from weld_robot.trajectory.double_s import DoubleS
-    breaks = DoubleS(0.0, plan["seam_length_m"], 0.05, 0.1, 0.3).breaks
-    smooth = np.abs(t[1:-1, None] - breaks[None, :]).min(axis=1) > 2.5e-3      # no jerk switch next to the sample
-    assert smooth.mean() > 0.9
-    np.testing.assert_allclose(fd[smooth], qd[1:-1][smooth], atol=1e-3 * np.abs(qd).max())
-    assert plan["compensation"]["mode"] == "dynamic" and steps.max() > 0
+    k = min(len(static), len(dyn))
+    assert 0 < np.abs(dyn[:k, 1:1 + n] - static[:k, 1:1 + n]).max() < 5e-3
+    t, q, qd, qdd = dyn[:, 0], dyn[:, 1:1 + n], dyn[:, 1 + n:1 + 2 * n], dyn[:, 1 + 2 * n:]
+    dt = (t[2:] - t[:-2])[:, None]
+    np.testing.assert_allclose((q[2:] - q[:-2]) / dt, qd[1:-1], atol=1e-3 * np.abs(qd).max())
+    np.testing.assert_allclose((qd[2:] - qd[:-2]) / dt, qdd[1:-1], atol=1e-3 * np.abs(qdd).max() + 1e-6)
+    assert plan["compensation"]["mode"] == "dynamic"
+    assert max(plan["compensation"]["feedforward_rate_steps"]["max_rad_s"]) < 1e-9
+    assert plan["within_limits_as_interpolated"] is True
     assert plan["torch_path_error"]["with_this_plan"]["path_error_max_mm"] < \
-        plans["static"][1]["torch_path_error"]["with_this_plan"]["path_error_max_mm"]
+        splan["torch_path_error"]["with_this_plan"]["path_error_max_mm"]

@@ -55,5 +55,5 @@ def test_pose_simulate_optimize_export(clone):
     assert plan["feasible_under_eq58"] is True and plan["limits_along_seam"]["v_max_m_s"] == schemes["B"]["v_max_m_s"]
     with open(clone / "x" / "trajectory.csv", newline="") as f:
         rows = list(csv.reader(f))
-    assert rows[0][:2] == ["t", "q1"] and len(rows) - 1 == plan["samples"]
+    assert rows[0][:2] == ["t", "j1_position"] and len(rows) - 1 == plan["samples"]     # the URDF's joint names
     assert (clone / "x" / "torch.csv").is_file()

@@ -68,7 +68,7 @@ def test_one_candidate_on_the_seam(pipeline):
     from weld_robot.task import build_task
     task = build_task(SCENARIO)
     tr = numeric(pipeline / "x" / "trajectory.csv")
-    Q = np.column_stack([tr[f"q{j}"] for j in range(1, 7)])
+    Q = np.column_stack([tr[f"j{j}_position"] for j in range(1, 7)])
     p = np.array([task.dyn.arm.pose(task.dyn.context(q)).translation() for q in Q])
     weave = task.scenario.seam.weave
     k = 2 * np.pi * weave.amplitude / weave.wavelength
@@ -103,7 +103,7 @@ def test_the_exported_plan_is_consistent(pipeline):
     t, h = tr["t"], 1 / 250
     assert np.allclose(np.diff(t), h) and 0 <= t[-1] - plan["duration_s"] < h
     for j in range(1, 7):
-        q, qd, qdd = tr[f"q{j}"], tr[f"qd{j}"], tr[f"qdd{j}"]
+        q, qd, qdd = tr[f"j{j}_position"], tr[f"j{j}_velocity"], tr[f"j{j}_acceleration"]
         integral = q[0] + np.r_[0, np.cumsum(0.5 * (qd[1:] + qd[:-1]) * h)] - h**2 / 12 * (qdd - qdd[0])
         assert np.abs(integral - q).max() <= 1e-8 * max(np.ptp(q), 1e-3), j
     from weld_robot.scenario import load_scenario
@@ -112,6 +112,6 @@ def test_the_exported_plan_is_consistent(pipeline):
     task = build_task(SCENARIO)
     arm = task.dyn.arm
     for k in np.linspace(0, len(t) - 1, 7).astype(int):
-        q = np.array([tr[f"q{j}"][k] for j in range(1, 7)])
+        q = np.array([tr[f"j{j}_position"][k] for j in range(1, 7)])
         p = arm.pose(task.dyn.context(q)).translation()
         np.testing.assert_allclose(p, [torch["x"][k], torch["y"][k], torch["z"][k]], atol=1e-6)

@@ -94,7 +94,7 @@ def jerk_continuous(law: PiecewiseProfile, window: float) -> PiecewiseProfile:
     eps = 1e-9 * max(1.0, float(b[-1]))
     after, before = law_derivatives(law, b + eps), law_derivatives(law, b - eps)
     scale = max(1.0, float(np.abs(after[3:]).max()), float(np.abs(before[3:]).max()))
-    if np.abs(after[3:] - before[3:]).max() <= 1e-9 * scale:
+    if np.abs(after[3:] - before[3:]).max() <= 1e-5 * scale:
         return law
     return Averaged(Averaged(law, 0.5 * window), 0.5 * window)
 

@@ -174,16 +174,17 @@ class TrackingLoop:
     loop: dict                       # the loop's gains and plant step (reference_loop.loop_report)
 
 
-def _add_tracking_loop(builder: DiagramBuilder, *, model_file, frame: str, gravity, law, path,
-                       q_start: np.ndarray, config: SimulationConfig, t_end: float,
-                       servo: tuple[np.ndarray, np.ndarray] | None = None, dyn: RobotDynamics | None = None,
-                       structure_step: float | None = None) -> TrackingLoop:
-    """``servo``: the drives' joint-side servo stiffness and damping (n, n); with tracking gains
-    "drives" the loop's gains are :func:`servo_gains` at q_start, so that the loop is the servo the
-    structure models (else, or without it, the fixed kp, kd).  ``dyn``: the arm's dynamics, whose
-    drives' rotor inertia the plant and the controller's model carry where the model file gives
-    none; ``structure_step``: the structure's step, of which the plant step is a whole fraction
-    when the loop needs a shorter one than the configured (:mod:`weld_robot.systems.reference_loop`)."""
+def _add_plant_loop(builder: DiagramBuilder, *, model_file, gravity, q_start: np.ndarray, config: SimulationConfig,
+                    servo: tuple[np.ndarray, np.ndarray] | None = None, dyn: RobotDynamics | None = None,
+                    structure_step: float | None = None):
+    """The plant tracked by Drake's InverseDynamicsController: (plant, controller, plant_state
+    demultiplexer, the loop's report).  ``servo``: the drives' joint-side servo stiffness and
+    damping (n, n); with tracking gains "drives" the loop's gains are :func:`servo_gains` at
+    q_start, so that the loop is the servo the structure models (else, or without it, the fixed
+    kp, kd).  ``dyn``: the arm's dynamics, whose drives' rotor inertia the plant and the
+    controller's model carry where the model file gives none; ``structure_step``: the structure's
+    step, of which the plant step is a whole fraction when the loop needs a shorter one than the
+    configured (:mod:`weld_robot.systems.reference_loop`)."""
     tr = config.tracking
     control_plant = load_arm_plant(model_file, gravity=gravity)
     if dyn is not None:
@@ -200,24 +201,35 @@ def _add_tracking_loop(builder: DiagramBuilder, *, model_file, frame: str, gravi
     if dyn is not None:
         add_rotor_inertia(plant, dyn)
     plant.set_name("plant")
+    idc = builder.AddNamedSystem("inverse_dynamics_controller", InverseDynamicsController(
+        control_plant, kp=kp, ki=np.zeros(n), kd=kd, has_reference_acceleration=True))
+    demux = builder.AddNamedSystem("plant_state", Demultiplexer([n, n]))
+    builder.Connect(plant.get_state_output_port(), idc.get_input_port_estimated_state())
+    builder.Connect(idc.get_output_port_control(), plant.get_actuation_input_port())
+    builder.Connect(plant.get_state_output_port(), demux.get_input_port())
+    return plant, idc, demux, loop_report(kp, kd, h)
+
+
+def _add_tracking_loop(builder: DiagramBuilder, *, model_file, frame: str, gravity, law, path,
+                       q_start: np.ndarray, config: SimulationConfig, t_end: float,
+                       servo: tuple[np.ndarray, np.ndarray] | None = None, dyn: RobotDynamics | None = None,
+                       structure_step: float | None = None) -> TrackingLoop:
+    """Timing -> pose path -> synchronous controller -> the plant loop (:func:`_add_plant_loop`,
+    which takes ``servo``, ``dyn`` and ``structure_step``)."""
+    plant, idc, demux, loop = _add_plant_loop(builder, model_file=model_file, gravity=gravity, q_start=q_start,
+                                              config=config, servo=servo, dyn=dyn, structure_step=structure_step)
     arm = Arm(model_file, frame, gravity=gravity)            # the controller's own model
     path_ports = add_path_timing(builder, [law])
     timed = law if hasattr(path, "dynamic_correction") else None      # a correction that needs the jerk
     pose_path = builder.AddNamedSystem("pose_path", PosePath(path, timed))
     sync = builder.AddNamedSystem("synchronous_controller",
                                   SynchronousController(arm, config.controller, q_start))
-    idc = builder.AddNamedSystem("inverse_dynamics_controller", InverseDynamicsController(
-        control_plant, kp=kp, ki=np.zeros(n), kd=kd, has_reference_acceleration=True))
-    demux = builder.AddNamedSystem("plant_state", Demultiplexer([n, n]))
     builder.Connect(path_ports["path_state"], pose_path.GetInputPort("path_state"))
     for name in ("X_WE_desired", "V_WE_desired", "A_WE_desired"):
         builder.Connect(pose_path.GetOutputPort(name), sync.GetInputPort(name))
     builder.Connect(sync.GetOutputPort("state_command"), idc.get_input_port_desired_state())
     builder.Connect(sync.GetOutputPort("acceleration_command"), idc.get_input_port_desired_acceleration())
-    builder.Connect(plant.get_state_output_port(), idc.get_input_port_estimated_state())
-    builder.Connect(idc.get_output_port_control(), plant.get_actuation_input_port())
-    builder.Connect(plant.get_state_output_port(), demux.get_input_port())
-    return TrackingLoop(plant, arm, path_ports, pose_path, sync, idc, demux, loop_report(kp, kd, h))
+    return TrackingLoop(plant, arm, path_ports, pose_path, sync, idc, demux, loop)
 
 
 def build_tracking_diagram(*, model_file, frame: str, law, path, q_start: np.ndarray,
@@ -261,20 +273,54 @@ def build_reference_diagram(*, law, dyn: RobotDynamics, path, q_start: np.ndarra
                               gravity=dyn.gravity, law=law, path=path, q_start=q_start,
                               config=config, t_end=t_end, servo=flex_model.joint_servo(), dyn=dyn,
                               structure_step=flex_dt)
+    acceleration = loop.controller.GetOutputPort("acceleration_command")
+    path_ports = {name: loop.path_ports[name] for name in PATH_PARTS}
+    return _with_structure(builder, loop.plant, loop.plant_state, acceleration, path_ports, loop.loop, dyn=dyn,
+                           flex_model=flex_model, config=config, flex_dt=flex_dt, t_end=t_end, q_start=q_start,
+                           velocity_limit=velocity_limit, name="candidate_reference")
+
+
+def build_replay_diagram(*, command, dyn: RobotDynamics, q_start: np.ndarray, flex_model, config: SimulationConfig,
+                         t_end: float, flex_dt: float = 1e-3, velocity_limit: np.ndarray | None = None) -> LoggedDiagram:
+    """Joint samples replayed on the robot that ``dyn`` holds: ``command`` (a
+    :class:`~weld_robot.systems.sampled_command.SampledCommand`, the samples interpolated as a
+    controller does) drives the plant loop of the reference diagram (the drives' servo, stable by
+    construction), and ``drive_torques`` and the full ``flexible_structure`` ride on the plant's
+    motion, as in :func:`build_reference_diagram`; logged every ``flex_dt`` s to ``t_end``."""
+    builder = DiagramBuilder()
+    t_end = log_end_time(t_end, 0.0, flex_dt)
+    plant, idc, demux, loop = _add_plant_loop(builder, model_file=dyn.model_file, gravity=dyn.gravity, q_start=q_start,
+                                              config=config, servo=flex_model.joint_servo(), dyn=dyn,
+                                              structure_step=flex_dt)
+    cmd = builder.AddNamedSystem("sampled_command", command)
+    builder.Connect(cmd.GetOutputPort("state_command"), idc.get_input_port_desired_state())
+    builder.Connect(cmd.GetOutputPort("acceleration_command"), idc.get_input_port_desired_acceleration())
+    path_ports = {name: cmd.GetOutputPort(name) for name in PATH_PARTS}
+    return _with_structure(builder, plant, demux, cmd.GetOutputPort("acceleration_command"), path_ports, loop, dyn=dyn,
+                           flex_model=flex_model, config=config, flex_dt=flex_dt, t_end=t_end, q_start=q_start,
+                           velocity_limit=velocity_limit, name="replay")
+
+
+def _with_structure(builder, plant, plant_state, command_acceleration, path_ports: dict, loop: dict, *, dyn,
+                    flex_model, config: SimulationConfig, flex_dt: float, t_end: float, q_start, velocity_limit,
+                    name: str) -> LoggedDiagram:
+    """``drive_torques`` and the full ``flexible_structure`` on the plant's motion (the structure's
+    acceleration the plant's or the command's, ``config.structure_acceleration``), the loggers, the
+    divergence watch; the built diagram."""
     drives = builder.AddNamedSystem("drive_torques", DriveTorques(dyn))
     flex = builder.AddNamedSystem("flexible_structure", FlexibleStructure(flex_model, dt=flex_dt))
-    acceleration = (loop.plant.get_generalized_acceleration_output_port() if config.structure_acceleration == "plant"
-                    else loop.controller.GetOutputPort("acceleration_command"))
-    motion = {"q": loop.plant_state.get_output_port(0), "v": loop.plant_state.get_output_port(1), "a": acceleration}
-    for name, port in motion.items():
-        builder.Connect(port, drives.GetInputPort(name))
-        builder.Connect(port, flex.GetInputPort(name))
-    ports = {name: loop.path_ports[name] for name in PATH_PARTS} | motion
-    ports.update({name: drives.GetOutputPort(name) for name in ("motor_torque", "motor_power")})
-    ports.update({name: flex.GetOutputPort(name) for name in TORCH_PARTS})
+    acceleration = (plant.get_generalized_acceleration_output_port() if config.structure_acceleration == "plant"
+                    else command_acceleration)
+    motion = {"q": plant_state.get_output_port(0), "v": plant_state.get_output_port(1), "a": acceleration}
+    for port_name, port in motion.items():
+        builder.Connect(port, drives.GetInputPort(port_name))
+        builder.Connect(port, flex.GetInputPort(port_name))
+    ports = dict(path_ports) | motion
+    ports.update({p: drives.GetOutputPort(p) for p in ("motor_torque", "motor_power")})
+    ports.update({p: flex.GetOutputPort(p) for p in TORCH_PARTS})
     loggers = add_loggers(builder, ports, flex_dt)
     diagram = builder.Build()
-    diagram.set_name("candidate_reference")
+    diagram.set_name(name)
     limit = np.full(dyn.n, 3.0) if velocity_limit is None else np.asarray(velocity_limit, float)
-    watch = DivergenceWatch(loop.plant, limit, loop.path_ports["s"], flex)
-    return LoggedDiagram(diagram, loggers, flex_dt, t_end, (loop.plant, np.asarray(q_start, float)), watch, loop.loop)
+    watch = DivergenceWatch(plant, limit, path_ports["s"], flex)
+    return LoggedDiagram(diagram, loggers, flex_dt, t_end, (plant, np.asarray(q_start, float)), watch, loop)

@@ -1,0 +1,76 @@
+"""Check an exported plan: replay its joint samples, interpolated as a controller does, on any
+scenario's model (--scenario OTHER.yaml: the robot as it is, a calibrated model; default the
+plan's own), or compare a measured torch path with the seam (--measured TORCH.csv).
+
+--mode reference (default): the reference diagram's plant loop tracks the samples' quintic
+interpolant and the full structure rides on it; --mode quick: forward kinematics plus the model's
+quasi-static deflection at the samples (no vibration).  Writes OUT/check.json (the torch path
+error max/RMS/end in mm and mrad over the weld, Eq 58 on that model, the ringing, the binding
+constraint, the export's prediction beside it) and OUT/check.png (the error along the seam).
+
+--measured TORCH.csv: a CSV with a header, columns t (s, the device's clock), x, y, z (m, the
+robot's base frame) and optionally qw, qx, qy, qz (unit quaternion); reports the cross-track
+error (to the nearest seam point, smoothed against the noise), the clock offset it estimates and
+the along-track lag.  A bad file: one line, exit 2.
+"""
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+from weld_robot.cli.args import OneLineParser, check_before_work, fail, overrides_of
+
+
+def main(argv: list[str] | None = None, prog: str = "check") -> int:
+    """Check the plan and write check.json and check.png; the exit status."""
+    ap = OneLineParser(prog=prog, description=__doc__)
+    ap.add_argument("plan", type=Path, metavar="PLAN_DIR", help="the folder weld-robot export wrote")
+    ap.add_argument("--scenario", default=None, metavar="FILE",
+                    help="the model to check on (default: the scenario plan.json names)")
+    ap.add_argument("--set", action="append", default=None, metavar="KEY=VALUE", help="override a field of it")
+    ap.add_argument("--mode", choices=("reference", "quick"), default="reference",
+                    help="reference: replay on the reference diagram; quick: forward kinematics plus the quasi-static "
+                         "deflection")
+    ap.add_argument("--measured", type=Path, default=None, metavar="TORCH.csv",
+                    help="a measured torch path (t s; x, y, z m in the base frame; optional qw, qx, qy, qz)")
+    ap.add_argument("--out", type=Path, default=None, metavar="FOLDER", help="output folder (default PLAN_DIR)")
+    args = ap.parse_args(argv)
+    if args.out is None:
+        args.out = args.plan
+    check_before_work(ap, args)
+    from weld_robot.reports.check import write_check
+    from weld_robot.scenario import load_scenario
+    from weld_robot.studies.check import check_samples, read_plan
+    try:
+        samples = read_plan(args.plan)
+        if args.measured is not None:
+            from weld_robot.studies.measured import read_measured
+            measured = read_measured(args.measured)
+        source = args.scenario or json.loads((args.plan / "plan.json").read_text())["scenario"]
+        scenario = load_scenario(source, overrides_of(args) or None)
+        if args.measured is not None:
+            from weld_robot.studies.measured import compare_measured
+            from weld_robot.task import build_task
+            result = compare_measured(build_task(scenario).path, measured, samples.t, samples.s, samples.weld_window)
+            result |= {"format": {"kind": "weld_robot.check", "version": 1}, "plan": str(args.plan),
+                       "scenario": str(scenario.source), "mode": "measured"}
+        else:
+            result = check_samples(scenario, samples, args.mode)
+        write_check(result, args.out)
+    except (ValueError, RuntimeError) as err:
+        return fail(prog, err)
+    if args.measured is not None:
+        c, a = result["cross_track"], result["along_track"]
+        print(f"measured {result['samples']} samples: cross-track max {c['max_mm']:.4g} mm, RMS {c['rms_mm']:.4g} mm "
+              f"(noise {c['noise_rms_mm']:.3g} mm RMS); clock offset {result['clock_offset_s'] * 1e3:.2f} ms; "
+              f"along-track lag max {a['lag_max_mm']:.4g} mm, mean {a['lag_mean_mm']:.4g} mm; wrote "
+              f"{args.out / 'check.json'}, check.png")
+        return 0
+    e = result["torch_path_error"]
+    pred = result.get("max_over_predicted")
+    print(f"{args.mode} check on {Path(str(scenario.source)).name}: torch path error max {e['path_error_max_mm']:.4g} mm, "
+          f"RMS {e['path_error_rms_mm']:.4g} mm, end {e['path_error_end_mm']:.4g} mm, max {e['path_error_max_mrad']:.4g} "
+          f"mrad" + ("" if pred is None else f" ({pred:.4f} x the export's prediction)")
+          + f"; feasible under Eq 58 {result['feasible_under_eq58']} ({result['binding_constraint']}); wrote "
+          f"{args.out / 'check.json'}, check.png")
+    return 0
