@@ -6,14 +6,18 @@ optionally ``qw, qx, qy, qz``, its attitude as a unit quaternion in that frame; 
 ignored, rows in increasing time, at least :data:`MIN_ROWS`.
 
 * **Cross-track error**: each measured point's distance vector to the nearest point of the seam
-  (independent of timing), its components smoothed along time by a penalised spline whose weight
-  generalised cross-validation chooses (:func:`scipy.interpolate.make_smoothing_spline`), so that
-  the maximum is the torch's and not the measurement noise's; its maximum and RMS over the weld
+  (independent of timing), its components smoothed along time by a penalised smoother
+  (Whittaker-Henderson, the discrete smoothing spline) whose residual is as large as the noise
+  (estimated from the samples' differences, :func:`noise_level`), so that the maximum is the
+  torch's and not the measurement noise's; its maximum and RMS over the weld
   (the plan's weld window on the device's clock), the raw maximum and the noise's RMS beside them.
 * **Clock offset and along-track lag**: the nearest points' arc lengths s_m(t) against the plan's
   s(t): the offset dt that minimises the squared difference of s_m(t) and s(t - dt) over the
-  motion (a scan at 1 ms, then a bounded refinement), then the lag s(t - dt) - s_m(t) (mm; > 0: the
-  torch behind the plan) over the weld, and the same as a time (lag over the plan's speed).
+  motion (scans at 10 ms and 1 ms, then a bounded refinement), then the lag s(t - dt) - s_m(t) (mm; > 0: the
+  torch behind the plan, smoothed as the cross-track error is) over the weld, and the same as a
+  time (lag over the plan's speed).  A lag that is a constant delay cannot be told from a clock
+  offset: the offset takes it, and the lag is what the torch does beyond it (behind while it
+  speeds up, ahead while it slows down: a servo's tracking lag).
 * With an attitude: the rotation from the seam's attitude at the nearest point to the torch's (mrad).
 """
 from __future__ import annotations
@@ -23,8 +27,10 @@ import math
 from pathlib import Path
 
 import numpy as np
-from scipy.interpolate import interp1d, make_smoothing_spline
+from scipy import sparse
+from scipy.interpolate import interp1d
 from scipy.optimize import minimize_scalar
+from scipy.sparse.linalg import spsolve
 from scipy.spatial import cKDTree
 
 MIN_ROWS = 10
@@ -121,17 +127,47 @@ def clock_offset(t_m: np.ndarray, s_m: np.ndarray, t_plan: np.ndarray, s_plan: n
     tm, sm = t_m[moving], s_m[moving]
     cost = lambda dt: float(np.mean((sm - plan(tm - dt)) ** 2))
     lo, hi = t_m[0] - t_plan[-1], t_m[-1] - t_plan[0]
-    grid = np.arange(lo, hi + 1e-3, 1e-3)
-    c = np.array([cost(dt) for dt in grid])
-    k = int(np.argmin(c))
-    res = minimize_scalar(cost, bounds=(grid[max(k - 2, 0)], grid[min(k + 2, len(grid) - 1)]), method="bounded",
-                          options={"xatol": 1e-6})
-    return float(res.x)
+    for step in (10e-3, 1e-3):                                # a scan, then a finer one about its best
+        grid = np.arange(lo, hi + step, step)
+        k = int(np.argmin([cost(dt) for dt in grid]))
+        lo, hi = grid[max(k - 2, 0)], grid[min(k + 2, len(grid) - 1)]
+    return float(minimize_scalar(cost, bounds=(lo, hi), method="bounded", options={"xatol": 1e-6}).x)
+
+
+def noise_level(y: np.ndarray) -> float:
+    """The RMS of white noise on a densely sampled smooth signal y (m,): the median absolute
+    deviation of its first differences over 0.6745 sqrt(2) (robust to the signal's own slope,
+    which changes little from sample to sample)."""
+    d = np.diff(y)
+    return float(np.median(np.abs(d - np.median(d))) / (0.6745 * np.sqrt(2)))
+
+
+def whittaker(y: np.ndarray, lam: float) -> np.ndarray:
+    """The Whittaker-Henderson smoother: f minimising |y - f|^2 + lam |D2 f|^2 (D2 the second
+    differences; the discrete penalised spline of evenly spaced samples), a banded solve."""
+    n = len(y)
+    D = sparse.diags([1.0, -2.0, 1.0], [0, 1, 2], shape=(n - 2, n))
+    return spsolve((sparse.identity(n) + lam * (D.T @ D)).tocsc(), y)
+
+
+def _smooth_column(t: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """y smoothed (:func:`whittaker`) with the weight whose residual's RMS is the noise level
+    (Morozov's discrepancy principle; the weight found by bisection on its logarithm)."""
+    sigma = noise_level(y)
+    if sigma <= 0 or len(y) < 5:
+        return y.copy()
+    lo, hi = -6.0, 16.0
+    for _ in range(40):
+        mid = 0.5 * (lo + hi)
+        r = np.sqrt(np.mean((y - whittaker(y, 10.0 ** mid)) ** 2))
+        lo, hi = (mid, hi) if r < sigma else (lo, mid)
+    return whittaker(y, 10.0 ** lo)
 
 
 def _smoothed(t: np.ndarray, x: np.ndarray) -> np.ndarray:
-    """Each column of x (m, k) smoothed along t by a GCV penalised spline."""
-    return np.column_stack([make_smoothing_spline(t, x[:, j])(t) for j in range(x.shape[1])])
+    """Each column of x (m, k) smoothed along t (:func:`_smooth_column`)."""
+    x = np.asarray(x, float).reshape(len(t), -1)
+    return np.column_stack([_smooth_column(t, x[:, j]) for j in range(x.shape[1])])
 
 
 def compare_measured(seam, measured: MeasuredPath, t_plan: np.ndarray, s_plan: np.ndarray,
@@ -148,7 +184,7 @@ def compare_measured(seam, measured: MeasuredPath, t_plan: np.ndarray, s_plan: n
     smooth = _smoothed(measured.t, cross)
     mag, raw = np.linalg.norm(smooth, axis=1), np.linalg.norm(cross, axis=1)
     plan_s = np.interp(measured.t - dt, t_plan, s_plan)
-    lag = plan_s - s_m
+    lag = _smoothed(measured.t, plan_s - s_m)[:, 0]
     speed = np.gradient(np.interp(measured.t - dt, t_plan, s_plan), measured.t)
     out = {"measured": measured.source, "samples": len(measured.t), "format": FORMAT,
            "clock_offset_s": dt,
@@ -157,7 +193,7 @@ def compare_measured(seam, measured: MeasuredPath, t_plan: np.ndarray, s_plan: n
                            "noise_rms_mm": float(np.sqrt(np.mean(np.sum((cross - smooth)[w] ** 2, axis=1))) * 1e3)},
            "along_track": {"lag_max_mm": float(np.abs(lag[w]).max() * 1e3), "lag_mean_mm": float(lag[w].mean() * 1e3),
                            "lag_rms_mm": float(np.sqrt(np.mean(lag[w] ** 2)) * 1e3),
-                           "lag_mean_s": float(np.mean(lag[w] / np.maximum(speed[w], 1e-9)))},
+                           "lag_mean_s": float(lag[w].mean() / max(float(speed[w].mean()), 1e-12))},
            "weld_window_device_clock_s": [t0, t1]}
     if measured.quat is not None:
         from pydrake.common.eigen_geometry import Quaternion
@@ -167,7 +203,8 @@ def compare_measured(seam, measured: MeasuredPath, t_plan: np.ndarray, s_plan: n
         out["orientation"] = {"max_mrad": float(rot.max() * 1e3), "rms_mrad": float(np.sqrt(np.mean(rot ** 2)) * 1e3)}
     out["definitions"] = {
         "cross_track": "the distance from each measured point to the nearest seam point, its components smoothed "
-                       "along time (GCV penalised spline); max and RMS over the weld, raw_max unsmoothed",
+                       "along time (a penalised smoother whose residual is the noise level); max and RMS over the weld, "
+                       "raw_max unsmoothed, noise_rms what the smoothing removed",
         "clock_offset_s": "the device's clock minus the plan's, minimising the squared difference of the nearest "
                           "seam points' arc length and the plan's",
         "along_track": "the plan's arc length at the offset-corrected time minus the nearest seam point's (> 0: the "

@@ -5,11 +5,12 @@ The correction c(s) (6,) = [dx, dy, dz (m); rx, ry, rz (rad)] is the torch's pre
 displacement in world coordinates at arc length s, tabulated on a grid and interpolated by a
 cubic spline (so that its first two derivatives exist for the path's twist and acceleration).
 The commanded pose is p(s) - c_p(s) and exp(-[c_r(s)]x) R(s).  Its angular velocity is
-J_l(r) r' + E w_seam (E = exp([r]x), r = -c_r, J_l the left Jacobian of SO(3), taken as
-I + [r]x / 2) and its angular acceleration the time derivative of that (:func:`rotated_twist`):
-the seam's own rotation turned by E counts (|r| |w_seam| is as large as r' where the seam turns,
-and leaving it out makes the tabulated joint rates disagree with the joint angles), and what is
-neglected, J_l's terms of second order in r, is of order |c_r|^2 ~ 1e-5 of the correction's rate.
+J_l(r) r' + E w_seam (E = exp([r]x), r = -c_r, J_l the left Jacobian of SO(3), taken to second
+order, I + [r]x / 2 + [r]x^2 / 6) and its angular acceleration the time derivative of that
+(:func:`rotated_twist`): the seam's own rotation turned by E counts (|r| |w_seam| is as large as
+r' where the seam turns, and leaving it out makes the tabulated joint rates disagree with the
+joint angles), and what is neglected, J_l's terms of third order in r, is of order |c_r|^3 of
+the correction's rate (1e-8 at 2 mrad).
 The parameter s stays the seam's arc length: a law timed on the seam times the corrected path
 point for point.
 """
@@ -40,9 +41,11 @@ def rotated_twist(V: np.ndarray, A: np.ndarray, r: np.ndarray, rd: np.ndarray, r
     time derivatives (..., 3) rad, rad/s, rad/s^2 (see the module docstring)."""
     E = small_rotation(r)
     Ew = (E @ V[..., :3, None])[..., 0]
-    wE = rd + 0.5 * np.cross(r, rd)                      # J_l(r) r'
+    x = lambda a, b: np.cross(a, b)
+    wE = rd + x(r, rd) / 2 + x(r, x(r, rd)) / 6          # J_l(r) r', J_l = I + [r]/2 + [r]^2/6 + O(r^3)
     w = wE + Ew
-    alpha = rdd + 0.5 * np.cross(r, rdd) + (E @ A[..., :3, None])[..., 0] + np.cross(wE, Ew)
+    dwE = rdd + x(r, rdd) / 2 + (x(r, x(r, rdd)) + x(rd, x(r, rd))) / 6      # its time derivative
+    alpha = dwE + (E @ A[..., :3, None])[..., 0] + x(wE, Ew)
     return w, alpha
 
 
