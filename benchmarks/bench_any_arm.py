@@ -1,7 +1,7 @@
 """The reference diagram on arms other than the paper's, against the fast diagram.
 
-For each scenario (default README's 6R example, my_seam.yaml in the repository's root as the
-README writes it, and tests/data/ur5_seam.yaml): one dual-S at the given limits (default
+For each scenario (default README's 6R example, my_seam.yaml as the README writes it, and
+tests/data/ur5_seam.yaml): one dual-S at the given limits (default
 simulate's, Table 6's B) through the fast and the reference diagram; prints both maximum torch
 path errors, their ratio, the energy, the reference loop's plant step and w h, and the times.
 
@@ -21,14 +21,26 @@ from weld_robot.scenario import load_scenario, with_overrides
 ROOT = Path(__file__).resolve().parents[1]
 
 
+def readme_scenario() -> Path:
+    """README's my_seam.yaml, its model path made absolute, in a temporary folder."""
+    import re
+    import tempfile
+    text = (ROOT / "README.md").read_text()
+    block = re.search(r"```yaml\n(.*?)```", text, re.S).group(1)
+    block = block.replace("model: tests/data/six_r_arm.urdf", f"model: {ROOT / 'tests/data/six_r_arm.urdf'}")
+    path = Path(tempfile.mkdtemp()) / "my_seam.yaml"
+    path.write_text(block)
+    return path
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__)
-    ap.add_argument("--scenarios", nargs="+", default=[str(ROOT / "my_seam.yaml"), str(ROOT / "tests/data/ur5_seam.yaml")])
+    ap.add_argument("--scenarios", nargs="+", default=None, help="default: README's my_seam.yaml and tests/data/ur5_seam.yaml")
     ap.add_argument("--point", type=float, nargs=3, default=(0.035, 0.036, 0.016))
     ap.add_argument("--compensate", default="none")
     args = ap.parse_args()
     print(f"machine: {platform.processor() or platform.machine()}, {platform.python_version()}")
-    for path in args.scenarios:
+    for path in args.scenarios or [str(readme_scenario()), str(ROOT / "tests/data/ur5_seam.yaml")]:
         t0 = time.perf_counter()
         plan = make_plan(with_overrides(load_scenario(path), {"compensation.mode": args.compensate}))
         law = law_on(plan, "double_s", *args.point)

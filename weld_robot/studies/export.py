@@ -87,11 +87,7 @@ def export_plan(scenario: Scenario, law_name: str, limits: tuple, rate: float, d
     T = the_law.duration
     t = np.arange(int(np.ceil(T / h - 1e-9)) + 1) * h         # a constant rate; the last sample at or
     d = law_derivatives(the_law, t)                          # after T holds the end at rest
-    s, sd, sdd = d[:3]
-    q, qd, qdd = joint_trajectory(commanded.tables.rigid, s, sd, sdd)
-    if commanded.feedforward is not None:                           # dynamic: the joints' feed-forward D(s) u(t)
-        dq, dqd, dqdd = commanded.feedforward.motion(d)
-        q, qd, qdd = q + dq, qd + dqd, qdd + dqdd
+    q, qd, qdd = joint_samples(commanded, d)
     names = commanded.dyn.arm.joint_names
     interpolation = limits_report(t, q, qd, qdd, commanded.limits.velocity, commanded.limits.acceleration)
     if not interpolation["within_limits"] and not allow_infeasible:
@@ -99,20 +95,38 @@ def export_plan(scenario: Scenario, law_name: str, limits: tuple, rate: float, d
                          "nothing written (slower limits, or --allow-infeasible to write it marked)")
     trajectory = (trajectory_header(names), np.column_stack([t, q, qd, qdd]))
     torch = torch_samples(commanded, plain, rec, t, d)
+    summary = plan_summary(commanded, plain, the_law, law_name, limits, rate, metrics, before, q) | {
+        "samples": len(t), "interpolation": interpolation,
+        "within_limits_as_interpolated": bool(interpolation["within_limits"])}
+    return {"plan": summary, "trajectory": trajectory, "torch": torch}
+
+
+def joint_samples(commanded, d: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """q, qd, qdd (m, n) of the commanded plan on the law's derivatives d (5, m): the IK of the
+    commanded path timed by the law, plus with the dynamic compensation the feed-forward D(s) u(t)."""
+    q, qd, qdd = joint_trajectory(commanded.tables.rigid, *d[:3])
+    if commanded.feedforward is not None:
+        dq, dqd, dqdd = commanded.feedforward.motion(d)
+        q, qd, qdd = q + dq, qd + dqd, qdd + dqdd
+    return q, qd, qdd
+
+
+def plan_summary(commanded, plain, the_law, law_name: str, limits, rate: float, metrics, before, q) -> dict:
+    """plan.json's content but the samples' count and the interpolation check."""
     task = commanded.task
+    T = the_law.duration
     cruise = the_law.cruise()
-    summary = {
-        "format": FORMAT, "joint_names": list(names),
+    return {
+        "format": FORMAT, "joint_names": list(commanded.dyn.arm.joint_names),
         "scenario": str(commanded.scenario.source), "scenario_sha256": commanded.scenario.digest(),
         "law": law_name, "duration_s": T, "seam_length_m": commanded.length,
         "limits_along_seam": dict(zip(("v_max_m_s", "a_max_m_s2", "j_max_m_s3"), limits)),
-        "rate_hz": rate, "samples": len(t),
+        "rate_hz": rate,
         "joint_limits": {"lower_rad": task.limits.lower, "upper_rad": task.limits.upper,
                          "velocity_rad_s": task.limits.velocity, "acceleration_rad_s2": task.limits.acceleration,
                          "torque_motor_Nm": task.limits.torque},
         "objectives": metrics.as_dict(),
         "feasible_under_eq58": bool(metrics.feasible), "binding_constraint": metrics.binding(),
-        "interpolation": interpolation, "within_limits_as_interpolated": bool(interpolation["within_limits"]),
         "weld_window_s": list(cruise) if cruise is not None else [0.0, T],
         "compensation": compensation_report(commanded, the_law),
         "first_sample_from_q_start_rad": float(np.abs(q[0] - plain.q_start).max()),
@@ -131,4 +145,3 @@ def export_plan(scenario: Scenario, law_name: str, limits: tuple, rate: float, d
                   "weld_window_s": "the interval the path error is measured over (the constant-speed phase, or "
                                    "the whole motion)"},
     }
-    return {"plan": summary, "trajectory": trajectory, "torch": torch}
