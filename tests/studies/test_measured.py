@@ -41,12 +41,13 @@ def synthetic(offset=0.05, noise=20e-6, lag=30e-6, rate=2000.0, seed=4):
 
 
 def test_the_lag_beyond_a_delay():
-    """With the weld window the whole motion: the largest lag (30 um at the peak acceleration)
-    within 10 um (it is not smoothed across the seam's ends), the offset within 2 ms."""
+    """With the weld window the whole motion: the largest lag (30 um at the peak acceleration and
+    deceleration) within 15 um (the budget: the smoothed noise, a few um, and the offset's own error
+    of about 0.1 ms times the 50 mm/s cruise, 5 um, both of either sign), the offset within 2 ms."""
     law, t_plan, s_plan, measured, _ = synthetic()
     r = compare_measured(Seam(), measured, t_plan, s_plan, (0.0, law.duration))
     assert abs(r["clock_offset_s"] - 0.05) < 2e-3
-    assert r["along_track"]["lag_max_mm"] == pytest.approx(0.03, abs=0.01)
+    assert r["along_track"]["lag_max_mm"] == pytest.approx(0.03, abs=0.015)
 
 
 def test_the_cross_track_maximum_and_the_clock_offset():

@@ -5,9 +5,9 @@
   and the reference's maximum torch path error within 25 % of the fast diagram's.
 * An export on the 6R test arm checked on its own scenario with the reference diagram reproduces the
   export's predicted maximum path error within 2 %; the reference torch path, measured with 20 um of
-  noise on a clock 50 ms off, gives its cross-track maximum within 5 um of the truth (the path
-  error's part across the seam's tangent, computed without any nearest-point search) and the offset
-  within 2 ms.
+  noise on a clock 50 ms off, gives its cross-track maximum within 5 um of the truth (the clean
+  path's distance to the seam, each point's minimised by a scalar search within 2 mm of its
+  s(t), not the measurement's nearest-point search) and the offset within 2 ms.
 """
 import re
 import sys
@@ -15,6 +15,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from scipy.optimize import minimize_scalar
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 from cli_helpers import ROOT, SIX_R  # noqa: E402
@@ -62,14 +63,14 @@ def test_the_reference_check_reproduces_the_export_and_a_measurement_of_it(tmp_p
 
     seam = build_task(SIX_R).path
     t, s, e = r["series"]["t"], r["series"]["s"], r["series"]["e"][:, :3]
-    h = 1e-6
-    tangent = (seam.position(np.clip(s + h, 0, seam.length)) - seam.position(np.clip(s - h, 0, seam.length)))
-    tangent /= np.linalg.norm(tangent, axis=1)[:, None]
-    across = e - np.einsum("ij,ij->i", e, tangent)[:, None] * tangent
+    clean = seam.position(s) + e
     w0, w1 = samples.weld_window
-    inside = (t >= w0) & (t <= w1)
-    truth = float(np.linalg.norm(across[inside], axis=1).max())
-    p = seam.position(s) + e + 20e-6 * np.random.default_rng(11).normal(size=e.shape)
+    inside = np.flatnonzero((t >= w0) & (t <= w1))
+    distance = lambda k: minimize_scalar(lambda x: float(np.linalg.norm(clean[k] - seam.position(np.array(x)))),
+                                         bounds=(s[k] - 2e-3, s[k] + 2e-3), method="bounded",
+                                         options={"xatol": 1e-10}).fun
+    truth = max(distance(k) for k in inside[::4])
+    p = clean + 20e-6 * np.random.default_rng(11).normal(size=e.shape)
     m = compare_measured(seam, MeasuredPath(t + 0.05, p, None, "reference"), samples.t, samples.s, samples.weld_window)
     print(f"measured cross-track max {m['cross_track']['max_mm'] * 1e3:.2f} um, truth {truth * 1e6:.2f} um, "
           f"offset {m['clock_offset_s'] * 1e3:.3f} ms")

@@ -53,19 +53,19 @@ def test_tap_identify_calibrate_export_check(tmp_path):
     write_structure(truth, tmp_path / "true_structure.yaml")
     true_robot = scenario_file(tmp_path / "true_robot.yaml", structure=str(tmp_path / "true_structure.yaml"))
     model = FlexModel(task.dyn, truth)
-    poses = [{"joints": np.radians([0.0, 90.0, 0.0, 0.0, 0.0, 0.0]).tolist()}, {"s": 0.0}, {"s": 0.2}]
+    poses = [{"s": 0.0}, {"s": 0.1}, {"s": 0.2}]
     recordings = []
     for k, at in enumerate(poses):
-        q = np.array(at["joints"]) if "joints" in at else configuration_at(task, at["s"])
+        q = configuration_at(task, at["s"])
         tap_file(tmp_path / f"tap{k}.csv", torch_modes(model, q), seed=k + 1)
         recordings.append({"file": str(tmp_path / f"tap{k}.csv"), "at": at})
-    run("identify", "tap1.csv", "--out", "modes1", cwd=tmp_path)
-    assert json.loads((tmp_path / "modes1" / "modes.json").read_text())
+    run("identify", "tap0.csv", "--out", "modes0", cwd=tmp_path)
+    assert json.loads((tmp_path / "modes0" / "modes.json").read_text())
     measured = scenario_file(tmp_path / "measured.yaml", measurements={
         "recordings": recordings, "fit": [PINS, "bearing left_crank_pivot+pin_G+pin_F translation", "reducer 2"]})
     run("calibrate", "--scenario", str(measured), "--out", "cal", cwd=tmp_path)
     calibrated = tmp_path / "cal" / "calibrated_scenario.yaml"
-    common = ("--scheme", "B", "--rate", "250")
+    common = ("--vmax", "0.035", "--amax", "0.036", "--jmax", "0.016", "--rate", "250")     # Table 6's B
     run("export", "--scenario", str(true_robot), *common, "--out", "plan_none", cwd=tmp_path)
     run("export", "--scenario", str(PAPER_TASK), *common, "--compensate", "static", "--out", "plan_nominal", cwd=tmp_path)
     run("export", "--scenario", str(calibrated), *common, "--compensate", "static", "--out", "plan_calibrated",

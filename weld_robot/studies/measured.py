@@ -12,12 +12,13 @@ ignored, rows in increasing time, at least :data:`MIN_ROWS`.
   torch's and not the measurement noise's; its maximum and RMS over the weld
   (the plan's weld window on the device's clock), the raw maximum and the noise's RMS beside them.
 * **Clock offset and along-track lag**: the nearest points' arc lengths s_m(t) against the plan's
-  s(t): the offset dt that minimises the squared difference of s_m(t) and s(t - dt) over the
-  motion (scans at 10 ms and 1 ms, then a bounded refinement), then the lag s(t - dt) - s_m(t) (mm; > 0: the
-  torch behind the plan, smoothed as the cross-track error is) over the weld, and the same as a
-  time (lag over the plan's speed).  A lag that is a constant delay cannot be told from a clock
-  offset: the offset takes it, and the lag is what the torch does beyond it (behind while it
-  speeds up, ahead while it slows down: a servo's tracking lag).
+  s(t): the offset dt and a constant along-track offset c that minimise the squared difference of
+  s(t - dt) and s_m(t) + c over the motion (:func:`clock_offset`: scans at 10 ms and 1 ms, then a
+  bounded refinement), then the lag s(t - dt) - s_m(t) (mm; > 0: the torch behind the plan,
+  smoothed as the cross-track error is) over the weld: its mean (the constant c) and its largest,
+  and the mean as a time (over the plan's speed).  A lag that is a constant delay cannot be told
+  from a clock offset: the offset takes it, and the lag is what the torch does beyond it (a
+  constant distance behind, behind while it speeds up, ahead while it slows down).
 * With an attitude: the rotation from the seam's attitude at the nearest point to the torch's (mrad).
 """
 from __future__ import annotations
@@ -117,15 +118,19 @@ def nearest_on_seam(seam, p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 
 def clock_offset(t_m: np.ndarray, s_m: np.ndarray, t_plan: np.ndarray, s_plan: np.ndarray) -> float:
-    """dt s (measured clock minus the plan's) minimising sum (s_m(t) - s_plan(t - dt))^2 over the
-    measured samples while the torch moves (s strictly inside the seam)."""
+    """dt s (measured clock minus the plan's) minimising sum (s_plan(t - dt) - s_m(t) - c)^2 over
+    the measured samples while the torch moves (s strictly inside the seam), c the best constant
+    along-track offset for that dt (the residual's mean: the cost is its variance).  A constant
+    along-track offset of the torch (the sag's component along the seam, a tool offset) and a
+    clock offset look alike at constant speed and differently where the speed changes: fitting
+    both keeps the first out of the second."""
     plan = interp1d(t_plan, s_plan, bounds_error=False, fill_value=(s_plan[0], s_plan[-1]))
     L = s_plan[-1]
     moving = (s_m > 0.01 * L) & (s_m < 0.99 * L)
     if np.count_nonzero(moving) < 3:
         raise ValueError("the measured torch hardly moves along the seam: no clock offset can be estimated")
     tm, sm = t_m[moving], s_m[moving]
-    cost = lambda dt: float(np.mean((sm - plan(tm - dt)) ** 2))
+    cost = lambda dt: float(np.var(plan(tm - dt) - sm))
     lo, hi = t_m[0] - t_plan[-1], t_m[-1] - t_plan[0]
     for step in (10e-3, 1e-3):                                # a scan, then a finer one about its best
         grid = np.arange(lo, hi + step, step)
@@ -186,14 +191,17 @@ def compare_measured(seam, measured: MeasuredPath, t_plan: np.ndarray, s_plan: n
     plan_s = np.interp(measured.t - dt, t_plan, s_plan)
     lag = _smoothed(measured.t, plan_s - s_m)[:, 0]
     speed = np.gradient(np.interp(measured.t - dt, t_plan, s_plan), measured.t)
+    L = s_plan[-1]
+    wl = w & (s_m > 0.01 * L) & (s_m < 0.99 * L)          # the lag where the nearest point is inside the seam
+    wl = wl if np.count_nonzero(wl) >= 5 else w
     out = {"measured": measured.source, "samples": len(measured.t), "format": FORMAT,
            "clock_offset_s": dt,
            "cross_track": {"max_mm": float(mag[w].max() * 1e3), "rms_mm": float(np.sqrt(np.mean(mag[w] ** 2)) * 1e3),
                            "raw_max_mm": float(raw[w].max() * 1e3),
                            "noise_rms_mm": float(np.sqrt(np.mean(np.sum((cross - smooth)[w] ** 2, axis=1))) * 1e3)},
-           "along_track": {"lag_max_mm": float(np.abs(lag[w]).max() * 1e3), "lag_mean_mm": float(lag[w].mean() * 1e3),
-                           "lag_rms_mm": float(np.sqrt(np.mean(lag[w] ** 2)) * 1e3),
-                           "lag_mean_s": float(lag[w].mean() / max(float(speed[w].mean()), 1e-12))},
+           "along_track": {"lag_max_mm": float(np.abs(lag[wl]).max() * 1e3), "lag_mean_mm": float(lag[wl].mean() * 1e3),
+                           "lag_rms_mm": float(np.sqrt(np.mean(lag[wl] ** 2)) * 1e3),
+                           "lag_mean_s": float(lag[wl].mean() / max(float(speed[wl].mean()), 1e-12))},
            "weld_window_device_clock_s": [t0, t1]}
     if measured.quat is not None:
         from pydrake.common.eigen_geometry import Quaternion
@@ -208,6 +216,7 @@ def compare_measured(seam, measured: MeasuredPath, t_plan: np.ndarray, s_plan: n
         "clock_offset_s": "the device's clock minus the plan's, minimising the squared difference of the nearest "
                           "seam points' arc length and the plan's",
         "along_track": "the plan's arc length at the offset-corrected time minus the nearest seam point's (> 0: the "
-                       "torch behind the plan), mm; lag_mean_s the same over the plan's speed"}
+                       "torch behind the plan), mm, over the weld where the nearest point is inside the seam; "
+                       "lag_mean_s the mean over the plan's speed"}
     out["series"] = {"t": measured.t - dt, "s": s_m, "cross_track": smooth, "lag": lag}
     return out
