@@ -7,9 +7,9 @@ ignored, rows in increasing time, at least :data:`MIN_ROWS`.
 
 * **Cross-track error**: each measured point's distance vector to the nearest point of the seam
   (independent of timing), its components smoothed along time by a penalised smoother
-  (Whittaker-Henderson, the discrete smoothing spline) whose residual is as large as the noise
-  (estimated from the samples' differences, :func:`noise_level`), so that the maximum is the
-  torch's and not the measurement noise's; its maximum and RMS over the weld
+  (Whittaker-Henderson, the discrete smoothing spline) whose weight minimises Mallows' C_p for
+  the noise level estimated from the samples' differences (:func:`noise_level`), so that the
+  maximum is the torch's and not the measurement noise's; its maximum and RMS over the weld
   (the plan's weld window on the device's clock), the raw maximum and the noise's RMS beside them.
 * **Clock offset and along-track lag**: the nearest points' arc lengths s_m(t) against the plan's
   s(t): the offset dt and a constant along-track offset c that minimise the squared difference of
@@ -31,7 +31,7 @@ import numpy as np
 from scipy import sparse
 from scipy.interpolate import interp1d
 from scipy.optimize import minimize_scalar
-from scipy.sparse.linalg import spsolve
+from scipy.linalg import solveh_banded
 from scipy.spatial import cKDTree
 
 MIN_ROWS = 10
@@ -140,11 +140,10 @@ def clock_offset(t_m: np.ndarray, s_m: np.ndarray, t_plan: np.ndarray, s_plan: n
 
 
 def noise_level(y: np.ndarray) -> float:
-    """The RMS of white noise on a densely sampled smooth signal y (m,): the median absolute
-    deviation of its first differences over 0.6745 sqrt(2) (robust to the signal's own slope,
-    which changes little from sample to sample)."""
-    d = np.diff(y)
-    return float(np.median(np.abs(d - np.median(d))) / (0.6745 * np.sqrt(2)))
+    """The RMS of white noise on a densely sampled smooth signal y (m,): the RMS of its second
+    differences over sqrt(6) (the signal's own second differences are far smaller between
+    samples this close)."""
+    return float(np.sqrt(np.mean(np.diff(y, 2) ** 2) / 6.0)) if len(y) > 2 else 0.0
 
 
 def whittaker(y: np.ndarray, lam: float) -> np.ndarray:
@@ -152,21 +151,32 @@ def whittaker(y: np.ndarray, lam: float) -> np.ndarray:
     differences; the discrete penalised spline of evenly spaced samples), a banded solve."""
     n = len(y)
     D = sparse.diags([1.0, -2.0, 1.0], [0, 1, 2], shape=(n - 2, n))
-    return spsolve((sparse.identity(n) + lam * (D.T @ D)).tocsc(), y)
+    P = (D.T @ D).tocsr()
+    ab = np.zeros((3, n))                                   # the upper bands, as solveh_banded takes them
+    ab[0, 2:], ab[1, 1:], ab[2] = lam * P.diagonal(2), lam * P.diagonal(1), 1.0 + lam * P.diagonal(0)
+    return solveh_banded(ab, y)
+
+
+LOG_WEIGHTS = np.arange(-2.0, 12.01, 0.25)   # the smoother's weights tried (1e12: about 1e3 samples wide)
 
 
 def _smooth_column(t: np.ndarray, y: np.ndarray) -> np.ndarray:
-    """y smoothed (:func:`whittaker`) with the weight whose residual's RMS is the noise level
-    (Morozov's discrepancy principle; the weight found by bisection on its logarithm)."""
+    """y smoothed (:func:`whittaker`) with the weight that minimises Mallows' C_p, |y - f|^2 +
+    2 sigma^2 tr(H) (an unbiased estimate of the error against the noise-free signal, sigma the
+    :func:`noise_level`; tr(H) = sum 1 / (1 + lam mu_k) with mu_k = (2 - 2 cos(pi k / n))^2 the
+    second-difference penalty's eigenvalues)."""
+    n = len(y)
     sigma = noise_level(y)
-    if sigma <= 0 or len(y) < 5:
+    if sigma <= 0 or n < 5:
         return y.copy()
-    lo, hi = -6.0, 16.0
-    for _ in range(40):
-        mid = 0.5 * (lo + hi)
-        r = np.sqrt(np.mean((y - whittaker(y, 10.0 ** mid)) ** 2))
-        lo, hi = (mid, hi) if r < sigma else (lo, mid)
-    return whittaker(y, 10.0 ** lo)
+    mu = (2.0 - 2.0 * np.cos(np.pi * np.arange(n) / n)) ** 2
+    best = None
+    for L in LOG_WEIGHTS:
+        f = whittaker(y, 10.0 ** L)
+        cp = float(np.sum((y - f) ** 2) + 2 * sigma ** 2 * np.sum(1.0 / (1.0 + 10.0 ** L * mu)))
+        if best is None or cp < best[0]:
+            best = (cp, f)
+    return best[1]
 
 
 def _smoothed(t: np.ndarray, x: np.ndarray) -> np.ndarray:
@@ -211,7 +221,7 @@ def compare_measured(seam, measured: MeasuredPath, t_plan: np.ndarray, s_plan: n
         out["orientation"] = {"max_mrad": float(rot.max() * 1e3), "rms_mrad": float(np.sqrt(np.mean(rot ** 2)) * 1e3)}
     out["definitions"] = {
         "cross_track": "the distance from each measured point to the nearest seam point, its components smoothed "
-                       "along time (a penalised smoother whose residual is the noise level); max and RMS over the weld, "
+                       "along time (a penalised smoother, its weight by Mallows' C_p); max and RMS over the weld, "
                        "raw_max unsmoothed, noise_rms what the smoothing removed",
         "clock_offset_s": "the device's clock minus the plan's, minimising the squared difference of the nearest "
                           "seam points' arc length and the plan's",
