@@ -32,8 +32,9 @@ def test_a_dynamic_plan_carries_the_feedforward_joints(tmp_path):
     """--compensate dynamic on the 6R test arm (its structure generated): the exported joints differ
     from the static plan's by the feed-forward (milliradians at most), the plan follows the law
     averaged over the feed-forward window (that much longer), the rates and accelerations agree
-    with the central differences of the exported angles and rates everywhere (no rate steps: to
-    1e-3 of the largest), plan.json names the compensation, and the predicted path error is below
+    with the central differences of the exported angles (to 1e-3 of the largest rate) and rates (to
+    1 % of Eq 58's acceleration limit, which a rate step of the old feed-forward broke 80 times over
+    at 1 kHz; the seam's own curvature changes leave 0.05 %), plan.json names the compensation, and the predicted path error is below
     the static plan's."""
     import numpy as np
     plans = {}
@@ -52,7 +53,8 @@ def test_a_dynamic_plan_carries_the_feedforward_joints(tmp_path):
     t, q, qd, qdd = dyn[:, 0], dyn[:, 1:1 + n], dyn[:, 1 + n:1 + 2 * n], dyn[:, 1 + 2 * n:]
     dt = (t[2:] - t[:-2])[:, None]
     np.testing.assert_allclose((q[2:] - q[:-2]) / dt, qd[1:-1], atol=1e-3 * np.abs(qd).max())
-    np.testing.assert_allclose((qd[2:] - qd[:-2]) / dt, qdd[1:-1], atol=1e-3 * np.abs(qdd).max() + 1e-6)
+    acceleration_limit = np.array(plan["joint_limits"]["acceleration_rad_s2"])       # the target: 1 % of it
+    assert np.all(np.abs((qd[2:] - qd[:-2]) / dt - qdd[1:-1]) <= 0.01 * acceleration_limit)
     assert plan["compensation"]["mode"] == "dynamic"
     assert max(plan["compensation"]["feedforward_rate_steps"]["max_rad_s"]) < 1e-9
     assert plan["within_limits_as_interpolated"] is True

@@ -8,6 +8,10 @@ reference candidate diagram (every stage simulated), and the tracking diagram th
     reference:  path_timing -> pose_path -> synchronous_controller
                 -> inverse_dynamics_controller -> plant -> plant_state
                 -> drive_torques, flexible_structure (132 DOF)                   -> loggers
+    replay:     sampled_command (exported samples, quintic) -> inverse_dynamics_controller
+                -> plant -> plant_state -> drive_torques, flexible_structure     -> loggers
+
+The reference and replay loops are stable by construction (:mod:`weld_robot.systems.reference_loop`).
 """
 from __future__ import annotations
 
