@@ -60,3 +60,4 @@ def test_a_dynamic_plan_carries_the_feedforward_joints(tmp_path):
     assert plan["within_limits_as_interpolated"] is True
     assert plan["torch_path_error"]["with_this_plan"]["path_error_max_mm"] < \
         splan["torch_path_error"]["with_this_plan"]["path_error_max_mm"]
+
