@@ -177,3 +177,21 @@ def test_the_law_a_feedforward_follows_is_jerk_and_snap_continuous():
     assert np.abs(jumps).max() == pytest.approx(8.0)
     smooth = jerk_continuous(law, W)
     assert smooth is law
+
+
+def test_the_averaged_law_is_stepped_exactly_with_the_feedforward():
+    """The fast dual-S averaged as a dynamically compensated plan follows it (degree-5 pieces on
+    twice the breakpoints): undamped, the feed-forward still cancels the mode's whole response at
+    the torch to 1e-9 of what it rings without, so the structure's load under the averaged law is
+    stepped as exactly as under the dual-S; and without the feed-forward the averaged law rings
+    no more than the dual-S (its spectrum is the dual-S's times two sincs)."""
+    from weld_robot.along_path.feedforward import jerk_continuous
+    law = jerk_continuous(LAWS["fast"], 0.04)
+    assert law.coeffs.shape[1] == 6
+    ft0, D = single_mode(0.0, feedforward=False)
+    _, e0 = torch_error(ft0, D * 0.0, law)
+    _, e_ds = torch_error(ft0, D * 0.0, LAWS["fast"])
+    ft, D = single_mode(0.0, feedforward=True)
+    _, e = torch_error(ft, D, law)
+    assert np.abs(e).max() <= 1e-9 * np.abs(e0).max()
+    assert np.abs(e0).max() <= np.abs(e_ds).max() * (1 + 1e-9)
