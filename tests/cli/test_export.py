@@ -33,8 +33,8 @@ def test_a_dynamic_plan_carries_the_feedforward_joints(tmp_path):
     from the static plan's by the feed-forward (milliradians at most), the plan follows the law
     averaged over the feed-forward window (that much longer), the rates and accelerations agree
     with the central differences of the exported angles (to 1e-3 of the largest rate) and rates (to
-    1 % of Eq 58's acceleration limit, which a rate step of the old feed-forward broke 80 times over
-    at 1 kHz; the seam's own curvature changes leave 0.05 %), plan.json names the compensation, and the predicted path error is below
+    1 % of Eq 58's acceleration limit: a rate step of 8e-3 rad/s would break it 80 times over at
+    1 kHz), plan.json names the compensation, and the predicted path error is below
     the static plan's."""
     import numpy as np
     plans = {}

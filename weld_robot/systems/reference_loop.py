@@ -9,9 +9,9 @@ first, then position: symplectic Euler) keeps it stable only while kd h < 2 and 
 frequency is right to (w h)^2 / 24.  So:
 
 * the plant carries the drives' reflected rotor inertia I_m i^2 on each joint (:func:`add_rotor_inertia`)
-  where the model file gives none, as the fast diagram's dynamics do (:class:`RobotDynamics`): a
-  URDF without ``drake:rotor_inertia`` leaves a wrist joint with 1e-4 kg m^2 of its own, which a
-  servo of 1e6 N m/rad turns into a loop at 1e5 rad/s;
+  where the model file gives none, as the fast diagram's dynamics do (:class:`RobotDynamics`):
+  without it a URDF's light wrist link alone carries the servo's stiffness, a loop orders of
+  magnitude faster than the drive really is and than the plant's step resolves;
 * the gains are the drives' servo on the joints (:func:`servo_gains`, M with the rotors);
 * the plant step is the configured one unless the loop needs a shorter one: the largest h with
   w h <= :data:`LOOP_MARGIN` and kd h <= :data:`LOOP_MARGIN` for every joint (w = sqrt(kp)), a
