@@ -104,8 +104,8 @@ def test_the_dynamic_feedforward_cancels_the_ringing_at_the_fast_point(paper_pla
     assert ed["path_error_quasi_static_max_mm"] <= 1e-3 * es["path_error_quasi_static_max_mm"]
     assert ed["path_error_oscillation_max_mm"] <= 0.15 * es["path_error_oscillation_max_mm"]
     assert md.feasible
-    # the record's joints are the static plan's plus D u
-    _, rec_s = evaluate(static_plan, [law_on(static_plan, "double_s", *x)])[0]
+    # the record's joints are the static plan's plus D u, on the (averaged) law the dynamic plan follows
+    _, rec_s = evaluate(static_plan, [law_on(dynamic_plan, "double_s", *x)])[0]      # the law the dynamic plan follows
     from weld_robot.along_path.feedforward import law_derivatives
     dq = dynamic_plan.feedforward.motion(law_derivatives(law_on(dynamic_plan, "double_s", *x), rec.t))[0]
     np.testing.assert_allclose(rec.q - rec_s.q, dq, atol=1e-12)
@@ -146,12 +146,12 @@ def test_the_reference_diagram_confirms_the_compensation(paper_plan, static_plan
 @pytest.mark.slow
 def test_the_reference_diagram_confirms_the_dynamic_compensation(paper_plan, dynamic_plan):
     """At the fast point (0.18, 0.8, 8) the reference diagram (the plant's drives following the
-    feed-forward's rate steps through their loop, the structure riding on the plant's own
-    acceleration) keeps at most 5 % of its uncompensated error with the dynamic compensation
-    (issue 19's target; measured 1.35 %, against 0.51 % on the fast diagram: the reference
-    realises each rate step through its tracking loop, a filter the fast diagram has not)."""
+    feed-forward through their loop, the structure riding on the plant's own acceleration) keeps
+    at most 2 % of its uncompensated error with the dynamic compensation, the law averaged so that
+    the commanded rates do not step (docs/results.md gives the figures; with the rate steps it
+    kept more, its tracking loop realising each step late)."""
     x = (0.18, 0.8, 8.0)
     ref, _ = evaluate(paper_plan, [law_on(paper_plan, "double_s", *x)], reference=True)[0]
     ref_d, _ = evaluate(dynamic_plan, [law_on(dynamic_plan, "double_s", *x)], reference=True)[0]
-    assert ref_d.path_error["path_error_max_mm"] <= 0.05 * ref.path_error["path_error_max_mm"]
+    assert ref_d.path_error["path_error_max_mm"] <= 0.02 * ref.path_error["path_error_max_mm"]
     assert ref_d.feasible
