@@ -35,6 +35,7 @@ from weld_robot.scenario import Scenario
 from weld_robot.systems.diagrams import build_replay_diagram, run_diagram
 from weld_robot.systems.sampled_command import SampledCommand
 from weld_robot.task import build_task
+from weld_robot.trajectory.corrected import small_rotation
 from weld_robot.trajectory.interpolation import limits_report
 
 MODES = ("reference", "quick")
@@ -142,15 +143,10 @@ def torch_error(task, q: np.ndarray, elastic: np.ndarray, s: np.ndarray) -> np.n
     for k, (qk, dk) in enumerate(zip(q, elastic)):
         arm.set_state(ctx, qk)
         X = arm.pose(ctx)
-        R = _small(dk[3:]) @ X.rotation().matrix()
+        R = small_rotation(dk[3:]) @ X.rotation().matrix()
         out[k, :3] = X.translation() + dk[:3] - task.path.position(np.array(s[k]))
         out[k, 3:] = rotation_error(R, task.path.rotation(float(s[k])))
     return out
-
-
-def _small(r: np.ndarray) -> np.ndarray:
-    from weld_robot.trajectory.corrected import small_rotation
-    return small_rotation(np.asarray(r, float))
 
 
 def _error_metrics(t: np.ndarray, e: np.ndarray, samples: PlanSamples) -> dict:
@@ -183,7 +179,7 @@ def _quick(task, samples: PlanSamples) -> tuple[dict, np.ndarray, np.ndarray, np
     return summary, samples.t[idx], e, samples.s[idx]
 
 
-def _reference(scenario: Scenario, task, samples: PlanSamples, log=None):
+def _reference(scenario: Scenario, task, samples: PlanSamples):
     """The samples replayed on the reference diagram's loop and structure; (summary, t, e, s)."""
     model = FlexModel(task.dyn, task.structure)
     sim = scenario.simulation
