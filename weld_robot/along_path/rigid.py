@@ -148,7 +148,15 @@ def rigid_tables(dyn: RobotDynamics, path, q_start: np.ndarray, grid: int = 401)
         arm.set_state(ctx, qk, dq)
         ddq = np.linalg.solve(J, A1 - arm.bias(ctx))
         q.append(qk.copy()); q1.append(dq); q2.append(ddq)
-    q, q1, q2 = np.array(q), np.array(q1), np.array(q2)
+    return path_dynamics(dyn, s_grid, np.array(q), np.array(q1), np.array(q2))
+
+
+def path_dynamics(dyn: RobotDynamics, s_grid: np.ndarray, q: np.ndarray, q1: np.ndarray,
+                  q2: np.ndarray) -> RigidTables:
+    """The rigid tables of a joint path given as q(s), q'(s), q''(s) (k, n) on the grid s (k,):
+    the path-projected motor-torque coefficients computed at each point (any path in joint
+    space, however it was found: IK along a pose path, or a joint-space move)."""
+    ctx = dyn.plant.CreateDefaultContext()
     n = dyn.n
     z = np.zeros(n)
     to_motor = lambda tau: motor_torque(tau, dyn.G_inv_T, dyn.ratio)

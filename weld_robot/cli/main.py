@@ -15,6 +15,7 @@ COMMANDS: dict[str, tuple[str, str, str]] = {
     "simulate": ("simulate", "simulate_candidate.py", "simulate one candidate timing (Fig 13-17)"),
     "optimize": ("optimize", "optimize_trajectory.py", "NSGA-II over the timing's limits (Fig 11, Table 6)"),
     "export": ("export", "export_plan.py", "export a plan for a controller (refuses an infeasible one)"),
+    "program": ("program", "weld_program.py", "a weld program: air moves, settle, welds at travel speed, retract"),
     "grid": ("grid", "exhaustive_front.py", "the exhaustive grid front the optimisation is held to"),
     "compare": ("compare", "compare_laws.py", "which family of timing laws wins (beyond the paper)"),
     "quintic": ("quintic", "compare_quintic.py", "dual-S scheme B against a quintic (Fig 18)"),

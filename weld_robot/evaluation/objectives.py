@@ -29,7 +29,7 @@ import numpy as np
 
 from weld_robot.evaluation.metrics import COMPONENTS, CONSTRAINTS, Metrics
 from weld_robot.evaluation.path_error import path_error
-from weld_robot.evaluation.record import CandidateRecord
+from weld_robot.evaluation.record import CandidateRecord, DriveSamples
 from weld_robot.evaluation.weld_quality import weld_quality
 from weld_robot.task import JointLimits
 
@@ -81,6 +81,21 @@ def exact_eq57_rms(moments: np.ndarray, duration: float) -> np.ndarray:
     return np.sqrt(np.maximum(moments[1] / duration - mean * mean, 0.0))
 
 
+def drive_metrics(drives: DriveSamples, limits: JointLimits) -> dict:
+    """What the drives alone decide, from their samples: Eq 56's energy (``Ob2_J`` and
+    ``energy_per_drive_J``), Eq 58's normalised constraints, where each is nearest its limit,
+    whether all hold, and the peak motor torques (the fields of :class:`Metrics` they fill)."""
+    energy = np.trapezoid(np.abs(drives.motor_power), drives.t, axis=0)
+    x = {"position": drives.q, "speed": drives.v, "acceleration": drives.a, "torque": drives.motor_torque}
+    ratios = {"position": position_ratios(x["position"], limits.lower, limits.upper)}
+    ratios |= {name: np.abs(x[name]) / getattr(limits, field) - 1 for name, field in LIMIT_OF.items()}
+    g = {name: float(np.max(ratios[name])) for name in CONSTRAINTS}
+    worst = {name: _nearest(name, ratios[name], x[name], drives.t, limits) for name in CONSTRAINTS}
+    return {"Ob2_J": float(energy.sum()), "energy_per_drive_J": energy, "constraints": g, "constraint_worst": worst,
+            "feasible": bool(all(v <= 0 for v in g.values())),
+            "peak_motor_torque_Nm": np.max(np.abs(drives.motor_torque), axis=0)}
+
+
 def metrics_of(record: CandidateRecord, limits: JointLimits, correction: np.ndarray | None = None,
           dynamic: np.ndarray | None = None) -> Metrics:
     """Objectives, constraints, vibration metrics and the torch path error of a candidate's
@@ -97,26 +112,14 @@ def metrics_of(record: CandidateRecord, limits: JointLimits, correction: np.ndar
     rms_total = eq57_rms(total[during], td, T)
     # the drives: densely sampled where the record has them, else its own samples
     drives = record.drives if record.drives is not None else record.drives_of(during)
-    energy = np.trapezoid(np.abs(drives.motor_power), drives.t, axis=0)
-    x = {"position": drives.q, "speed": drives.v, "acceleration": drives.a, "torque": drives.motor_torque}
-    ratios = {"position": position_ratios(x["position"], limits.lower, limits.upper)}
-    ratios |= {name: np.abs(x[name]) / getattr(limits, field) - 1 for name, field in LIMIT_OF.items()}
-    g = {name: float(np.max(ratios[name])) for name in CONSTRAINTS}
-    worst = {name: _nearest(name, ratios[name], x[name], drives.t, limits) for name in CONSTRAINTS}
     out = {
         "Ob1_s": float(T),
-        "Ob2_J": float(energy.sum()),
         "Ob3_mm": float(rms.sum()),
         "Ob3_total_mm": float(rms_total.sum()),
-        "energy_per_drive_J": energy,
         "rms_components": dict(zip(COMPONENTS, rms)),
         "rms_translation_mm": float(rms[:3].sum()),
         "rms_rotation_rad": float(rms[3:].sum()),
-        "constraints": g,
-        "constraint_worst": worst,
-        "feasible": bool(all(v <= 0 for v in g.values())),
-        "peak_motor_torque_Nm": np.max(np.abs(drives.motor_torque), axis=0),
-    }
+    } | drive_metrics(drives, limits)
     out |= weld_quality(t, eps[:, :3], record.torch_quasi_static[:, :3] * 1e3, T, record.cruise, end=record.end,
                         ringing=record.ringing)
     c = np.zeros_like(record.torch_total) if correction is None else correction

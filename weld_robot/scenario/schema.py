@@ -26,6 +26,10 @@ after it is loaded (a variant is a new tree, :func:`weld_robot.scenario.load.wit
                 the stop (s), the structure's Newmark step (s)
     fidelity:   tables (grid points of the path tables, Ritz modes) and stepping (the fast diagram's
                 pieces, stepped coordinates and exact integrals)
+    program:    optional, a weld program: home (rad), welds (each a start pose in joints, a seam in
+                the grammar above, travel_speed m/s, approach and retract m, arc_on_tolerance_mm,
+                dwell_start and dwell_end s), the air moves' law and scale, the approach and
+                retract moves' law and limits, the welds' ramp; limits.jerk (rad/s^3) with it
 """
 from __future__ import annotations
 
@@ -116,6 +120,7 @@ class LimitsSpec:
     velocity: tuple[float, ...] = ()       # rad/s
     acceleration: tuple[float, ...] = ()   # rad/s^2
     torque: tuple[float, ...] = ()         # N m, motor side
+    jerk: typing.Optional[tuple[float, ...]] = None   # rad/s^3: the air moves' (a program needs it; the seam's laws do not)
 
 
 @dc.dataclass(frozen=True)
@@ -269,6 +274,60 @@ class FidelityConfig:
 
 
 @dc.dataclass(frozen=True)
+class WeldSpec:
+    """One weld of a program: its seam from the torch's pose at ``start``, laid at
+    ``travel_speed``, with the approach onto its start and the retract from its end along the
+    torch's axis (weld_robot.evaluation.program_plan)."""
+    start: tuple[float, ...] = ()           # rad: the torch's pose at these joints is the seam's start
+    seam: SeamSpec = dc.field(default_factory=SeamSpec)   # the segment grammar of ``seam``, from that pose
+    travel_speed: float = _NAN              # m/s along the seam, the welding procedure's
+    approach: float = 0.02                  # m along the torch's axis onto the seam's start
+    retract: float = 0.02                   # m along the torch's axis away from the seam's end
+    arc_on_tolerance_mm: float = 0.1        # mm: the torch within this of the seam's start before the arc strikes
+    dwell_start: float = 0.0                # s with the arc on at the start before the torch moves
+    dwell_end: float = 0.0                  # s with the arc on at the end (crater fill)
+
+
+@dc.dataclass(frozen=True)
+class AirMoves:
+    """The joint-space moves between welds: the law along the line in joint space (ruckig:
+    Ruckig's time-optimal jerk-limited move; a family of weld_robot.trajectory.families timed by
+    its limits; best: the one that reaches a settled torch first) and the fraction of the joint
+    limits it moves at (none: the largest that holds Eq 58's torques)."""
+    law: str = "best"                       # best | ruckig | a family timed by (v_max, a_max, j_max)
+    scale: typing.Optional[tuple[float, ...]] = None   # -, (velocity, acceleration, jerk) fractions of the limits, in (0, 1]
+
+
+@dc.dataclass(frozen=True)
+class LineMoves:
+    """The approach and retract moves along the torch's axis: a law and its limits."""
+    law: str = "synced_double_s"            # a family timed by (v_max, a_max, j_max)
+    v_max: float = 0.05                     # m/s
+    a_max: float = 0.25                     # m/s^2
+    j_max: float = 2.5                      # m/s^3
+
+
+@dc.dataclass(frozen=True)
+class WeldRamp:
+    """How a weld reaches its travel speed: a law with the travel speed as its v_max."""
+    law: str = "double_s"                   # a family timed by (v_max, a_max, j_max)
+    a_max: float = 0.05                     # m/s^2
+    j_max: float = 0.5                      # m/s^3
+
+
+@dc.dataclass(frozen=True)
+class ProgramSpec:
+    """A weld program: from ``home`` through the welds in order and back (air moves, approach,
+    the settle before the arc, the weld at travel speed, retract)."""
+    home: tuple[float, ...] = ()            # rad
+    welds: tuple[WeldSpec, ...] = ()
+    air: AirMoves = dc.field(default_factory=AirMoves)
+    lines: LineMoves = dc.field(default_factory=LineMoves)
+    ramp: WeldRamp = dc.field(default_factory=WeldRamp)
+    tables: TableSettings = dc.field(default_factory=lambda: TableSettings(grid=101, flex_grid=11))   # the welds'
+
+
+@dc.dataclass(frozen=True)
 class Scenario:
     """A scenario file's content (see the module docstring), with the file it came from and the
     overrides applied to it (neither is read from the file)."""
@@ -284,6 +343,7 @@ class Scenario:
     compensation: CompensationConfig = dc.field(default_factory=CompensationConfig)
     simulation: SimulationConfig = dc.field(default_factory=SimulationConfig)
     fidelity: FidelityConfig = dc.field(default_factory=FidelityConfig)
+    program: typing.Optional[ProgramSpec] = None
     source: str = dc.field(default=".", metadata={"yaml": False})        # the file, absolute
     overrides: str = dc.field(default="", metadata={"yaml": False})      # JSON of the overrides applied
 

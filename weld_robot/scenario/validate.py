@@ -38,8 +38,9 @@ import re
 import numpy as np
 
 from weld_robot.flex.parameter_names import parameter_syntax
+from weld_robot.scenario.program_checks import validate_program
 from weld_robot.scenario.schema import (COMPENSATION, STRUCTURE_ACCELERATION, TRACKING_GAINS, BearingDefaults,
-                                        DriveDefaults, MeasurementPose, Measurements, Scenario)
+                                        DriveDefaults, MeasurementPose, Measurements, Scenario, SeamSpec)
 
 _HELD_OUT = re.compile(r"^(modes|recordings)\[(\d+)\](?:\.frequencies_hz\[(\d+)\])?$")
 
@@ -206,11 +207,29 @@ def validate(s: Scenario) -> Scenario:
         v = getattr(s.bearing_defaults, f.name)
         if not (math.isfinite(v) and v >= 0):
             raise ValueError(f"bearing_defaults.{f.name} = {v} must be a finite number >= 0")
-    seam = s.seam
+    _validate_seam("seam", s.seam)
+    for name in ("velocity", "acceleration", "torque"):
+        for k, v in enumerate(getattr(s.limits, name)):
+            _positive(f"limits.{name}[{k}]", v)
+    _vector("bounds.lower", s.bounds.lower, 3)
+    _vector("bounds.upper", s.bounds.upper, 3)
+    for k, (lo, hi) in enumerate(zip(s.bounds.lower, s.bounds.upper)):
+        _positive(f"bounds.lower[{k}]", lo)
+        if not hi > lo:
+            raise ValueError(f"bounds.upper[{k}] = {hi} must be above bounds.lower[{k}] = {lo}")
+    if s.measurements is not None:
+        _validate_measurements(s, s.measurements)
+    _validate_settings(s)
+    validate_program(s, _validate_seam)
+    return s
+
+
+def _validate_seam(prefix: str, seam: SeamSpec) -> None:
+    """A seam in the segment grammar (the scenario's, or a program weld's under ``prefix``)."""
     if not seam.segments:
-        raise ValueError("seam.segments is empty: at least one line or arc is needed")
+        raise ValueError(f"{prefix}.segments is empty: at least one line or arc is needed")
     for i, seg in enumerate(seam.segments):
-        where = f"seam.segments[{i}]"
+        where = f"{prefix}.segments[{i}]"
         if (seg.line is None) == (seg.arc is None):
             raise ValueError(f"{where} must be exactly one of line or arc")
         if seg.line is not None:
@@ -233,28 +252,15 @@ def validate(s: Scenario) -> Scenario:
                 if a.length is not None:
                     _positive(f"{where}.arc.length", a.length)
     if not (math.isfinite(seam.blend_radius) and seam.blend_radius >= 0):
-        raise ValueError(f"seam.blend_radius = {seam.blend_radius} must be >= 0")
+        raise ValueError(f"{prefix}.blend_radius = {seam.blend_radius} must be >= 0")
     if seam.orientation not in ("fixed", "interpolate"):
-        raise ValueError(f"seam.orientation = {seam.orientation!r} does not exist; choose fixed or interpolate")
+        raise ValueError(f"{prefix}.orientation = {seam.orientation!r} does not exist; choose fixed or interpolate")
     if seam.orientation == "interpolate" and (seam.segments[-1].arc is None or seam.segments[-1].arc.to_joints is None):
-        raise ValueError("seam.orientation = 'interpolate' needs the last segment to be an arc with "
+        raise ValueError(f"{prefix}.orientation = 'interpolate' needs the last segment to be an arc with "
                          "to_joints (its torch attitude is the end attitude)")
     if seam.weave is not None:
-        _positive("seam.weave.amplitude", seam.weave.amplitude)
-        _positive("seam.weave.wavelength", seam.weave.wavelength)
-    for name in ("velocity", "acceleration", "torque"):
-        for k, v in enumerate(getattr(s.limits, name)):
-            _positive(f"limits.{name}[{k}]", v)
-    _vector("bounds.lower", s.bounds.lower, 3)
-    _vector("bounds.upper", s.bounds.upper, 3)
-    for k, (lo, hi) in enumerate(zip(s.bounds.lower, s.bounds.upper)):
-        _positive(f"bounds.lower[{k}]", lo)
-        if not hi > lo:
-            raise ValueError(f"bounds.upper[{k}] = {hi} must be above bounds.lower[{k}] = {lo}")
-    if s.measurements is not None:
-        _validate_measurements(s, s.measurements)
-    _validate_settings(s)
-    return s
+        _positive(f"{prefix}.weave.amplitude", seam.weave.amplitude)
+        _positive(f"{prefix}.weave.wavelength", seam.weave.wavelength)
 
 
 def _validate_settings(s: Scenario) -> None:

@@ -1,0 +1,71 @@
+"""A studied weld program's files: program.json (:func:`weld_robot.studies.program_summary.
+program_summary`), program.png (the timeline as a Gantt chart, and the torch's distance from each
+seam's start over the settle, the chosen air moves against Ruckig's) and trajectory.csv (the
+cycle's joints at a fixed rate, the export's format: t, q1..qn, qd1..qdn, qdd1..qddn)."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from weld_robot.evaluation.program_eval import ProgramResult
+from weld_robot.reports.files import write_csv, write_json
+from weld_robot.reports.plotting import plt, save
+
+COLOURS = {"air": "tab:blue", "approach": "tab:cyan", "settle": "tab:red", "dwell": "tab:orange",
+           "weld": "tab:green", "retract": "tab:purple"}
+
+
+def _gantt(ax, result: ProgramResult, row: float, title: str) -> None:
+    for e in result.timeline:
+        if e["duration_s"] > 0:
+            ax.barh(row, e["duration_s"], left=e["start_s"], height=0.6, color=COLOURS[e["kind"]], edgecolor="white",
+                    lw=0.5)
+    ax.text(result.cycle_s, row, f"  {title}: {result.cycle_s:.2f} s", va="center", fontsize=8)
+
+
+def plot_program(chosen: ProgramResult, baseline: ProgramResult, path: str | Path) -> Path:
+    """program.png: the two timelines and, per weld, the torch's distance from the seam's start
+    after the approach's stop (log scale; the tolerance dashed)."""
+    n = len(chosen.arc_starts)
+    fig = plt.figure(figsize=(12, 3.2 + 2.6 * ((n + 2) // 3)))
+    grid = fig.add_gridspec(1 + (n + 2) // 3, 3, height_ratios=[1.1] + [1.0] * ((n + 2) // 3))
+    ax = fig.add_subplot(grid[0, :])
+    _gantt(ax, chosen, 1.0, "chosen air moves")
+    _gantt(ax, baseline, 0.0, "Ruckig's, then a wait")
+    ax.set_yticks([0, 1], ["Ruckig + wait", "chosen"])
+    ax.set_xlabel("t (s)")
+    ax.set_xlim(0, max(chosen.cycle_s, baseline.cycle_s) * 1.18)
+    for kind, colour in COLOURS.items():
+        ax.barh(np.nan, 0, color=colour, label=kind)
+    ax.legend(ncol=6, fontsize=8, loc="upper center", bbox_to_anchor=(0.5, 1.28))
+    for k, (a, b) in enumerate(zip(chosen.arc_starts, baseline.arc_starts)):
+        axk = fig.add_subplot(grid[1 + k // 3, k % 3])
+        for arc, label, colour in ((b, "Ruckig", "tab:red"), (a, "chosen", "tab:blue")):
+            if len(arc.tau):
+                axk.semilogy(arc.tau, np.maximum(arc.distance_mm, 1e-6), color=colour, lw=0.9,
+                             label=f"{label}: wait {arc.wait_s:.2f} s")
+        axk.axhline(a.tolerance_mm, color="0.3", ls="--", lw=0.8)
+        axk.set_title(f"weld {k + 1}: torch from the seam's start", fontsize=9)
+        axk.set_xlabel("s after the approach's stop"); axk.set_ylabel("mm")
+        axk.legend(fontsize=7); axk.grid(alpha=0.3, which="both")
+    fig.tight_layout()
+    return save(fig, path)
+
+
+def write_trajectory(samples: dict, path: str | Path) -> Path:
+    """trajectory.csv in the export's format (t s; q rad, qd rad/s, qdd rad/s^2 per joint)."""
+    n = samples["q"].shape[1]
+    header = ["t", *[f"q{i}" for i in range(1, n + 1)], *[f"qd{i}" for i in range(1, n + 1)],
+              *[f"qdd{i}" for i in range(1, n + 1)]]
+    return write_csv(path, header, np.column_stack([samples["t"], samples["q"], samples["qd"], samples["qdd"]]))
+
+
+def write_program(summary: dict, chosen: ProgramResult, baseline: ProgramResult, samples: dict | None,
+                  out_dir: str | Path) -> list[Path]:
+    """program.json, program.png and (with samples) trajectory.csv under ``out_dir``."""
+    out_dir = Path(out_dir)
+    written = [write_json(summary, out_dir / "program.json"), plot_program(chosen, baseline, out_dir / "program.png")]
+    if samples is not None:
+        written.append(write_trajectory(samples, out_dir / "trajectory.csv"))
+    return written
