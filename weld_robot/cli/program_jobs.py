@@ -58,7 +58,7 @@ def run_program(scenario, args, laws, prog: str) -> int:
     _print(study, summary, out)
     if args.optimize:
         from weld_robot.cli.program_optimise import optimise_program
-        optimise_program(scenario, args, out / "optimize")
+        optimise_program(study, args, out / "optimize")
     if args.reference:
         from weld_robot.reports.files import write_json
         from weld_robot.studies.program_reference import confirm_on_reference

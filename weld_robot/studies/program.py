@@ -17,7 +17,7 @@ from typing import Callable
 
 import numpy as np
 
-from weld_robot.evaluation.air_laws import AIR_FAMILIES, feasible_at, torque_scale
+from weld_robot.evaluation.air_laws import AIR_FAMILIES, air_law, feasible_at, torque_scale
 from weld_robot.evaluation.plan import Plan
 from weld_robot.evaluation.program_eval import (ProgramResult, WeldFixed, air_outcomes, air_result, arc_start,
                                                 assemble, fixed_motions)
@@ -151,3 +151,14 @@ def comparison(study: ProgramStudy) -> dict:
         "to_weld_starts": "the air moves that end at a weld's approach, with their waits",
         "cut": "1 - chosen / Ruckig's: the fraction of the air-move-plus-settle time the chosen laws save"}
     return out
+
+
+def program_with(study: ProgramStudy, choices: list[tuple[str, tuple]]) -> ProgramResult:
+    """The study's program with the air moves' laws and scales ``choices`` (one (name, scale)
+    per air move, e.g. an optimisation's chosen row), on the study's plans."""
+    program, air = study.program, []
+    for k, (plan, (name, scale)) in enumerate(zip(study.air_plans, choices)):
+        law = air_law(plan, name, scale, program.jerk)
+        drives, ringing = air_outcomes(plan, [law])
+        air.append((air_result(program.air_labels()[k], name, scale, drives[0]), law, ringing))
+    return assemble(program, study.fixed, air)

@@ -20,6 +20,7 @@ from weld_robot.evaluation.program_eval import ProgramResult
 from weld_robot.evaluation.program_plan import ProgramPlan
 
 RATES_HZ = (100.0, 1000.0)
+LIMIT_ROUNDING = 1e-9    # a limit met to rounding (a law at its limit reaches it)
 
 
 def joint_names(program: ProgramPlan) -> list[str]:
@@ -103,4 +104,4 @@ def sample_limits(samples: dict, program: ProgramPlan) -> dict:
     out = {"position": float(np.max(np.maximum(q - lim.upper, lim.lower - q) / (lim.upper - lim.lower))),
            "velocity": float(np.max(np.abs(qd) / lim.velocity) - 1),
            "acceleration": float(np.max(np.abs(qdd) / lim.acceleration) - 1)}
-    return out | {"within_limits": bool(out["position"] <= 0 and out["velocity"] <= 0 and out["acceleration"] <= 0)}
+    return out | {"within_limits": bool(max(out.values()) <= LIMIT_ROUNDING)}
