@@ -3,7 +3,7 @@ from weld_robot.cli.commands.reproduce import Stages, stage_labels
 
 
 def test_every_stage_has_its_own_number(capsys):
-    for grid, laws, n in ((True, True, 12), (True, False, 11), (False, False, 9)):
+    for grid, laws, n in ((True, True, 13), (True, False, 12), (False, False, 10)):
         labels = stage_labels(["reconstructed", "paper-length"], grid, laws)
         assert len(labels) == n and len(set(labels)) == n
         stage = Stages(labels)

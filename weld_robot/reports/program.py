@@ -69,3 +69,33 @@ def write_program(summary: dict, chosen: ProgramResult, baseline: ProgramResult,
     if samples is not None:
         written.append(write_trajectory(samples, out_dir / "trajectory.csv"))
     return written
+
+
+def program_lines(summary: dict | None, folder: str) -> list[str]:
+    """summary.md's section on a weld program (its program.json's content, its files under
+    ``folder``): the timeline, the arc starts and the air moves against Ruckig's and a wait."""
+    if summary is None:
+        return []
+    c = summary["air_moves"]
+    to, base = c["to_weld_starts"], summary["ruckig_and_wait"]
+    lines = ["## A weld program on the paper's robot (beyond the paper)", "",
+             f"`weld-robot program --scenario models/paper_program.yaml`: {summary['welds']} welds at their travel "
+             f"speed from home and back (each: the air move, the approach along the torch's axis, the wait until the "
+             f"torch is settled on the seam's start, the weld, the retract).  Cycle **{summary['cycle_s']:.2f} s** (the "
+             f"sum of its parts), energy {summary['energy_J']:.0f} J, "
+             + ("feasible under Eq 58" if summary["feasible_under_eq58"] else "INFEASIBLE under Eq 58")
+             + f"; with Ruckig's time-optimal air moves and a wait until settled, at the same joint limits, "
+             f"{base['cycle_s']:.2f} s.  The air moves to the weld starts with their waits: **{to['chosen_s']:.2f} s "
+             f"against {to['ruckig_and_wait_s']:.2f} s ({to['cut']:.0%} less)**.", "",
+             "| t (s) | duration (s) | part | law |", "|---|---|---|---|"]
+    laws = {m["label"]: m["law"] for m in summary["moves"]}
+    for e in summary["timeline"]:
+        if e["duration_s"] > 0 or e["kind"] == "settle":
+            lines.append(f"| {e['start_s']:.3f} | {e['duration_s']:.3f} | {e['label']} | {laws.get(e['label'], '')} |")
+    lines += ["", "| weld | wait (s) | arc-on error (mm) | tolerance (mm) | path error over the weld (mm) | "
+              "Ruckig's wait (s) |", "|---|---|---|---|---|---|"]
+    for a, b in zip(summary["arc_starts"], base["arc_starts"]):
+        lines.append(f"| {a['weld']} | {a['wait_s']:.3f} | {a['arc_on_error_mm']:.4f} | {a['tolerance_mm']:g} | "
+                     f"{a['path_error_over_weld_mm']:.4f} | {b['wait_s']:.3f} |")
+    lines += ["", f"![program]({folder}/program.png)", ""]
+    return lines

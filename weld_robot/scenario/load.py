@@ -13,6 +13,7 @@ from weld_robot.typed_yaml import load_typed, rebuild
 PAPER_TASK = MODELS_DIR / "paper_task.yaml"
 PAPER_LENGTH_TASK = MODELS_DIR / "paper_length_task.yaml"
 TABLE4_MEASUREMENTS = MODELS_DIR / "table4_measurements.yaml"   # the paper's task with Table 4 as measurements
+PAPER_PROGRAM = MODELS_DIR / "paper_program.yaml"               # a weld program of three welds on the paper's robot
 TASKS = {"reconstructed": PAPER_TASK, "paper-length": PAPER_LENGTH_TASK}
 
 

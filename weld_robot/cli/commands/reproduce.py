@@ -7,7 +7,8 @@ held to (--grid points per variable, 30 by default; 0 to skip) and, beyond the p
 run with the same operators and budget held to it too (optimize_sms_emoa/), scheme B's tracking and
 candidate figures (Fig 12-17), the quintic comparison (Fig 18) with the structure-aware laws at
 scheme B, and with --laws the families' comparison of compare_laws.py (its quick settings, both
-regimes).  About a minute and a half on two cores (without --laws).  Every stage writes under --out;
+regimes), and the paper robot's weld program (models/paper_program.yaml: three welds, the air moves
+against Ruckig's and a wait).  A few minutes on two cores (without --laws).  Every stage writes under --out;
 the optimisations and the grid resume from their checkpoints when run again.
 """
 from __future__ import annotations
@@ -53,7 +54,7 @@ def stage_labels(tasks: list[str], grid: bool, laws: bool) -> list[str]:
         out.append(f"nsga2 {name}")
         if name == "reconstructed" and grid:
             out += ["grid", "sms-emoa"]
-    out += ["scheme B", "quintic", "path error", "insensitivity"] + (["laws"] if laws else []) + ["summary"]
+    out += ["scheme B", "quintic", "path error", "insensitivity"] + (["laws"] if laws else []) + ["program", "summary"]
     return out
 
 
@@ -75,8 +76,9 @@ def reproduce(args) -> int:
     b = tasks["reconstructed"]["schemes"]["B"]
     cmp, tracking, on_seam, robust = _studies(plan, b, tasks["reconstructed"]["schemes"], args.out, stage)
     laws = _laws(args, problems["reconstructed"], stage) if args.laws else None
+    program = _program(args.out / "program", stage)
     stage("summary")
-    path = write_summary(args.out, modal, tasks, cmp, tracking, run, exhaustive, laws, on_seam, robust)
+    path = write_summary(args.out, modal, tasks, cmp, tracking, run, exhaustive, laws, on_seam, robust, program)
     write_json(run, args.out / "run.json")
     print(cmp["verdict"])
     print(f"wrote {path} in {time.time() - t0:.0f} s")
@@ -190,6 +192,24 @@ def _studies(plan, b: dict, schemes: dict, out: Path, stage: Stages) -> tuple[di
     robust = insensitivity_at(plan, FAST_HEADLINE)
     write_insensitivity(robust, out / "robustness")
     return cmp, tracking, on_seam, robust
+
+
+def _program(out: Path, stage: Stages) -> dict:
+    """The paper robot's weld program (models/paper_program.yaml): its files under ``out``;
+    returns program.json's content."""
+    from weld_robot.reports.program import write_program
+    from weld_robot.scenario import PAPER_PROGRAM, load_scenario
+    from weld_robot.studies.program import program_study
+    from weld_robot.studies.program_export import program_samples, sample_limits
+    from weld_robot.studies.program_summary import program_summary
+    stage("a weld program on the paper's robot: three welds, the air moves against Ruckig's and a wait")
+    study = program_study(load_scenario(PAPER_PROGRAM))
+    samples = program_samples(study.program, study.air_plans, study.chosen, 100.0)
+    export = {"file": "trajectory.csv", "rate_hz": 100.0, "samples": len(samples["t"]),
+              "joint_names": samples["names"], "limits_on_samples": sample_limits(samples, study.program)}
+    summary = program_summary(study, export)
+    write_program(summary, study.chosen, study.baseline, samples, out)
+    return summary
 
 
 def _laws(args, problem, stage: Stages) -> dict:

@@ -1,0 +1,43 @@
+"""`weld-robot program`: bad input is one line before any work; the 6R arm's program runs end to
+end into its files."""
+import json
+import os
+
+import pytest
+
+from cli_helpers import ROOT, SIX_R, one_line_error, weld_robot
+
+PROGRAM = ROOT / "models" / "six_r_program.yaml"
+
+
+def test_a_scenario_without_a_program(tmp_path):
+    r = weld_robot("program", "--scenario", str(SIX_R), "--out", "out", cwd=tmp_path)
+    one_line_error(r, "weld-robot program", "has no program: section")
+    assert os.listdir(tmp_path) == []
+
+
+@pytest.mark.parametrize("args, words", [
+    (["--set", "program.welds[0].travel_speed=-1"], ["program.welds[0].travel_speed = -1"]),
+    (["--set", "program.air.law=fastest"], ["program.air.law = 'fastest'"]),
+    (["--laws", "ruckig,fast"], ["--laws", "'fast'"]),
+    (["--rate", "50"], ["--rate", "50 Hz"]),
+])
+def test_bad_input_is_one_line(tmp_path, args, words):
+    r = weld_robot("program", "--scenario", str(PROGRAM), *args, "--out", "out", cwd=tmp_path)
+    one_line_error(r, *words)
+    assert os.listdir(tmp_path) == []
+
+
+@pytest.mark.slow
+def test_the_six_r_program_end_to_end(tmp_path):
+    r = weld_robot("program", "--scenario", str(PROGRAM), "--laws", "ruckig,zvd_double_s", "--out", "out",
+                   cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    out = tmp_path / "out"
+    assert sorted(os.listdir(out)) == ["program.json", "program.png", "trajectory.csv"]
+    p = json.loads((out / "program.json").read_text())
+    assert p["cycle_s"] == pytest.approx(sum(e["duration_s"] for e in p["timeline"]), rel=1e-12)
+    assert p["feasible_under_eq58"] and p["every_arc_within_tolerance"] and p["export"]["limits_on_samples"]["within_limits"]
+    header = (out / "trajectory.csv").read_text().splitlines()[0].split(",")
+    assert header[:2] == ["t", "q1"] and len(header) == 19
+    assert "cycle" in r.stdout and "arc-on error" in r.stdout
