@@ -14,7 +14,8 @@ drives' torques; along the line they are tau(s) = a(s) sddot + b(s) sdot^2 + d(s
 velocity limit.  :func:`torque_scale` scales Ruckig's limits until the torques hold: over a grid of
 velocity fractions k_v (with the jerk limit kept: it bounds how fast the acceleration changes, not
 a torque), the largest acceleration fraction k_a that holds every constraint (bisection), then
-around the best (the shortest move) a finer grid; the move every structure-aware law is compared
+around the best (the shortest move) a finer grid, and at its k_a the largest k_v that still holds
+(bisection); the move every structure-aware law is compared
 at takes the same limits (and a law that breaks a torque there is slowed by a common factor on
 k_v and k_a until it holds).
 """
@@ -92,7 +93,16 @@ def torque_scale(plan: Plan, jerk: np.ndarray) -> tuple[float, float, float]:
             best = (T[i], k_v[i], k_a[i])
         lo, hi = k_v[min(i + 1, len(k_v) - 1)], k_v[max(i - 1, 0)]
         k_v = np.linspace(hi, lo, 12)
-    return float(best[1]), float(best[2]), 1.0
+    _, kv, ka = best
+    lo, hi = kv, 1.0                          # the velocity fraction pushed up at that acceleration
+    for _ in range(12):
+        mid = 0.5 * (lo + hi)
+        law = DoubleS(0.0, plan.path.length, *limits_at(plan, (mid, ka, 1.0), jerk))
+        if _feasible(plan, [law])[0] and law.duration <= best[0]:
+            lo = mid
+        else:
+            hi = mid
+    return float(lo), float(ka), 1.0
 
 
 def feasible_at(plan: Plan, name: str, scale, jerk: np.ndarray, steps: int = 10) -> tuple[tuple, PiecewiseProfile]:

@@ -20,6 +20,8 @@ DEFINITIONS = {
                        "strikes (one period of the first mode there, or the dwell at the start when longer)",
     "path_error_over_weld_mm": "the largest distance of the torch from the seam over the weld's motion, with the "
                                "ringing left at arc on added to the weld's own (its record: weld_path_error)",
+    "ringing_at_retract_stop_mm": "the largest ringing the retract leaves over a period of the first mode after its "
+                                  "stop: the next air move is simulated from rest, so this is what it leaves out",
 }
 
 
@@ -45,6 +47,8 @@ def program_summary(study: ProgramStudy, export: dict | None = None) -> dict:
     out |= result_summary(study.chosen)
     out["weld_path_error"] = [f.weld.path_error for f in study.fixed]
     out["static_error_at_start_mm"] = [float(np.linalg.norm(f.static_error) * 1e3) for f in study.fixed]
+    out["ringing_at_retract_stop_mm"] = [float(np.linalg.norm(f.retract_ringing.at(np.linspace(0, f.window, 200))[0],
+                                                              axis=1).max() * 1e3) for f in study.fixed]
     out["air_moves"] = comparison(study)
     out["ruckig_and_wait"] = result_summary(study.baseline)
     if export is not None:

@@ -37,15 +37,13 @@ class Sequence(PiecewiseProfile):
                 raise ValueError(f"law {k} runs from {law.v0} to {law.v1}: a sequence joins rest-to-rest laws")
         degree = max(law.coeffs.shape[1] for law in laws)
         breaks, coeffs = [0.0], []
-        q, self.starts, self.offsets = float(laws[0].q0), [], []
+        q = float(laws[0].q0)
         for law, rest in zip(laws, rests):
             if rest > 0:
                 coeffs.append(np.r_[q, np.zeros(degree - 1)])
                 breaks.append(breaks[-1] + rest)
             shift = q - law.q0
             t0 = breaks[-1] - law.breaks[0]
-            self.starts.append(breaks[-1])
-            self.offsets.append(shift)
             for c, b in zip(law.coeffs, law.breaks[1:]):
                 if b - law.breaks[0] <= 0 and len(law.coeffs) > 1:
                     continue
