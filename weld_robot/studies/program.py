@@ -18,17 +18,22 @@ from typing import Callable
 import numpy as np
 
 from weld_robot.evaluation.air_laws import AIR_FAMILIES, air_law, feasible_at, torque_scale
-from weld_robot.evaluation.plan import Plan
+from weld_robot.evaluation.moves import ringing_after
+from weld_robot.evaluation.plan import Plan, with_stiffness_scaled
 from weld_robot.evaluation.program_eval import (ProgramResult, WeldFixed, air_outcomes, air_result, arc_start,
                                                 assemble, fixed_motions)
 from weld_robot.evaluation.program_plan import ProgramPlan, make_program_plan
 from weld_robot.scenario import Scenario
 
 
+FREQUENCY_OFF = (0.98, 1.02)     # stiffness factors: the frequencies -1 % and +1 %
+
+
 @dc.dataclass(frozen=True, eq=False)
 class AirChoice:
     """One law on one air move: its name, scale, law, result, ringing (one candidate), and at a
-    weld's start its settle wait (s) and arc-on error (mm) (0 and nan for the move home)."""
+    weld's start its settle wait (s) and arc-on error (mm) (0 and nan for the move home), and both
+    with the frequencies off (-1 %, +1 %)."""
     name: str
     scale: tuple
     law: object
@@ -36,11 +41,18 @@ class AirChoice:
     ringing: object
     wait_s: float
     arc_on_mm: float
+    wait_off_s: tuple = (0.0, 0.0)
+    arc_on_off_mm: tuple = (np.nan, np.nan)
 
     @property
     def reach_s(self) -> float:
         """s, the move and the wait after it: how long until the arc can strike."""
         return self.result.duration_s + self.wait_s
+
+    @property
+    def robust_reach_s(self) -> float:
+        """s, the move and its longest wait, nominal or with the frequencies off."""
+        return self.result.duration_s + max(self.wait_s, *self.wait_off_s)
 
 
 @dc.dataclass(frozen=True, eq=False)
@@ -64,25 +76,28 @@ def compare_air_move(program: ProgramPlan, plan: Plan, k: int, fixed: list[WeldF
     scale = tuple(given) if given is not None else torque_scale(plan, program.jerk)
     picked = [feasible_at(plan, name, scale, program.jerk) for name in families]
     drives, ringing = air_outcomes(plan, [law for _, law in picked])
-    waits = np.zeros(len(families))
-    arc_on = np.full(len(families), np.nan)
+    nan = np.full(len(families), np.nan)
+    waits, arc_on, off = np.zeros(len(families)), nan, [(np.zeros(len(families)), nan)] * 2
     if k < len(fixed):
         st = arc_start(fixed[k], ringing)
         waits, arc_on = st.wait, st.arc_on_mm
+        laws = [law for _, law in picked]
+        off = [(s.wait, s.arc_on_mm) for s in (arc_start(fixed[k], ringing_after(with_stiffness_scaled(plan, f), laws))
+                                                for f in FREQUENCY_OFF)]
     label = program.air_labels()[k]
     out = []
     for c, (name, (sc, law)) in enumerate(zip(families, picked)):
         one = dc.replace(ringing, modes=ringing.modes[c:c + 1])
         out.append(AirChoice(name, sc, law, air_result(label, name, sc, drives[c]), one, float(waits[c]),
-                             float(arc_on[c])))
+                             float(arc_on[c]), tuple(float(w[c]) for w, _ in off), tuple(float(a[c]) for _, a in off)))
     return out
 
 
 def _pick(choices: list[AirChoice], law: str) -> AirChoice:
     if law != "best":
         return next(c for c in choices if c.name == law)
-    usable = [c for c in choices if c.result.feasible and np.isfinite(c.reach_s)] or choices
-    return min(usable, key=lambda c: c.reach_s)
+    usable = [c for c in choices if c.result.feasible and np.isfinite(c.robust_reach_s)] or choices
+    return min(usable, key=lambda c: (c.robust_reach_s, c.reach_s))
 
 
 #: the laws compared by default (robust_double_s takes a few linear programmes per law: on request)
@@ -130,6 +145,7 @@ def comparison(study: ProgramStudy) -> dict:
         for c in cs:
             rows.append({"move": c.result.label, "law": c.name, "scale": list(c.scale), "move_s": c.result.duration_s,
                          "wait_s": c.wait_s, "move_plus_wait_s": c.reach_s, "arc_on_error_mm": c.arc_on_mm,
+                         "wait_frequency_off_s": list(c.wait_off_s), "arc_on_error_frequency_off_mm": list(c.arc_on_off_mm),
                          "energy_J": c.result.energy_J, "feasible_under_eq58": c.result.feasible,
                          "binding_constraint": c.result.binding})
 
@@ -149,6 +165,8 @@ def comparison(study: ProgramStudy) -> dict:
         "move_plus_wait_s": "the air move's duration plus the settle wait after the approach that follows it (0 for "
                             "the move home): the air move's share of the time to a settled torch",
         "to_weld_starts": "the air moves that end at a weld's approach, with their waits",
+        "frequency_off": "with every stiffness of the air move's structure times 0.98 and 1.02 (its frequencies -1 % "
+                         "and +1 %), the approach's nominal",
         "cut": "1 - chosen / Ruckig's: the fraction of the air-move-plus-settle time the chosen laws save"}
     return out
 
