@@ -81,5 +81,5 @@ def test_exported_samples_as_a_controller_interpolates_them(study):
             ("quintic", quintic(dense), quintic(dense, 1), quintic(dense, 2), 1e-6)):
         assert np.abs(pos - exact).max() < tol, name
         assert np.all(np.abs(vel) <= lim.velocity * (1 + 1e-6)), name
-        assert np.all(np.abs(acc) <= lim.acceleration * 1.05), name      # a cubic's acceleration steps between samples
+        assert np.all(np.abs(acc) <= lim.acceleration * (1 + 1e-6)), name     # the air moves' headroom covers the overshoot
     assert np.abs(quintic(dense, 1) - exact_d).max() < 1e-4

@@ -1,6 +1,9 @@
 """The laws of an air move (a straight joint-space move, :mod:`weld_robot.evaluation.moves`) and
 the fastest of them that holds Eq 58.
 
+The joints' acceleration limits are taken at ``HEADROOM`` of themselves (the room a controller's
+interpolation of the exported samples needs, below).
+
 A law is named and scaled: ``ruckig`` (Ruckig's time-optimal jerk-limited move, phase-synchronised
 along the line: :func:`weld_robot.trajectory.point_to_point.ruckig_move`) or a family of
 :mod:`weld_robot.trajectory.families` timed by its limits, tuned to the structure's modes along
@@ -32,15 +35,26 @@ from weld_robot.trajectory.profile import PiecewiseProfile
 #: the air moves' laws: Ruckig's and the structure-aware families (robust: a few LPs per law)
 AIR_FAMILIES = ("ruckig", "synced_double_s", "synced2_double_s", "zv_double_s", "zvd_double_s", "robust_double_s")
 SMALLEST = 0.02          # the smallest fraction of a limit a search takes
+#: the share of the joints' acceleration limits the air moves use: a controller interpolating the
+#: exported samples overshoots a jerk-limited law's acceleration between them where a jerk switch
+#: falls inside an interval h, a cubic Hermite by up to about dj h / 8 (dj <= 2 j: 5 % of a 5 rad/s^2
+#: limit at 100 rad/s^3 and 100 Hz), a quintic by less (tests/evaluation/test_program.py)
+HEADROOM = 0.95
+
+
+def joint_limits(plan: Plan, scale, jerk: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The joints' (velocity, acceleration, jerk) limits (n,) each at ``scale`` (k_v, k_a, k_j)
+    of the plan's velocity limits, of ``HEADROOM`` times its acceleration limits and of ``jerk``
+    (n,) rad/s^3."""
+    k_v, k_a, k_j = (float(x) for x in scale)
+    lim = plan.limits
+    return (k_v * np.asarray(lim.velocity, float), k_a * HEADROOM * np.asarray(lim.acceleration, float),
+            k_j * np.asarray(jerk, float))
 
 
 def limits_at(plan: Plan, scale, jerk: np.ndarray) -> tuple[float, float, float]:
-    """(v, a, j) along the plan's joint-space line at ``scale`` (k_v, k_a, k_j) of the joints'
-    velocity and acceleration limits and of ``jerk`` (n,) rad/s^3."""
-    k_v, k_a, k_j = (float(x) for x in scale)
-    lim = plan.limits
-    return line_limits(plan.path.direction, k_v * np.asarray(lim.velocity), k_a * np.asarray(lim.acceleration),
-                       k_j * np.asarray(jerk, float))
+    """(v, a, j) along the plan's joint-space line at ``scale`` (:func:`joint_limits`)."""
+    return line_limits(plan.path.direction, *joint_limits(plan, scale, jerk))
 
 
 def air_law(plan: Plan, name: str, scale, jerk: np.ndarray) -> PiecewiseProfile:
@@ -49,10 +63,8 @@ def air_law(plan: Plan, name: str, scale, jerk: np.ndarray) -> PiecewiseProfile:
     longest joint does not bind all three limits) the time-optimal move along the line, the
     dual-S at the line's limits, which is what its phase synchronisation would be."""
     if name == "ruckig":
-        line, lim = plan.path, plan.limits
-        k_v, k_a, k_j = (float(x) for x in scale)
-        move = ruckig_move(line.q_a, line.q_b, k_v * np.asarray(lim.velocity), k_a * np.asarray(lim.acceleration),
-                           k_j * np.asarray(jerk, float))
+        line = plan.path
+        move = ruckig_move(line.q_a, line.q_b, *joint_limits(plan, scale, jerk))
         return move.law if move.law is not None else DoubleS(0.0, line.length, *limits_at(plan, scale, jerk))
     return law_on(plan, name, *limits_at(plan, scale, jerk))
 

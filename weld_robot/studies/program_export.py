@@ -95,8 +95,25 @@ def program_samples(program: ProgramPlan, air_plans: list[Plan], result: Program
     return {"t": t, "q": q, "qd": qd, "qdd": qdd, "names": joint_names(program), "rate_hz": float(rate)}
 
 
+def interpolated(samples: dict, kind: str, per_segment: int = 16) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The samples as a controller interpolates them (ROS 2's joint_trajectory_controller): the
+    quintic Hermite through q, qd, qdd or the cubic Hermite through q, qd, at the samples and
+    ``per_segment`` points inside every interval: (times (K,) s, qd, qdd (K, n))."""
+    from pydrake.trajectories import PiecewisePolynomial
+    from scipy.interpolate import BPoly
+    t, q, qd, qdd = samples["t"], samples["q"], samples["qd"], samples["qdd"]
+    inner = t[:-1, None] + np.diff(t)[:, None] * (np.arange(1, per_segment + 1) / (per_segment + 1))
+    at = np.sort(np.concatenate([t, inner.ravel()]))
+    if kind == "quintic":
+        poly = BPoly.from_derivatives(t, np.stack([q, qd, qdd], axis=1))
+        return at, poly(at, 1), poly(at, 2)
+    pp = PiecewisePolynomial.CubicHermite(t, q.T, qd.T)
+    return at, np.asarray(pp.derivative(1).vector_values(list(at))).T, np.asarray(pp.derivative(2).vector_values(list(at))).T
+
+
 def sample_limits(samples: dict, program: ProgramPlan) -> dict:
-    """Eq 58's joint limits on the samples: the largest normalised excess (<= 0 within: the
+    """Eq 58's joint limits on the samples and as a controller interpolates them (quintic and
+    cubic Hermite, :func:`interpolated`): the largest normalised excess of each (<= 0 within: the
     position beyond the model's range over the range, the velocity and acceleration over their
     limits minus 1) and whether all hold."""
     lim = program.task.limits
@@ -104,4 +121,8 @@ def sample_limits(samples: dict, program: ProgramPlan) -> dict:
     out = {"position": float(np.max(np.maximum(q - lim.upper, lim.lower - q) / (lim.upper - lim.lower))),
            "velocity": float(np.max(np.abs(qd) / lim.velocity) - 1),
            "acceleration": float(np.max(np.abs(qdd) / lim.acceleration) - 1)}
+    for kind in ("quintic", "cubic"):
+        _, v, a = interpolated(samples, kind)
+        out[f"{kind}_velocity"] = float(np.max(np.abs(v) / lim.velocity) - 1)
+        out[f"{kind}_acceleration"] = float(np.max(np.abs(a) / lim.acceleration) - 1)
     return out | {"within_limits": bool(max(out.values()) <= LIMIT_ROUNDING)}

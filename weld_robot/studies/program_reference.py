@@ -6,7 +6,8 @@ the plant with its drives, the full structure (Newmark) riding on the plant's mo
 past the arc's start.
 
 The torch is where the plant's joints put it plus the full structure's elastic displacement,
-FK(q_plant) + u_torch, so the tracking loop's own error counts too; its distance from the seam's
+FK(q_plant) + u_torch, so the tracking loop's own error counts too (reported apart: the torch where
+the plant's joints put it minus where the commanded joints do); its distance from the seam's
 start after the approach's stop gives the reference's wait (the same definition as the fast
 diagram's, :mod:`weld_robot.evaluation.settle`) and its arc-on error over the fast diagram's window
 after the fast diagram's arc-on instant (and after its own).  What this checks of the fast
@@ -52,22 +53,25 @@ def reference_arc_start(study, result: ProgramResult, k: int) -> dict:
     for q in rec.q:
         arm.set_state(ctx, q)
         torch.append(arm.pose(ctx).translation())
-    e = np.array(torch) + rec.torch_total[:, :3] - moves.seam_start
-    d = np.linalg.norm(e, axis=1) * 1e3
+    commanded = moves.approach.path.position(np.array(moves.approach.length))    # where the joints should hold the torch
+    tracking = np.array(torch) - commanded                                         # the loop's own error, rigid
+    e = tracking + commanded + rec.torch_total[:, :3] - moves.seam_start
     tau = rec.t - law.duration                          # from the approach's stop
     after = tau >= -1e-9
-    tau, d = tau[after], d[after]
+    tau = tau[after]
+    d, d_track = (np.linalg.norm(x[after], axis=1) * 1e3 for x in (e, tracking))
     wait = settling_time(tau, d, 0.0, fast.tolerance_mm)
 
-    def peak(start: float) -> float:
+    def peak(start: float, x: np.ndarray = d) -> float:
         inside = (tau >= start - 1e-9) & (tau <= start + fast.window_s + 1e-9)
-        return float(d[inside].max()) if inside.any() else float("nan")
+        return float(x[inside].max()) if inside.any() else float("nan")
     ref_on = peak(fast.wait_s)
     return {"weld": k + 1, "air_law": [m for m in result.moves if m.kind == "air"][k].law,
             "fast": {"wait_s": fast.wait_s, "arc_on_error_mm": fast.arc_on_mm},
             "reference": {"wait_s": wait, "arc_on_error_mm_at_the_fast_arc_on": ref_on,
                           "arc_on_error_mm_at_its_own_arc_on": peak(wait) if wait is not None else None,
-                          "distance_at_the_approach_stop_mm": float(d[0])},
+                          "distance_at_the_approach_stop_mm": float(d[0]),
+                          "tracking_error_in_the_window_mm": peak(fast.wait_s, d_track)},
             "arc_on_error_ratio": ref_on / fast.arc_on_mm if fast.arc_on_mm > 0 else None,
             "within_10_percent": bool(abs(ref_on / fast.arc_on_mm - 1) <= 0.10) if fast.arc_on_mm > 0 else None,
             "tolerance_mm": fast.tolerance_mm, "simulated_s": float(ld.t_end), "seconds": time.time() - t0}
