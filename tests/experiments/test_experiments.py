@@ -182,8 +182,8 @@ def test_optimize_trajectory_small(tmp_path, algorithm):
 @pytest.mark.slow
 def test_optimize_trajectory_other_families_and_objectives(tmp_path):
     """--law and --vibration: the synchronised dual-S on the cruise vibration, the quintic (one
-    variable, its duration) on the residual; the guard's settings in fidelity.json.  Slow (about
-    two minutes): the guard halves the step to 1.25 ms for these families on their own."""
+    variable, its duration) on the residual; the guard's settings in fidelity.json.  Slow: the
+    guard chooses the step for these families on their own."""
     r = run("optimize_trajectory.py", "--pop", "6", "--gen", "2", "--workers", "1", "--law", "synced_double_s",
             "--vibration", "cruise", "--lower", "0.05", "0.1", "1", "--upper", "0.4", "4", "40", "--out", "s", cwd=tmp_path)
     assert r.returncode == 0, r.stderr
@@ -227,8 +227,8 @@ def test_compare_laws_small(tmp_path):
             best = fam["best_at_scheme_B_duration"]
             if best is not None:
                 assert abs(best["Ob1_s"] / reg["scheme_B"]["duration_s"] - 1) <= 0.01
-    # issue 24: the seam's time-optimal bound beside every front, inside the bracket the issue
-    # measured (Toppra without torques 0.643 s; the torque-scaled profile 1.398 s)
+    # the seam's time-optimal bound beside every front, inside tests/along_path/test_time_optimal.py's
+    # bracket (Toppra without torques 0.643 s; the torque-scaled profile 1.398 s)
     assert 0.643 < laws["time_optimal_bound"]["duration_s"] < 1.398
     at = reg["at_scheme_B"]
     assert at["synced_double_s"]["Ob1_s"] >= at["double_s"]["Ob1_s"]
@@ -267,7 +267,7 @@ def test_compare_quintic(tmp_path):
     s = c["laws"]["synced_B_limits"]
     assert s["duration_s"] >= d["duration_s"]
     assert f"x{s['residual_rms_mm'] / d['residual_rms_mm']:.3f}" in c["structure_aware_verdict"]
-    assert f"{c['laws']['synced_at_B_duration']['cruise_vibration_rms_mm'] * 1e3:.3g} um" in c["structure_aware_verdict"]
+    assert f"{c['laws']['synced_at_B_duration']['cruise_vibration_rms_mm'] * 1e3:.3g} µm" in c["structure_aware_verdict"]
     assert q["duration_s"] == pytest.approx(d["duration_s"])
     # quasi-static: Eq 57's ratio follows the ratio of the two laws' RMS path accelerations, here
     # computed on their own (the quintic's in closed form, sqrt(120/7) L / T^2)

@@ -3,8 +3,10 @@ import numpy as np
 import pytest
 
 from sdof import residual_amplitude, simulate
+from synthetic_path import line
 from weld_robot.trajectory.double_s import DoubleS
-from weld_robot.trajectory.families import LAWS, ModesAlongPath, make_law
+from weld_robot.trajectory.families import FAMILIES, LAWS, ModesAlongPath, make_law
+from weld_robot.trajectory.shapers import Averaged
 from weld_robot.trajectory.synced import SyncedDoubleS
 
 
@@ -22,7 +24,8 @@ def dense(law, n=20001):
     return law.evaluate(t)
 
 
-@pytest.mark.parametrize("limits", [(0.2, 1.0, 10.0), (0.035, 0.036, 0.016), (0.4, 4.0, 40.0)])
+@pytest.mark.parametrize("limits", [(0.2, 1.0, 10.0), pytest.param((0.035, 0.036, 0.016), marks=pytest.mark.slow),
+                                    (0.4, 4.0, 40.0)])
 def test_a_synchronised_ramp_leaves_the_mode_at_rest(limits):
     """Undamped mode at 6.37 Hz: after the synchronised dual-S its residual is <= 1e-3 of the
     dual-S's, and the ringing through the cruise likewise (each jerk phase whole periods)."""
@@ -74,7 +77,8 @@ MODES = ModesAlongPath(np.linspace(0, 0.2, 5), np.linspace(6.1, 5.2, 5), np.lins
 
 @pytest.mark.parametrize("name", LAWS)
 def test_every_family_goes_from_rest_to_rest_over_the_path(name):
-    law = make_law(name, 0.2, 0.2, 1.0, 10.0, modes=MODES)
+    path = line(0.2) if FAMILIES[name].needs_path else None      # the laws timed under Eq 58
+    law = make_law(name, 0.2, 0.2, 1.0, 10.0, modes=MODES, path=path)
     assert law.evaluate(law.duration)[0] == pytest.approx(0.2, abs=1e-12)
     assert law.evaluate(0.0)[0] == 0.0 and abs(law.evaluate(law.duration)[1]) < 1e-9
 

@@ -19,6 +19,7 @@ COMMANDS: dict[str, tuple[str, str, str]] = {
     "grid": ("grid", "exhaustive_front.py", "the exhaustive grid front the optimisation is held to"),
     "compare": ("compare", "compare_laws.py", "which family of timing laws wins (beyond the paper)"),
     "quintic": ("quintic", "compare_quintic.py", "dual-S scheme B against a quintic (Fig 18)"),
+    "jerk": ("jerk", "jerk_limited.py", "the fastest jerk-limited timing against the dual-S and the bound"),
     "track": ("track", "track_arc.py", "track the weld path with the controller and plant (Fig 12-15)"),
     "modes": ("modes", "modal_validation.py", "modal validation (Table 4)"),
     "identify": ("identify", "identify_modes.py", "the modes of a tap-test recording (modes.json, psd.png)"),
@@ -28,6 +29,7 @@ COMMANDS: dict[str, tuple[str, str, str]] = {
     "reproduce": ("reproduce", "reproduce_paper.py", "reproduce the paper end to end (summary.md)"),
 }
 PROG = "weld-robot"
+INTERRUPTED = 130            # the exit status of a command ended by Ctrl-C (128 + SIGINT)
 
 
 def usage() -> str:
@@ -49,8 +51,13 @@ def main(argv: list[str] | None = None) -> int:
     if name not in COMMANDS:
         print(f"{PROG}: {name!r} is not a command; choose one of {', '.join(COMMANDS)}", file=sys.stderr)
         return 2
-    module = importlib.import_module(f"weld_robot.cli.commands.{COMMANDS[name][0]}")
-    return module.main(rest, prog=f"{PROG} {name}")
+    try:
+        module = importlib.import_module(f"weld_robot.cli.commands.{COMMANDS[name][0]}")
+        return module.main(rest, prog=f"{PROG} {name}")
+    except KeyboardInterrupt:
+        print(f"{PROG} {name}: interrupted; files are written whole or not at all (an optimisation resumes from "
+              "its last generation's checkpoint when run again on the same --out)", file=sys.stderr)
+        return INTERRUPTED
 
 
 if __name__ == "__main__":

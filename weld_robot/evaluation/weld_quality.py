@@ -13,15 +13,15 @@ Definitions (translations only, mm; d(t) is the Euclidean norm of a 3-vector):
 * **Residual** (after the stop, t >= T): RMS and peak of |eps| (the load is zero then, so
   eps = o): ``residual_rms_mm``, ``residual_peak_mm``.
 * **Settling time** ``settling_time_s``: from the stop T to the last instant at which |eps|
-  exceeds the tolerance (default 1 um), linearly interpolated between samples; 0 if it never
+  exceeds the tolerance (default 1 µm), linearly interpolated between samples; 0 if it never
   does after T; None when it still exceeds it at the end of the simulated hold
   (``settled_within_hold`` False).
 
 The RMS integrals: with the fast diagram's ``ringing`` integrals (int |o|^2 dt over the weld
 window and over the hold, integrated exactly over its pieces by
 :meth:`weld_robot.along_path.stepping.FlexTables.advance`), those, so that the RMS does not
-depend on how often the record is sampled (sampling a 5-6 Hz ringing every 80 ms and integrating
-the samples errs by up to 18 % on the cruise); without (the reference diagram's records),
+depend on how often the record is sampled (the trapezoid of a ringing of a few hertz sampled every
+80 ms misses the cruise's RMS badly: docs/results.md); without (the reference diagram's records),
 trapezoidal over the record's samples.  Peaks and the settling time always come from the samples.
 """
 from __future__ import annotations
@@ -30,7 +30,7 @@ import numpy as np
 
 from weld_robot.trajectory.profile import weld_window
 
-SETTLING_TOLERANCE_MM = 1e-3        # 1 um
+SETTLING_TOLERANCE_MM = 1e-3        # 1 µm
 
 
 def window_rms_peak(t: np.ndarray, d: np.ndarray, t0: float, t1: float) -> tuple[float, float]:

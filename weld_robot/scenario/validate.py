@@ -39,6 +39,7 @@ import numpy as np
 
 from weld_robot.flex.parameter_names import parameter_syntax
 from weld_robot.scenario.program_checks import validate_program
+from weld_robot.scenario.validate_robot import validate_robot
 from weld_robot.scenario.schema import (COMPENSATION, STRUCTURE_ACCELERATION, TRACKING_GAINS, BearingDefaults,
                                         DriveDefaults, MeasurementPose, Measurements, Scenario, SeamSpec)
 
@@ -217,6 +218,7 @@ def validate(s: Scenario) -> Scenario:
         _positive(f"bounds.lower[{k}]", lo)
         if not hi > lo:
             raise ValueError(f"bounds.upper[{k}] = {hi} must be above bounds.lower[{k}] = {lo}")
+    validate_robot(s)
     if s.measurements is not None:
         _validate_measurements(s, s.measurements)
     _validate_settings(s)

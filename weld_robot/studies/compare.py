@@ -34,16 +34,19 @@ def first_mode_sweep(plan: Plan, b: DoubleS, targets_hz=SWEEP_HZ) -> list[dict]:
 
 
 #: the fast regime's quoted point (m/s, m/s^2, m/s^3): the fastest dual-S found feasible there
-#: (drive 5's torque binds just above it; (0.2, 1, 10) breaks it by 9 %)
+#: (drive 5's torque binds just above it; (0.2, 1, 10) breaks it: docs/results.md)
 FAST_HEADLINE = (0.18, 0.8, 8.0)
 
 
 def fast_headline(plan: Plan, x=FAST_HEADLINE) -> dict:
-    """The dual-S and the mode-synchronised dual-S at a fast-regime point: duration, cruise and
-    residual RMS (mm), whether Eq 58 holds and the constraint nearest its limit, and the duration
-    over the seam's time-optimal bound."""
+    """The dual-S and the mode-synchronised dual-S at a fast-regime point, and the jerk-limited
+    time-optimal law and its robust variant at its j_max: duration, cruise and residual RMS (mm),
+    whether Eq 58 holds and the constraint nearest its limit, and the duration over the seam's
+    time-optimal bound."""
     bound = time_optimal_bound(plan).duration_s
-    laws = {"double_s": law_on(plan, "double_s", *x), "synced_double_s": law_on(plan, "synced_double_s", *x)}
+    laws = {"double_s": law_on(plan, "double_s", *x), "synced_double_s": law_on(plan, "synced_double_s", *x),
+            "jerk_limited": law_on(plan, "jerk_limited", j_max=x[2]),
+            "robust_jerk_limited": law_on(plan, "robust_jerk_limited", j_max=x[2])}
     out = {"limits": list(x), "time_optimal_bound_s": bound}
     for name, (m, _) in zip(laws, evaluate(plan, list(laws.values()))):
         out[name] = {"duration_s": m.Ob1_s, "energy_J": m.Ob2_J, "cruise_vibration_rms_mm": m.cruise_vibration_rms_mm,
@@ -116,7 +119,7 @@ def at_duration(make, duration: float, lo: float = 0.25, hi: float = 8.0):
 def structure_verdict(rows: dict) -> str:
     """The synchronised dual-S at scheme B's duration against the dual-S B, ZVD and the quintic."""
     d, s, same = rows["dual_s_B"], rows["synced_at_B_duration"], rows["synced_B_limits"]
-    um = lambda r, k: f"{r[k] * 1e3:.3g} um"
+    um = lambda r, k: f"{r[k] * 1e3:.3g} µm"
     text = (f"At scheme B's duration ({d['duration_s']:.3f} s; the synchronised law's limits scaled to reach it, "
             f"{s['duration_s']:.3f} s) the synchronised dual-S rings {um(s, 'cruise_vibration_rms_mm')} RMS through "
             f"the cruise and {um(s, 'residual_rms_mm')} RMS after the stop, against the dual-S B's "
@@ -134,7 +137,7 @@ def structure_verdict(rows: dict) -> str:
         best = min(timed, key=lambda n: timed[n][key])
         text += f"  Least {what} vibration at B's duration: {best}."
     if d["Ob3_mm"] < 0.05:
-        text += (f"  In this regime the torch stays within about {d['Ob3_mm'] * 1e3:.0f} um (Eq 57) and the "
+        text += (f"  In this regime the torch stays within about {d['Ob3_mm'] * 1e3:.0f} µm (Eq 57) and the "
                  "oscillatory part is nanometres: no weld would see the difference (compare_laws.py's fast "
                  "regime is where vibration limits the cycle).")
     return text

@@ -38,8 +38,9 @@ from weld_robot.scenario import Scenario
 from weld_robot.trajectory.families import DURATION, FAMILIES
 
 COMPARED = ("double_s", "synced_double_s", "zv_double_s", "zvd_double_s", "quintic")
-#: also allowed (--families): the robust law, 1-3 s to build each, so not compared by default
-ALLOWED = COMPARED + ("synced2_double_s", "robust_double_s")
+#: also allowed (--families): the laws built by optimisation each time (the robust synchronised law's
+#: linear programmes, the jerk-limited laws' convex programmes), so not compared by default
+ALLOWED = COMPARED + ("synced2_double_s", "robust_double_s", "jerk_limited", "robust_jerk_limited")
 METRICS = ("cruise", "residual")
 FAST = ((0.05, 0.1, 1.0), (0.4, 4.0, 40.0))          # m/s, m/s^2, m/s^3: reaches the arm's limits
 WINDOW = 0.01                                        # +- 1 % of scheme B's duration
@@ -104,9 +105,10 @@ def common_frame(frames: list[ObjectiveFrame]) -> ObjectiveFrame:
 
 
 def at_scheme_b(plan: Plan, families, x_B) -> dict:
-    """Every family at scheme B's limits (the quintic at B's duration): their metrics."""
+    """Every family at scheme B's limits (the quintic at B's duration, the jerk-limited laws at its
+    j_max): their metrics."""
     b = law_at(plan, "double_s", x_B)
-    laws = {f: law_at(plan, f, [b.duration] if FAMILIES[f].variables == DURATION else x_B) for f in families}
+    laws = {f: law_at(plan, f, FAMILIES[f].x_like(x_B, b.duration)) for f in families}
     out = {}
     for f, (m, _) in zip(laws, evaluate(plan, list(laws.values()))):
         d = m.as_dict()
@@ -180,7 +182,7 @@ def _compare_laws(cs: CompareSettings, out_dir, log, optimise) -> dict:
                                       "families": fams}
             if cs.uncertainty:
                 reg["objectives"][vib]["robust"] = _robust_fronts(cs, vib, overrides, settings, runs, T_B, optimise, log)
-        # every family at B, on the last objective's evaluator (the residual's: it simulates the hold)
+        # every family at B, on the last objective's stepping (the residual's: it simulates the hold)
         reg["scheme_B"]["evaluator"] = dc.asdict(settings)
         reg["at_scheme_B"] = at_scheme_b(restep(base, settings), cs.families, x_B)
         reg["verdict"] = verdict(regime, reg)
@@ -234,8 +236,8 @@ def verdict(regime: str, reg: dict) -> str:
     d = at["double_s"]
     x = reg["scheme_B"]["x"]
     text = [f"{regime} regime, scheme B (v {x[0]:.4g} m/s, a {x[1]:.4g} m/s^2, j {x[2]:.4g} m/s^3; "
-            f"T {d['Ob1_s']:.3f} s): dual-S cruise {d['cruise_vibration_rms_mm'] * 1e3:.3g} um RMS, residual "
-            f"{d['residual_rms_mm'] * 1e3:.3g} um RMS."]
+            f"T {d['Ob1_s']:.3f} s): dual-S cruise {d['cruise_vibration_rms_mm'] * 1e3:.3g} µm RMS, residual "
+            f"{d['residual_rms_mm'] * 1e3:.3g} µm RMS."]
     for fam in ("synced_double_s", "zvd_double_s", "zv_double_s", "quintic"):
         if fam not in at:
             continue
@@ -250,7 +252,7 @@ def verdict(regime: str, reg: dict) -> str:
         ranked = sorted((v["vibration_mm"], f) for f, v in best.items() if v is not None)
         if ranked:
             text.append(f"On the {vib} objective, within +-1 % of B's duration the best found is "
-                        + ", ".join(f"{f} {v * 1e3:.3g} um" for v, f in ranked)
+                        + ", ".join(f"{f} {v * 1e3:.3g} µm" for v, f in ranked)
                         + "; hypervolume (one frame) of (time, energy, vibration) "
                         + ", ".join(f"{f} {fams[f]['hypervolume']:.3f}" for f in fams)
                         + ", of (time, log vibration) "
@@ -261,6 +263,6 @@ def verdict(regime: str, reg: dict) -> str:
             ranked = sorted((v["vibration_mm"], f) for f, v in rb.items() if v is not None)
             if ranked:
                 text.append(f"With the model's frequencies off by up to +-{robust['band']:.0%}, the least worst-case "
-                            f"{vib} within +-1 % of B's duration: " + ", ".join(f"{f} {v * 1e3:.3g} um" for v, f in ranked)
+                            f"{vib} within +-1 % of B's duration: " + ", ".join(f"{f} {v * 1e3:.3g} µm" for v, f in ranked)
                             + f" ({ranked[0][1]} wins when the model is off).")
     return " ".join(text)

@@ -8,7 +8,7 @@ run with the same operators and budget held to it too (optimize_sms_emoa/), sche
 candidate figures (Fig 12-17), the quintic comparison (Fig 18) with the structure-aware laws at
 scheme B, and with --laws the families' comparison of compare_laws.py (its quick settings, both
 regimes), and the paper robot's weld program (models/paper_program.yaml: three welds, the air moves
-against Ruckig's and a wait).  A few minutes on two cores (without --laws).  Every stage writes under --out;
+against Ruckig's and a wait).  Every stage writes under --out;
 the optimisations and the grid resume from their checkpoints when run again.
 """
 from __future__ import annotations
