@@ -38,7 +38,7 @@ SMALLEST = 0.02          # the smallest fraction of a limit a search takes
 #: the share of the joints' acceleration limits the air moves use: a controller interpolating the
 #: exported samples overshoots a jerk-limited law's acceleration between them where a jerk switch
 #: falls inside an interval h, a cubic Hermite by up to about dj h / 8 (dj <= 2 j: 5 % of a 5 rad/s^2
-#: limit at 100 rad/s^3 and 100 Hz), a quintic by less (tests/evaluation/test_program.py)
+#: limit at 100 rad/s^3 and 100 Hz), a quintic by less (tests/evaluation/test_program.py checks both)
 HEADROOM = 0.95
 
 

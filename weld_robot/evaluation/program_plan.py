@@ -42,8 +42,8 @@ def line_tables(modes: int) -> TableSettings:
 
 def air_tables(modes: int) -> TableSettings:
     """The path tables of an air move: a line in joint space, along which q' is constant and the
-    structure changes smoothly with the pose (the ringing at the stop agrees with 401 and 41
-    points' to 0.2 um: tests/evaluation/test_program.py)."""
+    structure changes smoothly with the pose (tests/evaluation/test_program_accuracy.py holds the
+    ringing at the stop to 401 and 41 points')."""
     return TableSettings(grid=101, flex_grid=21, modes=modes)
 
 

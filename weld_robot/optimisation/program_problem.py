@@ -31,7 +31,8 @@ from weld_robot.task import build_task
 FAILED_F = 1e6
 #: the laws the optimiser chooses from (robust_double_s takes seconds to build: left out)
 PROGRAM_FAMILIES = ("ruckig", "synced_double_s", "synced2_double_s", "zv_double_s", "zvd_double_s")
-#: the workers' fast diagram: 80 ms pieces (an air move's ringing at its stop within 0.2 um of 5 ms pieces')
+#: the workers' fast diagram: 80 ms pieces (tests/evaluation/test_program_accuracy.py holds an air move's
+#: ringing at its stop to 5 ms pieces')
 WORKER_STEPPING = SteppingSettings(flex_step=1.28, samples=16, ringing=False, eq57_integrals=False)
 OBJECTIVES = ("cycle_s", "energy_J", "worst_arc_on_mm")
 
