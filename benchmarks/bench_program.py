@@ -60,7 +60,8 @@ def main() -> None:
               f"{cut['cut']:.1%} (air moves to the weld starts with their waits: {cut['chosen_s']:.3f} s against "
               f"{cut['ruckig_and_wait_s']:.3f} s)")
         for jerk in args.jerk:
-            _, pj = command(args.scenario, Path(tmp) / f"jerk{jerk:g}", "--set", f"limits.jerk=[{','.join([str(jerk)] * 6)}]")
+            _, pj = command(args.scenario, Path(tmp) / f"jerk{jerk:g}", "--rate", "500",   # room for the interpolation
+                            "--set", f"limits.jerk=[{','.join([str(jerk)] * 6)}]")
             c = pj["air_moves"]["to_weld_starts"]
             print(f"  jerk {jerk:g} rad/s^3: cut {c['cut']:.1%} ({c['chosen_s']:.3f} s against {c['ruckig_and_wait_s']:.3f} s)")
     if args.skip_optimisation:

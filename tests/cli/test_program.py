@@ -41,3 +41,20 @@ def test_the_six_r_program_end_to_end(tmp_path):
     header = (out / "trajectory.csv").read_text().splitlines()[0].split(",")
     assert header[:2] == ["t", "q1"] and len(header) == 19
     assert "cycle" in r.stdout and "arc-on error" in r.stdout
+
+
+@pytest.mark.slow
+def test_the_program_optimised_and_resumed(tmp_path):
+    args = ["program", "--scenario", str(PROGRAM), "--laws", "ruckig", "--optimize", "--pop", "6", "--gen", "2",
+            "--workers", "1", "--out", "out"]
+    r = weld_robot(*args, cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    opt = tmp_path / "out" / "optimize"
+    assert {"front.csv", "history.csv", "chosen.json", "checkpoint.pkl"} <= set(os.listdir(opt))
+    chosen = json.loads((opt / "chosen.json").read_text())
+    assert chosen["evaluations"] == 12
+    if chosen["chosen"] is not None:
+        again = chosen["chosen"]["evaluated_again"]
+        assert again["cycle_s"] == pytest.approx(sum(e["duration_s"] for e in again["timeline"]), rel=1e-12)
+    r = weld_robot(*args, cwd=tmp_path)                    # the same settings again: resumed, nothing new
+    assert r.returncode == 0 and json.loads((opt / "chosen.json").read_text())["evaluations"] == 12

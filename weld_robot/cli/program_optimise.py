@@ -23,7 +23,7 @@ def optimise_program(study, args, out_dir: Path) -> dict:
     from weld_robot.studies.program import program_with
     from weld_robot.studies.program_summary import result_summary
     out_dir = Path(out_dir)
-    problem = prepare_program_problem(study.program.scenario, program=study.program)
+    problem = prepare_program_problem(study.program.scenario, program=study.program, air_plans=study.air_plans)
     run = ProgramRunSettings(problem, pop=args.pop, gen=args.gen, seed=args.seed, workers=args.workers)
     res = run_program_optimisation(run, out_dir, on_generation=lambda st: write_history(st["history"], out_dir / "history.csv"))
     write_front(res, problem, out_dir / "front.csv")

@@ -7,7 +7,10 @@ F = (cycle time s with the settle waits, energy J, worst arc-on error mm) and G 
 normalised constraints, each the worst over the air moves (the welds' approach, seam and retract
 do not change with x: they are simulated once, in :func:`prepare_program_problem`, and carried as
 plain arrays).  Each worker builds the air moves' plans once; a row whose law cannot be built is
-scored F = FAILED_F, G = +1 with its reason, and so is one whose torch never settles.
+scored F = FAILED_F, G = +1 with its reason, and so is one whose torch never settles.  The first
+population holds, besides random rows, each law at every air move's torque-holding limits, and
+each with Ruckig's move home (which needs no settle) (``seeds``): the corner of the box where the
+fastest moves lie, which random rows rarely reach.
 """
 from __future__ import annotations
 
@@ -18,7 +21,7 @@ import numpy as np
 from pymoo.core.problem import Problem
 
 from weld_robot.along_path.free_decay import FreeResponse
-from weld_robot.evaluation.air_laws import SMALLEST, air_law
+from weld_robot.evaluation.air_laws import SMALLEST, air_law, torque_scale
 from weld_robot.evaluation.metrics import CONSTRAINTS
 from weld_robot.evaluation.moves import drive_results, ringing_after
 from weld_robot.evaluation.program_eval import fixed_motions
@@ -64,6 +67,7 @@ class ProgramProblem:
     fixed_s: float
     fixed_J: float
     fixed_feasible: bool
+    seeds: tuple = ()          # rows x to start the population from (each law at each move's torque scale)
 
     @property
     def moves(self) -> int:
@@ -87,11 +91,18 @@ class ProgramProblem:
 
 
 def prepare_program_problem(scenario: Scenario, families: tuple[str, ...] = PROGRAM_FAMILIES,
-                            program: ProgramPlan | None = None, log: Callable[[str], None] | None = None
-                            ) -> ProgramProblem:
-    """The problem of the scenario's program: its plans (or ``program``'s) and the welds' fixed
-    motions simulated once."""
+                            program: ProgramPlan | None = None, air_plans: list | None = None,
+                            log: Callable[[str], None] | None = None) -> ProgramProblem:
+    """The problem of the scenario's program: its plans (or ``program``'s, and ``air_plans`` when
+    built), the welds' fixed motions simulated once, and the rows to start from: each law at every
+    air move's torque-holding limits (:func:`weld_robot.evaluation.air_laws.torque_scale`)."""
     program = make_program_plan(scenario, log=log) if program is None else program
+    air_plans = [program.air_plan(k) for k in range(len(program.welds) + 1)] if air_plans is None else air_plans
+    scales = [torque_scale(plan, program.jerk) for plan in air_plans]
+    row = lambda laws: np.concatenate([[i + 0.5, *s] for i, s in zip(laws, scales)])
+    home = [families.index("ruckig")] if "ruckig" in families else []
+    seeds = [row([i] * len(scales)) for i in range(len(families))]
+    seeds += [row([i] * (len(scales) - 1) + home) for i in range(len(families)) if home and i != home[0]]
     fixed = fixed_motions(program)
     arcs = tuple(ArcData(f.static_error, f.approach_ringing, f.approach.duration_s, f.moves.spec.arc_on_tolerance_mm,
                          f.window) for f in fixed)
@@ -100,7 +111,7 @@ def prepare_program_problem(scenario: Scenario, families: tuple[str, ...] = PROG
     return ProgramProblem(scenario, tuple(families), SMALLEST * 2.5, WORKER_STEPPING,
                           tuple((np.array(a), np.array(b)) for a, b in program.air_ends()), program.jerk, arcs,
                           float(sum(m.duration_s for m in moves) + dwell), float(sum(m.energy_J for m in moves)),
-                          all(m.feasible for m in moves))
+                          all(m.feasible for m in moves), tuple(seeds))
 
 
 _PLANS: dict = {}         # per process: the problem's identity -> its air moves' plans

@@ -84,6 +84,15 @@ class ProgramRunner:
             self._pool = None
 
 
+def initial_rows(run: ProgramRunSettings) -> np.ndarray:
+    """The first population (pop, n_var): the problem's seeds, then rows drawn uniformly in the
+    bounds with the run's seed."""
+    lo, hi = run.problem.bounds()
+    seeds = np.array(run.problem.seeds[:run.pop]).reshape(-1, len(lo))
+    rng = np.random.default_rng(run.seed)
+    return np.vstack([seeds, lo + (hi - lo) * rng.random((run.pop - len(seeds), len(lo)))])
+
+
 def _check_resumable(state: dict, run: ProgramRunSettings, ckpt: Path) -> None:
     theirs, mine = state.get("key", {}), run.key()
     diff = [f"{k} = {theirs.get(k)} there, {mine[k]} here" for k in ("pop", "gen", "seed", "algorithm")
@@ -114,6 +123,7 @@ def run_program_optimisation(run: ProgramRunSettings, out_dir: str | Path, log: 
             log(f"resuming after generation {algorithm.n_gen - 1} ({state['n_eval']} evaluations) in {out_dir}")
         else:
             algorithm = make_algorithm(run.pop, run.algorithm)
+            algorithm.initialization.sampling = initial_rows(run)
             algorithm.setup(problem, termination=get_termination("n_gen", run.gen), seed=run.seed, verbose=False)
             history, evaluations = [], []
         t0 = time.time()
