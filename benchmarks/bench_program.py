@@ -5,6 +5,7 @@ local pool; and what the structure-aware air moves save against Ruckig's moves a
 Prints, with the machine:
 
     weld-robot program: N s wall (the study M s), cycle C s, cut X % (air moves to the weld starts with their waits)
+      air move: Ruckig at the torque-holding limits T s, the jerk-limited optimum under Eq 58 T s
     optimisation P x G on W workers: N s wall (prepared in M s), least feasible cycle C s
 
 Usage: python benchmarks/bench_program.py [--scenario FILE] [--pop 40] [--gen 40] [--workers 2]
@@ -42,6 +43,25 @@ def command(scenario: Path, out: Path, *extra: str) -> tuple[float, dict]:
     return wall, json.loads((out / "program.json").read_text())
 
 
+def _jerk_limited(scenario: Path) -> None:
+    """Ruckig's move at the torque-holding limits against the jerk-limited optimum under Eq 58
+    along the same line (`jerk_limited`, at the line's jerk limit), per air move."""
+    import numpy as np
+    from weld_robot.evaluation.air_laws import air_law, limits_at, torque_scale
+    from weld_robot.evaluation.moves import drive_results
+    from weld_robot.evaluation.plan import law_on
+    from weld_robot.evaluation.program_plan import make_program_plan
+    from weld_robot.scenario import load_scenario
+    program = make_program_plan(load_scenario(scenario))
+    for k, label in enumerate(program.air_labels()):
+        plan = program.air_plan(k)
+        ruckig = air_law(plan, "ruckig", torque_scale(plan, program.jerk), program.jerk)
+        optimum = law_on(plan, "jerk_limited", j_max=limits_at(plan, (1.0, 1.0, 1.0), program.jerk)[2])
+        ok = [drive_results(plan, [law])[0]["feasible"] for law in (ruckig, optimum)]
+        print(f"  {label}: Ruckig at the torque-holding limits {ruckig.duration:.3f} s (feasible {ok[0]}), the "
+              f"jerk-limited optimum under Eq 58 {optimum.duration:.3f} s (feasible {ok[1]})")
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--scenario", type=Path, default=ROOT / "models" / "paper_program.yaml")
@@ -64,6 +84,7 @@ def main() -> None:
                             "--set", f"limits.jerk=[{','.join([str(jerk)] * 6)}]")
             c = pj["air_moves"]["to_weld_starts"]
             print(f"  jerk {jerk:g} rad/s^3: cut {c['cut']:.1%} ({c['chosen_s']:.3f} s against {c['ruckig_and_wait_s']:.3f} s)")
+    _jerk_limited(args.scenario)
     if args.skip_optimisation:
         return
     from weld_robot.optimisation.program_problem import prepare_program_problem

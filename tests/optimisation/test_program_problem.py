@@ -5,7 +5,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from weld_robot.evaluation.air_laws import torque_scale
+from weld_robot.evaluation.air_laws import HEADROOM, torque_scale
 from weld_robot.optimisation.program_problem import (PROGRAM_FAMILIES, WORKER_STEPPING, ProgramProblem,
                                                      evaluate_program_rows, prepare_program_problem)
 from weld_robot.scenario import load_scenario
@@ -46,8 +46,9 @@ def test_rows_score_as_the_program_evaluates(setup):
     assert row["F"][0] == pytest.approx(result.cycle_s, rel=1e-9)
     assert row["F"][1] == pytest.approx(result.energy_J, rel=1e-9)
     assert row["F"][2] == pytest.approx(result.worst_arc_on_mm, abs=1e-4)
-    # the 6R arm's drives hold their torques at its joint limits: the acceleration binds there
-    assert too_fast["status"] == "ok" and too_fast["G"][2] == pytest.approx(0.0, abs=1e-9)
+    # the 6R arm's drives hold their torques at its joint limits: the acceleration binds there, at
+    # the air moves' share of its limit
+    assert too_fast["status"] == "ok" and too_fast["G"][2] == pytest.approx(HEADROOM - 1.0, abs=1e-9)
     assert too_fast["F"][0] <= row["F"][0] + 1e-9
 
 
