@@ -30,17 +30,27 @@ def test_bad_input_is_one_line(tmp_path, args, words):
 
 @pytest.mark.slow
 def test_the_six_r_program_end_to_end(tmp_path):
-    r = weld_robot("program", "--scenario", str(PROGRAM), "--laws", "ruckig,zvd_double_s", "--out", "out",
-                   cwd=tmp_path)
+    """The program exported in both formats, and its export checked (quick) by `weld-robot check`."""
+    r = weld_robot("program", "--scenario", str(PROGRAM), "--laws", "ruckig,zvd_double_s", "--format", "ros2",
+                   "--out", "out", cwd=tmp_path)
     assert r.returncode == 0, r.stderr
     out = tmp_path / "out"
-    assert sorted(os.listdir(out)) == ["program.json", "program.png", "trajectory.csv"]
+    assert sorted(os.listdir(out)) == ["program.json", "program.png", "seam.csv", "trajectory.csv",
+                                       "trajectory.yaml", "trajectory_bag"]
     p = json.loads((out / "program.json").read_text())
     assert p["cycle_s"] == pytest.approx(sum(e["duration_s"] for e in p["timeline"]), rel=1e-12)
-    assert p["feasible_under_eq58"] and p["every_arc_within_tolerance"] and p["export"]["limits_on_samples"]["within_limits"]
+    assert p["feasible_under_eq58"] and p["every_arc_within_tolerance"] and p["export"]["within_limits_as_interpolated"]
     header = (out / "trajectory.csv").read_text().splitlines()[0].split(",")
-    assert header[:2] == ["t", "q1"] and len(header) == 19
+    names = p["export"]["joint_names"]
+    assert header[:2] == ["t", f"{names[0]}_position"] and len(header) == 19
     assert "cycle" in r.stdout and "arc-on error" in r.stdout
+    c = weld_robot("check", "out", "--mode", "quick", "--out", "checked", cwd=tmp_path)
+    assert c.returncode == 0, c.stderr
+    checked = json.loads((tmp_path / "checked" / "check.json").read_text())
+    assert checked["plan_kind"] == "weld_robot.program" and len(checked["welds"]) == 2
+    assert checked["every_arc_within_tolerance"] and checked["feasible_under_eq58"]
+    one_line_error(weld_robot("check", "out", "--measured", "torch.csv", "--out", "x", cwd=tmp_path),
+                   "--measured", "one plan's seam")
 
 
 @pytest.mark.slow

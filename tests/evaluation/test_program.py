@@ -1,6 +1,7 @@
 """A weld program on the 6R test arm: the timeline adds up, the commanded joints are continuous
 from motion to motion, and the exported samples, as a controller interpolates them (cubic and
-quintic Hermite), follow the program and hold the joint limits."""
+quintic Hermite), follow the program and hold the joint limits; the export read back for a
+check is the program, weld by weld."""
 from pathlib import Path
 
 import numpy as np
@@ -8,9 +9,12 @@ import pytest
 from pydrake.trajectories import PiecewisePolynomial
 from scipy.interpolate import BPoly
 
-from weld_robot.scenario import load_scenario
+from weld_robot.scenario import load_scenario, with_overrides
 from weld_robot.studies.program import program_study
-from weld_robot.studies.program_export import joint_motion, program_samples, sample_limits
+from weld_robot.reports.program import write_program
+from weld_robot.studies.program_check import check_program, read_program
+from weld_robot.studies.program_export import joint_motion, program_export
+from weld_robot.studies.program_summary import program_summary
 
 SIX_R = Path(__file__).resolve().parents[2] / "models" / "six_r_program.yaml"
 
@@ -65,8 +69,9 @@ def test_exported_samples_as_a_controller_interpolates_them(study):
     accelerations against the joint limits.  The positions within 10 and 1 urad: at a metre's reach
     1 % and 0.1 % of the arc-on tolerance (0.1 mm)."""
     r, program = study.chosen, study.program
-    samples = program_samples(program, study.air_plans, r, 100.0)
-    assert sample_limits(samples, program)["within_limits"]
+    export = program_export(program, study.air_plans, r, 100.0)
+    samples = export["samples"]
+    assert export["summary"]["within_limits_as_interpolated"]
     t, q, qd, qdd = samples["t"], samples["q"], samples["qd"], samples["qdd"]
     assert t[-1] >= r.cycle_s and len(samples["names"]) == 6
     dense = np.linspace(0.0, t[-1], 10 * (len(t) - 1) + 1)
@@ -83,3 +88,31 @@ def test_exported_samples_as_a_controller_interpolates_them(study):
         assert np.all(np.abs(vel) <= lim.velocity * (1 + 1e-6)), name
         assert np.all(np.abs(acc) <= lim.acceleration * (1 + 1e-6)), name     # the air moves' headroom covers the overshoot
     assert np.abs(quintic(dense, 1) - exact_d).max() < 1e-4
+
+
+def test_the_export_read_back_weld_by_weld_and_checked(study, tmp_path):
+    """trajectory.csv and seam.csv read back per weld: the samples are the program's q(t) from each
+    weld's air move (at rest) to its end, s runs 0 -> the seam's length over the weld and the
+    seam points are the scenario's seam there; the quick check on the same scenario puts every
+    arc on within its tolerance, and refuses a scenario whose seam moved."""
+    program, r = study.program, study.chosen
+    export = program_export(program, study.air_plans, r, 100.0)
+    write_program(program_summary(study, export["summary"]), r, study.baseline, export, tmp_path)
+    meta, welds = read_program(tmp_path)
+    assert len(welds) == len(program.welds) == len(meta["export"]["welds"])
+    for w, samples, window in zip(program.welds, welds, meta["export"]["welds"]):
+        t0 = window["air_move_start_s"]
+        start = np.ceil(t0 * 100.0 - 1e-9) / 100.0
+        q, qd, _ = joint_motion(program, study.air_plans, r, samples.t + start)
+        assert np.abs(samples.q - q).max() < 1e-9 and np.abs(samples.qd - qd).max() < 1e-9
+        assert np.abs(samples.qd[0]).max() < 1e-3                       # the air move starts at rest
+        inside = (samples.t >= samples.weld_window[0]) & (samples.t <= samples.weld_window[1])
+        assert samples.s[~inside & (samples.t < samples.weld_window[0])].max() == 0.0
+        assert np.all(np.diff(samples.s[inside]) >= 0) and samples.s[-1] == pytest.approx(w.weld.length, rel=1e-9)
+        assert np.abs(samples.seam_points - w.weld.seam.position(samples.s)).max() < 1e-9
+    result = check_program(program.scenario, tmp_path, "quick")
+    assert result["every_arc_within_tolerance"] and result["feasible_under_eq58"]
+    assert [w["weld"] for w in result["welds"]] == [1, 2]
+    moved = with_overrides(load_scenario(SIX_R), {"program.welds[1].seam.segments[0].line.to": [0.6355, 0.0, 0.36]})
+    with pytest.raises(ValueError, match="seam is not the plan's"):
+        check_program(moved, tmp_path, "quick")

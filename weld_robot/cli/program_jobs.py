@@ -38,23 +38,23 @@ def run_program(scenario, args, laws, prog: str) -> int:
     from weld_robot.cli.args import fail
     from weld_robot.reports.program import write_program
     from weld_robot.studies.program import DEFAULT_FAMILIES, program_study
-    from weld_robot.studies.program_export import program_samples, sample_limits
+    from weld_robot.studies.program_export import program_export
     from weld_robot.studies.program_summary import program_summary
+    from weld_robot.trajectory.interpolation import breaking
     out = Path(args.out)
     study = program_study(scenario, families=laws or DEFAULT_FAMILIES, log=print)
     problems = _problems(study)
-    samples = export = None
-    if not problems or args.allow_infeasible:
-        samples = program_samples(study.program, study.air_plans, study.chosen, args.rate)
-        limits = sample_limits(samples, study.program)
-        export = {"file": "trajectory.csv", "rate_hz": args.rate, "samples": len(samples["t"]),
-                  "joint_names": samples["names"], "limits_on_samples": limits,
-                  "exported_despite": problems}
-        if not limits["within_limits"]:
-            problems.append(f"the exported samples leave the joint limits ({limits})")
-    summary = program_summary(study, export)
-    write_program(summary, study.chosen, study.baseline, samples if (not problems or args.allow_infeasible) else None,
-                  out)
+    export = program_export(study.program, study.air_plans, study.chosen, args.rate)
+    checked = export["summary"]
+    if not checked["within_limits_as_interpolated"]:
+        problems.append("the exported samples as a controller interpolates them break Eq 58's limits: "
+                        + (breaking(checked["interpolation"]) or
+                           f"positions {checked['position_beyond_range']:.3g} of the range beyond it")
+                        + f" (a higher --rate than {args.rate:g} Hz)")
+    summary = program_summary(study, checked | {"exported_despite": problems})
+    formats = ("csv", "ros2") if args.format == "ros2" else ("csv",)
+    write_program(summary, study.chosen, study.baseline, export if (not problems or args.allow_infeasible) else None,
+                  out, formats)
     _print(study, summary, out)
     if args.optimize:
         from weld_robot.cli.program_optimise import optimise_program

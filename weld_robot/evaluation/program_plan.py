@@ -171,9 +171,15 @@ def held_plan(base: Task, where: str, view: Scenario, line: PosePath, q_seed, co
                 CompensationRecord("static", record))
 
 
-def weld_moves(base: Task, k: int, w: WeldSpec, stepping: SteppingSettings) -> WeldMoves:
-    """Weld ``k``'s approach, seam and retract planned and timed (module docstring)."""
-    s, p = base.scenario, base.scenario.program
+def weld_task(base: Task, k: int) -> Task:
+    """The task of weld ``k``'s seam (from 0): the scenario as the weld sees it, its seam's path
+    from the weld's start pose.
+
+    Raises:
+        ValueError: a start outside the joint limits, a seam the arm cannot follow.
+    """
+    s = base.scenario
+    w = s.program.welds[k]
     where = f"program.welds[{k}]"
     start = _check_joints(base, f"{where}.start", w.start)
     view = _view(s, start, w.travel_speed, w.seam)
@@ -181,6 +187,15 @@ def weld_moves(base: Task, k: int, w: WeldSpec, stepping: SteppingSettings) -> W
         seam = seam_path(view, base.dyn, start)
     except ValueError as err:
         raise ValueError(f"{s.source}: {where}.{err}") from None
+    return dc.replace(base, scenario=view, path=seam, q_start=start)
+
+
+def weld_moves(base: Task, k: int, w: WeldSpec, stepping: SteppingSettings) -> WeldMoves:
+    """Weld ``k``'s approach, seam and retract planned and timed (module docstring)."""
+    s, p = base.scenario, base.scenario.program
+    where = f"program.welds[{k}]"
+    seam_task = weld_task(base, k)
+    start, view, seam = seam_task.q_start, seam_task.scenario, seam_task.path
     weld = _plan(base, f"{where}.seam", view, seam, start, p.tables, stepping)
     lines = line_tables(p.tables.modes)
     line = p.lines

@@ -44,3 +44,31 @@ def write_check(result: dict, out_dir: str | Path) -> list[Path]:
     out_dir = Path(out_dir)
     body = {k: v for k, v in result.items() if k != "series"}
     return [write_json(body, out_dir / "check.json"), plot_check(result, out_dir / "check.png")]
+
+
+def plot_program_check(result: dict, path: Path) -> Path:
+    """A program's check: per weld the torch's distance from the seam point it is held to (mm, log
+    scale) against the time from the arc on, the tolerance dashed, the weld shaded."""
+    welds = result["welds"]
+    fig, axes = plt.subplots(1, len(welds), figsize=(4.2 * len(welds), 3.8), squeeze=False)
+    for ax, w, ser in zip(axes[0], welds, result["series"]):
+        t, e = np.asarray(ser["t"]), np.asarray(ser["e"])
+        w0, w1 = ser["weld_window_s"]
+        ax.semilogy(t - w0, np.maximum(np.linalg.norm(e[:, :3], axis=1) * 1e3, 1e-6), lw=0.9)
+        ax.axvspan(0.0, w1 - w0, color="tab:green", alpha=0.12, label="weld")
+        ax.axhline(w["arc_on_tolerance_mm"], color="0.3", ls="--", lw=0.8, label="arc-on tolerance")
+        ax.set_title(f"weld {w['weld']}: arc-on error {w['arc_on_error_mm'] * 1e3:.3g} µm", fontsize=9)
+        ax.set_xlabel("t from the arc on (s)")
+        ax.set_ylabel("|torch - seam point| (mm)")
+        ax.grid(alpha=0.3, which="both")
+        ax.legend(fontsize=7)
+    fig.suptitle(f"{result['mode']} check on {Path(result['scenario']).name}", fontsize=10)
+    fig.tight_layout()
+    return save(fig, path)
+
+
+def write_program_check(result: dict, out_dir: str | Path) -> list[Path]:
+    """check.json (without the series) and check.png of a program's check under ``out_dir``."""
+    out_dir = Path(out_dir)
+    body = {k: v for k, v in result.items() if k != "series"}
+    return [write_json(body, out_dir / "check.json"), plot_program_check(result, out_dir / "check.png")]

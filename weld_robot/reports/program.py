@@ -1,7 +1,8 @@
 """A studied weld program's files: program.json (:func:`weld_robot.studies.program_summary.
 program_summary`), program.png (the timeline as a Gantt chart, and the torch's distance from each
-seam's start over the settle, the chosen air moves against Ruckig's) and trajectory.csv (the
-cycle's joints at a fixed rate, the export's format: t, q1..qn, qd1..qdn, qdd1..qddn)."""
+seam's start over the settle, the chosen air moves against Ruckig's), and the cycle exported as
+``weld-robot export`` writes a plan: trajectory.csv (the joints at a fixed rate, named as the
+model names them), seam.csv (the seam point the torch is held to), the ROS 2 files on request."""
 from __future__ import annotations
 
 from pathlib import Path
@@ -9,6 +10,7 @@ from pathlib import Path
 import numpy as np
 
 from weld_robot.evaluation.program_eval import ProgramResult
+from weld_robot.reports.export import FORMATS
 from weld_robot.reports.files import write_csv, write_json
 from weld_robot.reports.plotting import plt, save
 
@@ -53,22 +55,27 @@ def plot_program(chosen: ProgramResult, baseline: ProgramResult, path: str | Pat
     return save(fig, path)
 
 
-def write_trajectory(samples: dict, path: str | Path) -> Path:
-    """trajectory.csv in the export's format (t s; q rad, qd rad/s, qdd rad/s^2 per joint)."""
-    n = samples["q"].shape[1]
-    header = ["t", *[f"q{i}" for i in range(1, n + 1)], *[f"qd{i}" for i in range(1, n + 1)],
-              *[f"qdd{i}" for i in range(1, n + 1)]]
-    return write_csv(path, header, np.column_stack([samples["t"], samples["q"], samples["qd"], samples["qdd"]]))
-
-
-def write_program(summary: dict, chosen: ProgramResult, baseline: ProgramResult, samples: dict | None,
-                  out_dir: str | Path) -> list[Path]:
-    """program.json, program.png and (with samples) trajectory.csv under ``out_dir``."""
+def write_program(summary: dict, chosen: ProgramResult, baseline: ProgramResult, export: dict | None,
+                  out_dir: str | Path, formats: tuple[str, ...] = ("csv",)) -> list[Path]:
+    """program.png and, with ``export`` (:func:`weld_robot.studies.program_export.program_export`),
+    trajectory.csv and seam.csv, with "ros2" in ``formats`` also trajectory.yaml and
+    trajectory_bag/ (:mod:`weld_robot.reports.ros2`); program.json last, listing them."""
+    bad = [f for f in formats if f not in FORMATS]
+    if bad:
+        raise ValueError(f"export format {bad[0]!r}: choose from {', '.join(FORMATS)}")
     out_dir = Path(out_dir)
-    written = [write_json(summary, out_dir / "program.json"), plot_program(chosen, baseline, out_dir / "program.png")]
-    if samples is not None:
-        written.append(write_trajectory(samples, out_dir / "trajectory.csv"))
-    return written
+    written = [plot_program(chosen, baseline, out_dir / "program.png")]
+    if export is not None:
+        written += [write_csv(out_dir / f"{name}.csv", *export[name]) for name in ("trajectory", "seam")]
+        if "ros2" in formats:
+            from weld_robot.reports.ros2 import MSGTYPE, TOPIC, write_ros2
+            x = export["samples"]
+            written += write_ros2(out_dir, x["names"], x["t"], x["q"], x["qd"], x["qdd"])
+            files = dict(summary["export"]["files"])
+            files["trajectory.yaml"] = f"the cycle as one {MSGTYPE} message, YAML as ros2 topic echo prints it"
+            files["trajectory_bag"] = f"a rosbag2 (MCAP storage) holding that message on {TOPIC}"
+            summary = summary | {"export": summary["export"] | {"files": files}}
+    return written + [write_json(summary, out_dir / "program.json")]
 
 
 def program_lines(summary: dict | None, folder: str) -> list[str]:

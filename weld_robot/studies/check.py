@@ -74,7 +74,9 @@ class _Timing:
         return self.window
 
 
-def _columns(path: Path) -> dict[str, np.ndarray]:
+def read_columns(path: Path) -> dict[str, np.ndarray]:
+    """A CSV with a header as its columns (header name: values (m,)); ValueError naming the file
+    when it is empty or not numbers under its header."""
     text = path.read_text().splitlines()
     if not text:
         raise ValueError(f"{path}: empty")
@@ -106,7 +108,7 @@ def read_plan(folder: str | Path) -> PlanSamples:
     if kind not in KINDS:
         raise ValueError(f"{meta}: format.kind = {kind!r}; this reads {', '.join(KINDS)} (an export of this version)")
     names = tuple(plan["joint_names"])
-    tr, torch = _columns(folder / "trajectory.csv"), _columns(folder / "torch.csv")
+    tr, torch = read_columns(folder / "trajectory.csv"), read_columns(folder / "torch.csv")
     want = [f"{j}_{part}" for part in ("position", "velocity", "acceleration") for j in names]
     missing = [c for c in ["t", *want] if c not in tr]
     if missing:
@@ -201,11 +203,12 @@ def _reference(scenario: Scenario, task, samples: PlanSamples):
     return summary, rec.t, e, rec.s
 
 
-def check_samples(scenario: Scenario, samples: PlanSamples, mode: str = "reference") -> dict:
+def check_samples(scenario: Scenario, samples: PlanSamples, mode: str = "reference", task=None) -> dict:
     """The samples checked on the scenario's robot (see the module docstring): a dict with the
     path error metrics (``torch_path_error``), Eq 58 on that model, with "reference" its ringing
     and the loop's step, the export's prediction and the ratio when known, and ``series`` (t, s,
-    e (m, 6)) for the figure.
+    e (m, 6)) for the figure.  ``task``: the seam the samples follow on the scenario's robot
+    (default the scenario's own; a weld program's weld gives its seam's).
 
     Raises:
         ValueError: a bad mode, a scenario whose seam or joints are not the plan's.
@@ -213,7 +216,7 @@ def check_samples(scenario: Scenario, samples: PlanSamples, mode: str = "referen
     """
     if mode not in MODES:
         raise ValueError(f"check mode {mode!r}: choose one of {', '.join(MODES)}")
-    task = build_task(scenario)
+    task = build_task(scenario) if task is None else task
     _seam_checked(task, samples)
     summary, t, e, s = _quick(task, samples) if mode == "quick" else _reference(scenario, task, samples)
     err = _error_metrics(t, e, samples)

@@ -18,8 +18,10 @@ from weld_robot.along_path.rigid import joint_trajectory
 from weld_robot.evaluation.plan import Plan
 from weld_robot.evaluation.program_eval import ProgramResult
 from weld_robot.evaluation.program_plan import ProgramPlan
+from weld_robot.trajectory.interpolation import limits_report
 
 RATES_HZ = (100.0, 1000.0)
+FORMAT = {"kind": "weld_robot.program", "version": 1}     # program.json's export says what it is
 LIMIT_ROUNDING = 1e-9    # a limit met to rounding (a law at its limit reaches it)
 
 
@@ -95,34 +97,76 @@ def program_samples(program: ProgramPlan, air_plans: list[Plan], result: Program
     return {"t": t, "q": q, "qd": qd, "qdd": qdd, "names": joint_names(program), "rate_hz": float(rate)}
 
 
-def interpolated(samples: dict, kind: str, per_segment: int = 16) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """The samples as a controller interpolates them (ROS 2's joint_trajectory_controller): the
-    quintic Hermite through q, qd, qdd or the cubic Hermite through q, qd, at the samples and
-    ``per_segment`` points inside every interval: (times (K,) s, qd, qdd (K, n))."""
-    from pydrake.trajectories import PiecewisePolynomial
-    from scipy.interpolate import BPoly
+def seam_samples(program: ProgramPlan, result: ProgramResult, t) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Which weld each instant t (K,) s serves and where along its seam the torch is held:
+    ``weld`` (K,) the weld's number from 1 (from its air move's start to its retract's end; 0 on
+    the move home), ``s`` (K,) m the arc length along that weld's seam (0 until the arc starts, the
+    seam's length after it ends) and ``point`` (K, 3) m the seam's point there (NaN on the move
+    home)."""
+    t = np.atleast_1d(np.asarray(t, float))
+    weld, s, point = np.zeros(len(t), int), np.zeros(len(t)), np.full((len(t), 3), np.nan)
+    for w, (start, arc_on, end) in enumerate(weld_windows(result)):
+        moves = program.welds[w]
+        here = (t >= start) & (t < end + retract_duration(result, w))
+        law = moves.weld_law
+        tau = np.clip(t[here] - arc_on, 0.0, law.duration)
+        s[here] = np.clip(np.asarray(law.evaluate(tau)[0], float), 0.0, moves.weld.length)
+        weld[here] = w + 1
+        point[here] = moves.weld.seam.position(s[here])
+    return weld, s, point
+
+
+def weld_windows(result: ProgramResult) -> list[tuple[float, float, float]]:
+    """(the air move's start, the arc on, the weld's end) s of every weld in the cycle's time."""
+    out, air = [], None
+    for e in result.timeline:
+        if e["kind"] == "air":
+            air = e["start_s"]
+        elif e["kind"] == "weld":
+            out.append((air, e["start_s"], e["start_s"] + e["duration_s"]))
+    return out
+
+
+def retract_duration(result: ProgramResult, w: int) -> float:
+    """s from weld ``w``'s end to its retract's end (the dwell and the retract)."""
+    entries = [e for e in result.timeline if e["weld"] == w]
+    end = entries[-1]["start_s"] + entries[-1]["duration_s"]
+    weld = next(e for e in entries if e["kind"] == "weld")
+    return end - (weld["start_s"] + weld["duration_s"])
+
+
+def program_export(program: ProgramPlan, air_plans: list[Plan], result: ProgramResult, rate: float) -> dict:
+    """The cycle for a controller at ``rate`` Hz, as ``weld-robot export`` writes a plan:
+    ``trajectory`` (trajectory.csv's header, the joints named as the model names them, and rows),
+    ``seam`` (seam.csv's: t, the weld served, s and the seam point the torch is held to: what
+    ``weld-robot check`` measures the torch against) and ``summary`` (program.json's export
+    section: the format, the joints, the rate, every weld's window in the cycle's time, and the
+    samples against Eq 58's limits as controllers interpolate them,
+    :func:`weld_robot.trajectory.interpolation.limits_report`, with the positions' range).
+
+    Raises:
+        ValueError: a rate outside 100 Hz - 1 kHz.
+    """
+    from weld_robot.studies.export import trajectory_header
+    samples = program_samples(program, air_plans, result, rate)
     t, q, qd, qdd = samples["t"], samples["q"], samples["qd"], samples["qdd"]
-    inner = t[:-1, None] + np.diff(t)[:, None] * (np.arange(1, per_segment + 1) / (per_segment + 1))
-    at = np.sort(np.concatenate([t, inner.ravel()]))
-    if kind == "quintic":
-        poly = BPoly.from_derivatives(t, np.stack([q, qd, qdd], axis=1))
-        return at, poly(at, 1), poly(at, 2)
-    pp = PiecewisePolynomial.CubicHermite(t, q.T, qd.T)
-    return at, np.asarray(pp.derivative(1).vector_values(list(at))).T, np.asarray(pp.derivative(2).vector_values(list(at))).T
-
-
-def sample_limits(samples: dict, program: ProgramPlan) -> dict:
-    """Eq 58's joint limits on the samples and as a controller interpolates them (quintic and
-    cubic Hermite, :func:`interpolated`): the largest normalised excess of each (<= 0 within: the
-    position beyond the model's range over the range, the velocity and acceleration over their
-    limits minus 1) and whether all hold."""
     lim = program.task.limits
-    q, qd, qdd = samples["q"], samples["qd"], samples["qdd"]
-    out = {"position": float(np.max(np.maximum(q - lim.upper, lim.lower - q) / (lim.upper - lim.lower))),
-           "velocity": float(np.max(np.abs(qd) / lim.velocity) - 1),
-           "acceleration": float(np.max(np.abs(qdd) / lim.acceleration) - 1)}
-    for kind in ("quintic", "cubic"):
-        _, v, a = interpolated(samples, kind)
-        out[f"{kind}_velocity"] = float(np.max(np.abs(v) / lim.velocity) - 1)
-        out[f"{kind}_acceleration"] = float(np.max(np.abs(a) / lim.acceleration) - 1)
-    return out | {"within_limits": bool(max(out.values()) <= LIMIT_ROUNDING)}
+    interpolation = limits_report(t, q, qd, qdd, lim.velocity, lim.acceleration)
+    position = float(np.max(np.maximum(q - lim.upper, lim.lower - q) / (lim.upper - lim.lower)))
+    within = bool(interpolation["within_limits"] and position <= LIMIT_ROUNDING)
+    weld, s, point = seam_samples(program, result, t)
+    windows = [{"weld": w + 1, "air_move_start_s": a, "arc_on_s": b, "weld_end_s": c,
+                "seam_length_m": program.welds[w].weld.length, "travel_speed_m_s": program.welds[w].spec.travel_speed,
+                "arc_on_tolerance_mm": program.welds[w].spec.arc_on_tolerance_mm}
+               for w, (a, b, c) in enumerate(weld_windows(result))]
+    summary = {"format": FORMAT, "joint_names": samples["names"], "rate_hz": float(rate), "samples": len(t),
+               "cycle_s": result.cycle_s, "welds": windows, "interpolation": interpolation,
+               "position_beyond_range": position, "within_limits_as_interpolated": within,
+               "files": {"trajectory.csv": "t s; then per joint (named as in the model file, joint_names) "
+                                           "NAME_position rad, NAME_velocity rad/s, NAME_acceleration rad/s^2",
+                         "seam.csv": "t s; weld, the weld served (from 1; 0 on the move home); s m, the arc length "
+                                     "along its seam the torch is held to (0 until the arc starts); x, y, z m, that "
+                                     "seam point (world frame)"}}
+    return {"trajectory": (trajectory_header(samples["names"]), np.column_stack([t, q, qd, qdd])),
+            "seam": (["t", "weld", "s", "x", "y", "z"], np.column_stack([t, weld, s, point])),
+            "summary": summary, "samples": samples}

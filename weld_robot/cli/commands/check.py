@@ -12,6 +12,11 @@ constraint, the export's prediction beside it) and OUT/check.png (the error alon
 robot's base frame) and optionally qw, qx, qy, qz (unit quaternion); reports the cross-track
 error (to the nearest seam point, smoothed against the noise), the clock offset it estimates and
 the along-track lag.  A bad file: one line, exit 2.
+
+A folder weld-robot program wrote (program.json, trajectory.csv, seam.csv): every weld's part of
+the cycle, from its air move's start to the weld's end, checked the same way; check.json gives
+per weld the arc-on error (the torch's distance from the seam's start when the arc starts)
+against its tolerance and the export's prediction, and the path error over the weld.
 """
 from __future__ import annotations
 
@@ -21,10 +26,38 @@ from pathlib import Path
 from weld_robot.cli.args import OneLineParser, check_before_work, fail, overrides_of
 
 
+def _check_program(ap, args, prog: str) -> int:
+    """A weld program's export checked weld by weld (the module docstring)."""
+    from weld_robot.reports.check import write_program_check
+    from weld_robot.scenario import load_scenario
+    from weld_robot.studies.program_check import check_program
+    if args.measured is not None:
+        ap.error("argument --measured: a measured torch path is compared with one plan's seam; give the folder "
+                 "weld-robot export wrote for that seam")
+    try:
+        source = args.scenario or json.loads((args.plan / "program.json").read_text())["scenario"]
+        scenario = load_scenario(source, overrides_of(args) or None)
+        result = check_program(scenario, args.plan, args.mode, log=print)
+        write_program_check(result, args.out)
+    except (ValueError, RuntimeError, KeyError) as err:
+        return fail(prog, err if not isinstance(err, KeyError) else ValueError(f"program.json has no {err}"))
+    for w in result["welds"]:
+        e = w["torch_path_error"]
+        pred = w.get("arc_on_error_predicted_mm")
+        print(f"weld {w['weld']}: arc-on error {w['arc_on_error_mm']:.4g} mm (tolerance {w['arc_on_tolerance_mm']:g} "
+              f"mm" + ("" if pred is None else f", predicted {pred:.4g} mm") + f"), path error over the weld max "
+              f"{e['path_error_max_mm']:.4g} mm; feasible under Eq 58 {w['feasible_under_eq58']}")
+    print(f"{args.mode} check on {Path(str(scenario.source)).name}: every arc within its tolerance "
+          f"{result['every_arc_within_tolerance']}, feasible under Eq 58 {result['feasible_under_eq58']}; wrote "
+          f"{args.out / 'check.json'}, check.png")
+    return 0
+
+
 def main(argv: list[str] | None = None, prog: str = "check") -> int:
     """Check the plan and write check.json and check.png; the exit status."""
     ap = OneLineParser(prog=prog, description=__doc__)
-    ap.add_argument("plan", type=Path, metavar="PLAN_DIR", help="the folder weld-robot export wrote")
+    ap.add_argument("plan", type=Path, metavar="PLAN_DIR",
+                    help="the folder weld-robot export (or weld-robot program) wrote")
     ap.add_argument("--scenario", default=None, metavar="FILE",
                     help="the model to check on (default: the scenario plan.json names)")
     ap.add_argument("--set", action="append", default=None, metavar="KEY=VALUE", help="override a field of it")
@@ -41,6 +74,9 @@ def main(argv: list[str] | None = None, prog: str = "check") -> int:
     from weld_robot.reports.check import write_check
     from weld_robot.scenario import load_scenario
     from weld_robot.studies.check import check_samples, read_plan
+    from weld_robot.studies.program_check import is_program_export
+    if is_program_export(args.plan):
+        return _check_program(ap, args, prog)
     try:
         samples = read_plan(args.plan)
         if args.measured is not None:

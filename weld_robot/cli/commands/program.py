@@ -5,11 +5,15 @@ moves in joint space between them, Ruckig's time-optimal moves against the struc
 the same joint limits (both holding Eq 58's torques).
 
 Writes OUT/program.json (the timeline and its cycle time, the arc-on error at every weld's start,
-the path error over every weld, the energy, every motion's Eq 58; the air moves' comparison),
+the path error over every weld, the energy, every motion's Eq 58; the air moves' comparison, the export's check),
 OUT/program.png (the timeline as a Gantt chart, the torch's distance from each seam's start over
-the settle) and OUT/trajectory.csv (the whole cycle at --rate, the export's format: t, q1..qn,
-qd1..qdn, qdd1..qddn).  A program that breaks Eq 58 or never settles is not exported (its
-program.json says why) unless --allow-infeasible.  --optimize runs NSGA-II over the air moves'
+the settle), and the whole cycle at --rate as ``weld-robot export`` writes a plan:
+OUT/trajectory.csv (per joint, named after the model's joints, position, velocity, acceleration),
+OUT/seam.csv (the weld served and the seam point the torch is held to; what ``weld-robot check
+OUT`` measures the torch against), with --format ros2 also trajectory.yaml and trajectory_bag/.
+The samples are checked as a controller interpolates them (quintic and cubic Hermite) against
+Eq 58's limits.  A program that breaks Eq 58 (at its samples or between them) or never settles is
+not exported (its program.json says why) unless --allow-infeasible.  --optimize runs NSGA-II over the air moves'
 laws and limits (cycle time, energy, worst arc-on error; Eq 58 as constraints): OUT/optimize/.
 --reference confirms every arc start on the reference diagram (CLIK, plant, the full structure;
 minutes per weld): OUT/reference.json.
@@ -38,6 +42,8 @@ def main(argv: list[str] | None = None, prog: str = "program") -> int:
     add_task_arguments(ap)
     add_out_argument(ap, "results/program")
     ap.add_argument("--rate", type=positive_float, default=100.0, help="the exported trajectory's rate, Hz, 100 to 1000")
+    ap.add_argument("--format", choices=("csv", "ros2"), default="csv",
+                    help="ros2 also writes trajectory.yaml and trajectory_bag/ (a trajectory_msgs/JointTrajectory)")
     ap.add_argument("--laws", default=None, metavar="A,B",
                     help="the air moves' laws compared (default ruckig and the structure-aware families but "
                          "robust_double_s, which takes seconds per law)")

@@ -216,15 +216,13 @@ def _program(out: Path, stage: Stages) -> dict:
     from weld_robot.reports.program import write_program
     from weld_robot.scenario import PAPER_PROGRAM, load_scenario
     from weld_robot.studies.program import program_study
-    from weld_robot.studies.program_export import program_samples, sample_limits
+    from weld_robot.studies.program_export import program_export
     from weld_robot.studies.program_summary import program_summary
     stage("a weld program on the paper's robot: three welds, the air moves against Ruckig's and a wait")
     study = program_study(load_scenario(PAPER_PROGRAM))
-    samples = program_samples(study.program, study.air_plans, study.chosen, 100.0)
-    export = {"file": "trajectory.csv", "rate_hz": 100.0, "samples": len(samples["t"]),
-              "joint_names": samples["names"], "limits_on_samples": sample_limits(samples, study.program)}
-    summary = program_summary(study, export)
-    write_program(summary, study.chosen, study.baseline, samples, out)
+    export = program_export(study.program, study.air_plans, study.chosen, 100.0)
+    summary = program_summary(study, export["summary"])
+    write_program(summary, study.chosen, study.baseline, export, out)
     return summary
 
 
