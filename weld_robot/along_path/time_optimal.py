@@ -43,6 +43,8 @@ from types import SimpleNamespace
 
 import numpy as np
 
+from weld_robot.trajectory.path_limits import finite_array
+
 __all__ = ["TimeOptimalBound", "time_optimal_bound", "limit_ratios", "max_speed_curve", "speed_cap"]
 
 METHOD = (f"TOPP-RA (toppra {importlib.metadata.version('toppra')}: controllable sets and greedy "
@@ -94,20 +96,9 @@ class TimeOptimalBound:
 
 # ----------------------------------------------------------------------------- input checks
 
-def _finite(name: str, value, form: str) -> np.ndarray:
-    """``value`` as a float array, or ValueError naming ``name`` and its valid ``form``."""
-    try:
-        arr = np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name}: expected {form}, got {type(value).__name__}") from None
-    if not np.all(np.isfinite(arr)):
-        raise ValueError(f"{name}: expected finite values, {form}; got NaN or infinity")
-    return arr
-
-
 def _check_inputs(s, tables: dict, limits: dict, jerk) -> tuple[np.ndarray, dict, dict]:
     """The inputs as float arrays of agreeing shapes, or ValueError naming the bad one."""
-    s = _finite("s", s, "a strictly increasing grid (k,) m, k >= 3")
+    s = finite_array("s", s, "a strictly increasing grid (k,) m, k >= 3")
     if s.ndim != 1 or len(s) < 3:
         raise ValueError(f"s: expected a strictly increasing grid (k,) m with k >= 3 points, got shape {s.shape}")
     if np.any(np.diff(s) <= 0):
@@ -117,7 +108,7 @@ def _check_inputs(s, tables: dict, limits: dict, jerk) -> tuple[np.ndarray, dict
     out = {}
     for name, value in tables.items():
         form = f"an array (k, n) = ({k}, {n if n is not None else 'n'}) matching s and q1"
-        arr = _finite(name, value, form)
+        arr = finite_array(name, value, form)
         if arr.ndim != 2 or arr.shape[0] != k or arr.shape[1] < 1 or (n is not None and arr.shape[1] != n):
             raise ValueError(f"{name}: expected {form}, got shape {arr.shape}")
         out[name] = arr
@@ -125,13 +116,13 @@ def _check_inputs(s, tables: dict, limits: dict, jerk) -> tuple[np.ndarray, dict
     lims = {}
     for name, value in limits.items():
         form = f"positive limits (n,) = ({n},)"
-        arr = _finite(name, value, form)
+        arr = finite_array(name, value, form)
         if arr.shape != (n,) or np.any(arr <= 0):
             raise ValueError(f"{name}: expected {form}, got {arr.tolist()}")
         lims[name] = arr
     if jerk is not None:
         form = f"None or positive limits (n,) = ({n},) rad/s^3"
-        arr = _finite("jerk", jerk, form)
+        arr = finite_array("jerk", jerk, form)
         if arr.shape != (n,) or np.any(arr <= 0):
             raise ValueError(f"jerk: expected {form}, got {arr.tolist()}")
     return s, out, lims

@@ -114,25 +114,42 @@ def _failed(err: Exception) -> dict:
             "path_error": np.full(len(PATH_ERROR_COLUMNS), np.nan)}
 
 
-class WeldTrajectoryProblem(Problem):
-    """Rows x within the problem's bounds, scored by ``evaluate`` (rows (m, n_var) -> one dict
-    per row with ``F``, ``G``, ``status``); see the module docstring."""
+class RowsProblem(Problem):
+    """A pymoo problem whose rows x (m, n_var) within ``config.bounds()`` are scored by
+    ``evaluate_rows`` (rows -> one dict per row with ``F`` (3,), ``G`` (n_constraints,) and
+    ``status``); pymoo's evaluator, algorithm and runner are chosen outside it."""
 
-    def __init__(self, problem: ProblemConfig, evaluate: Callable[[np.ndarray], list[dict]] | None = None,
+    def __init__(self, config, evaluate_rows: Callable[[np.ndarray], list[dict]], n_constraints: int,
                  **kwargs) -> None:
-        self.config = problem
-        self.evaluate_rows = (lambda X: evaluate_rows(problem, X)) if evaluate is None else evaluate
-        xl, xu = problem.bounds()
-        super().__init__(n_var=len(xl), n_obj=3, n_ieq_constr=len(CONSTRAINTS), xl=xl, xu=xu, **kwargs)
+        self.config = config
+        self.evaluate_rows = evaluate_rows
+        xl, xu = config.bounds()
+        super().__init__(n_var=len(xl), n_obj=3, n_ieq_constr=n_constraints, xl=xl, xu=xu, **kwargs)
 
     def _evaluate(self, X, out, *args, **kwargs) -> None:
         results = self.evaluate_rows(np.asarray(X, float))
         out["F"] = np.array([r["F"] for r in results])
         out["G"] = np.array([r["G"] for r in results])
         out["status"] = np.array([r["status"] for r in results], dtype=object)
-        out["path_error"] = np.array([r.get("path_error", np.full(len(PATH_ERROR_COLUMNS), np.nan)) for r in results])
+        self.more(out, results)
+
+    def more(self, out: dict, results: list[dict]) -> None:
+        """Further per-row outputs beside F, G and status (none here)."""
 
     def __getstate__(self):
         state = self.__dict__.copy()
         state["evaluate_rows"] = None          # a runner's closure is not part of the checkpoint
         return state
+
+
+class WeldTrajectoryProblem(RowsProblem):
+    """Rows x within the problem's bounds, scored by ``evaluate`` (rows (m, n_var) -> one dict
+    per row with ``F``, ``G``, ``status``, ``path_error``); see the module docstring."""
+
+    def __init__(self, problem: ProblemConfig, evaluate: Callable[[np.ndarray], list[dict]] | None = None,
+                 **kwargs) -> None:
+        super().__init__(problem, (lambda X: evaluate_rows(problem, X)) if evaluate is None else evaluate,
+                         len(CONSTRAINTS), **kwargs)
+
+    def more(self, out: dict, results: list[dict]) -> None:
+        out["path_error"] = np.array([r.get("path_error", np.full(len(PATH_ERROR_COLUMNS), np.nan)) for r in results])

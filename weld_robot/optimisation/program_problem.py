@@ -18,7 +18,6 @@ import dataclasses as dc
 from typing import Callable
 
 import numpy as np
-from pymoo.core.problem import Problem
 
 from weld_robot.along_path.free_decay import FreeResponse
 from weld_robot.evaluation.air_laws import SMALLEST, air_law, torque_scale
@@ -28,6 +27,7 @@ from weld_robot.evaluation.program_eval import fixed_motions
 from weld_robot.evaluation.program_plan import ProgramPlan, air_tables, make_program_plan
 from weld_robot.evaluation.settle import settle
 from weld_robot.flex.model import FlexModel
+from weld_robot.optimisation.problem import RowsProblem
 from weld_robot.scenario import Scenario, SteppingSettings
 from weld_robot.task import build_task
 
@@ -175,24 +175,11 @@ def evaluate_program_rows(problem: ProgramProblem, X: np.ndarray) -> list[dict]:
     return out
 
 
-class WeldProgramProblem(Problem):
+class WeldProgramProblem(RowsProblem):
     """Rows x within the problem's bounds, scored by ``evaluate`` (rows -> one dict per row with
     ``F``, ``G``, ``status``); see the module docstring."""
 
     def __init__(self, problem: ProgramProblem, evaluate: Callable[[np.ndarray], list[dict]] | None = None,
                  **kwargs) -> None:
-        self.config = problem
-        self.evaluate_rows = (lambda X: evaluate_program_rows(problem, X)) if evaluate is None else evaluate
-        xl, xu = problem.bounds()
-        super().__init__(n_var=len(xl), n_obj=3, n_ieq_constr=len(CONSTRAINTS), xl=xl, xu=xu, **kwargs)
-
-    def _evaluate(self, X, out, *args, **kwargs) -> None:
-        results = self.evaluate_rows(np.asarray(X, float))
-        out["F"] = np.array([r["F"] for r in results])
-        out["G"] = np.array([r["G"] for r in results])
-        out["status"] = np.array([r["status"] for r in results], dtype=object)
-
-    def __getstate__(self):
-        state = self.__dict__.copy()
-        state["evaluate_rows"] = None          # a runner's closure is not part of the checkpoint
-        return state
+        super().__init__(problem, (lambda X: evaluate_program_rows(problem, X)) if evaluate is None else evaluate,
+                         len(CONSTRAINTS), **kwargs)

@@ -8,7 +8,6 @@ from __future__ import annotations
 import dataclasses as dc
 import itertools
 import math
-import os
 import pickle
 import time
 from functools import partial
@@ -24,8 +23,7 @@ from weld_robot.optimisation.config import same_problem
 from weld_robot.optimisation.frame import feasible_front
 from weld_robot.optimisation.program_problem import (ProgramProblem, WeldProgramProblem, evaluate_program_rows,
                                                      worker_air_plans)
-
-_THREAD_VARS = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")
+from weld_robot.optimisation.runner import start_pool
 
 
 @dc.dataclass(frozen=True)
@@ -51,19 +49,8 @@ class ProgramRunner:
     plans) or, with one worker, in this process.  Use as a context manager."""
 
     def __init__(self, problem: ProgramProblem, workers: int = 2) -> None:
-        import multiprocessing as mp
-        self.problem, self.workers, self._pool = problem, workers, None
-        if workers > 1:
-            saved = {k: os.environ.get(k) for k in _THREAD_VARS}
-            os.environ.update({k: "1" for k in _THREAD_VARS})
-            try:
-                self._pool = mp.get_context("spawn").Pool(workers, initializer=worker_air_plans, initargs=(problem,))
-            finally:
-                for k, v in saved.items():
-                    if v is None:
-                        os.environ.pop(k, None)
-                    else:
-                        os.environ[k] = v
+        self.problem, self.workers = problem, workers
+        self._pool = start_pool(workers, worker_air_plans, (problem,)) if workers > 1 else None
 
     def __call__(self, X: np.ndarray) -> list[dict]:
         X = np.atleast_2d(np.asarray(X, float))
@@ -77,10 +64,13 @@ class ProgramRunner:
     def __enter__(self) -> "ProgramRunner":
         return self
 
-    def __exit__(self, *exc) -> None:
+    def __exit__(self, kind, *exc) -> None:
         if self._pool is not None:
-            self._pool.close()
-            self._pool.join()
+            if kind is None:
+                self._pool.close()
+                self._pool.join()
+            else:
+                self._pool.terminate()          # Ctrl-C or an error: the workers go at once
             self._pool = None
 
 

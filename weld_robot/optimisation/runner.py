@@ -10,6 +10,7 @@ import math
 import os
 import signal
 from functools import partial
+from typing import Callable
 
 import numpy as np
 
@@ -25,9 +26,10 @@ def _ignore_interrupt() -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
-def _warm(problem: ProblemConfig) -> None:
+def _warm(warm: Callable[..., object] | None, args: tuple) -> None:
     _ignore_interrupt()
-    worker_plan(problem)
+    if warm is not None:
+        warm(*args)
 
 
 _SHARED: dict[int, object] = {}      # workers -> the pool of an open shared_pool context
@@ -43,7 +45,7 @@ def shared_pool(workers: int = 2):
     if workers <= 1 or workers in _SHARED:
         yield
         return
-    _SHARED[workers] = _start_pool(workers)
+    _SHARED[workers] = start_pool(workers)
     try:
         yield
     except BaseException:
@@ -55,17 +57,16 @@ def shared_pool(workers: int = 2):
         pool.join()
 
 
-def _start_pool(workers: int, problem: ProblemConfig | None = None):
-    """A spawned process pool of ``workers``, each warmed on ``problem`` (if given)."""
+def start_pool(workers: int, warm: Callable[..., object] | None = None, args: tuple = ()):
+    """A spawned process pool of ``workers``, each calling ``warm(*args)`` once (its plans built
+    before the first row) and leaving Ctrl-C to the main process, with one BLAS thread each."""
     import multiprocessing as mp
     # one BLAS thread per worker: the workers' small matrix products would otherwise
     # oversubscribe the cores (the variables are read when a spawned worker imports numpy)
     saved = {k: os.environ.get(k) for k in _THREAD_VARS}
     os.environ.update({k: "1" for k in _THREAD_VARS})
     try:
-        if problem is None:
-            return mp.get_context("spawn").Pool(workers, initializer=_ignore_interrupt)
-        return mp.get_context("spawn").Pool(workers, initializer=_warm, initargs=(problem,))
+        return mp.get_context("spawn").Pool(workers, initializer=_warm, initargs=(warm, args))
     finally:
         for k, v in saved.items():
             if v is None:
@@ -98,7 +99,7 @@ class BatchRunner:
             if workers in _SHARED:
                 self._pool, self._owned = _SHARED[workers], False
             elif workers > 1:
-                self._pool = _start_pool(workers, problem)
+                self._pool = start_pool(workers, worker_plan, (problem,))
 
     def batches(self, X: np.ndarray) -> list[np.ndarray]:
         size = self.batch or max(1, math.ceil(len(X) / self.workers))

@@ -24,7 +24,7 @@ _TABLES = ("q1", "q2", "tau_a", "tau_b", "tau_d", "tau_g")
 _LIMITS = ("velocity", "acceleration", "torque")
 
 
-def _array(name: str, value, form: str) -> np.ndarray:
+def finite_array(name: str, value, form: str) -> np.ndarray:
     """``value`` as a finite float array, or ValueError naming ``name`` and the expected form."""
     try:
         arr = np.asarray(value, dtype=float)
@@ -62,7 +62,7 @@ class PathLimits:
     warm: np.ndarray | None = None
 
     def __post_init__(self) -> None:
-        s = _array("s", self.s, "a strictly increasing grid (k,) m from 0, k >= 3")
+        s = finite_array("s", self.s, "a strictly increasing grid (k,) m from 0, k >= 3")
         if s.ndim != 1 or len(s) < 3 or s[0] != 0 or np.any(np.diff(s) <= 0):
             raise ValueError(f"s: expected a strictly increasing grid (k,) m from 0 with k >= 3, got shape "
                              f"{s.shape}" + (f" starting at {s[0]}" if s.ndim == 1 and len(s) else ""))
@@ -70,17 +70,17 @@ class PathLimits:
         n = np.shape(self.q1)[-1] if np.ndim(self.q1) == 2 else None
         for name in _TABLES:
             form = f"an array (k, n) = ({len(s)}, {n or 'n'}) matching s"
-            arr = _array(name, getattr(self, name), form)
+            arr = finite_array(name, getattr(self, name), form)
             if arr.ndim != 2 or arr.shape[0] != len(s) or arr.shape[1] < 1 or arr.shape[1] != n:
                 raise ValueError(f"{name}: expected {form}, got shape {arr.shape}")
             object.__setattr__(self, name, arr)
         for name in _LIMITS:
-            arr = _array(name, getattr(self, name), f"positive limits (n,) = ({n},)")
+            arr = finite_array(name, getattr(self, name), f"positive limits (n,) = ({n},)")
             if arr.shape != (n,) or np.any(arr <= 0):
                 raise ValueError(f"{name}: expected positive limits (n,) = ({n},), got {arr.tolist()}")
             object.__setattr__(self, name, arr)
         if self.warm is not None:
-            w = _array("warm", self.warm, f"None or a speed profile (k,) = ({len(s)},) m/s >= 0")
+            w = finite_array("warm", self.warm, f"None or a speed profile (k,) = ({len(s)},) m/s >= 0")
             if w.shape != s.shape or np.any(w < 0):
                 raise ValueError(f"warm: expected None or a speed profile (k,) = ({len(s)},) m/s >= 0, got shape {w.shape}")
             object.__setattr__(self, "warm", w)
