@@ -25,12 +25,18 @@ from __future__ import annotations
 import math
 
 from weld_robot.scenario.schema import ProgramSpec, Scenario
-from weld_robot.trajectory.families import FAMILIES, LIMITS
 
-#: the families a program's moves can take: those timed by (v_max, a_max, j_max)
-LIMIT_LAWS = tuple(name for name, f in FAMILIES.items() if f.variables == LIMITS)
-#: what program.air.law takes: the best of them, Ruckig's time-optimal move, or one of them
-AIR_LAWS = ("best", "ruckig") + LIMIT_LAWS
+
+def limit_laws() -> tuple[str, ...]:
+    """The families a program's moves can take: those timed by (v_max, a_max, j_max) (imported
+    here, when a program is checked: the scenario itself loads no law)."""
+    from weld_robot.trajectory.families import FAMILIES, LIMITS
+    return tuple(name for name, f in FAMILIES.items() if f.variables == LIMITS)
+
+
+def air_laws() -> tuple[str, ...]:
+    """What program.air.law takes: the best of them, Ruckig's time-optimal move, or one of them."""
+    return ("best", "ruckig") + limit_laws()
 
 
 def _positive(name: str, value: float) -> None:
@@ -75,7 +81,7 @@ def validate_program(s: Scenario, validate_seam) -> None:
             _positive(f"{where}.{name}", getattr(w, name))
         for name in ("dwell_start", "dwell_end"):
             _at_least_zero(f"{where}.{name}", getattr(w, name))
-    _law("program.air.law", p.air.law, AIR_LAWS)
+    _law("program.air.law", p.air.law, air_laws())
     if p.air.scale is not None:
         if len(p.air.scale) != 3:
             raise ValueError(f"program.air.scale has {len(p.air.scale)} values; 3 expected (velocity, "
@@ -83,10 +89,10 @@ def validate_program(s: Scenario, validate_seam) -> None:
         for k, v in enumerate(p.air.scale):
             if not (math.isfinite(v) and 0 < v <= 1):
                 raise ValueError(f"program.air.scale[{k}] = {v} must be in (0, 1]")
-    _law("program.lines.law", p.lines.law, LIMIT_LAWS)
+    _law("program.lines.law", p.lines.law, limit_laws())
     for name in ("v_max", "a_max", "j_max"):
         _positive(f"program.lines.{name}", getattr(p.lines, name))
-    _law("program.ramp.law", p.ramp.law, LIMIT_LAWS)
+    _law("program.ramp.law", p.ramp.law, limit_laws())
     for name in ("a_max", "j_max"):
         _positive(f"program.ramp.{name}", getattr(p.ramp, name))
     t = p.tables
