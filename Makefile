@@ -3,6 +3,8 @@ PYTHON ?= $(shell command -v python3.11 || command -v python3)
 VENV := .venv
 STAMP := $(VENV)/.installed-stamp
 OUT ?= results/paper
+# pytest-xdist processes for the tests (each test file runs whole in one of them)
+TEST_WORKERS ?= 2
 
 .PHONY: setup reproduce test test-slow clean
 
@@ -20,10 +22,10 @@ reproduce: $(STAMP)
 
 test: $(STAMP)
 	$(VENV)/bin/lint-imports --no-cache
-	$(VENV)/bin/python -m pytest -m "not slow"
+	$(VENV)/bin/python -m pytest -m "not slow" -n $(TEST_WORKERS) --dist loadfile
 
 test-slow: $(STAMP)
-	$(VENV)/bin/python -m pytest -m slow
+	$(VENV)/bin/python -m pytest -m slow -n $(TEST_WORKERS) --dist loadfile
 
 clean:
 	rm -rf $(VENV) results

@@ -1,7 +1,6 @@
 """A user's own robot through the commands: one model per scenario, a calibration that fails
 loudly, and the UR5 of example-robot-data as it comes (its URDF unedited, tests/data)."""
 import json
-import shutil
 
 import numpy as np
 import pytest

@@ -2,7 +2,6 @@
 import numpy as np
 import pytest
 
-from weld_robot.scenario import SteppingSettings
 from weld_robot.evaluation.plan import law_at, law_on, restep, with_stiffness_scaled
 from weld_robot.evaluation.simulate import evaluate
 
@@ -71,7 +70,7 @@ def test_the_guard_chooses_the_optimisers_settings_for_the_papers_problem():
     """The step guard and the reduced-versus-full check choose QUICK (what the tests that run the
     optimiser on the paper's problem take) for it, and what they measured is within 0.5 %."""
     from conftest import QUICK
-    from weld_robot.optimisation.config import bounds_overrides, prepare_problem
+    from weld_robot.optimisation.config import prepare_problem
     problem = prepare_problem()
     assert problem.stepping == QUICK
     measured = problem.guard["measured_worst_change"]

@@ -17,8 +17,6 @@ from weld_robot.cli.jobs import optimise
 
 from conftest import QUICK
 from hypervolume import frame_hypervolume
-from weld_robot.evaluation.plan import law_at
-from weld_robot.evaluation.simulate import score, simulate
 
 PAPER = prepare_problem(stepping=QUICK)       # the paper's problem at the optimiser's fidelity
 

@@ -2,7 +2,6 @@
 the joint rates stepped by 8e-3 rad/s at one instant while the positions and accelerations are
 left (what the dynamic compensation's feed-forward did at a dual-S's jerk switches), on the 6R
 test arm: refused, naming the interpolation, the joint and the time; allowed, marked."""
-import numpy as np
 import pytest
 
 from cli_helpers import SIX_R

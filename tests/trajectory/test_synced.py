@@ -6,7 +6,6 @@ from sdof import residual_amplitude, simulate
 from synthetic_path import line
 from weld_robot.trajectory.double_s import DoubleS
 from weld_robot.trajectory.families import FAMILIES, LAWS, ModesAlongPath, make_law
-from weld_robot.trajectory.shapers import Averaged
 from weld_robot.trajectory.synced import SyncedDoubleS
 
 

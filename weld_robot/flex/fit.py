@@ -160,7 +160,6 @@ def _fit(dyn, structure, measured, parameters, starts, seed, rescale=True) -> St
     if not measured:
         raise ValueError("no measured modes")
     n_fit = int(sum(m.fitted.sum() for m in measured))
-    n_pred = int(sum((~m.fitted).sum() for m in measured))
     if n_fit == 0:
         raise ValueError("every measured mode is held out; at least one fitted frequency expected")
     if not (isinstance(starts, int) and starts >= 1):

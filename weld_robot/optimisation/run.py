@@ -127,7 +127,7 @@ def run_optimisation(run: RunSettings, out_dir: str | Path, log: Callable[[str],
             algorithm.next()
             gens_done_here += 1
             pop = algorithm.pop
-            F, G = pop.get("F"), pop.get("G")
+            G = pop.get("G")
             feas = np.all(G <= 0, axis=1)
             opt = algorithm.opt
             front = feasible_front(opt.get("F"), opt.get("G"))

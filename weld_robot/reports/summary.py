@@ -99,7 +99,7 @@ def _conclusions(modal: dict, tasks: dict, compare: dict, on_seam: dict | None =
     lines += [f"- **Frequencies and poses.** Table 4's {modal['paired_modes'][0]['model_hz']:.3f} Hz first mode holds at "
               f"Table 4's test pose θ = [0, 90°, 0, 0, 0, 0]; along the welding arc the arm is posed differently and its "
               f"first mode runs {f_path.max():.2f} → {f_path.min():.2f} Hz, which is what the timing sees.",
-              f"- **Eq 57** adds millimetres and radians (Table 6 does); below it is split into translation (mm) and "
+              "- **Eq 57** adds millimetres and radians (Table 6 does); below it is split into translation (mm) and "
               "rotation (mrad) as well.", ""]
     return lines
 
@@ -192,7 +192,7 @@ def _table6(tasks: dict) -> list[str]:
             lines.append(f"| {k} | {label} | {p.get(key, '—')} | " + " | ".join(ours) + " |")
     lines += ["", "Table 6's own limits on each task (the profile and the whole pipeline): durations " + "; ".join(
         f"{TASK_TITLES.get(n, n)}: " + ", ".join(f"{k} {v['Ob1_s']:.3f} s" for k, v in t["table6_limits"].items())
-        for n, t in tasks.items()) + f" (paper: " + ", ".join(f"{k} {p['Ob1_s']}" for k, p in paper.TABLE6.items()) + " s).", ""]
+        for n, t in tasks.items()) + " (paper: " + ", ".join(f"{k} {p['Ob1_s']}" for k, p in paper.TABLE6.items()) + " s).", ""]
     for n, t in tasks.items():
         lines += [f"![front, {TASK_TITLES.get(n, n)}]({t['dir']}/optimize/fig11_pareto.png)", ""]
     return lines
@@ -277,7 +277,7 @@ def write_summary(out_dir: Path, modal: dict, tasks: dict, compare: dict, tracki
     lines += _table6(tasks)
     lines += _exhaustive(exhaustive, run)
     first = next(iter(tasks.values()))
-    lines += [f"Ob3 is Eq 57 over the motion-induced elastic displacement (translations mm + rotations rad); "
+    lines += ["Ob3 is Eq 57 over the motion-induced elastic displacement (translations mm + rotations rad); "
               "the total including the gravity sag's change along the path is "
               + ", ".join(f"{k} {s['Ob3_total_mm']:.3f} mm" for k, s in first["schemes"].items()) + ".", "",
               f"Scheme B tracked by the synchronous controller on the plant: max torch error "

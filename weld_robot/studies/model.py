@@ -2,7 +2,6 @@
 and the welding robot's pins at them (arm_poses.png)."""
 from __future__ import annotations
 
-from pathlib import Path
 
 import numpy as np
 
