@@ -163,8 +163,9 @@ def _on_seam(on_seam: dict | None) -> list[str]:
               f"{comp['corrected_sag_mm']['middle']:.2f} mm mid-way and {comp['corrected_sag_mm']['end']:.2f} mm at its end.  What the static correction leaves "
               "where the arm moves fast is the ringing; the dynamic feed-forward removes most of it, and so, without "
               "touching the path, does a structure-aware law (below).  The dynamic one relies on the model's "
-              "frequencies (its `plan stiffness` columns) and on drives that follow a step in the commanded joint "
-              "rate at each jerk switch.", "", "![path error](path_error/path_error.png)", ""]
+              "frequencies (its `plan stiffness` columns); it follows the law averaged over "
+              "`compensation.feedforward_window` (so that the commanded joint rates and accelerations do not jump "
+              "at the law's jerk switches; the motion is longer by that window).", "", "![path error](path_error/path_error.png)", ""]
     return lines
 
 
