@@ -7,6 +7,7 @@ ROOT = Path(__file__).resolve().parents[1]
 
 
 def run(script: str, *args: str, cwd: Path) -> subprocess.CompletedProcess:
-    """experiments/SCRIPT with ``args`` run in ``cwd`` (its output captured as text)."""
+    """The experiment script ``script`` (a file of experiments/) with ``args``, run in ``cwd``
+    (its output captured as text)."""
     return subprocess.run([sys.executable, str(ROOT / "experiments" / script), *args],
                           cwd=cwd, capture_output=True, text=True, timeout=600)

@@ -78,6 +78,7 @@ def test_bad_scenario_file(tmp_path, content, words):
         assert sorted(os.listdir(tmp_path)) == ["bad.yaml"]
 
 
+@pytest.mark.slow
 def test_checkpoint_of_another_scenario(tmp_path):
     """A run's checkpoint is refused for a changed scenario, saying so, and left as it was."""
     args = ("optimize", "--scenario", str(SIX_R), "--pop", "6", "--gen", "1", "--workers", "1", "--out", "o")

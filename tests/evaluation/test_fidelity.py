@@ -106,8 +106,10 @@ def test_the_guard_never_tries_a_step_that_would_alias_the_first_mode(paper_plan
         assert 2 * tried[0] * f1 * scale > 0.5            # and it does not halve further than it must
 
 
-@pytest.mark.parametrize("regime, vibration", [("paper", "cruise"), ("paper", "residual"),
-                                               ("fast", "cruise"), ("fast", "residual")])
+@pytest.mark.parametrize("regime, vibration", [("paper", "cruise"),
+                                               pytest.param("paper", "residual", marks=pytest.mark.slow),
+                                               pytest.param("fast", "cruise", marks=pytest.mark.slow),
+                                               ("fast", "residual")])
 def test_the_optimisers_settings_hold_the_ringing_to_one_millisecond_pieces(regime, vibration):
     """At the settings the step guard chooses for each regime's weld-quality objective, six random
     candidates' cruise or residual vibration is that of 1 ms pieces (every default coordinate

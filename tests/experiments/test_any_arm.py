@@ -12,6 +12,7 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
 SCENARIO = ROOT / "tests" / "data" / "six_r_seam.yaml"
+pytestmark = pytest.mark.slow          # README's example (tests/cli/test_readme_example.py) runs the same commands quicker
 
 
 def run(script: str, *args: str, cwd: Path) -> subprocess.CompletedProcess:
