@@ -51,9 +51,9 @@ SLOW_LAW = (0.035, 0.036, 0.016)      # scheme B: an 11 s motion, thousands of t
 
 
 def steps_and_laws(fast_laws) -> list:
-    """Every step with every law; the slow law at the shortest step (where it costs most and
-    adds least: the fast laws cover that step) runs with the slow tests."""
-    return [pytest.param(step, limits, marks=pytest.mark.slow) if limits == SLOW_LAW and step < 0.01 else (step, limits)
+    """Every step with every law; the slow law at the two shorter steps (where it costs most and
+    adds least: the fast laws cover those steps) runs with the slow tests."""
+    return [pytest.param(step, limits, marks=pytest.mark.slow) if limits == SLOW_LAW and step < 0.05 else (step, limits)
             for limits in (*fast_laws, SLOW_LAW) for step in (0.0025, 0.011, 0.08, 0.16)]
 
 

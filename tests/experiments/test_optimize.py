@@ -7,7 +7,7 @@ import pytest
 from experiment_helpers import run
 
 
-@pytest.mark.parametrize("algorithm", ["nsga2", "sms-emoa"])
+@pytest.mark.parametrize("algorithm", ["nsga2", pytest.param("sms-emoa", marks=pytest.mark.slow)])
 def test_optimize_trajectory_small(tmp_path, algorithm):
     r = run("optimize_trajectory.py", "--pop", "6", "--gen", "2", "--seed", "3", "--workers", "1",
             "--algorithm", algorithm, "--out", "o", cwd=tmp_path)

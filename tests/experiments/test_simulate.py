@@ -31,15 +31,17 @@ def test_simulate_candidate(tmp_path):
         assert (tmp_path / "c" / f).stat().st_size > 10_000
 
 
-def test_quintic_vibration_scales_as_the_inverse_square_of_its_duration(tmp_path):
-    """--duration reaches the law: in this quasi-static regime Eq 57 follows the path
-    acceleration, which for a quintic scales as 1/T^2 (9 s against 11 s: (11/9)^2 = 1.49)."""
-    ob3 = {}
-    for T in ("9", "11"):
-        q = run("simulate_candidate.py", "--law", "quintic", "--duration", T, "--out", T, cwd=tmp_path)
-        assert q.returncode == 0, q.stderr
-        ob3[T] = json.loads((tmp_path / T / "candidate.json").read_text())["Ob3_mm"]
-    assert ob3["9"] / ob3["11"] == pytest.approx((11 / 9) ** 2, rel=0.05)
+def test_quintic_vibration_scales_as_the_inverse_square_of_its_duration(tmp_path, paper_plan):
+    """--duration reaches the law (the command's quintic lasts it); in this quasi-static regime
+    Eq 57 follows the path acceleration, which for a quintic scales as 1/T^2 (9 s against 11 s:
+    (11/9)^2 = 1.49)."""
+    from weld_robot.evaluation.plan import law_on
+    from weld_robot.evaluation.simulate import evaluate
+    q = run("simulate_candidate.py", "--law", "quintic", "--duration", "9", "--out", "9", cwd=tmp_path)
+    assert q.returncode == 0, q.stderr
+    assert json.loads((tmp_path / "9" / "candidate.json").read_text())["Ob1_s"] == pytest.approx(9.0, rel=1e-12)
+    (m9, _), (m11, _) = evaluate(paper_plan, [law_on(paper_plan, "quintic", duration=T) for T in (9.0, 11.0)])
+    assert m9.Ob3_mm / m11.Ob3_mm == pytest.approx((11 / 9) ** 2, rel=0.05)
 
 
 @pytest.mark.parametrize("args, message", [
