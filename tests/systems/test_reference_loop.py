@@ -87,3 +87,29 @@ def test_the_watch_names_the_divergence(task):
     x.SetAtIndex(dyn.n + 4, np.nan)                                 # the plant's own check refuses NaN
     with pytest.raises(DivergenceError, match="joint 5's state is not finite"):
         watch(root)
+
+
+def test_the_reference_carries_the_tool():
+    """A 1.2 kg tool with its TCP 2 cm out on the 6R: the reference's plant weighs what the fast
+    model's arm does (the payload included), and its controller follows the TCP: from rest at
+    q_start, 50 ms into a dual-S (the seam moved a few micrometres), the joints have not left
+    q_start by more than 1e-4 rad (a controller that took the model's frame for the TCP would pull
+    it 2 cm onto the seam)."""
+    from pydrake.systems.analysis import Simulator
+    from weld_robot.evaluation.plan import law_on, make_plan
+    from weld_robot.evaluation.simulate import reference_diagram
+    from weld_robot.scenario import with_overrides
+    tool = {"mass": 1.2, "centre_of_mass": [0.0, 0.0, 0.03], "inertia": [0.004, 0.004, 0.001, 0.0, 0.0, 0.0],
+            "tcp": [0.0, 0.0, 0.02, 0.0, 0.0, 0.0]}
+    plan = make_plan(with_overrides(load_scenario(SIX_R), {"robot.tool": tool}))
+    ld = reference_diagram(plan, law_on(plan, "double_s", 0.05, 0.1, 0.3))
+    sim = Simulator(ld.diagram)
+    root = sim.get_mutable_context()
+    plant, q0 = ld.initial_positions
+    plant.SetPositions(plant.GetMyMutableContextFromRoot(root), q0)
+    sim.Initialize()
+    sim.AdvanceTo(0.05)
+    ctx = plant.GetMyContextFromRoot(root)
+    arm = plan.dyn.arm.plant
+    assert plant.CalcTotalMass(ctx) == pytest.approx(arm.CalcTotalMass(arm.CreateDefaultContext()), rel=1e-12)
+    assert np.abs(plant.GetPositions(ctx) - q0).max() < 1e-4

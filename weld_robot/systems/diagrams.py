@@ -186,11 +186,13 @@ def _add_plant_loop(builder: DiagramBuilder, *, model_file, gravity, q_start: np
     damping (n, n); with tracking gains "drives" the loop's gains are :func:`servo_gains` at
     q_start, so that the loop is the servo the structure models (else, or without it, the fixed
     kp, kd).  ``dyn``: the arm's dynamics, whose drives' rotor inertia the plant and the
-    controller's model carry where the model file gives none; ``structure_step``: the structure's
-    step, of which the plant step is a whole fraction when the loop needs a shorter one than the
-    configured (:mod:`weld_robot.systems.reference_loop`)."""
+    controller's model carry where the model file gives none, and whose tool (payload and TCP on
+    its frame) and ROS package folders they load the model with; ``structure_step``: the
+    structure's step, of which the plant step is a whole fraction when the loop needs a shorter one
+    than the configured (:mod:`weld_robot.systems.reference_loop`)."""
     tr = config.tracking
-    control_plant = load_arm_plant(model_file, gravity=gravity)
+    model = {} if dyn is None else {"frame": dyn.frame_name, "tool": dyn.tool, "package_paths": dyn.package_paths}
+    control_plant = load_arm_plant(model_file, gravity=gravity, **model)
     if dyn is not None:
         add_rotor_inertia(control_plant, dyn)
     ctx = control_plant.CreateDefaultContext()
@@ -201,7 +203,7 @@ def _add_plant_loop(builder: DiagramBuilder, *, model_file, gravity, q_start: np
         kp, kd = servo_gains(control_plant.CalcMassMatrix(ctx), *servo)
     h = loop_step(kp, kd, config.plant_time_step, structure_step or config.plant_time_step)
     plant, _ = AddMultibodyPlantSceneGraph(builder, time_step=h)
-    load_arm_plant(model_file, plant=plant, gravity=gravity)
+    load_arm_plant(model_file, plant=plant, gravity=gravity, **model)
     if dyn is not None:
         add_rotor_inertia(plant, dyn)
     plant.set_name("plant")
@@ -222,7 +224,8 @@ def _add_tracking_loop(builder: DiagramBuilder, *, model_file, frame: str, gravi
     which takes ``servo``, ``dyn`` and ``structure_step``)."""
     plant, idc, demux, loop = _add_plant_loop(builder, model_file=model_file, gravity=gravity, q_start=q_start,
                                               config=config, servo=servo, dyn=dyn, structure_step=structure_step)
-    arm = Arm(model_file, frame, gravity=gravity)            # the controller's own model
+    arm = (Arm(model_file, frame, gravity=gravity) if dyn is None else       # the controller's own model, with
+           Arm(model_file, frame, gravity=gravity, tool=dyn.tool, package_paths=dyn.package_paths))   # the TCP
     path_ports = add_path_timing(builder, [law])
     timed = law if hasattr(path, "dynamic_correction") else None      # a correction that needs the jerk
     pose_path = builder.AddNamedSystem("pose_path", PosePath(path, timed))
