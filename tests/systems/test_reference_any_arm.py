@@ -1,7 +1,8 @@
 """The reference diagram on arms other than the paper's (slow: minutes each).
 
-* README's 6R example (my_seam.yaml as the README writes it) and the UR5-size arm
-  (tests/data/ur5_like_seam.yaml): one dual-S through the fast and the reference diagram, both finite
+* README's 6R example (my_seam.yaml as the README writes it), the UR5-size arm
+  (tests/data/ur5_like_seam.yaml) and example-robot-data's UR5 with a 1.2 kg torch, its TCP 0.15 m
+  out (tests/data/ur5_seam.yaml): one dual-S through the fast and the reference diagram, both finite
   and the reference's maximum torch path error within 25 % of the fast diagram's.
 * An export on the 6R test arm checked on its own scenario with the reference diagram reproduces the
   export's predicted maximum path error within 2 %; the reference torch path, measured with 20 um of
@@ -38,9 +39,10 @@ def readme_scenario(folder: Path) -> Path:
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("which", ["readme", "ur5"])
+@pytest.mark.parametrize("which", ["readme", "ur5_like", "ur5_with_tool"])
 def test_the_reference_agrees_with_the_fast_diagram(tmp_path, which):
-    scenario = readme_scenario(tmp_path) if which == "readme" else ROOT / "tests" / "data" / "ur5_like_seam.yaml"
+    scenario = readme_scenario(tmp_path) if which == "readme" else \
+        ROOT / "tests" / "data" / {"ur5_like": "ur5_like_seam.yaml", "ur5_with_tool": "ur5_seam.yaml"}[which]
     plan = make_plan(scenario)
     law = law_on(plan, "double_s", 0.05, 0.1, 0.3)
     fast = evaluate(plan, [law])[0][0]
