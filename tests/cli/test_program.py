@@ -51,6 +51,13 @@ def test_the_six_r_program_end_to_end(tmp_path):
     assert checked["every_arc_within_tolerance"] and checked["feasible_under_eq58"]
     one_line_error(weld_robot("check", "out", "--measured", "torch.csv", "--out", "x", cwd=tmp_path),
                    "--measured", "one plan's seam")
+    # an export into the program's folder is refused; a folder missing a file is one line
+    one_line_error(weld_robot("export", "--scenario", str(SIX_R), "--rate", "250", "--vmax", "0.05", "--amax", "0.1",
+                              "--jmax", "0.3", "--out", "out", cwd=tmp_path),
+                   "holds a weld program's export")
+    (out / "seam.csv").unlink()
+    one_line_error(weld_robot("check", "out", "--mode", "quick", "--out", "x", cwd=tmp_path), "seam.csv", "no such file")
+    one_line_error(weld_robot("check", "nowhere", "--out", "x", cwd=tmp_path), "nowhere", "no such folder")
 
 
 @pytest.mark.slow

@@ -16,7 +16,7 @@ def _problems(study) -> list[str]:
     return out
 
 
-def _print(study, summary: dict, out: Path) -> None:
+def _print(study, summary: dict, written: list[Path]) -> None:
     r, c = study.chosen, summary["air_moves"]
     for e in r.timeline:
         if e["duration_s"] > 0 or e["kind"] == "settle":
@@ -30,7 +30,7 @@ def _print(study, summary: dict, out: Path) -> None:
     t = c["to_weld_starts"]
     print(f"air moves to the weld starts with their waits: {t['chosen_s']:.3f} s against Ruckig's and a wait "
           f"{t['ruckig_and_wait_s']:.3f} s ({t['cut']:.1%} less); cycle {c['cycle']['chosen_s']:.3f} s against "
-          f"{c['cycle']['ruckig_and_wait_s']:.3f} s; wrote {out / 'program.json'}, program.png")
+          f"{c['cycle']['ruckig_and_wait_s']:.3f} s; wrote " + ", ".join(str(p) for p in written))
 
 
 def run_program(scenario, args, laws, prog: str) -> int:
@@ -53,9 +53,9 @@ def run_program(scenario, args, laws, prog: str) -> int:
                         + f" (a higher --rate than {args.rate:g} Hz)")
     summary = program_summary(study, checked | {"exported_despite": problems})
     formats = ("csv", "ros2") if args.format == "ros2" else ("csv",)
-    write_program(summary, study.chosen, study.baseline, export if (not problems or args.allow_infeasible) else None,
-                  out, formats)
-    _print(study, summary, out)
+    written = write_program(summary, study.chosen, study.baseline,
+                            export if (not problems or args.allow_infeasible) else None, out, formats)
+    _print(study, summary, written)
     if args.optimize:
         from weld_robot.cli.program_optimise import optimise_program
         optimise_program(study, args, out / "optimize")

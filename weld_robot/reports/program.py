@@ -33,8 +33,8 @@ def plot_program(chosen: ProgramResult, baseline: ProgramResult, path: str | Pat
     fig = plt.figure(figsize=(12, 3.2 + 2.6 * ((n + 2) // 3)))
     grid = fig.add_gridspec(1 + (n + 2) // 3, 3, height_ratios=[1.1] + [1.0] * ((n + 2) // 3))
     ax = fig.add_subplot(grid[0, :])
-    _gantt(ax, chosen, 1.0, "chosen air moves")
-    _gantt(ax, baseline, 0.0, "Ruckig's, then a wait")
+    _gantt(ax, chosen, 1.0, "the cycle with the chosen air moves")
+    _gantt(ax, baseline, 0.0, "with Ruckig's, then a wait")
     ax.set_yticks([0, 1], ["Ruckig + wait", "chosen"])
     ax.set_xlabel("t (s)")
     ax.set_xlim(0, max(chosen.cycle_s, baseline.cycle_s) * 1.18)
@@ -66,6 +66,8 @@ def write_program(summary: dict, chosen: ProgramResult, baseline: ProgramResult,
     out_dir = Path(out_dir)
     written = [plot_program(chosen, baseline, out_dir / "program.png")]
     if export is not None:
+        from weld_robot.reports.ros2 import remove_stale
+        remove_stale(out_dir)
         written += [write_csv(out_dir / f"{name}.csv", *export[name]) for name in ("trajectory", "seam")]
         if "ros2" in formats:
             from weld_robot.reports.ros2 import MSGTYPE, TOPIC, write_ros2

@@ -80,6 +80,15 @@ def write_bag(folder: str | Path, message) -> Path:
     return folder
 
 
+def remove_stale(out_dir: str | Path) -> None:
+    """Remove trajectory.yaml and trajectory_bag/ left under ``out_dir`` by an earlier export with
+    the ROS 2 format (an export without it would otherwise leave them beside its new samples)."""
+    out_dir = Path(out_dir)
+    (out_dir / "trajectory.yaml").unlink(missing_ok=True)
+    if (out_dir / "trajectory_bag").is_dir():
+        shutil.rmtree(out_dir / "trajectory_bag")
+
+
 def write_ros2(out_dir: str | Path, names, t, q, qd, qdd) -> list[Path]:
     """trajectory.yaml and trajectory_bag/ under ``out_dir``."""
     out_dir = Path(out_dir)

@@ -77,6 +77,8 @@ class _Timing:
 def read_columns(path: Path) -> dict[str, np.ndarray]:
     """A CSV with a header as its columns (header name: values (m,)); ValueError naming the file
     when it is empty or not numbers under its header."""
+    if not path.is_file():
+        raise ValueError(f"{path}: no such file (the folder is not a whole export: write it again)")
     text = path.read_text().splitlines()
     if not text:
         raise ValueError(f"{path}: empty")
@@ -97,6 +99,8 @@ def read_plan(folder: str | Path) -> PlanSamples:
         ValueError: a folder that is not an export this reads, or files that do not fit it.
     """
     folder = Path(folder)
+    if not folder.is_dir():
+        raise ValueError(f"{folder}: no such folder (give the folder weld-robot export or weld-robot program wrote)")
     meta = folder / "plan.json"
     if not meta.is_file():
         raise ValueError(f"{folder}: no plan.json (give the folder weld-robot export wrote)")

@@ -39,6 +39,8 @@ def read_program(folder: str | Path) -> tuple[dict, list[PlanSamples]]:
             missing), or files that do not fit program.json.
     """
     folder = Path(folder)
+    if not folder.is_dir():
+        raise ValueError(f"{folder}: no such folder (give the folder weld-robot program wrote)")
     try:
         meta = json.loads((folder / "program.json").read_text())
     except (OSError, json.JSONDecodeError) as err:
@@ -72,19 +74,22 @@ def read_program(folder: str | Path) -> tuple[dict, list[PlanSamples]]:
         idx = np.arange(first, last + 1)
         t0 = t[first]
         arc = arcs.get(w["weld"], {})
-        predicted = {"path_error_max_mm": arc["path_error_over_weld_mm"], "arc_on_error_mm": arc["arc_on_error_mm"]} \
-            if arc else None
+        predicted = {"path_error_max_mm": arc["path_error_over_weld_mm"], "arc_on_error_mm": arc["arc_on_error_mm"],
+                     "arc_on_window_s": arc["window_s"]} if arc else None
         out.append(PlanSamples(t[idx] - t0, cols["position"][idx], cols["velocity"][idx], cols["acceleration"][idx],
                                seam["s"][idx], names, float(t[last] - t0), (arc_on - t0, end - t0), KIND,
                                f"{folder} weld {w['weld']}", predicted, points[idx]))
     return meta, out
 
 
-def _arc_on_mm(result: dict, arc_on: float) -> float:
-    """The torch's distance from the seam's start (mm) when the arc starts, from the check's series."""
+def _arc_on_mm(result: dict, arc_on: float, window: float) -> float:
+    """The torch's largest distance from the seam's start (mm) over ``window`` s from the arc on
+    (as program.json's arc-on error: its window), from the check's series."""
     ser = result["series"]
-    err = np.linalg.norm(np.asarray(ser["e"])[:, :3], axis=1)
-    return float(np.interp(arc_on, np.asarray(ser["t"]), err) * 1e3)
+    t, err = np.asarray(ser["t"]), np.linalg.norm(np.asarray(ser["e"])[:, :3], axis=1)
+    inside = (t > arc_on) & (t < arc_on + window)
+    at = np.interp([arc_on, arc_on + window], t, err)
+    return float(max(at.max(), err[inside].max() if inside.any() else 0.0) * 1e3)
 
 
 def check_program(scenario: Scenario, folder: str | Path, mode: str = "reference",
@@ -111,7 +116,10 @@ def check_program(scenario: Scenario, folder: str | Path, mode: str = "reference
         if log is not None:
             log(f"weld {k + 1}: {samples.t[-1]:.3f} s from its air move's start to its end ({mode})")
         r = check_samples(scenario, samples, mode, task=weld_task(base, k))
-        r["arc_on_error_mm"] = _arc_on_mm(r, samples.weld_window[0])
+        window = samples.predicted["arc_on_window_s"] if samples.predicted is not None else 0.0
+        r["arc_on_error_mm"] = _arc_on_mm(r, samples.weld_window[0], window)
+        r["arc_on_window_s"] = window
+        r["segment_start_s"] = w["air_move_start_s"]
         r["arc_on_tolerance_mm"] = w["arc_on_tolerance_mm"]
         r["arc_on_within_tolerance"] = bool(r["arc_on_error_mm"] <= w["arc_on_tolerance_mm"])
         if samples.predicted is not None:
@@ -126,7 +134,10 @@ def check_program(scenario: Scenario, folder: str | Path, mode: str = "reference
             "worst_arc_on_error_mm": max(r["arc_on_error_mm"] for r in results),
             "every_arc_within_tolerance": all(r["arc_on_within_tolerance"] for r in results),
             "feasible_under_eq58": all(r["feasible_under_eq58"] for r in results),
-            "definitions": {"arc_on_error_mm": "the torch's distance from the seam's start (the torch: forward "
-                                               "kinematics of the joints plus the structure's elastic displacement) "
-                                               "at the arc on", **results[0]["definitions"]},
+            "definitions": {"arc_on_error_mm": "the torch's largest distance from the seam's start (the torch: "
+                                               "forward kinematics of the joints plus the structure's elastic "
+                                               "displacement) over arc_on_window_s from the arc on, as program.json's",
+                            "segment_start_s": "where in the cycle (s) the weld's part starts: its times "
+                                               "(weld_window_s, the series) count from there",
+                            **results[0]["definitions"]},
             "series": [r["series"] | {"weld_window_s": list(s.weld_window)} for r, s in zip(results, welds)]}

@@ -100,8 +100,8 @@ def program_samples(program: ProgramPlan, air_plans: list[Plan], result: Program
 def seam_samples(program: ProgramPlan, result: ProgramResult, t) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Which weld each instant t (K,) s serves and where along its seam the torch is held:
     ``weld`` (K,) the weld's number from 1 (from its air move's start to its retract's end; 0 on
-    the move home), ``s`` (K,) m the arc length along that weld's seam (0 until the arc starts, the
-    seam's length after it ends) and ``point`` (K, 3) m the seam's point there (NaN on the move
+    the move home), ``s`` (K,) m the arc length along that weld's seam (0 until the weld's travel
+    starts, the seam's length after it ends) and ``point`` (K, 3) m the seam's point there (NaN on the move
     home)."""
     t = np.atleast_1d(np.asarray(t, float))
     weld, s, point = np.zeros(len(t), int), np.zeros(len(t)), np.full((len(t), 3), np.nan)
@@ -109,7 +109,8 @@ def seam_samples(program: ProgramPlan, result: ProgramResult, t) -> tuple[np.nda
         moves = program.welds[w]
         here = (t >= start) & (t < end + retract_duration(result, w))
         law = moves.weld_law
-        tau = np.clip(t[here] - arc_on, 0.0, law.duration)
+        weld_start = end - law.duration
+        tau = np.clip(t[here] - weld_start, 0.0, law.duration)
         s[here] = np.clip(np.asarray(law.evaluate(tau)[0], float), 0.0, moves.weld.length)
         weld[here] = w + 1
         point[here] = moves.weld.seam.position(s[here])
@@ -117,13 +118,17 @@ def seam_samples(program: ProgramPlan, result: ProgramResult, t) -> tuple[np.nda
 
 
 def weld_windows(result: ProgramResult) -> list[tuple[float, float, float]]:
-    """(the air move's start, the arc on, the weld's end) s of every weld in the cycle's time."""
-    out, air = [], None
+    """(the air move's start, the arc on, the weld's end) s of every weld in the cycle's time; the
+    arc strikes when the settle wait ends (the dwell at the start runs with the arc on, the torch
+    on the seam's start)."""
+    out, air, arc_on = [], None, None
     for e in result.timeline:
         if e["kind"] == "air":
             air = e["start_s"]
+        elif e["kind"] == "settle":
+            arc_on = e["start_s"] + e["duration_s"]
         elif e["kind"] == "weld":
-            out.append((air, e["start_s"], e["start_s"] + e["duration_s"]))
+            out.append((air, arc_on, e["start_s"] + e["duration_s"]))
     return out
 
 
@@ -160,13 +165,19 @@ def program_export(program: ProgramPlan, air_plans: list[Plan], result: ProgramR
                 "arc_on_tolerance_mm": program.welds[w].spec.arc_on_tolerance_mm}
                for w, (a, b, c) in enumerate(weld_windows(result))]
     summary = {"format": FORMAT, "joint_names": samples["names"], "rate_hz": float(rate), "samples": len(t),
+               "definitions": {"position_beyond_range": "the largest joint position beyond the model's range, over "
+                                                        "the range (<= 0: within it)",
+                               "welds": "per weld (from 1) the cycle's times (s) of its air move's start, its arc on "
+                                        "(the settle wait's end) and its weld's end",
+                               "over_limit": "the *_over_limit values are the peaks as fractions of their limits "
+                                             "(1: at the limit)"},
                "cycle_s": result.cycle_s, "welds": windows, "interpolation": interpolation,
                "position_beyond_range": position, "within_limits_as_interpolated": within,
                "files": {"trajectory.csv": "t s; then per joint (named as in the model file, joint_names) "
                                            "NAME_position rad, NAME_velocity rad/s, NAME_acceleration rad/s^2",
                          "seam.csv": "t s; weld, the weld served (from 1; 0 on the move home); s m, the arc length "
-                                     "along its seam the torch is held to (0 until the arc starts); x, y, z m, that "
-                                     "seam point (world frame)"}}
+                                     "along its seam the torch is held to (0 until the weld's travel starts); x, y, "
+                                     "z m, that seam point (world frame; nan on the move home)"}}
     return {"trajectory": (trajectory_header(samples["names"]), np.column_stack([t, q, qd, qdd])),
             "seam": (["t", "weld", "s", "x", "y", "z"], np.column_stack([t, weld, s, point])),
             "summary": summary, "samples": samples}

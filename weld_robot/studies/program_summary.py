@@ -34,7 +34,7 @@ def result_summary(result: ProgramResult) -> dict:
     """One program's figures (the chosen one's, or the baseline's)."""
     return {"cycle_s": result.cycle_s, "energy_J": result.energy_J, "feasible_under_eq58": result.feasible,
             "worst_arc_on_error_mm": result.worst_arc_on_mm, "every_arc_within_tolerance": result.within_tolerance,
-            "timeline": list(result.timeline),
+            "timeline": [e | {"weld": None if e["weld"] is None else e["weld"] + 1} for e in result.timeline],
             "moves": [dc.asdict(m) for m in result.moves],
             "arc_starts": [_arc(a) for a in result.arc_starts]}
 

@@ -75,6 +75,9 @@ def main(argv: list[str] | None = None, prog: str = "check") -> int:
     from weld_robot.scenario import load_scenario
     from weld_robot.studies.check import check_samples, read_plan
     from weld_robot.studies.program_check import is_program_export
+    if (args.plan / "plan.json").is_file() and (args.plan / "program.json").is_file():
+        ap.error(f"{args.plan} holds both a plan's export (plan.json) and a program's (program.json); export each "
+                 "into a folder of its own")
     if is_program_export(args.plan):
         return _check_program(ap, args, prog)
     try:

@@ -55,6 +55,8 @@ def main(argv: list[str] | None = None, prog: str = "export_plan") -> int:
             explicit = (p["v_max"], p["a_max"], p["j_max"])
         else:
             ap.error("argument --scheme: this scenario's schemes come from its optimisation: give --schemes FILE")
+    if (Path(args.out) / "program.json").is_file():
+        ap.error(f"argument --out: {args.out} holds a weld program's export (program.json); give another folder")
     check_before_work(ap, args)
     from weld_robot.reports.export import write_export
     from weld_robot.studies.export import export_plan

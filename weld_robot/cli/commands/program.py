@@ -20,6 +20,8 @@ minutes per weld): OUT/reference.json.
 """
 from __future__ import annotations
 
+from pathlib import Path
+
 from weld_robot.cli.args import (OneLineParser, add_out_argument, add_run_arguments, add_task_arguments,
                                  check_before_work, fail, positive_float, scenario_of)
 
@@ -64,6 +66,8 @@ def main(argv: list[str] | None = None, prog: str = "program") -> int:
         ap.error(str(err))
     if scenario.program is None:
         ap.error(f"{scenario.source}: has no program: section (weld_robot/scenario/program_checks.py shows one)")
+    if (Path(args.out) / "plan.json").is_file():
+        ap.error(f"argument --out: {args.out} holds a plan's export (plan.json); give another folder")
     check_before_work(ap, args)
     from weld_robot.cli.program_jobs import run_program
     try:
