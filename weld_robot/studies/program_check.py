@@ -82,14 +82,14 @@ def read_program(folder: str | Path) -> tuple[dict, list[PlanSamples]]:
     return meta, out
 
 
-def _arc_on_mm(result: dict, arc_on: float, window: float) -> float:
-    """The torch's largest distance from the seam's start (mm) over ``window`` s from the arc on
-    (as program.json's arc-on error: its window), from the check's series."""
+def _arc_on_mm(result: dict, arc_on: float, window: float) -> tuple[float, float]:
+    """The torch's distance from the seam point it is held to (mm) when the arc strikes, and its
+    largest over ``window`` s from then (program.json's arc-on window), from the check's series."""
     ser = result["series"]
     t, err = np.asarray(ser["t"]), np.linalg.norm(np.asarray(ser["e"])[:, :3], axis=1)
     inside = (t > arc_on) & (t < arc_on + window)
     at = np.interp([arc_on, arc_on + window], t, err)
-    return float(max(at.max(), err[inside].max() if inside.any() else 0.0) * 1e3)
+    return float(at[0] * 1e3), float(max(at.max(), err[inside].max() if inside.any() else 0.0) * 1e3)
 
 
 def check_program(scenario: Scenario, folder: str | Path, mode: str = "reference",
@@ -117,11 +117,12 @@ def check_program(scenario: Scenario, folder: str | Path, mode: str = "reference
             log(f"weld {k + 1}: {samples.t[-1]:.3f} s from its air move's start to its end ({mode})")
         r = check_samples(scenario, samples, mode, task=weld_task(base, k))
         window = samples.predicted["arc_on_window_s"] if samples.predicted is not None else 0.0
-        r["arc_on_error_mm"] = _arc_on_mm(r, samples.weld_window[0], window)
+        r["arc_on_error_mm"], r["largest_over_arc_on_window_mm"] = _arc_on_mm(r, samples.weld_window[0], window)
         r["arc_on_window_s"] = window
         r["segment_start_s"] = w["air_move_start_s"]
         r["arc_on_tolerance_mm"] = w["arc_on_tolerance_mm"]
-        r["arc_on_within_tolerance"] = bool(r["arc_on_error_mm"] <= w["arc_on_tolerance_mm"])
+        r["arc_on_within_tolerance"] = bool(max(r["arc_on_error_mm"], r["largest_over_arc_on_window_mm"])
+                                            <= w["arc_on_tolerance_mm"])
         if samples.predicted is not None:
             p = samples.predicted["arc_on_error_mm"]
             r["arc_on_error_predicted_mm"] = p
@@ -134,9 +135,15 @@ def check_program(scenario: Scenario, folder: str | Path, mode: str = "reference
             "worst_arc_on_error_mm": max(r["arc_on_error_mm"] for r in results),
             "every_arc_within_tolerance": all(r["arc_on_within_tolerance"] for r in results),
             "feasible_under_eq58": all(r["feasible_under_eq58"] for r in results),
-            "definitions": {"arc_on_error_mm": "the torch's largest distance from the seam's start (the torch: "
-                                               "forward kinematics of the joints plus the structure's elastic "
-                                               "displacement) over arc_on_window_s from the arc on, as program.json's",
+            "definitions": {"arc_on_error_mm": "the torch's distance from the seam's start (the torch: forward "
+                                               "kinematics of the joints plus the structure's elastic displacement) "
+                                               "when the arc strikes (the settle wait's end)",
+                            "largest_over_arc_on_window_mm": "its largest distance from the seam point it is held "
+                                                             "to over arc_on_window_s from then: with no dwell at "
+                                                             "the start this holds the weld's own start, which "
+                                                             "program.json's arc-on error (the settle's residue: "
+                                                             "static error and the moves' ringing) leaves out",
+                            "arc_on_within_tolerance": "both within the weld's arc-on tolerance",
                             "segment_start_s": "where in the cycle (s) the weld's part starts: its times "
                                                "(weld_window_s, the series) count from there",
                             **results[0]["definitions"]},

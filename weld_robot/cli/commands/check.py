@@ -44,9 +44,11 @@ def _check_program(ap, args, prog: str) -> int:
     for w in result["welds"]:
         e = w["torch_path_error"]
         pred = w.get("arc_on_error_predicted_mm")
-        print(f"weld {w['weld']}: arc-on error {w['arc_on_error_mm']:.4g} mm (tolerance {w['arc_on_tolerance_mm']:g} "
-              f"mm" + ("" if pred is None else f", predicted {pred:.4g} mm") + f"), path error over the weld max "
-              f"{e['path_error_max_mm']:.4g} mm; feasible under Eq 58 {w['feasible_under_eq58']}")
+        print(f"weld {w['weld']}: arc-on error {w['arc_on_error_mm']:.4g} mm when the arc strikes, "
+              f"{w['largest_over_arc_on_window_mm']:.4g} mm at most over the next {w['arc_on_window_s']:.3g} s "
+              f"(tolerance {w['arc_on_tolerance_mm']:g} mm"
+              + ("" if pred is None else f"; program.json's settle residue {pred:.4g} mm") + f"), path error over the "
+              f"weld max {e['path_error_max_mm']:.4g} mm; feasible under Eq 58 {w['feasible_under_eq58']}")
     print(f"{args.mode} check on {Path(str(scenario.source)).name}: every arc within its tolerance "
           f"{result['every_arc_within_tolerance']}, feasible under Eq 58 {result['feasible_under_eq58']}; wrote "
           f"{args.out / 'check.json'}, check.png")
