@@ -14,24 +14,14 @@ from __future__ import annotations
 import numpy as np
 
 from weld_robot.along_path.feedforward import law_derivatives
-from weld_robot.along_path.rigid import joint_trajectory
 from weld_robot.evaluation.plan import Plan
 from weld_robot.evaluation.program_eval import ProgramResult
 from weld_robot.evaluation.program_plan import ProgramPlan
+from weld_robot.studies.export import RATES_HZ, joint_samples, trajectory_header
 from weld_robot.trajectory.interpolation import limits_report
 
-RATES_HZ = (100.0, 1000.0)
 FORMAT = {"kind": "weld_robot.program", "version": 1}     # program.json's export says what it is
 LIMIT_ROUNDING = 1e-9    # a limit met to rounding (a law at its limit reaches it)
-
-
-def joint_names(program: ProgramPlan) -> list[str]:
-    """The arm's joint names in the order of q (from the model file)."""
-    plant = program.task.dyn.arm.plant
-    joints = [plant.get_joint(j) for j in plant.GetJointIndices()]
-    moving = sorted((j for j in joints if j.num_positions() == 1), key=lambda j: j.position_start())
-    names = [j.name() for j in moving]
-    return names if len(names) == program.task.dyn.n else [f"q{k}" for k in range(1, program.task.dyn.n + 1)]
 
 
 def motions(program: ProgramPlan, air_plans: list[Plan], result: ProgramResult) -> list[tuple[dict, Plan | None, object]]:
@@ -53,12 +43,7 @@ def motions(program: ProgramPlan, air_plans: list[Plan], result: ProgramResult) 
 
 
 def _motion_of(plan: Plan, law, tau: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    d = law_derivatives(law, tau)
-    q, qd, qdd = joint_trajectory(plan.tables.rigid, *d[:3])
-    if plan.feedforward is not None:
-        dq, dqd, dqdd = plan.feedforward.motion(d)
-        q, qd, qdd = q + dq, qd + dqd, qdd + dqdd
-    return q, qd, qdd
+    return joint_samples(plan, law_derivatives(law, tau))
 
 
 def joint_motion(program: ProgramPlan, air_plans: list[Plan], result: ProgramResult, t
@@ -94,7 +79,7 @@ def program_samples(program: ProgramPlan, air_plans: list[Plan], result: Program
         raise ValueError(f"rate = {rate} Hz is outside {RATES_HZ[0]:g}-{RATES_HZ[1]:g} Hz")
     t = np.arange(int(np.ceil(result.cycle_s * rate - 1e-9)) + 1) / rate
     q, qd, qdd = joint_motion(program, air_plans, result, t)
-    return {"t": t, "q": q, "qd": qd, "qdd": qdd, "names": joint_names(program), "rate_hz": float(rate)}
+    return {"t": t, "q": q, "qd": qd, "qdd": qdd, "names": list(program.task.dyn.arm.joint_names), "rate_hz": float(rate)}
 
 
 def seam_samples(program: ProgramPlan, result: ProgramResult, t) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -105,9 +90,9 @@ def seam_samples(program: ProgramPlan, result: ProgramResult, t) -> tuple[np.nda
     home)."""
     t = np.atleast_1d(np.asarray(t, float))
     weld, s, point = np.zeros(len(t), int), np.zeros(len(t)), np.full((len(t), 3), np.nan)
-    for w, (start, arc_on, end) in enumerate(weld_windows(result)):
+    for w, (start, arc_on, end, last) in enumerate(weld_windows(result)):
         moves = program.welds[w]
-        here = (t >= start) & (t < end + retract_duration(result, w))
+        here = (t >= start) & (t < last)
         law = moves.weld_law
         weld_start = end - law.duration
         tau = np.clip(t[here] - weld_start, 0.0, law.duration)
@@ -117,27 +102,22 @@ def seam_samples(program: ProgramPlan, result: ProgramResult, t) -> tuple[np.nda
     return weld, s, point
 
 
-def weld_windows(result: ProgramResult) -> list[tuple[float, float, float]]:
-    """(the air move's start, the arc on, the weld's end) s of every weld in the cycle's time; the
-    arc strikes when the settle wait ends (the dwell at the start runs with the arc on, the torch
-    on the seam's start)."""
-    out, air, arc_on = [], None, None
+def weld_windows(result: ProgramResult) -> list[tuple[float, float, float, float]]:
+    """(the air move's start, the arc on, the weld's end, its retract's end) s of every weld in the
+    cycle's time; the arc strikes when the settle wait ends (the dwell at the start runs with the
+    arc on, the torch on the seam's start)."""
+    out, air, arc_on, weld_end = [], None, None, None
     for e in result.timeline:
+        end = e["start_s"] + e["duration_s"]
         if e["kind"] == "air":
             air = e["start_s"]
         elif e["kind"] == "settle":
-            arc_on = e["start_s"] + e["duration_s"]
+            arc_on = end
         elif e["kind"] == "weld":
-            out.append((air, arc_on, e["start_s"] + e["duration_s"]))
+            weld_end = end
+        elif e["kind"] == "retract":
+            out.append((air, arc_on, weld_end, end))
     return out
-
-
-def retract_duration(result: ProgramResult, w: int) -> float:
-    """s from weld ``w``'s end to its retract's end (the dwell and the retract)."""
-    entries = [e for e in result.timeline if e["weld"] == w]
-    end = entries[-1]["start_s"] + entries[-1]["duration_s"]
-    weld = next(e for e in entries if e["kind"] == "weld")
-    return end - (weld["start_s"] + weld["duration_s"])
 
 
 def program_export(program: ProgramPlan, air_plans: list[Plan], result: ProgramResult, rate: float) -> dict:
@@ -152,7 +132,6 @@ def program_export(program: ProgramPlan, air_plans: list[Plan], result: ProgramR
     Raises:
         ValueError: a rate outside 100 Hz - 1 kHz.
     """
-    from weld_robot.studies.export import trajectory_header
     samples = program_samples(program, air_plans, result, rate)
     t, q, qd, qdd = samples["t"], samples["q"], samples["qd"], samples["qdd"]
     lim = program.task.limits
@@ -163,7 +142,7 @@ def program_export(program: ProgramPlan, air_plans: list[Plan], result: ProgramR
     windows = [{"weld": w + 1, "air_move_start_s": a, "arc_on_s": b, "weld_end_s": c,
                 "seam_length_m": program.welds[w].weld.length, "travel_speed_m_s": program.welds[w].spec.travel_speed,
                 "arc_on_tolerance_mm": program.welds[w].spec.arc_on_tolerance_mm}
-               for w, (a, b, c) in enumerate(weld_windows(result))]
+               for w, (a, b, c, _) in enumerate(weld_windows(result))]
     summary = {"format": FORMAT, "joint_names": samples["names"], "rate_hz": float(rate), "samples": len(t),
                "definitions": {"position_beyond_range": "the largest joint position beyond the model's range, over "
                                                         "the range (<= 0: within it)",
