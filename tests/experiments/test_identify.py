@@ -36,3 +36,18 @@ def test_a_binary_file_is_refused_in_one_line(tmp_path):
     r = run("tap.csv", "--out", "m", cwd=tmp_path)
     assert r.returncode == 2 and len(r.stderr.strip().splitlines()) == 1 and "tap.csv" in r.stderr
     assert not (tmp_path / "m").exists()
+
+
+def test_a_tap_lost_in_the_noise_needs_its_start(tmp_path):
+    """A recording whose tap does not stand out of its noise: exit 2, one line, nothing written;
+    with --start the modes are read and printed with their standard errors."""
+    write_recording(synthetic_recording(MODES, duration=6.0, rate_hz=500.0, noise=0.6, seed=4, tap_time=0.5),
+                    tmp_path / "tap.csv")
+    r = run("tap.csv", "--out", "m", cwd=tmp_path)
+    assert r.returncode == 2 and len(r.stderr.strip().splitlines()) == 1, r.stderr
+    assert "no tap stands out of the recording's noise" in r.stderr and not (tmp_path / "m").exists()
+    r = run("tap.csv", "--out", "m", "--start", "0.505", cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    modes = json.loads((tmp_path / "m" / "modes.json").read_text())
+    assert modes[0]["frequency_hz"] == pytest.approx(6.2, rel=5e-3)
+    assert "+-" in r.stdout and modes[0]["frequency_se_hz"] > 0

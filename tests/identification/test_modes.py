@@ -158,9 +158,12 @@ def test_test_motion_needs_start_and_band():
 
 
 def test_noise_alone_is_refused():
+    """No tap stands out of white noise; given a start, no PSD peak does either."""
     rec = synthetic_recording([], 5.0, 500.0, 0.05, 3)
-    with pytest.raises(ValueError, match="no PSD peak in the band"):
+    with pytest.raises(ValueError, match="no tap stands out of the recording's noise"):
         identify_modes(rec.t, rec.acceleration)
+    with pytest.raises(ValueError, match="no PSD peak in the band"):
+        identify_modes(rec.t, rec.acceleration, start=1.0)
 
 
 @pytest.mark.parametrize("kwargs, match", [

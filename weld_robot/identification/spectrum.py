@@ -3,11 +3,19 @@ peaks, from which weld_robot.identification.modes starts its fit.
 
 Start of the free decay
 -----------------------
-``t0`` is ``CONTACT_GUARD`` (5 ms) after the tap's onset, the first sample where
-``|a - median(a)|`` (norm over the axes) reaches half its largest value (:func:`free_decay_start`):
-a hammer's contact (0.5-5 ms, steel to rubber tip) is over by then.  The onset rather than the
-largest value, because the largest value of a lightly damped response can come several cycles
-after the tap, and the cycles before it are the ones that hold the well-damped modes.
+``t0`` is ``CONTACT_GUARD`` (5 ms) after the tap's onset (:func:`free_decay_start`): a hammer's
+contact (0.5-5 ms, steel to rubber tip) is over by then.  The onset is found in two steps on
+``|a - median(a)|`` (norm over the axes).  First its level crossing: the first sample at half its
+largest value, or at the level the noise alone reaches in the record with a chance of
+``ONSET_FALSE_ALARM`` if that is higher (white Gaussian noise on each axis, its variance the least
+mean square of ``NOISE_BLOCKS`` blocks of the record: the quiet before the tap or the decay's end).
+Without that floor, a noise sample before the tap that reaches half the peak is taken for the tap
+in a noisy record.  Then where the signal rises out of the noise before the crossing: the start of
+the stretch up to it with the most energy above twice the noise's mean square (a CUSUM change
+point).  The onset rather than the largest value, because the largest value of a lightly damped
+response can come several cycles after the tap, and the cycles before it hold the well-damped
+modes.  A record whose largest value does not reach the noise's level holds no tap that stands out
+of it: ``ValueError``, naming both, unless the start is given.
 
 Peaks (step 1 of weld_robot.identification.modes)
 -------------------------------------------------
@@ -28,13 +36,15 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy import signal
+from scipy import signal, stats
 
 from weld_robot.identification.recording import Recording
 
 OVER_FLOOR = 10.0             # a PSD peak's least height over the band's median PSD (the noise floor)
 CONTACT_GUARD = 0.005         # s after the tap's onset: a hammer's contact (0.5-5 ms) is over
 LOW_CYCLES = 3.0              # periods of the default band's low edge in the free decay
+ONSET_FALSE_ALARM = 0.01      # chance that the noise alone reaches the onset's level in a record
+NOISE_BLOCKS = 16             # blocks of a record whose least mean square is its noise's variance
 
 
 def _as_arrays(rec_or_t: Recording | np.ndarray, acc: np.ndarray | None) -> tuple[np.ndarray, np.ndarray]:
@@ -64,14 +74,45 @@ def welch_psd(rec_or_t: Recording | np.ndarray, acc: np.ndarray | None = None,
 
 
 def free_decay_start(t: np.ndarray, acc: np.ndarray, guard: float = CONTACT_GUARD) -> float:
-    """The start of the free decay (s): the first sample ``guard`` s or more after the tap's onset,
-    the first sample where ``|a - median(a)|`` (norm over the three axes) reaches half its
-    largest value.  t (m,) s, acc (m, 3) m/s^2."""
+    """The start of the free decay (s): the first sample ``guard`` s or more after the tap's onset
+    (the module docstring says how the onset is found).  t (m,) s, acc (m, 3) m/s^2.  ValueError
+    when no sample stands out of the noise."""
     t = np.asarray(t, dtype=float)
     a = np.asarray(acc, dtype=float)
     size = np.linalg.norm(a - np.median(a, axis=0), axis=1)
-    onset = t[np.argmax(size >= 0.5 * size.max())]
+    noise = noise_onset_level(size)
+    level = max(0.5 * size.max(), noise)
+    if not size.max() > level or not np.isfinite(level):
+        raise ValueError(f"no tap stands out of the recording's noise: its largest |a| is {size.max():.3g} m/s^2 "
+                         f"and its noise alone reaches {noise:.3g} m/s^2; tap harder, use a quieter sensor "
+                         "or give the free decay's start")
+    crossing = int(np.argmax(size >= level))
+    onset = t[_rise_start(size[:crossing + 1], noise_variance(size))]
     return float(t[min(int(np.searchsorted(t, onset + guard - 1e-6 * (t[1] - t[0]))), t.size - 1)])
+
+
+def _rise_start(size: np.ndarray, variance: float) -> int:
+    """Where the signal rises out of the noise before its level crossing, the last sample of
+    ``size`` (m,): the start of the stretch up to the crossing with the most energy above twice the
+    noise's mean square (a CUSUM change point; the latest of equal ones)."""
+    gain = np.cumsum((size ** 2 - 6.0 * variance)[::-1])[::-1]
+    return int(np.flatnonzero(gain >= gain.max())[-1])
+
+
+def noise_onset_level(size: np.ndarray) -> float:
+    """The level (m/s^2) that white Gaussian noise of three axes reaches anywhere in a record of
+    ``size`` (m,) samples (the norm over the axes) with a chance of ``ONSET_FALSE_ALARM``, its
+    variance per axis :func:`noise_variance`'s."""
+    return float(np.sqrt(noise_variance(size) * stats.chi2.isf(ONSET_FALSE_ALARM / size.size, 3)))
+
+
+def noise_variance(size: np.ndarray) -> float:
+    """The noise's variance per axis ((m/s^2)^2) in a record of ``size`` (m,) samples (the norm
+    over three axes): the least mean square of ``NOISE_BLOCKS`` blocks of it, over 3."""
+    m = size.size // NOISE_BLOCKS
+    if m < 1:
+        return 0.0
+    return float(np.min(np.mean(size[:NOISE_BLOCKS * m].reshape(NOISE_BLOCKS, m) ** 2, axis=1))) / 3
 
 
 def decay_periodogram(acc: np.ndarray, fs: float, nfft: int) -> tuple[np.ndarray, np.ndarray]:

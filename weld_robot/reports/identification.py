@@ -9,8 +9,9 @@ from weld_robot.reports.plotting import plt, save
 
 
 def write_identification(recording: str | Path, modes: list, psd: tuple, out_dir: str | Path) -> list[dict]:
-    """``modes.json`` (a list of ``{frequency_hz, damping_ratio, amplitude, direction}``, strongest
-    first, amplitude in m/s^2 at the start of the free decay) and ``psd.png`` (the Welch PSD
+    """``modes.json`` (a list of ``{frequency_hz, damping_ratio, amplitude, direction,
+    frequency_se_hz, damping_ratio_se}``, strongest first, amplitude in m/s^2 at the start of the
+    free decay, the last two the standard errors) and ``psd.png`` (the Welch PSD
     summed over the axes, the modes marked); returns the list."""
     rows = [dc.asdict(m) for m in modes]
     out_dir = Path(out_dir)
