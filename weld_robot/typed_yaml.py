@@ -22,6 +22,7 @@ frozen dataclass refuses.  The walk is the one that checked the file, so the two
 from __future__ import annotations
 
 import dataclasses as dc
+import json
 import math
 import types
 import typing
@@ -141,6 +142,24 @@ def _key_parts(key: str) -> list[str | int]:
     return parts
 
 
+def _dotted(parts: list[str | int]) -> str:
+    """["a", "b", 2, "c"] -> ``"a.b[2].c"``."""
+    return "".join(f"[{p}]" if isinstance(p, int) else (f".{p}" if i else p) for i, p in enumerate(parts))
+
+
+def _missing(parts: list[str | int], k: int, node) -> str:
+    """Why ``parts[k]`` cannot be looked up in ``node``, and what would be valid."""
+    here, part = _dotted(parts[:k]), parts[k]
+    if isinstance(node, list):
+        if isinstance(part, str) and part.isdigit():
+            return f"{here} is a list: index it as {here}[{part}]"
+        if isinstance(part, int):
+            valid = f"[0] to [{len(node) - 1}]" if node else "none"
+            return f"{_dotted(parts[:k + 1])} is not in the file: {here} has {len(node)} entries ({valid})"
+        return f"{here} is a list: {part!r} is not an index (write {here}[0].{part})"
+    return f"{_dotted(parts[:k + 1])} is not in the file"
+
+
 def apply_overrides(raw: dict, overrides: dict) -> dict:
     """A copy of the raw mapping with each ``"dotted.key[i]": value`` set (a missing mapping on
     the way is made, so that a section the file leaves at its defaults can be set; a list
@@ -161,12 +180,12 @@ def apply_overrides(raw: dict, overrides: dict) -> dict:
             try:
                 node = node[part]
             except (KeyError, IndexError, TypeError):
-                where = key if k == 0 else ".".join(map(str, parts[:k + 1]))
-                raise ValueError(f"override {key!r}: {where} is not in the file") from None
+                raise ValueError(f"override {key!r}: {_missing(parts, k, node)}") from None
         try:
             node[parts[-1]] = copy.deepcopy(value)
         except (IndexError, TypeError):
-            raise ValueError(f"override {key!r}: {parts[-1]} cannot be set there") from None
+            why = _missing(parts, len(parts) - 1, node) if isinstance(node, list) else f"{parts[-1]} cannot be set there"
+            raise ValueError(f"override {key!r}: {why}") from None
     return out
 
 
@@ -243,6 +262,16 @@ def is_frozen(schema: type) -> bool:
     return dc.is_dataclass(schema) and schema.__dataclass_params__.frozen
 
 
+def blamed(where: str, message: str, overrides: dict | None) -> str:
+    """``where`` (the scenario file), and the override that set the field an error ``message``
+    names when one did (the file is not then to blame)."""
+    for key, value in (overrides or {}).items():
+        if message.startswith(key) and message[len(key):len(key) + 1] in (" ", "[", ".", ":", ""):
+            shown = json.dumps(value)
+            return f"{where} with the override {key}" + (f"={shown}" if len(shown) <= 40 else "")
+    return where
+
+
 def load_typed(schema: type, path: str | Path, what: str = "file", overrides: dict | None = None):
     """Load the YAML file ``path`` into the dataclass ``schema``, with ``overrides`` (see
     :func:`apply_overrides`) applied first.
@@ -260,7 +289,7 @@ def load_typed(schema: type, path: str | Path, what: str = "file", overrides: di
             raw = apply_overrides(raw, overrides)
         check_mapping(schema, raw)
     except ValueError as err:
-        raise ValueError(f"{path}: {err}") from None
+        raise ValueError(f"{blamed(str(path), str(err), overrides)}: {err}") from None
     if is_frozen(schema):
         return build(schema, raw if raw is not None else {})
     if not overrides:

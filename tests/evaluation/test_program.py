@@ -42,6 +42,15 @@ def test_the_cycle_is_the_sum_of_its_parts(study):
     assert dwell == [0.0, 0.0, 0.2, 0.3]
 
 
+def test_the_path_error_over_a_weld_and_its_parts(study):
+    """Over the weld's whole motion the weld's own error is no smaller than over its constant-speed
+    phase (a superset of it), and the ringing left at arc on, which the arc-on error bounds over
+    the first period and which then decays, moves the maximum by at most about that much."""
+    for a, f in zip(study.chosen.arc_starts, study.fixed):
+        assert a.own_mm >= f.weld.path_error["path_error_max_mm"] * (1 - 1e-9)
+        assert abs(a.path_error_mm - a.own_mm) <= 1.05 * a.arc_on_mm + 1e-9
+
+
 def test_the_baseline_waits_for_ruckig(study):
     for cs in study.choices:
         assert cs[0].name == "ruckig"
@@ -103,6 +112,8 @@ def test_the_export_read_back_weld_by_weld_and_checked(study, tmp_path):
     for w, samples, window in zip(program.welds, welds, meta["export"]["welds"]):
         t0 = window["air_move_start_s"]
         start = np.ceil(t0 * 100.0 - 1e-9) / 100.0
+        assert samples.start_s == pytest.approx(start, abs=1e-12)
+        assert samples.start_s + samples.weld_window[0] == pytest.approx(window["arc_on_s"], abs=1e-9)
         q, qd, _ = joint_motion(program, study.air_plans, r, samples.t + start)
         assert np.abs(samples.q - q).max() < 1e-9 and np.abs(samples.qd - qd).max() < 1e-9
         assert np.abs(samples.qd[0]).max() < 1e-3                       # the air move starts at rest
@@ -113,6 +124,8 @@ def test_the_export_read_back_weld_by_weld_and_checked(study, tmp_path):
     result = check_program(program.scenario, tmp_path, "quick")
     assert result["every_arc_within_tolerance"] and result["feasible_under_eq58"]
     assert [w["weld"] for w in result["welds"]] == [1, 2]
+    for w, window in zip(result["welds"], meta["export"]["welds"]):     # the times count from segment_start_s
+        assert w["segment_start_s"] + w["weld_window_s"][0] == pytest.approx(window["arc_on_s"], abs=1e-9)
     moved = with_overrides(load_scenario(SIX_R), {"program.welds[1].seam.segments[0].line.to": [0.6355, 0.0, 0.36]})
     with pytest.raises(ValueError, match="seam is not the plan's"):
         check_program(moved, tmp_path, "quick")

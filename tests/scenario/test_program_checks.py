@@ -4,6 +4,7 @@ from pathlib import Path
 import pytest
 
 from weld_robot.scenario import load_scenario
+from weld_robot.scenario.schema import file_label
 
 SIX_R = Path(__file__).resolve().parents[2] / "models" / "six_r_program.yaml"
 
@@ -45,7 +46,7 @@ def test_bad_entries_are_refused_in_one_line(key, value, words):
     with pytest.raises(ValueError) as err:
         load_scenario(SIX_R, {key: value})
     text = str(err.value)
-    assert words in text and "\n" not in text and str(SIX_R) in text
+    assert words in text and "\n" not in text and text.startswith(f"{file_label(SIX_R)} with the override {key}")
 
 
 def test_what_needs_the_robot_is_refused_when_planned():
@@ -57,3 +58,14 @@ def test_what_needs_the_robot_is_refused_when_planned():
         with pytest.raises(ValueError) as err:
             make_program_plan(load_scenario(SIX_R, {key: value}))
         assert words in str(err.value) and "\n" not in str(err.value)
+
+
+@pytest.mark.parametrize("key, words", [
+    ("program.welds.0.travel_speed", "program.welds is a list: index it as program.welds[0]"),
+    ("program.welds[5].travel_speed", "program.welds[5] is not in the file: program.welds has 2 entries ([0] to [1])"),
+    ("program.welds[0].seam.segments.line", "program.welds[0].seam.segments is a list: 'line' is not an index"),
+])
+def test_an_override_off_the_tree_says_where_it_went_wrong(key, words):
+    with pytest.raises(ValueError) as err:
+        load_scenario(SIX_R, {key: 0.01})
+    assert words in str(err.value) and "\n" not in str(err.value)

@@ -8,6 +8,7 @@ import pytest
 import yaml
 
 from weld_robot.scenario import load_scenario
+from weld_robot.scenario.schema import file_label
 
 ROOT = Path(__file__).resolve().parents[2]
 DATA = ROOT / "tests" / "data"
@@ -188,7 +189,7 @@ def test_a_bad_measurement_is_refused_in_one_line(case):
     with pytest.raises(ValueError) as err:
         build_task(load_scenario(SIX_R, overrides)) if case in BUILD_CASES else load_scenario(SIX_R, overrides)
     text = str(err.value)
-    assert "\n" not in text and text.startswith(str(SIX_R)) and message in text, text
+    assert "\n" not in text and text.startswith(file_label(SIX_R)) and message in text, text
 
 
 def test_calibrate_refuses_a_bad_measurement_alike(tmp_path):

@@ -5,6 +5,7 @@ import dataclasses as dc
 import pytest
 
 from weld_robot.scenario import PAPER_TASK, load_scenario, with_overrides
+from weld_robot.scenario.schema import file_label
 
 
 def test_the_defaults_put_the_structure_on_the_plants_acceleration_and_the_servo_gains():
@@ -30,7 +31,7 @@ def test_the_defaults_put_the_structure_on_the_plants_acceleration_and_the_servo
 def test_a_bad_setting_is_named_with_its_file(key, value, message):
     with pytest.raises(ValueError, match=message) as err:
         load_scenario(overrides={key: value})
-    assert str(err.value).startswith(str(PAPER_TASK))
+    assert str(err.value).startswith(file_label(PAPER_TASK))
 
 
 def test_an_override_reaches_every_section_and_is_recorded():

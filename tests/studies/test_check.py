@@ -70,3 +70,16 @@ def test_the_command_refuses_a_bad_measurement_and_writes_readable_files(exporte
     for name in ("check.json", "check.png"):
         assert stat.S_IMODE((tmp_path / "c" / name).stat().st_mode) & 0o044 == 0o044      # others may read
     assert json.loads((tmp_path / "c" / "check.json").read_text())["mode"] == "quick"
+
+
+def test_an_export_over_a_checked_one_removes_the_old_check(exported, tmp_path):
+    """check.json and check.png of an earlier export's check do not survive a new export into the
+    folder (they would describe samples that are gone)."""
+    _, x = exported
+    from weld_robot.reports.check import write_check
+    write_export(x, tmp_path)
+    write_check(check_samples(load_scenario(SIX_R), read_plan(tmp_path), "quick"), tmp_path)
+    assert (tmp_path / "check.json").is_file() and (tmp_path / "check.png").is_file()
+    write_export(x, tmp_path)
+    assert not (tmp_path / "check.json").exists() and not (tmp_path / "check.png").exists()
+    assert (tmp_path / "plan.json").is_file()

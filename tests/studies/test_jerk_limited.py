@@ -7,7 +7,7 @@ import ruckig
 
 from weld_robot.evaluation.plan import law_on, make_plan, time_optimal_bound
 from weld_robot.evaluation.simulate import evaluate
-from weld_robot.studies.jerk_limited import at_jerk, fastest_double_s, lower_bound
+from weld_robot.studies.jerk_limited import at_jerk, fastest_double_s, lower_bound, sweep
 from weld_robot.trajectory.double_s import DoubleS
 
 
@@ -25,6 +25,19 @@ def test_the_fastest_dual_s_on_a_grid_is_feasible_and_its_faster_neighbours_are_
               for a in np.arange(0.5, 2.001, 0.25)]
     faster = [d for d in faster if d.duration < best["duration_s"] - 1e-12]
     assert faster and not any(m.feasible for m, _ in evaluate(plan, faster))
+
+
+def test_the_sweeps_dual_s_meets_the_limit_at_a_lower_jerk_too(plan):
+    """A dual-S at a lower jerk meets a higher jerk limit: the sweep's fastest dual-S never slows
+    as j_max grows, even where the one running at j_max itself does (at 1e4 m/s^3 its ramps
+    reach the torque limit), and the jerk-limited law is never slower than it."""
+    rows = sweep(plan, (300.0, 1e4))
+    assert [r["j_max"] for r in rows] == [300.0, 1e4]
+    assert rows[1]["double_s_s"] <= rows[0]["double_s_s"]
+    for r in rows:
+        assert r["double_s_s"] <= r["double_s_at_j_max_s"] and r["double_s_jerk"] <= r["j_max"]
+        assert r["lower_bound_s"] <= r["jerk_limited_s"] <= r["double_s_s"]
+    assert rows[1]["double_s_at_j_max_s"] > rows[0]["double_s_at_j_max_s"]     # what the limit's reading needs
 
 
 def test_the_lower_bound_is_ruckigs_motion_at_the_bounds_peak_speed_and_below_the_law(plan):

@@ -23,10 +23,10 @@ def _print(study, summary: dict, written: list[Path]) -> None:
             print(f"  {e['start_s']:8.3f} s  {e['duration_s']:7.3f} s  {e['label']}")
     print(f"cycle {r.cycle_s:.3f} s (the sum of its parts), energy {r.energy_J:.1f} J, "
           + ("feasible under Eq 58" if r.feasible else "INFEASIBLE under Eq 58"))
-    for a, f in zip(r.arc_starts, study.fixed):
+    for a in r.arc_starts:
         print(f"weld {a.weld + 1}: wait {a.wait_s:.3f} s, arc-on error {a.arc_on_mm:.4f} mm (tolerance "
               f"{a.tolerance_mm:g} mm), path error over the weld {a.path_error_mm:.4f} mm "
-              f"({f.weld.path_error['path_error_max_mm']:.4f} mm of its own)")
+              f"({a.own_mm:.4f} mm without the ringing left at arc on)")
     t = c["to_weld_starts"]
     print(f"air moves to the weld starts with their waits: {t['chosen_s']:.3f} s against Ruckig's and a wait "
           f"{t['ruckig_and_wait_s']:.3f} s ({t['cut']:.1%} less); cycle {c['cycle']['chosen_s']:.3f} s against "

@@ -117,7 +117,7 @@ def make_plan(scenario: str | Path | Scenario | Task = PAPER_TASK, *, tables: Ta
     try:
         tabulated = _tables_on(task, flex_model, task.path, task.q_start, tables, stepping)
     except ValueError as err:
-        raise ValueError(f"{s.source}: {err}") from None
+        raise ValueError(f"{s.blame(str(err))}: {err}") from None
     check_followable(task, tabulated)
     plan = Plan(task, flex_model, task.path, task.q_start, tabulated, tables, stepping)
     if not compensate:
@@ -154,7 +154,7 @@ def compensated(plan: Plan, mode: str = "static", plan_stiffness_scale: float = 
         try:
             tables = _tables_on(plan.task, plan.flex_model, path, plan.q_start, plan.table_settings, plan.stepping)
         except ValueError as err:
-            raise ValueError(f"{plan.scenario.source}: the compensated path: {err}") from None
+            raise ValueError(f"{plan.scenario.label}: the compensated path: {err}") from None
         sag = tables.flex.static_full
         changes.append(float(np.abs(sag / plan_stiffness_scale - c).max()))
         if changes[-1] < tol:
@@ -287,6 +287,6 @@ def check_followable(task: Task, tables: PathTables) -> None:
             what = (f"seam.weave = {{amplitude: {seam.weave.amplitude}, wavelength: {seam.weave.wavelength}}}"
                     if seam.weave is not None else "seam")
             unit = "rad/s" if name == "velocity" else "rad/s^2"
-            raise ValueError(f"{task.scenario.source}: {what}: cruising at the slowest v_max (bounds.lower[0] = "
+            raise ValueError(f"{task.scenario.label}: {what}: cruising at the slowest v_max (bounds.lower[0] = "
                              f"{v} m/s) joint {j + 1} needs {need[k, j]:.3g} {unit} at s = {r.s[k]:.4g} m "
                              f"(limits.{name}[{j}] = {limit[j]}): the limits cannot follow it")

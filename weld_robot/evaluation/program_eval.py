@@ -120,8 +120,9 @@ TRACE_STEP = 2e-3      # s
 class ArcStart:
     """A weld's start: the wait (s) from the approach's stop until the torch stays within the
     tolerance, the arc-on error (mm) against the tolerance (mm), its window (s), the torch's path
-    error over the weld with the ringing left at arc on (mm), and its distance from the start
-    (mm) over the settle on the grid ``tau`` (s from the approach's stop)."""
+    error over the weld's whole motion with the ringing left at arc on (mm), and its distance from
+    the start (mm) over the settle on the grid ``tau`` (s from the approach's stop); ``own_mm``
+    the weld's own path error over the same motion, without that ringing (mm)."""
     weld: int
     wait_s: float
     arc_on_mm: float
@@ -130,6 +131,7 @@ class ArcStart:
     path_error_mm: float
     tau: np.ndarray
     distance_mm: np.ndarray
+    own_mm: float = float("nan")
 
     @property
     def within(self) -> bool:
@@ -148,8 +150,9 @@ def _arc(fixed: WeldFixed, air: FreeResponse, s: Settle) -> ArcStart:
                         tau, trace)
     lag = wait + fixed.moves.spec.dwell_start + fixed.weld_t
     error = float(np.linalg.norm(fixed.weld_error + ringing(lag), axis=1).max() * 1e3)
+    own = float(np.linalg.norm(fixed.weld_error, axis=1).max() * 1e3)
     return ArcStart(fixed.moves.index, wait, float(s.arc_on_mm[0]), fixed.moves.spec.arc_on_tolerance_mm,
-                    fixed.window, error, tau, trace)
+                    fixed.window, error, tau, trace, own)
 
 
 @dc.dataclass(frozen=True)

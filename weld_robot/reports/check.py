@@ -39,6 +39,13 @@ def plot_check(result: dict, path: Path) -> Path:
     return save(fig, path)
 
 
+def remove_stale_check(out_dir: str | Path) -> None:
+    """Remove check.json and check.png left under ``out_dir`` by a check of an earlier export there
+    (they would otherwise describe samples that are no longer there)."""
+    for name in ("check.json", "check.png"):
+        (Path(out_dir) / name).unlink(missing_ok=True)
+
+
 def write_check(result: dict, out_dir: str | Path) -> list[Path]:
     """check.json (the result without its series) and check.png under ``out_dir``."""
     out_dir = Path(out_dir)

@@ -24,8 +24,10 @@ def write_export(export: dict, out_dir: str | Path, formats: tuple[str, ...] = (
                (("trajectory", export["trajectory"]), ("torch", export["torch"]))]
     plan = dict(export["plan"])
     files = dict(plan.get("files", {}))
+    from weld_robot.reports.check import remove_stale_check
     from weld_robot.reports.ros2 import remove_stale
     remove_stale(out_dir)
+    remove_stale_check(out_dir)
     if "ros2" in formats:
         from weld_robot.reports.ros2 import MSGTYPE, TOPIC, write_ros2
         _, rows = export["trajectory"]

@@ -23,7 +23,10 @@ def plot_jerk(result: dict, path: Path) -> None:
     j = np.array([r["j_max"] for r in sw])
     ax.plot(j, [r["jerk_limited_s"] for r in sw], "o-", color=COLOURS["jerk_limited"], label=LABELS["jerk_limited"])
     ds = [(r["j_max"], r["double_s_s"]) for r in sw if r["double_s_s"] is not None]
-    ax.plot(*zip(*ds), "s--", color=COLOURS["double_s"], label=LABELS["double_s"])
+    ax.plot(*zip(*ds), "s--", color=COLOURS["double_s"], label=LABELS["double_s"] + " (its jerk up to j_max)")
+    at = [(r["j_max"], r.get("double_s_at_j_max_s")) for r in sw if r.get("double_s_at_j_max_s") is not None]
+    if any(r.get("double_s_at_j_max_s") not in (None, r["double_s_s"]) for r in sw):
+        ax.plot(*zip(*at), "s", mfc="none", color=COLOURS["double_s"], label="the same, running at j_max itself")
     ax.plot(j, [r["lower_bound_s"] for r in sw], ":", color="0.4",
             label="lower bound with the jerk limit (the dual-S at the bound's peak speed)")
     for p in result["points"]:

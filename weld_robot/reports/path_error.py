@@ -25,20 +25,25 @@ def same_points(points: dict) -> dict[str, str]:
 
 def plot_path_error(records: dict, sag: tuple[np.ndarray, np.ndarray], path: Path, corrections: dict,
                     labels: dict[str, str] | None = None) -> Path:
-    """|torch position error| along the seam (mm, log scale) of each point, uncompensated and
-    compensated, with the static sag; ``corrections`` maps a mode to its commanded correction
-    (a callable of a record, (m, 6)); ``labels``: the points drawn and their labels (default
-    every point, by name)."""
+    """|torch position error| along the seam (mm; a log scale where the lines span a factor of ten
+    or more) of each point, uncompensated and compensated, with the static sag; ``corrections``
+    maps a mode to its commanded correction (a callable of a record, (m, 6)); ``labels``: the
+    points drawn and their labels (default every point, by name)."""
     labels = {name: name for name in records} if labels is None else labels
     fig, ax = plt.subplots(figsize=(9.5, 4.5))
-    ax.semilogy(sag[0] * 1e3, np.linalg.norm(sag[1][:, :3], axis=1) * 1e3, color="k", lw=2, label="static sag (model)")
+    drawn = [np.linalg.norm(sag[1][:, :3], axis=1) * 1e3]
+    ax.plot(sag[0] * 1e3, drawn[0], color="k", lw=2, label="static sag (model)")
     styles = {"none": "--", "static": "-", "dynamic": "-."}
     for k, (name, recs) in enumerate((n, r) for n, r in records.items() if n in labels):
         for mode, rec in recs.items():
             e = np.linalg.norm((rec.torch_total - corrections[mode](rec))[:, :3], axis=1) * 1e3
             moving = rec.t <= rec.duration + 1e-9
-            ax.semilogy(rec.s[moving] * 1e3, np.maximum(e[moving], 1e-6), ls=styles.get(mode, ":"), color=f"C{k}",
-                        label=f"{labels[name]}, compensation {mode}")
+            drawn.append(np.maximum(e[moving], 1e-6))
+            ax.plot(rec.s[moving] * 1e3, drawn[-1], ls=styles.get(mode, ":"), color=f"C{k}",
+                    label=f"{labels[name]}, compensation {mode}")
+    values = np.concatenate(drawn)
+    if values.max() >= 10 * values.min():
+        ax.set_yscale("log")
     ax.set_xlabel("arc length along the seam (mm)"); ax.set_ylabel("|torch position error| (mm)")
     ax.set_title("torch path error along the seam (during the motion)")
     ax.grid(alpha=0.3, which="both")

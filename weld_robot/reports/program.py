@@ -18,12 +18,16 @@ COLOURS = {"air": "tab:blue", "approach": "tab:cyan", "settle": "tab:red", "dwel
            "weld": "tab:green", "retract": "tab:purple"}
 
 
-def _gantt(ax, result: ProgramResult, row: float, title: str) -> None:
+def _gantt(ax, result: ProgramResult, row: float) -> set[str]:
+    """One timeline as a row of bars, its cycle time after it; the kinds it shows."""
+    shown = set()
     for e in result.timeline:
         if e["duration_s"] > 0:
             ax.barh(row, e["duration_s"], left=e["start_s"], height=0.6, color=COLOURS[e["kind"]], edgecolor="white",
                     lw=0.5)
-    ax.text(result.cycle_s, row, f"  {title}: {result.cycle_s:.2f} s", va="center", fontsize=8)
+            shown.add(e["kind"])
+    ax.text(result.cycle_s, row, f" {result.cycle_s:.2f} s", va="center", fontsize=8)
+    return shown
 
 
 def plot_program(chosen: ProgramResult, baseline: ProgramResult, path: str | Path) -> Path:
@@ -33,13 +37,13 @@ def plot_program(chosen: ProgramResult, baseline: ProgramResult, path: str | Pat
     fig = plt.figure(figsize=(12, 3.2 + 2.6 * ((n + 2) // 3)))
     grid = fig.add_gridspec(1 + (n + 2) // 3, 3, height_ratios=[1.1] + [1.0] * ((n + 2) // 3))
     ax = fig.add_subplot(grid[0, :])
-    _gantt(ax, chosen, 1.0, "the cycle with the chosen air moves")
-    _gantt(ax, baseline, 0.0, "with Ruckig's, then a wait")
-    ax.set_yticks([0, 1], ["Ruckig + wait", "chosen"])
+    shown = _gantt(ax, chosen, 1.0) | _gantt(ax, baseline, 0.0)
+    ax.set_yticks([0, 1], ["Ruckig's air moves,\nthen a wait", "the chosen\nair moves"])
     ax.set_xlabel("t (s)")
-    ax.set_xlim(0, max(chosen.cycle_s, baseline.cycle_s) * 1.18)
+    ax.set_xlim(0, max(chosen.cycle_s, baseline.cycle_s) * 1.08)
     for kind, colour in COLOURS.items():
-        ax.barh(np.nan, 0, color=colour, label=kind)
+        if kind in shown:
+            ax.barh(np.nan, 0, color=colour, label=kind)
     ax.legend(ncol=6, fontsize=8, loc="upper center", bbox_to_anchor=(0.5, 1.28))
     for k, (a, b) in enumerate(zip(chosen.arc_starts, baseline.arc_starts)):
         axk = fig.add_subplot(grid[1 + k // 3, k % 3])
@@ -47,7 +51,7 @@ def plot_program(chosen: ProgramResult, baseline: ProgramResult, path: str | Pat
             if len(arc.tau):
                 axk.semilogy(arc.tau, np.maximum(arc.distance_mm, 1e-6), color=colour, lw=0.9,
                              label=f"{label}: wait {arc.wait_s:.2f} s")
-        axk.axhline(a.tolerance_mm, color="0.3", ls="--", lw=0.8)
+        axk.axhline(a.tolerance_mm, color="0.3", ls="--", lw=0.8, label=f"arc-on tolerance {a.tolerance_mm:g} mm")
         axk.set_title(f"weld {k + 1}: torch from the seam's start", fontsize=9)
         axk.set_xlabel("s after the approach's stop"); axk.set_ylabel("mm")
         axk.legend(fontsize=7); axk.grid(alpha=0.3, which="both")
@@ -66,8 +70,10 @@ def write_program(summary: dict, chosen: ProgramResult, baseline: ProgramResult,
     out_dir = Path(out_dir)
     written = [plot_program(chosen, baseline, out_dir / "program.png")]
     if export is not None:
+        from weld_robot.reports.check import remove_stale_check
         from weld_robot.reports.ros2 import remove_stale
         remove_stale(out_dir)
+        remove_stale_check(out_dir)
         written += [write_csv(out_dir / f"{name}.csv", *export[name]) for name in ("trajectory", "seam")]
         if "ros2" in formats:
             from weld_robot.reports.ros2 import MSGTYPE, TOPIC, write_ros2

@@ -6,9 +6,9 @@ import json
 from pathlib import Path
 
 from weld_robot import MODELS_DIR
-from weld_robot.scenario.schema import Scenario
+from weld_robot.scenario.schema import Scenario, file_label
 from weld_robot.scenario.validate import validate
-from weld_robot.typed_yaml import load_typed, rebuild
+from weld_robot.typed_yaml import blamed, load_typed, rebuild
 
 PAPER_TASK = MODELS_DIR / "paper_task.yaml"
 PAPER_LENGTH_TASK = MODELS_DIR / "paper_length_task.yaml"
@@ -27,13 +27,14 @@ def load_scenario(path: str | Path = PAPER_TASK, overrides: dict | None = None) 
         ValueError: one line, ``"<file>: <field> ..."``, naming what is wrong.
     """
     path = Path(path)
-    s = load_typed(Scenario, path, what="scenario file", overrides=overrides)
+    s = load_typed(Scenario, Path(file_label(path)), what="scenario file", overrides=overrides)   # named as messages name it
     s = dc.replace(s, source=str(path.resolve()),
                    overrides=json.dumps(overrides, sort_keys=True) if overrides else "")
     try:
         return validate(s)
     except ValueError as err:
-        raise ValueError(f"{path}: {err}") from None
+        raise ValueError(f"{blamed(file_label(path), str(err), overrides)}: {err}") from None
+
 
 
 def applied_overrides(s: Scenario) -> dict:
@@ -56,7 +57,7 @@ def with_overrides(s: Scenario, overrides: dict) -> Scenario:
                                                                     sort_keys=True))
         return validate(out)
     except ValueError as err:
-        raise ValueError(f"{s.source}: {err}") from None
+        raise ValueError(f"{blamed(s.label, str(err), overrides)}: {err}") from None
 
 
 def scenario_for(task: str | None = None, scenario: str | Path | None = None) -> Path:

@@ -39,6 +39,7 @@ from __future__ import annotations
 
 import dataclasses as dc
 import hashlib
+import json
 import math
 import typing
 from pathlib import Path
@@ -357,6 +358,16 @@ class ProgramSpec:
     tables: TableSettings = dc.field(default_factory=lambda: TableSettings(grid=101, flex_grid=11))   # the welds'
 
 
+def file_label(path: str | Path) -> str:
+    """A file as messages name it: relative to the working folder where it lies under it, else
+    absolute."""
+    p = Path(path).resolve()
+    try:
+        return str(p.relative_to(Path.cwd()))
+    except ValueError:
+        return str(p)
+
+
 @dc.dataclass(frozen=True)
 class Scenario:
     """A scenario file's content (see the module docstring), with the file it came from and the
@@ -382,6 +393,17 @@ class Scenario:
     def path(self) -> Path:
         """The file the scenario was loaded from."""
         return Path(self.source)
+
+    @property
+    def label(self) -> str:
+        """The file as messages name it (:func:`file_label`)."""
+        return file_label(self.source)
+
+    def blame(self, message: str) -> str:
+        """Where an error ``message`` about this scenario lies: its file (:attr:`label`), and the
+        override that set the field the message names when one did."""
+        from weld_robot.typed_yaml import blamed
+        return blamed(self.label, message, json.loads(self.overrides) if self.overrides else None)
 
     def file(self, name: str) -> Path:
         """A file the scenario names, relative to the scenario's folder."""

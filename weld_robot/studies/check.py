@@ -48,8 +48,9 @@ QUICK_POINTS = 600                    # the quick mode's samples over the motion
 class PlanSamples:
     """Joint samples to check: t (m,) s, q, qd, qdd (m, n) rad, rad/s, rad/s^2, s (m,) m the arc
     length along the seam at each, the joints' names, the motion's duration (s), the weld window
-    (t0, t1) s, and what the export predicted (``predicted``: its path error metrics, or None) and
-    its seam points (m, 3) m (None: not known)."""
+    (t0, t1) s, and what the export predicted (``predicted``: its path error metrics, or None),
+    its seam points (m, 3) m (None: not known) and ``start_s``, the time in the exported timeline
+    that t counts from (s)."""
     t: np.ndarray
     q: np.ndarray
     qd: np.ndarray
@@ -62,6 +63,7 @@ class PlanSamples:
     source: str = ""
     predicted: dict | None = None
     seam_points: np.ndarray | None = None
+    start_s: float = 0.0
 
 
 @dc.dataclass(frozen=True)
@@ -180,7 +182,7 @@ def _quick(task, samples: PlanSamples) -> tuple[dict, np.ndarray, np.ndarray, np
     j = int(np.argmax(torque))
     summary = {"feasible_under_eq58": feasible, "position_within_limits": bool(within),
                "interpolation": eq58, "motor_torque_over_limit": torque,
-               "binding_constraint": f"joint {j + 1} motor-side torque {tau[j]:.4g} N m against its limit "
+               "binding_constraint": f"drive {j + 1} motor-side torque {tau[j]:.4g} N m against its limit "
                                      f"{lim.torque[j]:g} N m ({torque[j]:.3g} x) at the samples"}
     return summary, samples.t[idx], e, samples.s[idx]
 
@@ -233,8 +235,11 @@ def check_samples(scenario: Scenario, samples: PlanSamples, mode: str = "referen
         out["max_over_predicted"] = err["path_error_max_mm"] / p if p > 0 else None
     out["definitions"] = {"torch_path_error": "e = the torch (forward kinematics of the joints plus the structure's "
                                               "elastic displacement) minus the seam's pose at the samples' arc length "
-                                              "s(t); max, RMS and end over weld_window_s (mm: |position|, mrad: "
-                                              "|rotation vector|)",
+                                              "s(t); max and RMS over weld_window_s, end where the motion stops "
+                                              "(mm: |position|, mrad: |rotation vector|)",
+                          "scenario_sha256": "sha256 of the scenario file, its overrides (--set, and options such as "
+                                             "export's --compensate) and every file it names: the export's "
+                                             "(plan.json) differs from the check's when the export had overrides",
                           "mode": "reference: the plant loop tracks the samples' quintic interpolant, the full "
                                   "structure rides on it; quick: forward kinematics plus the quasi-static deflection "
                                   "under gravity and the samples' inertial load (no vibration)"}

@@ -19,9 +19,14 @@ RATES_HZ = (100.0, 1000.0)
 FORMAT = {"kind": "weld_robot.plan", "version": 2}     # plan.json says what it is (a program's export says its own)
 
 
+TRAJECTORY_COLUMNS = ("t s; then every joint's position NAME_position rad (in joint_names' order, named as in the "
+                      "model file), then every joint's velocity NAME_velocity rad/s, then every joint's "
+                      "acceleration NAME_acceleration rad/s^2")
+
+
 def trajectory_header(names) -> list[str]:
-    """trajectory.csv's columns: t, then each joint's position, velocity and acceleration, named
-    after the model file's joints."""
+    """trajectory.csv's columns (:data:`TRAJECTORY_COLUMNS`): t, then the joints' positions, their
+    velocities and their accelerations, named after the model file's joints."""
     return ["t", *[f"{j}_position" for j in names], *[f"{j}_velocity" for j in names],
             *[f"{j}_acceleration" for j in names]]
 
@@ -136,8 +141,7 @@ def plan_summary(commanded, plain, the_law, law_name: str, limits, rate: float, 
         "definitions": {"first_sample_from_q_start_rad": "the largest joint difference between the plan's first "
                                                           "sample and the scenario's start pose (a compensated plan "
                                                           "starts on the corrected path; move there before it)"},
-        "files": {"trajectory.csv": "t s; then per joint (named as in the model file, joint_names) NAME_position "
-                                    "rad, then NAME_velocity rad/s, then NAME_acceleration rad/s^2",
+        "files": {"trajectory.csv": TRAJECTORY_COLUMNS,
                   "torch.csv": "t s; s m, the arc length along the seam the plan is at; "
                                "commanded torch position x, y, z m and attitude quaternion (w, x, y, z), "
                                "world frame; predicted elastic deviation dx, dy, dz m (static sag and vibration); "

@@ -115,13 +115,20 @@ def at_jerk(plan: Plan, j_max: float, band: float = 0.1) -> dict:
 
 def sweep(plan: Plan, jerks=SWEEP) -> list[dict]:
     """Duration against j_max: the jerk-limited law, the fastest dual-S on the grid (checked
-    directly against the tables) and the lower bound, per j_max."""
-    out = []
-    for j in jerks:
+    directly against the tables) and the lower bound, per j_max.  A dual-S whose jerk is below
+    the limit also meets it, and at a high jerk the torque limit can make one at a lower jerk the
+    faster: ``double_s_s`` is the fastest over the sweep's jerks up to j_max, ``double_s_jerk``
+    the jerk it runs at (m/s^3), ``double_s_at_j_max_s`` the fastest running at j_max itself."""
+    out, best_so_far = [], None
+    for j in sorted(jerks):
         law = law_on(plan, "jerk_limited", j_max=j)
         best = fastest_double_s(plan, j, confirm=False)
+        if best is not None and (best_so_far is None or best["duration_s"] < best_so_far["duration_s"]):
+            best_so_far = best
         out.append({"j_max": float(j), "jerk_limited_s": law.duration,
-                    "double_s_s": None if best is None else best["duration_s"],
+                    "double_s_s": None if best_so_far is None else best_so_far["duration_s"],
+                    "double_s_jerk": None if best_so_far is None else best_so_far["j_max"],
+                    "double_s_at_j_max_s": None if best is None else best["duration_s"],
                     "lower_bound_s": lower_bound(plan, j), "computed_in_s": law.computed_in_s})
     return out
 
@@ -137,7 +144,10 @@ def compare_jerk(plan: Plan, jerks=JERKS, band: float = 0.1, sweep_jerks=SWEEP) 
            "points": points, "sweep": sweep(plan, sweep_jerks),
            "definitions": {
                "double_s_grid": "the fastest dual-S over the (v_max, a_max) grid at that j_max that meets Eq 58 "
-                                "(checked against the tables, confirmed by the fast diagram)",
+                                "(checked against the tables, confirmed by the fast diagram), running at j_max",
+               "sweep": "per j_max: double_s_s the fastest dual-S over the sweep's jerks up to j_max (one at a "
+                        "lower jerk meets the limit too), double_s_jerk its jerk, double_s_at_j_max_s the "
+                        "fastest at j_max itself (checked against the tables)",
                "lower_bound_s": "the larger of the time-optimal bound and the dual-S at the time-optimal profile's "
                                 "peak speed with no acceleration limit: no timing under Eq 58 with |jerk| <= j_max is "
                                 "faster",

@@ -78,7 +78,7 @@ def read_program(folder: str | Path) -> tuple[dict, list[PlanSamples]]:
                      "arc_on_window_s": arc["window_s"]} if arc else None
         out.append(PlanSamples(t[idx] - t0, cols["position"][idx], cols["velocity"][idx], cols["acceleration"][idx],
                                seam["s"][idx], names, float(t[last] - t0), (arc_on - t0, end - t0), KIND,
-                               f"{folder} weld {w['weld']}", predicted, points[idx]))
+                               f"{folder} weld {w['weld']}", predicted, points[idx], float(t0)))
     return meta, out
 
 
@@ -105,10 +105,10 @@ def check_program(scenario: Scenario, folder: str | Path, mode: str = "reference
     """
     meta, welds = read_program(folder)
     if scenario.program is None:
-        raise ValueError(f"{scenario.source}: has no program: section (check a program on a scenario that carries it)")
+        raise ValueError(f"{scenario.label}: has no program: section (check a program on a scenario that carries it)")
     exported = meta["export"]["welds"]
     if len(scenario.program.welds) != len(exported):
-        raise ValueError(f"{scenario.source}: its program has {len(scenario.program.welds)} welds; the export has "
+        raise ValueError(f"{scenario.label}: its program has {len(scenario.program.welds)} welds; the export has "
                          f"{len(exported)}")
     base = build_task(scenario)
     results = []
@@ -119,7 +119,8 @@ def check_program(scenario: Scenario, folder: str | Path, mode: str = "reference
         window = samples.predicted["arc_on_window_s"] if samples.predicted is not None else 0.0
         r["arc_on_error_mm"], r["largest_over_arc_on_window_mm"] = _arc_on_mm(r, samples.weld_window[0], window)
         r["arc_on_window_s"] = window
-        r["segment_start_s"] = w["air_move_start_s"]
+        r["segment_start_s"] = samples.start_s
+        r["air_move_start_s"] = w["air_move_start_s"]
         r["arc_on_tolerance_mm"] = w["arc_on_tolerance_mm"]
         r["arc_on_within_tolerance"] = bool(max(r["arc_on_error_mm"], r["largest_over_arc_on_window_mm"])
                                             <= w["arc_on_tolerance_mm"])
@@ -132,7 +133,8 @@ def check_program(scenario: Scenario, folder: str | Path, mode: str = "reference
     return {"format": {"kind": "weld_robot.check", "version": 1}, "plan": str(folder), "plan_kind": KIND,
             "scenario": str(scenario.source), "scenario_sha256": scenario.digest(), "mode": mode,
             "welds": [{k: v for k, v in r.items() if k != "series"} for r in results],
-            "worst_arc_on_error_mm": max(r["arc_on_error_mm"] for r in results),
+            "worst_arc_on_error_at_strike_mm": max(r["arc_on_error_mm"] for r in results),
+            "worst_largest_over_arc_on_window_mm": max(r["largest_over_arc_on_window_mm"] for r in results),
             "every_arc_within_tolerance": all(r["arc_on_within_tolerance"] for r in results),
             "feasible_under_eq58": all(r["feasible_under_eq58"] for r in results),
             "definitions": {"arc_on_error_mm": "the torch's distance from the seam's start (the torch: forward "
@@ -144,7 +146,11 @@ def check_program(scenario: Scenario, folder: str | Path, mode: str = "reference
                                                              "program.json's arc-on error (the settle's residue: "
                                                              "static error and the moves' ringing) leaves out",
                             "arc_on_within_tolerance": "both within the weld's arc-on tolerance",
-                            "segment_start_s": "where in the cycle (s) the weld's part starts: its times "
-                                               "(weld_window_s, the series) count from there",
+                            "worst_arc_on_error_at_strike_mm": "the largest arc_on_error_mm of the welds (program.json's "
+                                                               "worst_arc_on_error_mm is over its arc-on window: "
+                                                               "compare worst_largest_over_arc_on_window_mm)",
+                            "segment_start_s": "where in the cycle (s) the weld's part starts, its first "
+                                               "sample at or after its air move's start (air_move_start_s): "
+                                               "its times (weld_window_s, the series) count from there",
                             **results[0]["definitions"]},
             "series": [r["series"] | {"weld_window_s": list(s.weld_window)} for r, s in zip(results, welds)]}

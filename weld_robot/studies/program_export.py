@@ -17,7 +17,7 @@ from weld_robot.along_path.feedforward import law_derivatives
 from weld_robot.evaluation.plan import Plan
 from weld_robot.evaluation.program_eval import ProgramResult
 from weld_robot.evaluation.program_plan import ProgramPlan
-from weld_robot.studies.export import RATES_HZ, joint_samples, trajectory_header
+from weld_robot.studies.export import RATES_HZ, TRAJECTORY_COLUMNS, joint_samples, trajectory_header
 from weld_robot.trajectory.interpolation import limits_report
 
 FORMAT = {"kind": "weld_robot.program", "version": 1}     # program.json's export says what it is
@@ -152,11 +152,11 @@ def program_export(program: ProgramPlan, air_plans: list[Plan], result: ProgramR
                                              "(1: at the limit)"},
                "cycle_s": result.cycle_s, "welds": windows, "interpolation": interpolation,
                "position_beyond_range": position, "within_limits_as_interpolated": within,
-               "files": {"trajectory.csv": "t s; then per joint (named as in the model file, joint_names) "
-                                           "NAME_position rad, NAME_velocity rad/s, NAME_acceleration rad/s^2",
+               "files": {"trajectory.csv": TRAJECTORY_COLUMNS,
                          "seam.csv": "t s; weld, the weld served (from 1; 0 on the move home); s m, the arc length "
                                      "along its seam the torch is held to (0 until the weld's travel starts); x, y, "
                                      "z m, that seam point (world frame; nan on the move home)"}}
     return {"trajectory": (trajectory_header(samples["names"]), np.column_stack([t, q, qd, qdd])),
-            "seam": (["t", "weld", "s", "x", "y", "z"], np.column_stack([t, weld, s, point])),
+            "seam": (["t", "weld", "s", "x", "y", "z"],
+                     [[ti, int(wi), si, *pi] for ti, wi, si, pi in zip(t.tolist(), weld, s.tolist(), point.tolist())]),
             "summary": summary, "samples": samples}

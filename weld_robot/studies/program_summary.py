@@ -18,8 +18,13 @@ DEFINITIONS = {
                    "the ringing left by the air move and the approach in closed form on the fast diagram's model",
     "arc_on_error_mm": "the largest distance of the torch from the seam's start over the window after the arc "
                        "strikes (one period of the first mode there, or the dwell at the start when longer)",
-    "path_error_over_weld_mm": "the largest distance of the torch from the seam over the weld's motion, with the "
-                               "ringing left at arc on added to the weld's own (its record: weld_path_error)",
+    "path_error_over_weld_mm": "the largest distance of the torch from the seam over the weld's whole motion (the "
+                               "arc is on through its ramps), the ringing left at arc on added to the weld's own "
+                               "error; own_path_error_over_weld_mm: the same without that ringing",
+    "weld_path_error": "each weld's own record's path error metrics, over the constant-speed phase of its ramp law "
+                       "(the ramps left out; what simulate reports for a seam)",
+    "air_law": "the scenario's program.air.law: best (per air move, of the laws compared, the one that reaches a "
+               "settled torch first; moves[].law names it), ruckig, or one family for every air move",
     "ringing_at_retract_stop_mm": "the largest ringing the retract leaves over a period of the first mode after its "
                                   "stop: the next air move is simulated from rest, so this is what it leaves out",
 }
@@ -27,7 +32,8 @@ DEFINITIONS = {
 
 def _arc(a: ArcStart) -> dict:
     return {"weld": a.weld + 1, "wait_s": a.wait_s, "arc_on_error_mm": a.arc_on_mm, "tolerance_mm": a.tolerance_mm,
-            "within_tolerance": a.within, "window_s": a.window_s, "path_error_over_weld_mm": a.path_error_mm}
+            "within_tolerance": a.within, "window_s": a.window_s, "path_error_over_weld_mm": a.path_error_mm,
+            "own_path_error_over_weld_mm": a.own_mm}
 
 
 def result_summary(result: ProgramResult) -> dict:

@@ -43,7 +43,9 @@ limit raises RuntimeError: what is returned meets Eq 58 at every checked sample 
 """
 from __future__ import annotations
 
+import contextlib
 import dataclasses as dc
+import logging
 import time
 
 import numpy as np
@@ -57,6 +59,18 @@ __all__ = ["JerkLimitedSolution", "solve_jerk_limited", "JerkLimitedOptimum", "g
 _SIGMA_FLOOR = 1e-3          # tangent points at least this fraction of the peak speed
 _ROUNDS = 4                  # re-solves with grown margins after a failed check
 _FALLBACKS = ({}, {"equilibrate_enable": False}, {"static_regularization_enable": False})
+
+
+@contextlib.contextmanager
+def _quiet_drake():
+    """Drake's INFO lines (a solver's status it returns anyway) held back while inside."""
+    log = logging.getLogger("drake")
+    level = log.level
+    log.setLevel(max(level, logging.WARNING))
+    try:
+        yield
+    finally:
+        log.setLevel(level)
 
 
 def _options(options: dict):
@@ -187,8 +201,9 @@ def _solve_once(s, tab, limits: PathLimits, j_max: float, xbar: np.ndarray, marg
                                              np.array([dt[i], c[i], c[i + 1]]))
     prog.AddLinearCost(np.ones(N), 0.0, dt)
     for options in _FALLBACKS:                 # Clarabel's defaults, then without its equilibration or
-        res = solver.Solve(prog, None, _options(options))     # regularisation (it can stall at a
-        if res.is_success():                                  # high j_max's first tangents)
+        with _quiet_drake():                                  # regularisation (it can stall at a high
+            res = solver.Solve(prog, None, _options(options))     # j_max's first tangents, which Drake
+        if res.is_success():                                  # logs at INFO: the next options follow)
             break
     else:
         return None

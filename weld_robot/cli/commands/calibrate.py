@@ -40,7 +40,7 @@ def main(argv: list[str] | None = None, prog: str = "calibrate") -> int:
     try:
         task = build_task(scenario_of(args))
         if task.scenario.measurements is None:
-            raise ValueError(f"{task.scenario.source}: measurements is missing: a calibration needs modal "
+            raise ValueError(f"{task.scenario.label}: measurements is missing: a calibration needs modal "
                              "tables or recordings (weld_robot.scenario documents the section)")
         cal = calibrate_task(task, starts=args.starts, seed=args.seed)
         paths = write_calibration(cal, args.out, args.tolerance)

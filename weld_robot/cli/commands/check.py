@@ -110,8 +110,10 @@ def main(argv: list[str] | None = None, prog: str = "check") -> int:
     e = result["torch_path_error"]
     pred = result.get("max_over_predicted")
     print(f"{args.mode} check on {Path(str(scenario.source)).name}: torch path error max {e['path_error_max_mm']:.4g} mm, "
-          f"RMS {e['path_error_rms_mm']:.4g} mm, end {e['path_error_end_mm']:.4g} mm, max {e['path_error_max_mrad']:.4g} "
-          f"mrad" + ("" if pred is None else f" ({pred:.4f} x the export's prediction)")
+          f"RMS {e['path_error_rms_mm']:.4g} mm over the weld, {e['path_error_end_mm']:.4g} mm at the stop, max "
+          f"{e['path_error_max_mrad']:.4g} mrad" + ("" if pred is None else f" ({pred:.4f} x the export's prediction"
+                                                    + (", which holds the vibration the quick check leaves out)"
+                                                       if args.mode == "quick" else ")"))
           + f"; feasible under Eq 58 {result['feasible_under_eq58']} ({result['binding_constraint']}); wrote "
           f"{args.out / 'check.json'}, check.png")
     return 0

@@ -65,7 +65,7 @@ def main(argv: list[str] | None = None, prog: str = "program") -> int:
     except ValueError as err:
         ap.error(str(err))
     if scenario.program is None:
-        ap.error(f"{scenario.source}: has no program: section (weld_robot/scenario/program_checks.py shows one)")
+        ap.error(f"{scenario.label}: has no program: section (weld_robot/scenario/program_checks.py shows one)")
     if (Path(args.out) / "plan.json").is_file():
         ap.error(f"argument --out: {args.out} holds a plan's export (plan.json); give another folder")
     check_before_work(ap, args)

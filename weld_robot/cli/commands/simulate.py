@@ -89,7 +89,7 @@ def main(argv: list[str] | None = None, prog: str = "simulate_candidate") -> int
     print(f"torch path error over the weld, compensation {compensate}: max {r['path_error_max_mm']:.4g} mm "
           f"(static {r['path_error_static_max_mm']:.3g}, quasi-static {r['path_error_quasi_static_max_mm']:.3g}, "
           f"oscillation {r['path_error_oscillation_max_mm']:.3g} mm), {r['path_error_max_mrad']:.3g} mrad; "
-          f"wrote {args.out / 'candidate.json'}")
+          f"wrote {args.out / 'candidate.json'}, joints.png, torch_vibration.png, path_error.png")
     if args.uncertainty is not None:
         print(f"over +-{args.uncertainty:.0%} frequency error, worst cruise {r['robust_cruise_worst_mm']:.3g} mm, "
               f"worst residual {r['robust_residual_worst_mm']:.3g} mm, worst path error "
