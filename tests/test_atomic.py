@@ -18,3 +18,11 @@ def test_the_umask_decides_the_mode(tmp_path, umask, mode):
         os.umask(old)
     assert stat.S_IMODE(path.stat().st_mode) == mode and path.read_text() == "t\n1\n"
     assert os.listdir(path.parent) == ["x.csv"]                  # no temporary file left
+
+
+def test_csv_text_writes_numbers_as_a_reader_expects():
+    """Integers stay integers, a negative zero is 0.0, NaN is nan."""
+    import numpy as np
+    from weld_robot.reports.files import csv_text
+    text = csv_text(["a", "b", "c"], [[1, -0.0, np.float64(-0.0)], [np.int64(2), 0.5, float("nan")]])
+    assert text == "a,b,c\n1,0.0,0.0\n2,0.5,nan\n"

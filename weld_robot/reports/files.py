@@ -30,12 +30,13 @@ def write_json(data: dict, path: str | Path) -> Path:
 
 
 def csv_text(header: list[str] | None, rows) -> str:
-    """CSV text of ``header`` (None: none) and ``rows`` (iterables of values)."""
+    """CSV text of ``header`` (None: none) and ``rows`` (iterables of values); a negative zero is
+    written as 0.0."""
     buf = io.StringIO()
     w = csv.writer(buf, lineterminator="\n")
     if header is not None:
         w.writerow(header)
-    w.writerows(plain(list(r)) for r in rows)
+    w.writerows([v + 0.0 if isinstance(v, float) else v for v in plain(list(r))] for r in rows)
     return buf.getvalue()
 
 
