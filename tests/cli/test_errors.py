@@ -98,3 +98,10 @@ def test_unknown_command_and_bad_value(tmp_path):
     one_line_error(weld_robot("pose", "--scenario", str(SIX_R), "--q", "0", "1", cwd=tmp_path),
                    "--q has 2 values", "6 joints")
     assert os.listdir(tmp_path) == []
+
+
+def test_a_mode_with_a_measured_path(tmp_path):
+    """--measured replays nothing, so a --mode beside it is refused rather than ignored."""
+    r = weld_robot("check", "plan", "--measured", "torch.csv", "--mode", "quick", cwd=tmp_path)
+    one_line_error(r, "--mode quick with --measured")
+    assert os.listdir(tmp_path) == []

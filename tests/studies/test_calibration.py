@@ -123,3 +123,13 @@ def test_a_recording_that_cannot_be_read_is_refused_in_one_line(tmp_path):
     text = str(err.value)
     assert "\n" not in text and text.startswith(f"{scenario.resolve()}: measurements.recordings[0]: ")
     assert "header 't,ax,ay'" in text
+
+
+def test_a_failed_fit_names_the_parameter_nearest_a_bound():
+    """Within x1.5 of a bound (as a factor, either side) the nearest is named; further, nothing."""
+    from weld_robot.flex.fit import ParameterFit
+    from weld_robot.studies.calibration import _nearest_bound
+    p = lambda name, value: ParameterFit(name, "translation", "N/m", 5e5, value, 1e5, 1e9, False, {})
+    assert _nearest_bound([p("a", 1.058e5), p("b", 3e6)]) == " (the nearest: a at x1.06 of its lower bound)"
+    assert _nearest_bound([p("a", 5e5), p("b", 8e8)]) == " (the nearest: b at x0.8 of its upper bound)"
+    assert _nearest_bound([p("a", 5e5), p("b", 3e6)]) == ""

@@ -83,3 +83,10 @@ def test_an_export_over_a_checked_one_removes_the_old_check(exported, tmp_path):
     write_export(x, tmp_path)
     assert not (tmp_path / "check.json").exists() and not (tmp_path / "check.png").exists()
     assert (tmp_path / "plan.json").is_file()
+
+
+def test_a_corrupt_cell_is_named_by_row_and_column(tmp_path):
+    from weld_robot.studies.check import read_columns
+    (tmp_path / "trajectory.csv").write_text("t,j1_position\n0.0,0.1\n0.01,abc\n")
+    with pytest.raises(ValueError, match=r"trajectory.csv: row 3, column j1_position: 'abc' is not a number"):
+        read_columns(tmp_path / "trajectory.csv")

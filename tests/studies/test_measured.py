@@ -68,9 +68,10 @@ def write(tmp_path, text):
 @pytest.mark.parametrize("text, words", [
     ("", "empty"),
     ("t,x,y\n" + "0,1,2\n" * 20, "no column 'z'"),
-    ("t,x,y,z\n0,1,2,3\n0.1,1,2,oops\n", "row 3"),
+    ("t,x,y,z\n0,1,2,3\n0.1,1,2,oops\n", "row 3, column z: 'oops' is not a number"),
+    ("t,x,y,z\n0,1,2,3\n0.1,1,2\n", "row 3, column z: missing is not a number"),
     ("t,x,y,z\n" + "".join(f"{k * 0.01},1,2,3\n" for k in range(5)), "at least 10"),
-    ("t,x,y,z\n" + "".join(f"{k * 0.01 if k != 4 else 0.0},1,2,3\n" for k in range(12)), "does not increase"),
+    ("t,x,y,z\n" + "".join(f"{k * 0.01 if k != 4 else 0.0},1,2,3\n" for k in range(12)), "times must increase"),
     ("t,x,y,z,qw,qx\n" + "0,1,2,3,1,0\n" * 12, "all of qw, qx, qy, qz"),
     ("t,x,y,z,qw,qx,qy,qz\n" + "".join(f"{k * 0.01},1,2,3,2,0,0,0\n" for k in range(12)), "norm"),
 ])
@@ -84,3 +85,24 @@ def test_a_good_file_reads(tmp_path):
     rows = "".join(f"{k * 0.01},{0.5 + k * 1e-3},0.1,0.3,1,0,0,0\n" for k in range(12))
     m = read_measured(write(tmp_path, "t,x,y,z,qw,qx,qy,qz,extra\n".replace(",extra", "") + rows))
     assert m.p.shape == (12, 3) and m.quat.shape == (12, 4)
+
+
+def test_a_measurement_in_mm_or_off_the_seam_is_refused():
+    """Coordinates in mm (1000 x) or a path 0.3 m away are not this plan's torch: one line."""
+    law, t_plan, s_plan, measured, _ = synthetic()
+    for p, words in ((measured.p * 1e3, "not in m"), (measured.p + [0.0, 0.3, 0.0], "mm from the seam")):
+        with pytest.raises(ValueError, match=words) as err:
+            compare_measured(Seam(), MeasuredPath(measured.t, p, None, "m.csv"), t_plan, s_plan, law.cruise())
+        assert "\n" not in str(err.value)
+
+
+def test_a_measurement_that_covers_part_of_the_weld_says_so():
+    law, t_plan, s_plan, measured, _ = synthetic()
+    whole = compare_measured(Seam(), measured, t_plan, s_plan, law.cruise())
+    assert whole["weld_window_covered"] == pytest.approx(1.0) and "warnings" not in whole
+    w0, w1 = law.cruise()
+    keep = measured.t <= 0.05 + w0 + 0.3 * (w1 - w0)          # the device's clock runs 50 ms ahead
+    part = compare_measured(Seam(), MeasuredPath(measured.t[keep], measured.p[keep], None, "m.csv"), t_plan, s_plan,
+                            law.cruise())
+    assert part["weld_window_covered"] == pytest.approx(0.3, abs=0.02)
+    assert "covers 30% of the weld window" in part["warnings"][0]

@@ -1,7 +1,8 @@
 """docs/your_robot.md end to end, on a "true" robot of its own: the paper's arm whose right
 parallelogram's pins are 0.7 x and drive 2's reducer 1.3 x as stiff as the model says (the planner
 is not told; the scenario has no tool payload yet, so the structure is the whole difference).
-Tap tests synthesised on the true robot -> identify -> a measurements section -> calibrate ->
+Tap tests synthesised on the true robot at the doc's poses -> identify -> its measurements
+section -> calibrate (the truth's parameters found) ->
 export --compensate static on the calibrated model -> check on the true robot: the calibrated plan
 leaves at most 3 % of the true robot's uncompensated sag, where the plan on the nominal model leaves
 far more; and a measured torch path (the true robot's, with noise and a clock offset) read back."""
@@ -53,17 +54,22 @@ def test_tap_identify_calibrate_export_check(tmp_path):
     write_structure(truth, tmp_path / "true_structure.yaml")
     true_robot = scenario_file(tmp_path / "true_robot.yaml", structure=str(tmp_path / "true_structure.yaml"))
     model = FlexModel(task.dyn, truth)
-    poses = [{"s": 0.0}, {"s": 0.1}, {"s": 0.2}]
+    poses = [{"joints": [0.0, 1.5708, 0.0, 0.0, 0.0, 0.0]}, {"s": 0.0}, {"s": 0.1}]     # the doc's section 3
     recordings = []
     for k, at in enumerate(poses):
-        q = configuration_at(task, at["s"])
+        q = np.array(at["joints"]) if "joints" in at else configuration_at(task, at["s"])
         tap_file(tmp_path / f"tap{k}.csv", torch_modes(model, q), seed=k + 1)
         recordings.append({"file": str(tmp_path / f"tap{k}.csv"), "at": at})
     run("identify", "tap0.csv", "--out", "modes0", cwd=tmp_path)
     assert json.loads((tmp_path / "modes0" / "modes.json").read_text())
     measured = scenario_file(tmp_path / "measured.yaml", measurements={
-        "recordings": recordings, "fit": [PINS, "bearing left_crank_pivot+pin_G+pin_F translation", "reducer 2"]})
+        "recordings": recordings, "fit": [PINS, "bearing left_crank_pivot+pin_G+pin_F translation", "reducer 2"],
+        "held_out": ["recordings[2]"]})
     run("calibrate", "--scenario", str(measured), "--out", "cal", cwd=tmp_path)
+    fitted = {p["name"]: p for p in json.loads((tmp_path / "cal" / "calibration.json").read_text())["parameters"]}
+    assert fitted[PINS]["value"] == pytest.approx(0.7 * pins.nominal, rel=0.05)        # the truth, found
+    assert fitted["reducer 2"]["value"] == pytest.approx(1.3, rel=0.05)
+    assert not any(p["at_bound"] for p in fitted.values())
     calibrated = tmp_path / "cal" / "calibrated_scenario.yaml"
     common = ("--vmax", "0.035", "--amax", "0.036", "--jmax", "0.016", "--rate", "250")     # Table 6's B
     run("export", "--scenario", str(true_robot), *common, "--out", "plan_none", cwd=tmp_path)

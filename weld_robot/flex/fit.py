@@ -184,7 +184,14 @@ def _fit(dyn, structure, measured, parameters, starts, seed, rescale=True) -> St
         problem = FitProblem(dyn, structure, measured, parameters)
         chosen, chosen_by = list(range(P)), "given"
         r0, J0 = problem.evaluate(problem.nominal)
-        check_determined(J0 / (1 + r0)[:, None], [q.name for q in parameters])
+        try:
+            check_determined(J0 / (1 + r0)[:, None], [q.name for q in parameters])
+        except ValueError as err:
+            if scale == 1.0:
+                raise
+            raise ValueError(f"{err} (at the start the fit took: every drive's servo and reducer stiffness scaled "
+                             f"x{scale:.3g}, which moved the lowest fitted mode from {f_before:.4g} to "
+                             f"{f_after:.4g} Hz)") from None
     else:
         problem = FitProblem(dyn, structure, measured, candidate_parameters(structure))
         chosen, p_sel = forward_selection(problem, n_fit)

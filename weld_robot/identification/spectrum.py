@@ -85,7 +85,8 @@ def free_decay_start(t: np.ndarray, acc: np.ndarray, guard: float = CONTACT_GUAR
     if not size.max() > level or not np.isfinite(level):
         raise ValueError(f"no tap stands out of the recording's noise: its largest |a| is {size.max():.3g} m/s^2 "
                          f"and its noise alone reaches {noise:.3g} m/s^2; tap harder, use a quieter sensor "
-                         "or give the free decay's start")
+                         "or give the free decay's start (identify --start S; a recording's start: in "
+                         "measurements)")
     crossing = int(np.argmax(size >= level))
     onset = t[_rise_start(size[:crossing + 1], noise_variance(size))]
     return float(t[min(int(np.searchsorted(t, onset + guard - 1e-6 * (t[1] - t[0]))), t.size - 1)])

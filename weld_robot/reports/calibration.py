@@ -98,7 +98,7 @@ def calibrated_scenario_text(cal: Calibration, structure: Path) -> str:
             robot[key] = str(s.file(robot[key]).resolve())
     for r in (raw.get("measurements") or {}).get("recordings") or []:
         r["file"] = str(s.file(r["file"]).resolve())
-    header = (f"# {s.path.name} with the structure calibrated by experiments/calibrate.py "
+    header = (f"# {s.path.name} with the structure calibrated by weld-robot calibrate "
               f"({STRUCTURE_FILE}; calibration.json beside it says how).\n")
     return header + yaml.safe_dump(raw, sort_keys=False, width=110, default_flow_style=None)
 

@@ -43,6 +43,22 @@ class Measurement:
     modes: MeasuredModes
 
 
+NEAR_BOUND = 1.5           # a fitted value within this factor of a bound is named when a fit fails
+
+
+def _nearest_bound(parameters) -> str:
+    """" (the nearest: NAME at x1.06 of its lower bound)" for the parameter nearest a bound (as a
+    factor) when within NEAR_BOUND of it, else ""."""
+    near = [(p.value / p.lower, "lower", p) for p in parameters if p.lower > 0] + \
+           [(p.upper / p.value, "upper", p) for p in parameters if p.value > 0]
+    if not near:
+        return ""
+    factor, side, p = min(near, key=lambda x: x[0])
+    if factor > NEAR_BOUND:
+        return ""
+    return f" (the nearest: {p.name} at x{factor if side == 'lower' else 1 / factor:.3g} of its {side} bound)"
+
+
 @dc.dataclass(frozen=True, eq=False)
 class Calibration:
     """The scenario, its measurements and the fit."""
@@ -66,7 +82,7 @@ class Calibration:
         return False, (f"the calibrated model misses {worst.label}[{worst.index}] ({worst.role}, measured "
                        f"{worst.measured_hz:.4g} Hz) by {worst.relative_error:+.1%}, beyond {limit:.1%}; "
                        + (f"{', '.join(bound)} at {'its bound' if len(bound) == 1 else 'their bounds'}"
-                          if bound else "no parameter at a bound")
+                          if bound else "no parameter at a bound" + _nearest_bound(self.fit.parameters))
                        + "; calibration.json says more (no calibrated scenario written)")
 
     def suggested_drive_defaults(self) -> dict[str, float] | None:

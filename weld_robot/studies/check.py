@@ -32,6 +32,7 @@ from weld_robot.flex.response import elastic_start
 from weld_robot.progress import progress_bar
 from weld_robot.robot.kinematics import rotation_error
 from weld_robot.scenario import Scenario
+from weld_robot.studies.measured import is_number
 from weld_robot.systems.diagrams import build_replay_diagram, run_diagram
 from weld_robot.systems.sampled_command import SampledCommand
 from weld_robot.task import build_task
@@ -85,10 +86,18 @@ def read_columns(path: Path) -> dict[str, np.ndarray]:
     if not text:
         raise ValueError(f"{path}: empty")
     header = text[0].split(",")
-    try:
-        rows = np.array([[float(x) for x in line.split(",")] for line in text[1:] if line.strip()])
-    except ValueError as err:
-        raise ValueError(f"{path}: not numbers under its header ({err})") from None
+    rows = []
+    for k, line in enumerate(text[1:], start=2):
+        if not line.strip():
+            continue
+        cells = line.split(",")
+        try:
+            rows.append([float(x) for x in cells])
+        except ValueError:
+            c = next(i for i, x in enumerate(cells) if not is_number(x))
+            name = header[c] if c < len(header) else f"{c + 1} (beyond the header's {len(header)})"
+            raise ValueError(f"{path}: row {k}, column {name}: {cells[c]!r} is not a number") from None
+    rows = np.array(rows)
     if rows.ndim != 2 or rows.shape[1] != len(header):
         raise ValueError(f"{path}: rows do not match its {len(header)} columns")
     return {name: rows[:, k] for k, name in enumerate(header)}

@@ -35,6 +35,8 @@ from scipy.linalg import solveh_banded
 from scipy.spatial import cKDTree
 
 MIN_ROWS = 10
+FAR_MM = 50.0                # a torch further from the seam (median over the weld) is not on this plan's seam
+FULL_COVER = 0.9             # a measurement covering less of the weld window is warned about
 SEAM_POINTS = 20001          # the seam's polyline for the nearest-point search (refined on its segment)
 FORMAT = ("t s (device clock); x, y, z m (robot base frame); optional qw, qx, qy, qz (unit quaternion); "
           "a header line, one sample a row, times increasing")
@@ -75,8 +77,9 @@ def read_measured(path: str | Path) -> MeasuredPath:
         try:
             rows.append([float(cells[c]) for c in cols])
         except (ValueError, IndexError):
-            raise ValueError(f"{path}: row {k} ({line[:60]!r}) has no number in every column of "
-                             f"{', '.join(header[c] for c in cols)}") from None
+            bad = next(c for c in cols if c >= len(cells) or not is_number(cells[c]))
+            shown = repr(cells[bad]) if bad < len(cells) else "missing"
+            raise ValueError(f"{path}: row {k}, column {header[bad]}: {shown} is not a number") from None
         if not all(math.isfinite(v) for v in rows[-1]):
             raise ValueError(f"{path}: row {k} has a value that is not finite")
     if len(rows) < MIN_ROWS:
@@ -84,8 +87,8 @@ def read_measured(path: str | Path) -> MeasuredPath:
     a = np.array(rows)
     bad = np.flatnonzero(np.diff(a[:, 0]) <= 0)
     if bad.size:
-        raise ValueError(f"{path}: row {bad[0] + 3}: t = {a[bad[0] + 1, 0]:g} s does not increase on "
-                         f"{a[bad[0], 0]:g} s")
+        raise ValueError(f"{path}: row {bad[0] + 3}: t = {a[bad[0] + 1, 0]:g} s is not after the row before it "
+                         f"({a[bad[0], 0]:g} s): times must increase")
     quat = None
     if quat_cols:
         quat = a[:, 4:8]
@@ -95,6 +98,15 @@ def read_measured(path: str | Path) -> MeasuredPath:
             raise ValueError(f"{path}: row {k + 2}: the quaternion's norm is {norm[k]:.6g}, not 1")
         quat = quat / norm[:, None]
     return MeasuredPath(a[:, 0], a[:, 1:4], quat, str(path))
+
+
+def is_number(text: str) -> bool:
+    """Whether a CSV cell holds a number."""
+    try:
+        float(text)
+        return True
+    except ValueError:
+        return False
 
 
 def nearest_on_seam(seam, p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -190,12 +202,18 @@ def compare_measured(seam, measured: MeasuredPath, t_plan: np.ndarray, s_plan: n
     """The measured path's errors (the module docstring) against the seam (a pose path) and the
     plan's samples' arc length s_plan (k,) at times t_plan (k,) s; and ``series`` for the figure."""
     s_m, cross = nearest_on_seam(seam, measured.p)
+    far = float(np.median(np.linalg.norm(cross, axis=1)) * 1e3)
+    if far > FAR_MM:
+        raise ValueError(f"{measured.source}: the measured torch is {far:.4g} mm from the seam (the median over the "
+                         f"measurement), more than {FAR_MM:g} mm: not this plan's seam, not the robot's base frame, "
+                         "or x, y, z not in m")
     dt = clock_offset(measured.t, s_m, t_plan, s_plan)
     t0, t1 = weld_window[0] + dt, weld_window[1] + dt
     w = (measured.t >= t0) & (measured.t <= t1)
     if np.count_nonzero(w) < 5:
         raise ValueError(f"the measurement has {np.count_nonzero(w)} samples in the weld window "
                          f"[{t0:.4g}, {t1:.4g}] s of its clock: it does not cover the weld")
+    covered = (min(measured.t[-1], t1) - max(measured.t[0], t0)) / (t1 - t0) if t1 > t0 else 1.0
     smooth = _smoothed(measured.t, cross)
     mag, raw = np.linalg.norm(smooth, axis=1), np.linalg.norm(cross, axis=1)
     plan_s = np.interp(measured.t - dt, t_plan, s_plan)
@@ -212,7 +230,9 @@ def compare_measured(seam, measured: MeasuredPath, t_plan: np.ndarray, s_plan: n
            "along_track": {"lag_max_mm": float(np.abs(lag[wl]).max() * 1e3), "lag_mean_mm": float(lag[wl].mean() * 1e3),
                            "lag_rms_mm": float(np.sqrt(np.mean(lag[wl] ** 2)) * 1e3),
                            "lag_mean_s": float(lag[wl].mean() / max(float(speed[wl].mean()), 1e-12))},
-           "weld_window_device_clock_s": [t0, t1]}
+           "weld_window_device_clock_s": [t0, t1], "weld_window_covered": float(covered)}
+    if covered < FULL_COVER:
+        out["warnings"] = [f"the measurement covers {covered:.0%} of the weld window: the errors are over that part"]
     if measured.quat is not None:
         from pydrake.common.eigen_geometry import Quaternion
         from weld_robot.robot.kinematics import rotation_error
@@ -222,7 +242,9 @@ def compare_measured(seam, measured: MeasuredPath, t_plan: np.ndarray, s_plan: n
     out["definitions"] = {
         "cross_track": "the distance from each measured point to the nearest seam point, its components smoothed "
                        "along time (a penalised smoother, its weight by Mallows' C_p); max and RMS over the weld, "
-                       "raw_max unsmoothed, noise_rms what the smoothing removed",
+                       "raw_max unsmoothed, noise_rms what the smoothing removed (across the seam: two components, "
+                       "so sqrt 2 times a noise of the same RMS on each axis)",
+        "weld_window_covered": "the fraction of the weld window (on the device's clock) the measurement spans",
         "clock_offset_s": "the device's clock minus the plan's, minimising the squared difference of the nearest "
                           "seam points' arc length and the plan's",
         "along_track": "the plan's arc length at the offset-corrected time minus the nearest seam point's (> 0: the "

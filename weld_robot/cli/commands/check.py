@@ -21,6 +21,7 @@ against its tolerance and the export's prediction, and the path error over the w
 from __future__ import annotations
 
 import json
+import sys
 from pathlib import Path
 
 from weld_robot.cli.args import OneLineParser, check_before_work, fail, overrides_of
@@ -63,13 +64,17 @@ def main(argv: list[str] | None = None, prog: str = "check") -> int:
     ap.add_argument("--scenario", default=None, metavar="FILE",
                     help="the model to check on (default: the scenario plan.json names)")
     ap.add_argument("--set", action="append", default=None, metavar="KEY=VALUE", help="override a field of it")
-    ap.add_argument("--mode", choices=("reference", "quick"), default="reference",
-                    help="reference: replay on the reference diagram; quick: forward kinematics plus the quasi-static "
-                         "deflection")
+    ap.add_argument("--mode", choices=("reference", "quick"), default=None,
+                    help="reference (the default): replay on the reference diagram; quick: forward kinematics plus "
+                         "the quasi-static deflection; not with --measured, which replays nothing")
     ap.add_argument("--measured", type=Path, default=None, metavar="TORCH.csv",
                     help="a measured torch path (t s; x, y, z m in the base frame; optional qw, qx, qy, qz)")
     ap.add_argument("--out", type=Path, default=None, metavar="FOLDER", help="output folder (default PLAN_DIR)")
     args = ap.parse_args(argv)
+    if args.measured is not None and args.mode is not None:
+        ap.error(f"--mode {args.mode} with --measured: a measured path is compared with the seam, nothing is "
+                 "replayed (give one of them)")
+    args.mode = args.mode or "reference"
     if args.out is None:
         args.out = args.plan
     check_before_work(ap, args)
@@ -101,11 +106,14 @@ def main(argv: list[str] | None = None, prog: str = "check") -> int:
     except (ValueError, RuntimeError) as err:
         return fail(prog, err)
     if args.measured is not None:
-        c, a = result["cross_track"], result["along_track"]
+        c, a, o = result["cross_track"], result["along_track"], result.get("orientation")
         print(f"measured {result['samples']} samples: cross-track max {c['max_mm']:.4g} mm, RMS {c['rms_mm']:.4g} mm "
-              f"(noise {c['noise_rms_mm']:.3g} mm RMS); clock offset {result['clock_offset_s'] * 1e3:.2f} ms; "
-              f"along-track lag max {a['lag_max_mm']:.4g} mm, mean {a['lag_mean_mm']:.4g} mm; wrote "
-              f"{args.out / 'check.json'}, check.png")
+              f"over the weld (noise {c['noise_rms_mm']:.3g} mm RMS across the seam); clock offset "
+              f"{result['clock_offset_s'] * 1e3:.2f} ms; along-track lag max {a['lag_max_mm']:.4g} mm, mean "
+              f"{a['lag_mean_mm']:.4g} mm" + ("" if o is None else f"; attitude max {o['max_mrad']:.4g} mrad")
+              + f"; wrote {args.out / 'check.json'}, check.png")
+        for w in result.get("warnings", []):
+            print(f"warning: {w}", file=sys.stderr)
         return 0
     e = result["torch_path_error"]
     pred = result.get("max_over_predicted")

@@ -72,7 +72,9 @@ def main(argv: list[str] | None = None, prog: str = "export_plan") -> int:
           f"{args.rate:g} Hz, energy {m['Ob2_J']:.2f} J, Ob3 {m['Ob3_mm']:.3g} mm, feasible {m['feasible']}"
           + ("" if m["feasible"] else f" ({plan['binding_constraint']})")
           + f"; torch path error max {plan['torch_path_error']['without_compensation']['path_error_max_mm']:.3g} mm "
-          f"without compensation, {plan['torch_path_error']['with_this_plan']['path_error_max_mm']:.3g} mm with "
-          f"{scenario.compensation.mode}; wrote {args.out / 'trajectory.csv'}, torch.csv, plan.json"
+          f"without compensation" + ("" if scenario.compensation.mode == "none" else
+                                     f", {plan['torch_path_error']['with_this_plan']['path_error_max_mm']:.3g} mm "
+                                     f"with {scenario.compensation.mode} compensation")
+          + f"; wrote {args.out / 'trajectory.csv'}, torch.csv, plan.json"
           + (", trajectory.yaml, trajectory_bag/" if args.format == "ros2" else ""))
     return 0
