@@ -188,12 +188,25 @@ def _quick(task, samples: PlanSamples) -> tuple[dict, np.ndarray, np.ndarray, np
     torque = tau / np.asarray(lim.torque, float)
     within = np.all(samples.q >= lim.lower - 1e-12) and np.all(samples.q <= lim.upper + 1e-12)
     feasible = bool(eq58["within_limits"] and np.all(torque <= 1.0) and within)
-    j = int(np.argmax(torque))
     summary = {"feasible_under_eq58": feasible, "position_within_limits": bool(within),
                "interpolation": eq58, "motor_torque_over_limit": torque,
-               "binding_constraint": f"drive {j + 1} motor-side torque {tau[j]:.4g} N m against its limit "
-                                     f"{lim.torque[j]:g} N m ({torque[j]:.3g} x) at the samples"}
+               "binding_constraint": _binding(eq58, tau, torque, lim)}
     return summary, samples.t[idx], e, samples.s[idx]
+
+
+def _binding(eq58: dict, tau: np.ndarray, torque: np.ndarray, lim) -> str:
+    """The quick check's limit nearest its bound (or furthest over), in words: a joint's velocity or
+    acceleration as a controller's interpolant reaches it, or a drive's torque at the samples."""
+    found = [(float(torque[j]), f"drive {j + 1} motor-side torque {tau[j]:.4g} N m against its limit "
+                                f"{lim.torque[j]:g} N m at the samples") for j in range(len(torque))]
+    for kind in ("quintic", "cubic"):
+        for what, unit, limits in (("velocity", "rad/s", lim.velocity), ("acceleration", "rad/s^2", lim.acceleration)):
+            ratio = np.asarray(eq58[kind][f"{what}_over_limit"], float)
+            found += [(float(ratio[j]), f"joint {j + 1} {what} {ratio[j] * limits[j]:.4g} {unit} against its limit "
+                                        f"{limits[j]:g} {unit} as the {kind} interpolant reaches it")
+                      for j in range(len(ratio))]
+    ratio, words = max(found, key=lambda x: x[0])
+    return f"{words} ({ratio:.3g} x)"
 
 
 def _reference(scenario: Scenario, task, samples: PlanSamples):
