@@ -76,10 +76,14 @@ SCHEME_STYLE = {"A": ("*", "tab:red", (6, 6)), "B": ("P", "tab:green", (6, -12))
 
 def plot_front(res: dict, schemes: dict[str, int], path: Path, objectives: list[str],
                overlay: np.ndarray | None = None, overlay_label: str = "",
-               title: str = "Pareto front (Fig 11 style): 3D and 2D projections", bound_s: float | None = None) -> None:
+               title: str = "Pareto front (Fig 11 style): 3D and 2D projections", bound_s: float | None = None,
+               front_label: str | None = None) -> None:
     """Fig 11: the feasible front in 3D and its three 2D projections (schemes marked, each its own
-    marker, in the legend); with ``overlay`` another front (e.g. the exhaustive grid's) drawn
-    behind it; with ``bound_s`` the seam's time-optimal bound as a line on the Ob1 axes."""
+    marker, in the legend; a scheme at another's point drawn smaller inside it); with ``overlay``
+    another front (e.g. the exhaustive grid's) drawn behind it; with ``bound_s`` the seam's
+    time-optimal bound on the Ob1 axes: a line, or a note at the axes' edge when it lies below
+    half the front's least Ob1 (a line would squeeze the front into a corner).  ``front_label``:
+    the front's legend entry (default the algorithm's front)."""
     F = res["F"][np.all(res["G"] <= 0, axis=1)]
     labels = ["Ob1 (s)", "Ob2 (J)", next((o.label for o in VIBRATION.values() if o.metric == objectives[2]),
                                          objectives[2])]
@@ -97,20 +101,26 @@ def plot_front(res: dict, schemes: dict[str, int], path: Path, objectives: list[
         a = fig.add_subplot(grid[k + 1])
         if overlay is not None:
             a.scatter(overlay[:, i], overlay[:, j], s=4, color="0.7", label=overlay_label)
-        a.scatter(F[:, i], F[:, j], s=12, label=f"{ALGORITHM_NAMES[res.get('algorithm', 'nsga2')]} front")
+        a.scatter(F[:, i], F[:, j], s=12,
+                  label=front_label or f"{ALGORITHM_NAMES[res.get('algorithm', 'nsga2')]} front")
+        seen: list[int] = []
         for name, idx in schemes.items():
             marker, color, offset = SCHEME_STYLE[name]
-            a.scatter(res["F"][idx, i], res["F"][idx, j], s=70, marker=marker, color=color, zorder=3,
-                      label=f"{name}: {SCHEME_MEANING[name]}")
+            a.scatter(res["F"][idx, i], res["F"][idx, j], s=70 if idx not in seen else 25, marker=marker, color=color,
+                      zorder=3 + len(seen), label=f"{name}: {SCHEME_MEANING[name]}")
+            seen.append(idx)
             a.annotate(name, (res["F"][idx, i], res["F"][idx, j]), textcoords="offset points", xytext=offset,
                        color=color, fontsize=8)
-        if bound_s is not None and i == 0:
+        if bound_s is not None and i == 0 and len(F) and bound_s >= 0.5 * F[:, 0].min():
             a.axvline(bound_s, color="k", ls="--", lw=1, label=f"time-optimal bound {bound_s:.3f} s")
             a.set_xlim(left=min(a.get_xlim()[0], bound_s - 0.05 * (a.get_xlim()[1] - bound_s)))
+        elif bound_s is not None and i == 0:
+            a.annotate(f"← time-optimal bound {bound_s:.3f} s (off the axis)", (0.01, 0.01), xycoords="axes fraction",
+                       va="bottom", fontsize=7)                 # a front falls away from the lower left
         a.set_xlabel(labels[i]); a.set_ylabel(labels[j]); a.grid(alpha=0.3)
         a.margins(0.08)                                # the schemes' letters inside the axes
         if k == 0:
-            a.legend(fontsize=7)
+            a.legend(fontsize=7, loc="upper right")
     fig.suptitle(title)
     fig.subplots_adjust(left=0.02, right=0.985, bottom=0.13, top=0.88)
     save(fig, path)

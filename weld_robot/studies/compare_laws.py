@@ -62,9 +62,11 @@ class CompareSettings:
 
     def __post_init__(self) -> None:
         bad = [f for f in self.families if f not in ALLOWED]
-        if bad or "double_s" not in self.families:
-            raise ValueError(f"families {list(self.families)}: each must be one of {', '.join(ALLOWED)}, "
-                             "and double_s is needed (scheme B and the verdict's baseline)")
+        if bad:
+            raise ValueError(f"families {list(self.families)}: {bad[0]!r} is not one; choose from {', '.join(ALLOWED)}")
+        if "double_s" not in self.families:
+            raise ValueError(f"families {list(self.families)}: double_s is needed among them (scheme B and the "
+                             "verdict's baseline)")
         bad = [r for r in self.regimes if r not in ("paper", "fast")]
         if bad or not self.regimes:
             raise ValueError(f"regimes {list(self.regimes)}: choose among paper, fast")

@@ -90,7 +90,7 @@ def export_plan(scenario: Scenario, law_name: str, limits: tuple, rate: float, d
         raise ValueError(f"the plan breaks Eq 58's limits: {metrics.binding()}; nothing written "
                          "(slower limits, or --allow-infeasible to write it marked infeasible)")
     T = the_law.duration
-    t = np.arange(int(np.ceil(T / h - 1e-9)) + 1) * h         # a constant rate; the last sample at or
+    t = np.arange(int(np.ceil(T / h - 1e-9)) + 1) / rate        # a constant rate; the last sample at or
     d = law_derivatives(the_law, t)                          # after T holds the end at rest
     q, qd, qdd = joint_samples(commanded, d)
     names = commanded.dyn.arm.joint_names

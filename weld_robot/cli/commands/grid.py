@@ -6,7 +6,7 @@ optimisation derives from the same problem.  Writes OUT/grid.csv (every point: v
 objectives, constraints, status), front.csv (the non-dominated feasible points), frame.json,
 grid.json (counts, hypervolume, seconds) and front.png.  Interrupted, it resumes from
 OUT/grid_checkpoint.npz when run again with the same --out.  Pass OUT to
-`optimize_trajectory.py --exhaustive OUT` to report the NSGA-II front's hypervolume as a fraction
+`weld-robot optimize --exhaustive OUT` to report the NSGA-II front's hypervolume as a fraction
 of this front's and overlay the two in Fig 11.
 """
 from __future__ import annotations
@@ -41,7 +41,8 @@ def main(argv: list[str] | None = None, prog: str = "exhaustive_front") -> int:
         return fail(prog, err)
     front = {"F": res["F"][res["front"]], "G": np.zeros((len(res["front"]), 1))}
     plot_front(front, {}, args.out / "front.png", problem.objectives,
-               title=f"Exhaustive {args.grid}^3 grid: the non-dominated feasible points")
+               title=f"Exhaustive {args.grid}^3 grid: the non-dominated feasible points",
+               front_label="the grid's non-dominated feasible points")
     print(f"{summary['points']} points ({summary['feasible']} feasible, {summary['failed']} failed) in "
           f"{summary['seconds']:.1f} s; front of {summary['front_size']}, hypervolume "
           f"{summary['hypervolume']:.4f}")

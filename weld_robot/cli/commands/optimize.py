@@ -13,7 +13,7 @@ chosen for the problem by the step-halving guard at its bounds' corners (printed
 is simulated in batches, in a local process pool (--workers) or on a Dask cluster (--scheduler
 tcp://host:port).  A checkpoint is written after every generation: run again with the same --out to
 resume.  Writes OUT/pareto.csv, schemes.json, history.csv, evaluations.csv, frame.json,
-fig11_pareto.png, hypervolume.png; with --exhaustive GRID_DIR (from exhaustive_front.py) also
+fig11_pareto.png, hypervolume.png; with --exhaustive GRID_DIR (from weld-robot grid) also
 exhaustive.json and the grid front overlaid in Fig 11.
 """
 from __future__ import annotations
@@ -99,5 +99,6 @@ def main(argv: list[str] | None = None, prog: str = "optimize_trajectory") -> in
               f"every evaluation {quality['every_evaluation']['fraction']:.3f}"
               + (f"; the best {sub['points']} points of the exhaustive front (greedy) {sub['fraction']:.3f}" if sub else "")
               + " (exhaustive.json)")
-    print(f"wrote {args.out / 'pareto.csv'}, schemes.json, history.csv, fig11_pareto.png")
+    print(f"wrote {args.out / 'pareto.csv'}, schemes.json, evaluations.csv, history.csv, frame.json, "
+          "fidelity.json, fig11_pareto.png, hypervolume.png")
     return 0
