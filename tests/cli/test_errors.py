@@ -105,3 +105,9 @@ def test_a_mode_with_a_measured_path(tmp_path):
     r = weld_robot("check", "plan", "--measured", "torch.csv", "--mode", "quick", cwd=tmp_path)
     one_line_error(r, "--mode quick with --measured")
     assert os.listdir(tmp_path) == []
+
+
+def test_a_grid_of_one_point_is_refused_before_any_work(tmp_path):
+    r = weld_robot("grid", "--grid", "1", "--out", "g", cwd=tmp_path)
+    one_line_error(r, "--grid", "at least 2")
+    assert "fast diagram" not in r.stdout and os.listdir(tmp_path) == []

@@ -28,6 +28,8 @@ def main(argv: list[str] | None = None, prog: str = "exhaustive_front") -> int:
     add_bounds_arguments(ap)
     add_out_argument(ap, "results/exhaustive")
     args = ap.parse_args(argv)
+    if args.grid < 2:
+        ap.error(f"argument --grid: {args.grid} points per variable; at least 2 are needed (the corners)")
     check_before_work(ap, args)
     from weld_robot.optimisation.config import prepare_problem
     from weld_robot.reports.exhaustive import write_exhaustive
