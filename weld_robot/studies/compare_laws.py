@@ -25,7 +25,7 @@ from typing import Callable
 
 import numpy as np
 
-from weld_robot.evaluation.metrics import objective_names
+from weld_robot.evaluation.metrics import VIBRATION, objective_names
 from weld_robot.evaluation.plan import Plan, law_at, make_plan, restep, time_optimal_bound
 from weld_robot.evaluation.simulate import evaluate
 from weld_robot.optimisation.config import bounds_overrides, prepare_problem, prepare_problems
@@ -98,6 +98,23 @@ def _best_in_window(res: dict, T_B: float) -> dict | None:
     e = min(rows, key=lambda r: r["F"][2])
     return {"x": np.asarray(e["X"]).tolist(), "Ob1_s": float(e["F"][0]), "Ob2_J": float(e["F"][1]),
             "vibration_mm": float(e["F"][2]), "candidates_in_window": len(rows)}
+
+
+def _ranked_near_b(fams: dict, at: dict, vib: str, T_B: float) -> list[tuple[float, str, bool]]:
+    """(vibration mm, family, from B's limits) per family, least first: the least of its search's
+    feasible evaluations within +-1 % of B's duration and of its own evaluation at B's limits
+    when that is feasible and within the window too (a search need not sample B's limits)."""
+    metric = VIBRATION[vib].metric
+    out = []
+    for f, v in fams.items():
+        found = None if v["best_at_scheme_B_duration"] is None else (v["best_at_scheme_B_duration"]["vibration_mm"], False)
+        b = at.get(f)
+        if b is not None and b.get("feasible") and b.get(metric) is not None and abs(b["Ob1_s"] - T_B) <= WINDOW * T_B \
+                and (found is None or b[metric] < found[0]):
+            found = (float(b[metric]), True)
+        if found is not None:
+            out.append((found[0], f, found[1]))
+    return sorted(out)
 
 
 def common_frame(frames: list[ObjectiveFrame]) -> ObjectiveFrame:
@@ -250,11 +267,12 @@ def verdict(regime: str, reg: dict) -> str:
                     + ("" if at[fam]["feasible"] else " (infeasible)") + ".")
     for vib in reg["objectives"]:
         fams = reg["objectives"][vib]["families"]
-        best = {f: v["best_at_scheme_B_duration"] for f, v in fams.items()}
-        ranked = sorted((v["vibration_mm"], f) for f, v in best.items() if v is not None)
+        ranked = _ranked_near_b(fams, at, vib, d["Ob1_s"])
         if ranked:
             text.append(f"On the {vib} objective, within +-1 % of B's duration the best found is "
-                        + ", ".join(f"{f} {v * 1e3:.3g} µm" for v, f in ranked)
+                        + ", ".join(f"{f} {v * 1e3:.3g} µm" + (" (at B's limits)" if where else "")
+                                    for v, f, where in ranked)
+                        + f": {ranked[0][1]} the least"
                         + "; hypervolume (one frame) of (time, energy, vibration) "
                         + ", ".join(f"{f} {fams[f]['hypervolume']:.3f}" for f in fams)
                         + ", of (time, log vibration) "
