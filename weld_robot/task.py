@@ -185,7 +185,7 @@ def build_task(scenario: Scenario | str) -> Task:
         path = seam_path(s, dyn, q0)
         check_measurements(s, dyn, structure, path)
     except (ValueError, IKError) as err:
-        raise ValueError(f"{s.blame(str(err))}: {err}") from None
+        raise s.error(str(err)) from None
     limits = JointLimits(lo, hi, np.array(s.limits.velocity, float), np.array(s.limits.acceleration, float),
                          np.array(s.limits.torque, float))
     return Task(s, dyn, structure, path, q0, limits)

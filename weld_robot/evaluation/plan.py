@@ -117,7 +117,7 @@ def make_plan(scenario: str | Path | Scenario | Task = PAPER_TASK, *, tables: Ta
     try:
         tabulated = _tables_on(task, flex_model, task.path, task.q_start, tables, stepping)
     except ValueError as err:
-        raise ValueError(f"{s.blame(str(err))}: {err}") from None
+        raise s.error(str(err)) from None
     check_followable(task, tabulated)
     plan = Plan(task, flex_model, task.path, task.q_start, tabulated, tables, stepping)
     if not compensate:

@@ -15,7 +15,6 @@ program's ``tables``; the air moves' :func:`air_tables`.
 from __future__ import annotations
 
 import dataclasses as dc
-import json
 import time
 from typing import Callable
 
@@ -115,13 +114,7 @@ class ProgramPlan:
         try:
             return joint_move_plan(self.task, self.flex_model, q_a, q_b, self.air_tables, self.stepping)
         except ValueError as err:
-            raise _error(self.scenario, f"program: {self.air_labels()[k]}: {err}") from None
-
-
-def _error(s: Scenario, message: str) -> ValueError:
-    """A one-line error about the scenario ``s``: its file, and the override that set the field
-    ``message`` names when one did."""
-    return ValueError(f"{s.blame(message)}: {message}")
+            raise self.scenario.error(f"program: {self.air_labels()[k]}: {err}") from None
 
 
 def _view(s: Scenario, q_seed, speed: float, seam=None) -> Scenario:
@@ -138,26 +131,21 @@ def _plan(base: Task, where: str, view: Scenario, path, q_seed, tables: TableSet
     try:
         return make_plan(task, tables=tables, stepping=stepping)
     except ValueError as err:
-        text, s = str(err), base.scenario
-        overrides = json.loads(s.overrides) if s.overrides else {}
-        for prefix in [f"{s.label}: "] + [f"{s.label} with the override {k}={json.dumps(v)}: " for k, v in overrides.items()]:
-            if text.startswith(prefix):                                         # the file, said once
-                text = text[len(prefix):]
-                break
+        text = base.scenario.unblamed(str(err))                             # the file, said once
         last = where.rsplit(".", 1)[-1] + ": "                # "...seam: seam: the torch pose" said once
-        raise _error(base.scenario, f"{where}: {text[len(last):] if text.startswith(last) else text}") from None
+        raise base.scenario.error(f"{where}: {text[len(last):] if text.startswith(last) else text}") from None
 
 
 def _check_joints(base: Task, name: str, q) -> np.ndarray:
     q = np.asarray(q, float)
     arm = base.dyn.arm
     if q.shape != (arm.n,):
-        raise _error(base.scenario, f"{name} has {q.size} values; the arm has {arm.n} joints")
+        raise base.scenario.error(f"{name} has {q.size} values; the arm has {arm.n} joints")
     bad = np.flatnonzero((q < arm.q_lower) | (q > arm.q_upper))
     if bad.size:
         k = bad[0]
-        raise _error(base.scenario, f"{name}[{k}] = {q[k]} rad is outside joint {k + 1}'s limits "
-                         f"[{arm.q_lower[k]:.4g}, {arm.q_upper[k]:.4g}] rad")
+        raise base.scenario.error(f"{name}[{k}] = {q[k]} rad is outside joint {k + 1}'s limits "
+                                  f"[{arm.q_lower[k]:.4g}, {arm.q_upper[k]:.4g}] rad")
     return q
 
 
@@ -174,7 +162,7 @@ def held_plan(base: Task, where: str, view: Scenario, line: PosePath, q_seed, co
                                 grid=tables.grid, flex_grid=tables.flex_grid, flex_step=stepping.flex_step,
                                 modes=tables.modes, stepped=stepping.stepped)
     except ValueError as err:
-        raise _error(base.scenario, f"{where}: {err}") from None
+        raise base.scenario.error(f"{where}: {err}") from None
     task = dc.replace(base, scenario=view, path=line, q_start=np.asarray(q_seed, float))
     flex = tabulated.flex
     c = np.tile(np.asarray(correction, float), (len(flex.s), 1))
@@ -198,7 +186,7 @@ def weld_task(base: Task, k: int) -> Task:
     try:
         seam = seam_path(view, base.dyn, start)
     except ValueError as err:
-        raise _error(s, f"{where}.{err}") from None
+        raise s.error(f"{where}.{err}") from None
     return dc.replace(base, scenario=view, path=seam, q_start=start)
 
 
@@ -227,11 +215,11 @@ def weld_moves(base: Task, k: int, w: WeldSpec, stepping: SteppingSettings) -> W
         try:
             laws.append(law_on(plan, law, v, a, j))
         except ValueError as err:
-            raise _error(s, f"{where}.{name}: {err}") from None
+            raise s.error(f"{where}.{name}: {err}") from None
     moves = WeldMoves(k, w, approach, weld, retract, *laws)
     if moves.junctions() > JUNCTION_TOLERANCE:
-        raise _error(s, f"{where}: the approach, seam and retract meet {moves.junctions():.3g} rad apart "
-                         f"(more than {JUNCTION_TOLERANCE} rad)")
+        raise s.error(f"{where}: the approach, seam and retract meet {moves.junctions():.3g} rad apart "
+                      f"(more than {JUNCTION_TOLERANCE} rad)")
     return moves
 
 
@@ -246,13 +234,13 @@ def make_program_plan(scenario: Scenario | Task, stepping: SteppingSettings | No
     base = scenario if isinstance(scenario, Task) else build_task(scenario)
     s = base.scenario
     if s.program is None:
-        raise _error(s, "has no program: section (weld_robot/scenario/program_checks.py shows one)")
+        raise s.error("has no program: section (weld_robot/scenario/program_checks.py shows one)")
     p = s.program
     stepping = s.fidelity.stepping if stepping is None else stepping
     home = _check_joints(base, "program.home", p.home)
     jerk = np.asarray(s.limits.jerk, float)
     if jerk.shape != (base.dyn.n,):
-        raise _error(s, f"limits.jerk has {jerk.size} values; the arm has {base.dyn.n} joints")
+        raise s.error(f"limits.jerk has {jerk.size} values; the arm has {base.dyn.n} joints")
     welds = []
     for k, w in enumerate(p.welds):
         t0 = time.time()

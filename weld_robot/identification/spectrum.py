@@ -80,7 +80,8 @@ def free_decay_start(t: np.ndarray, acc: np.ndarray, guard: float = CONTACT_GUAR
     t = np.asarray(t, dtype=float)
     a = np.asarray(acc, dtype=float)
     size = np.linalg.norm(a - np.median(a, axis=0), axis=1)
-    noise = noise_onset_level(size)
+    variance = noise_variance(size)
+    noise = noise_onset_level(variance, size.size)
     level = max(0.5 * size.max(), noise)
     if not size.max() > level or not np.isfinite(level):
         raise ValueError(f"no tap stands out of the recording's noise: its largest |a| is {size.max():.3g} m/s^2 "
@@ -88,7 +89,7 @@ def free_decay_start(t: np.ndarray, acc: np.ndarray, guard: float = CONTACT_GUAR
                          "or give the free decay's start (identify --start S; a recording's start: in "
                          "measurements)")
     crossing = int(np.argmax(size >= level))
-    onset = t[_rise_start(size[:crossing + 1], noise_variance(size))]
+    onset = t[_rise_start(size[:crossing + 1], variance)]
     return float(t[min(int(np.searchsorted(t, onset + guard - 1e-6 * (t[1] - t[0]))), t.size - 1)])
 
 
@@ -100,11 +101,11 @@ def _rise_start(size: np.ndarray, variance: float) -> int:
     return int(np.flatnonzero(gain >= gain.max())[-1])
 
 
-def noise_onset_level(size: np.ndarray) -> float:
-    """The level (m/s^2) that white Gaussian noise of three axes reaches anywhere in a record of
-    ``size`` (m,) samples (the norm over the axes) with a chance of ``ONSET_FALSE_ALARM``, its
-    variance per axis :func:`noise_variance`'s."""
-    return float(np.sqrt(noise_variance(size) * stats.chi2.isf(ONSET_FALSE_ALARM / size.size, 3)))
+def noise_onset_level(variance: float, samples: int) -> float:
+    """The level (m/s^2) that white Gaussian noise of three axes, ``variance`` ((m/s^2)^2) per axis
+    (:func:`noise_variance`), reaches anywhere in a record of ``samples`` samples (the norm over
+    the axes) with a chance of ``ONSET_FALSE_ALARM``."""
+    return float(np.sqrt(variance * stats.chi2.isf(ONSET_FALSE_ALARM / samples, 3)))
 
 
 def noise_variance(size: np.ndarray) -> float:

@@ -12,6 +12,15 @@ from weld_robot.reports.files import write_csv, write_json
 FORMATS = ("csv", "ros2")
 
 
+def remove_earlier_outputs(out_dir: str | Path) -> None:
+    """Remove what an earlier export under ``out_dir`` left beside its samples and a new export
+    may not write again: the ROS 2 files, and a check of the earlier samples."""
+    from weld_robot.reports.check import remove_stale_check
+    from weld_robot.reports.ros2 import remove_stale
+    remove_stale(out_dir)
+    remove_stale_check(out_dir)
+
+
 def write_export(export: dict, out_dir: str | Path, formats: tuple[str, ...] = ("csv",)) -> list[Path]:
     """trajectory.csv, torch.csv and plan.json under ``out_dir``; with "ros2" in ``formats`` also
     the JointTrajectory as YAML and as a rosbag2 (MCAP).  plan.json is written last and lists
@@ -24,10 +33,7 @@ def write_export(export: dict, out_dir: str | Path, formats: tuple[str, ...] = (
                (("trajectory", export["trajectory"]), ("torch", export["torch"]))]
     plan = dict(export["plan"])
     files = dict(plan.get("files", {}))
-    from weld_robot.reports.check import remove_stale_check
-    from weld_robot.reports.ros2 import remove_stale
-    remove_stale(out_dir)
-    remove_stale_check(out_dir)
+    remove_earlier_outputs(out_dir)
     if "ros2" in formats:
         from weld_robot.reports.ros2 import MSGTYPE, TOPIC, write_ros2
         _, rows = export["trajectory"]

@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 
 from weld_robot.evaluation.program_eval import ProgramResult
-from weld_robot.reports.export import FORMATS
+from weld_robot.reports.export import FORMATS, remove_earlier_outputs
 from weld_robot.reports.files import write_csv, write_json
 from weld_robot.reports.plotting import plt, save
 
@@ -70,10 +70,7 @@ def write_program(summary: dict, chosen: ProgramResult, baseline: ProgramResult,
     out_dir = Path(out_dir)
     written = [plot_program(chosen, baseline, out_dir / "program.png")]
     if export is not None:
-        from weld_robot.reports.check import remove_stale_check
-        from weld_robot.reports.ros2 import remove_stale
-        remove_stale(out_dir)
-        remove_stale_check(out_dir)
+        remove_earlier_outputs(out_dir)
         written += [write_csv(out_dir / f"{name}.csv", *export[name]) for name in ("trajectory", "seam")]
         if "ros2" in formats:
             from weld_robot.reports.ros2 import MSGTYPE, TOPIC, write_ros2

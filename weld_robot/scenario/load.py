@@ -36,7 +36,6 @@ def load_scenario(path: str | Path = PAPER_TASK, overrides: dict | None = None) 
         raise ValueError(f"{blamed(file_label(path), str(err), overrides)}: {err}") from None
 
 
-
 def applied_overrides(s: Scenario) -> dict:
     """The overrides a loaded scenario was given (empty: none)."""
     return json.loads(s.overrides) if s.overrides else {}

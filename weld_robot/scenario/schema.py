@@ -403,7 +403,22 @@ class Scenario:
         """Where an error ``message`` about this scenario lies: its file (:attr:`label`), and the
         override that set the field the message names when one did."""
         from weld_robot.typed_yaml import blamed
-        return blamed(self.label, message, json.loads(self.overrides) if self.overrides else None)
+        return blamed(self.label, message, self._overrides())
+
+    def error(self, message: str) -> ValueError:
+        """A one-line error about this scenario: ``"<where (:meth:`blame`)>: <message>"``."""
+        return ValueError(f"{self.blame(message)}: {message}")
+
+    def unblamed(self, text: str) -> str:
+        """``text`` without the prefix :meth:`error` gave it (for a message said again inside another)."""
+        from weld_robot.typed_yaml import blamed
+        for where in [self.label] + [blamed(self.label, key, {key: value}) for key, value in self._overrides().items()]:
+            if text.startswith(where + ": "):
+                return text[len(where) + 2:]
+        return text
+
+    def _overrides(self) -> dict:
+        return json.loads(self.overrides) if self.overrides else {}
 
     def file(self, name: str) -> Path:
         """A file the scenario names, relative to the scenario's folder."""

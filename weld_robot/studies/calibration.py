@@ -184,5 +184,5 @@ def calibrate_task(task: Task, dyn: RobotDynamics | None = None, structure: Stru
         except ValueError as err:
             raise ValueError(f"measurements: {err}") from None
     except ValueError as err:
-        raise ValueError(f"{s.blame(str(err))}: {err}") from None
+        raise s.error(str(err)) from None
     return Calibration(s, measured, fit)

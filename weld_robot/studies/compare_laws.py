@@ -89,10 +89,14 @@ def _front(res: dict) -> tuple[np.ndarray, np.ndarray]:
     return res["X"][feas], res["F"][feas]
 
 
+def _near_b(T: float, T_B: float) -> bool:
+    """Whether a duration T (s) is within +-WINDOW of scheme B's T_B (s)."""
+    return abs(T - T_B) <= WINDOW * T_B
+
+
 def _best_in_window(res: dict, T_B: float) -> dict | None:
     """The least vibration among a run's feasible evaluations with |T - T_B| <= 1 % T_B."""
-    rows = [e for e in res["evaluations"] if e["status"] == "ok" and np.all(e["G"] <= 0)
-            and abs(e["F"][0] - T_B) <= WINDOW * T_B]
+    rows = [e for e in res["evaluations"] if e["status"] == "ok" and np.all(e["G"] <= 0) and _near_b(e["F"][0], T_B)]
     if not rows:
         return None
     e = min(rows, key=lambda r: r["F"][2])
@@ -109,7 +113,7 @@ def _ranked_near_b(fams: dict, at: dict, vib: str, T_B: float) -> list[tuple[flo
     for f, v in fams.items():
         found = None if v["best_at_scheme_B_duration"] is None else (v["best_at_scheme_B_duration"]["vibration_mm"], False)
         b = at.get(f)
-        if b is not None and b.get("feasible") and b.get(metric) is not None and abs(b["Ob1_s"] - T_B) <= WINDOW * T_B \
+        if b is not None and b.get("feasible") and b.get(metric) is not None and _near_b(b["Ob1_s"], T_B) \
                 and (found is None or b[metric] < found[0]):
             found = (float(b[metric]), True)
         if found is not None:

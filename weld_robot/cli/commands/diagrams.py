@@ -4,6 +4,7 @@ Writes OUT/<name>.dot always and OUT/<name>.svg where Graphviz's `dot` is instal
 """
 from __future__ import annotations
 
+import shutil
 import sys
 
 from weld_robot.cli.args import OneLineParser, add_out_argument, check_before_work
@@ -20,7 +21,6 @@ def main(argv: list[str] | None = None, prog: str = "render_diagrams") -> int:
     from weld_robot.studies.diagrams import diagram_graphs
     for p in write_graphs(diagram_graphs(make_plan()), args.out):
         print(p)
-    import shutil
     if shutil.which("dot") is None:
         print("note: Graphviz's dot is not installed, so only the .dot files were written (Debian: apt install "
               "graphviz; then run this again for the .svg)", file=sys.stderr)
